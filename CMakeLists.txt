@@ -1,0 +1,88 @@
+cmake_minimum_required(VERSION 3.20)
+project(squama VERSION 0.1.0 LANGUAGES C)
+
+# squama: a discrete-beam model of a snake's ventral scale catching on a
+# flexible pillar (Marvi, Cook, Streator, Hu).  The physics lives in
+# libsquama; the CLI, tests, benchmarks and examples are its clients.
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(SQUAMA_WERROR     "Treat warnings as errors" ON)
+option(SQUAMA_SANITIZE   "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SQUAMA_TESTS      "Build the test suite" ON)
+option(SQUAMA_BENCH      "Build the benchmarks" ON)
+
+# Reproducible floating point: no fast-math, no fused multiply-add
+# contraction, so results repeat across machines and compilers.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-fast-math)
+if(SQUAMA_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(SQUAMA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+
+# The version and the git revision are recorded in every output.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE SQUAMA_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE _git_rc)
+if(NOT _git_rc EQUAL 0 OR SQUAMA_GIT_REV STREQUAL "")
+  set(SQUAMA_GIT_REV "unknown")
+else()
+  execute_process(COMMAND git status --porcelain --untracked-files=no
+                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                  OUTPUT_VARIABLE _dirty OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(NOT _dirty STREQUAL "")
+    set(SQUAMA_GIT_REV "${SQUAMA_GIT_REV}-dirty")
+  endif()
+endif()
+configure_file(src/version.h.in ${CMAKE_BINARY_DIR}/generated/squama_version.h @ONLY)
+
+add_library(squama
+  src/status.c
+  src/beam.c
+  src/model.c
+  src/state.c
+  src/dynamics.c
+  src/integrate.c
+  src/statics.c
+  src/elastica.c
+  src/scenario_cantilever.c
+  src/util.c
+)
+target_include_directories(squama
+  PUBLIC  ${CMAKE_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(squama PUBLIC PkgConfig::GSL m)
+
+add_executable(squama_cli
+  cli/main.c
+  cli/args.c
+  cli/out.c
+  cli/cmd_describe.c
+  cli/cmd_cantilever.c
+  cli/cmd_reproduce.c
+)
+set_target_properties(squama_cli PROPERTIES OUTPUT_NAME squama)
+target_include_directories(squama_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(squama_cli PRIVATE squama PkgConfig::INIH)
+
+if(SQUAMA_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SQUAMA_BENCH)
+  add_subdirectory(bench)
+endif()

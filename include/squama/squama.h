@@ -1,0 +1,389 @@
+/*
+ * squama.h: the one header users of libsquama include.
+ *
+ * squama simulates planar chains of rigid segments joined by torsional
+ * springs (a snake's ventral scale, a plastic pillar, rigid probes), after
+ * Marvi, Cook, Streator and Hu, "Snakes move their scales to increase
+ * friction".  The conventions are in docs/model.md.
+ *
+ * Units at this interface are the paper's: mm, N, s, N*mm/rad, MPa (N/mm^2),
+ * kg for masses, kg*mm^2 for mass moments of inertia, degrees for angles a
+ * person reads (radians where a field says _rad).  Internally the library
+ * works in mm-N-s-tonne, which is consistent (1 N = 1 t*mm/s^2).
+ *
+ * Frames: x horizontal (the direction the snake is dragged), y up.  A
+ * body's "direction" angles are measured counter-clockwise from +x
+ * (math convention).  The scale's base angle theta of the paper is measured
+ * clockwise below the horizontal: direction = -theta.
+ *
+ * Shape of the API (after Box2D v3 and MuJoCo):
+ *   - definitions (plain structs with sq_default_*() initialisers),
+ *   - sq_model_build(): definitions -> validated, immutable sqModel,
+ *   - sqState: everything that changes during a run,
+ *   - sqIntegrator: a stepper and its buffers, bound to one model,
+ *   - every fallible call returns an sqStatus; builders fill a caller's
+ *     error buffer with the field and value at fault.
+ * The library keeps no global mutable state and never exits the process.
+ * Note: sq_model_build() switches off GSL's default abort-on-error handler
+ * (gsl_set_error_handler_off), because every GSL status is checked here.
+ */
+#ifndef SQUAMA_H
+#define SQUAMA_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** @defgroup status Status codes @{ */
+
+/* X-macro: name, sentence. Values > 0 for numerical failures of a run
+ * (the CLI exits 3), input errors are SQ_ERR_INPUT (exit 2). */
+#define SQ_STATUS_LIST(X)                                                        \
+  X(SQ_OK, "success")                                                            \
+  X(SQ_ERR_INPUT, "invalid input: a definition, option or file value is wrong")  \
+  X(SQ_ERR_NOMEM, "out of memory")                                               \
+  X(SQ_ERR_IO, "a file could not be read or written")                            \
+  X(SQ_ERR_NONFINITE, "NaN or Inf appeared in the state")                        \
+  X(SQ_ERR_PENETRATION, "contact overlap went past the contact range")           \
+  X(SQ_ERR_ENERGY, "energy grew without input: the step is unstable")           \
+  X(SQ_ERR_STEP_COLLAPSE, "the adaptive step size collapsed")                    \
+  X(SQ_ERR_BUDGET, "the step or wall-time budget was exceeded")                  \
+  X(SQ_ERR_SOLVE, "a linear or nonlinear solve failed")                          \
+  X(SQ_ERR_NO_CONVERGENCE, "an iteration did not converge")                      \
+  X(SQ_ERR_INTERRUPTED, "the run was interrupted")
+
+typedef enum {
+#define SQ_X_ENUM(name, msg) name,
+  SQ_STATUS_LIST(SQ_X_ENUM)
+#undef SQ_X_ENUM
+  SQ_STATUS_COUNT
+} sqStatus;
+
+/** Name of a status ("SQ_ERR_INPUT"). */
+const char *sq_status_name(sqStatus s);
+/** A sentence describing a status. */
+const char *sq_status_message(sqStatus s);
+
+/** squama's version ("0.1.0") and the git revision it was built from. */
+const char *sq_version(void);
+const char *sq_git_revision(void);
+
+/** @} */
+
+/** @defgroup body Bodies: geometry and material @{ */
+
+#define SQ_MAX_SEGMENTS 256
+
+typedef enum {
+  SQ_SECTION_RECT = 0, /**< solid rectangle width_mm x thickness_mm */
+  SQ_SECTION_U = 1     /**< U: base plate (width - 2t) x t, two walls t x wall_height */
+} sqSectionKind;
+
+/** One segment's geometry. The bending axis is along the width. */
+typedef struct {
+  double length_mm;      /**< segment length ds (mm), e.g. 1.75 */
+  double thickness_mm;   /**< t: thickness, or wall and base thickness of a U (mm) */
+  double width_mm;       /**< b: overall width (mm), e.g. 25 */
+  double wall_height_mm; /**< h: U-section wall height (mm); ignored for RECT */
+  sqSectionKind kind;
+} sqSegmentDef;
+
+typedef enum {
+  SQ_BASE_SPRING_GIVEN = 0,     /**< base_stiffness_Nmm_per_rad as given */
+  SQ_BASE_SPRING_ZERO_SLOPE = 1 /**< cantilever rule of paper 3.6: k_base = 2n/(n-1) * k_1 */
+} sqBaseRule;
+
+typedef enum {
+  SQ_PATH_FIXED = 0,     /**< base stays at (x0, y0) */
+  SQ_PATH_CONSTANT_VELOCITY = 1 /**< base at (x0 + vx t, y0 + vy t) */
+} sqPathKind;
+
+/** The prescribed motion of a body's base node. */
+typedef struct {
+  sqPathKind kind;
+  double x0_mm, y0_mm;      /**< base position at t = 0 (mm) */
+  double vx_mm_s, vy_mm_s;  /**< velocity for CONSTANT_VELOCITY (mm/s), e.g. 26.2 */
+} sqPathDef;
+
+/**
+ * A chain body: node 0 at the base, node n at the tip; joint i (i = 1..n)
+ * sits at node i-1 and carries a torsional spring on the relative angle of
+ * segment i to segment i-1 (joint 1: to the base frame).
+ */
+typedef struct {
+  const char *name;            /**< for messages and output ("scale", "pillar") */
+  int segment_count;           /**< n, 1..SQ_MAX_SEGMENTS */
+  sqSegmentDef segments[SQ_MAX_SEGMENTS];
+  double youngs_modulus_MPa;   /**< E (N/mm^2), e.g. 400 (scale), 2280 (pillar) */
+  double density_kg_m3;        /**< rho, e.g. 4900 (scale), 1390 (pillar) */
+  double damping_ratio;        /**< zeta per joint, c_i = 2 zeta sqrt(k_i J_i); 0.01 scale, 0.1 pillar */
+  sqBaseRule base_rule;
+  double base_stiffness_Nmm_per_rad; /**< used with SQ_BASE_SPRING_GIVEN, e.g. 4 */
+  double rest_direction_deg;   /**< base spring's rest: direction of segment 1 (deg, CCW from +x) */
+  double initial_direction_deg;/**< initial direction of the (straight) chain (deg, CCW from +x) */
+  int kinematic;               /**< 1: rigid, moved only by its path (a glass arm, the floor) */
+  int group;                   /**< bodies of one group do not touch each other */
+  sqPathDef path;
+} sqBodyDef;
+
+/** Defaults: an empty flexible body at the origin pointing up, clamped. */
+sqBodyDef sq_default_body_def(void);
+
+/**
+ * The paper's scale (paper 3.4 as read in docs/model.md): 9.4 mm long,
+ * a walled U-section of `segments/2` segments over 7 mm and a tip section
+ * of `segments/2` over 2.4 mm; `segments` even, default 8.
+ * theta0_deg: initial base angle below the horizontal; the base spring's
+ * free angle is set equal to it (a passive scale).
+ */
+sqStatus sq_scale_def(sqBodyDef *def, int segments, double theta0_deg,
+                      double base_stiffness_Nmm_per_rad, char *err, size_t err_sz);
+
+/** The paper's pillar: 4 mm free length, 24.2 x 0.12 mm, E = 2280 MPa, uniform. */
+sqStatus sq_pillar_def(sqBodyDef *def, int segments, double base_x_mm,
+                       char *err, size_t err_sz);
+
+/** Derived properties of one segment (the `squama describe` table). */
+typedef struct {
+  double length_mm;
+  double thickness_mm;
+  double width_mm;
+  double wall_height_mm;      /**< 0 for a rectangular section */
+  double area_mm2;
+  double mass_kg;
+  double inertia_kg_mm2;      /**< mass moment of inertia about the centre of mass, in-plane */
+  double I_area_mm4;          /**< area moment about the section's own centroidal axis */
+  double k_joint_Nmm_per_rad; /**< spring of the joint at this segment's proximal node */
+  double damping_Nmms_per_rad;/**< viscous moment coefficient of this segment */
+} sqSegmentProps;
+
+/** @} */
+
+/** @defgroup world World and model @{ */
+
+#define SQ_MAX_BODIES 1024
+#define SQ_MAX_LOADS 64
+
+/** A dead point force (fixed direction) on a body, ramped in smoothly. */
+typedef struct {
+  int body;              /**< body index */
+  int segment;           /**< 1..n */
+  double r_mm;           /**< distance from the segment's proximal node (mm); ds = at its distal node */
+  double fx_N, fy_N;     /**< force (N) */
+  double ramp_s;         /**< 0: on at t = 0; else raised as smoothstep over ramp_s (s) */
+} sqLoadDef;
+
+typedef struct {
+  int body_count;
+  const sqBodyDef *bodies;     /**< body_count definitions; copied by sq_model_build */
+  int load_count;
+  sqLoadDef loads[SQ_MAX_LOADS];
+  double gravity_mm_s2;        /**< acceleration of gravity in -y (mm/s^2); 0 = off (default) */
+} sqWorldDef;
+
+sqWorldDef sq_default_world_def(void);
+
+typedef struct sqModel sqModel;
+
+/** Validate definitions and derive the immutable model. */
+sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t err_sz);
+void sq_model_free(sqModel *m);
+
+int sq_model_body_count(const sqModel *m);
+int sq_model_segment_count(const sqModel *m, int body);
+/** Total number of angular degrees of freedom. */
+int sq_model_dof(const sqModel *m);
+const char *sq_model_body_name(const sqModel *m, int body);
+/** Total length of a body (mm). */
+double sq_model_body_length_mm(const sqModel *m, int body);
+/** Derived properties of segment `seg` (1..n) of `body`. */
+sqStatus sq_model_segment(const sqModel *m, int body, int seg, sqSegmentProps *out);
+
+/**
+ * Zero-slope base-spring factor of paper 3.6 for n segments: k_base/k_1 =
+ * 2n/(n-1), so that the 2nd-order one-sided difference slope at the base
+ * node vanishes under a small tip load (derivation in docs/model.md).
+ * Returns 0 for n < 2, where the 3-node stencil does not exist.
+ */
+double sq_zero_slope_factor(int n);
+
+/**
+ * Highest natural angular frequency (rad/s) of the model linearised about
+ * its initial configuration (springs only), from the generalised symmetric
+ * eigenproblem K v = w^2 M v.  Used to choose a stable fixed step.
+ */
+sqStatus sq_model_max_frequency(const sqModel *m, double *omega_max_rad_s);
+/** Lowest natural angular frequency (rad/s), as above. */
+sqStatus sq_model_min_frequency(const sqModel *m, double *omega_min_rad_s);
+
+/** @} */
+
+/** @defgroup state State @{ */
+
+typedef struct sqState sqState;
+
+sqStatus sq_state_new(const sqModel *m, sqState **out);
+void sq_state_free(sqState *s);
+/** Back to t = 0: straight bodies at their initial directions, at rest. */
+void sq_state_reset(const sqModel *m, sqState *s);
+double sq_state_time_s(const sqState *s);
+/** Set a body's segment directions (rad, CCW from +x), n values. */
+sqStatus sq_state_set_angles(const sqModel *m, sqState *s, int body, const double *angles_rad);
+/** Segment direction (rad, CCW from +x), seg 1..n. */
+double sq_state_angle_rad(const sqModel *m, const sqState *s, int body, int seg);
+/** Segment angular velocity (rad/s), seg 1..n. */
+double sq_state_rate_rad_s(const sqModel *m, const sqState *s, int body, int seg);
+/** Position of node 0..n of a body (mm) at the state's time. */
+void sq_state_node(const sqModel *m, const sqState *s, int body, int node,
+                   double *x_mm, double *y_mm);
+
+typedef struct {
+  double kinetic_mJ;   /**< kinetic energy (N*mm = mJ) */
+  double spring_mJ;    /**< torsional spring energy */
+  double gravity_mJ;   /**< gravitational potential (0 at y = 0) */
+  double load_mJ;      /**< potential of the dead loads, -F.x at full load */
+} sqEnergy;
+
+sqEnergy sq_state_energy(const sqModel *m, const sqState *s);
+
+/** Counters of the work done on a state. */
+typedef struct {
+  uint64_t steps;      /**< accepted steps */
+  uint64_t rejected;   /**< rejected steps (adaptive steppers) */
+  uint64_t rhs_evals;  /**< right-hand-side evaluations */
+} sqStats;
+
+sqStats sq_state_stats(const sqState *s);
+
+/** @} */
+
+/** @defgroup integrate Integration @{ */
+
+typedef enum {
+  SQ_INTEGRATOR_RK4 = 0,   /**< classical fixed-step RK4 (the paper's) */
+  SQ_INTEGRATOR_RKF45 = 1, /**< GSL embedded Runge-Kutta-Fehlberg 4(5), adaptive */
+  SQ_INTEGRATOR_RK8PD = 2  /**< GSL embedded Prince-Dormand 8(9), adaptive */
+} sqIntegratorKind;
+
+typedef struct {
+  sqIntegratorKind kind;
+  double dt_s;           /**< fixed step (RK4), or first step (adaptive) (s), e.g. 1e-6 */
+  double abs_tol;        /**< adaptive: absolute tolerance on angles (rad) and rates (rad/s) */
+  double rel_tol;        /**< adaptive: relative tolerance */
+  double min_dt_s;       /**< adaptive: step below this is a collapse (s) */
+} sqIntegratorDef;
+
+sqIntegratorDef sq_default_integrator_def(void);
+/** Parse "rk4", "rkf45", "rk8pd". Returns -1 if unknown. */
+int sq_integrator_kind_from_name(const char *name);
+const char *sq_integrator_kind_name(sqIntegratorKind k);
+
+typedef struct sqIntegrator sqIntegrator;
+
+sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def,
+                           sqIntegrator **out, char *err, size_t err_sz);
+void sq_integrator_free(sqIntegrator *in);
+
+/**
+ * Advance the state by one step (RK4: dt; adaptive: one accepted step of
+ * at most t_max - t).  On failure the state is left at the last good step
+ * and *fail_t_s (if non-NULL) holds the time of the failure.
+ */
+sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max_s);
+
+/** Advance to t_end_s exactly (the last fixed step is shortened). */
+sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end_s);
+
+/** Evaluate the right-hand side once at the state's time (for benchmarks). */
+sqStatus sq_eval_rhs(const sqModel *m, sqState *s, sqIntegrator *in);
+
+/** @} */
+
+/** @defgroup statics Static equilibrium @{ */
+
+/**
+ * Solve the full nonlinear static equilibrium of every flexible body under
+ * springs, dead loads (at full magnitude) and gravity, starting from the
+ * state's angles; the state's angles are replaced by the solution and its
+ * rates set to zero.  tol: residual on the generalised forces (N*mm).
+ */
+sqStatus sq_static_solve(const sqModel *m, sqState *s, double tol_Nmm, int max_iter);
+
+/**
+ * The exact large-deflection elastica of a uniform clamped cantilever of
+ * length L and bending stiffness EI under a dead tip force P normal to its
+ * undeformed axis.  Fills n_points points (x along the load, y along the
+ * undeformed axis, from the base) at equal arc length, and the tip.
+ */
+typedef struct {
+  double tip_dx_mm;   /**< tip displacement along the load (mm) */
+  double tip_dy_mm;   /**< tip displacement along the axis, <= 0 (mm) */
+  double tip_angle_rad; /**< tip slope from the undeformed axis */
+} sqElasticaTip;
+
+sqStatus sq_elastica(double length_mm, double EI_Nmm2, double load_N,
+                     int n_points, double *x_mm, double *y_mm, sqElasticaTip *tip);
+
+/** Position (mm) along the load of the elastica at height y (mm, 0..tip). */
+sqStatus sq_elastica_x_at_height(double length_mm, double EI_Nmm2, double load_N,
+                                 double y_mm, double *x_mm);
+
+/** Linear Euler-Bernoulli deflection x(y) of that cantilever (mm). */
+double sq_euler_bernoulli_x(double length_mm, double EI_Nmm2, double load_N, double y_mm);
+
+/** @} */
+
+/** @defgroup cantilever The cantilever validation of paper 3.6 (Fig. 3a) @{ */
+
+typedef enum {
+  SQ_CANT_DYNAMIC = 0,
+  SQ_CANT_DISCRETE_STATIC = 1,
+  SQ_CANT_EULER_BERNOULLI = 2,
+  SQ_CANT_ELASTICA = 3,
+  SQ_CANT_MODEL_COUNT = 4
+} sqCantileverModel;
+
+const char *sq_cantilever_model_name(sqCantileverModel k);
+
+#define SQ_CANT_DENSE_POINTS 41
+
+typedef struct {
+  double load_N;              /**< horizontal tip load P (N), e.g. 0.01 */
+  int segments;               /**< pillar segments, default 8 */
+  sqIntegratorDef integrator; /**< for the dynamic relaxation; dt_s <= 0: choose a stable step */
+  double relax_tol_rel;       /**< stop when velocities are this small relative to rest (default 1e-9) */
+  double t_max_s;             /**< give up relaxing after this (s), default 1 */
+  double load_ramp_s;         /**< load raised smoothly over this (s), default 2e-3 */
+} sqCantileverDef;
+
+sqCantileverDef sq_default_cantilever_def(void);
+
+typedef struct {
+  double tip_dx_mm[SQ_CANT_MODEL_COUNT];
+  double tip_dy_mm[SQ_CANT_MODEL_COUNT];
+  /* profiles: for each model, x at the heights of the discrete-static nodes
+   * (node 0..n), and a dense curve of SQ_CANT_DENSE_POINTS points */
+  int nodes;                                   /**< n + 1 */
+  double node_y_mm[SQ_CANT_MODEL_COUNT][SQ_MAX_SEGMENTS + 1];
+  double node_x_mm[SQ_CANT_MODEL_COUNT][SQ_MAX_SEGMENTS + 1];
+  double dense_y_mm[SQ_CANT_MODEL_COUNT][SQ_CANT_DENSE_POINTS];
+  double dense_x_mm[SQ_CANT_MODEL_COUNT][SQ_CANT_DENSE_POINTS];
+  double base_fd_slope;        /**< 2nd-order one-sided slope dx/dy at the base (discrete static) */
+  double dt_s;                 /**< step used by the dynamic run */
+  double t_relaxed_s;          /**< simulated time to reach rest */
+  sqStats stats;               /**< work of the dynamic run */
+} sqCantileverResult;
+
+/** Run all four models of Fig. 3a for one load. */
+sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult *res,
+                           char *err, size_t err_sz);
+
+/** @} */
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* SQUAMA_H */

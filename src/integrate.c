@@ -1,0 +1,216 @@
+/*
+ * integrate.c: the time integrators.
+ *
+ * After GSL's odeiv2 split: a system (sq__rhs), a stepper, a step-size
+ * control and a driver.  The fixed-step classical RK4 of the paper is
+ * written here rather than taken from gsl_odeiv2_step_rk4, because GSL's
+ * rk4 always estimates its error by step doubling (three RK4 steps' worth
+ * of right-hand sides per step); a fixed-step run needs none of that.  The
+ * adaptive reference steppers (rkf45, rk8pd) are GSL's, driven by
+ * gsl_odeiv2_evolve with a standard y-control.
+ *
+ * Both paths leave the state untouched on failure: a step is computed into
+ * a buffer, checked for finiteness, and only then accepted.
+ */
+#include "internal.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct sqIntegrator {
+  sqIntegratorDef def;
+  const sqModel *m;
+  sqState *cur;          /* state being advanced (for the rhs counter) */
+  sqScratch w;
+  int dim;
+  double *k1, *k2, *k3, *k4, *yt, *ynew;
+  gsl_odeiv2_system sys;
+  gsl_odeiv2_step *gstep;
+  gsl_odeiv2_control *gctl;
+  gsl_odeiv2_evolve *gev;
+  double h;              /* adaptive: current step */
+  int rhs_status;        /* last rhs status inside GSL */
+};
+
+sqIntegratorDef sq_default_integrator_def(void) {
+  sqIntegratorDef d;
+  d.kind = SQ_INTEGRATOR_RK4;
+  d.dt_s = 1e-6;
+  d.abs_tol = 1e-10;
+  d.rel_tol = 1e-10;
+  d.min_dt_s = 1e-15;
+  return d;
+}
+
+static const char *const kind_names[] = {"rk4", "rkf45", "rk8pd"};
+
+int sq_integrator_kind_from_name(const char *name) {
+  for (int i = 0; i < 3; i++)
+    if (strcmp(name, kind_names[i]) == 0) return i;
+  return -1;
+}
+
+const char *sq_integrator_kind_name(sqIntegratorKind k) {
+  return (k >= 0 && (int)k < 3) ? kind_names[k] : "unknown";
+}
+
+static int gsl_rhs(double t, const double y[], double dydt[], void *params) {
+  sqIntegrator *in = params;
+  in->cur->stats.rhs_evals++;
+  int r = sq__rhs(in->m, t, y, dydt, &in->w);
+  in->rhs_status = r;
+  if (r == 0) return GSL_SUCCESS;
+  return r > 0 ? GSL_FAILURE : GSL_EBADFUNC;
+}
+
+void sq_integrator_free(sqIntegrator *in) {
+  if (!in) return;
+  if (in->gev) gsl_odeiv2_evolve_free(in->gev);
+  if (in->gctl) gsl_odeiv2_control_free(in->gctl);
+  if (in->gstep) gsl_odeiv2_step_free(in->gstep);
+  sq__scratch_free(&in->w);
+  free(in->k1);
+  free(in);
+}
+
+sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqIntegrator **out,
+                           char *err, size_t err_sz) {
+  *out = NULL;
+  if (def->kind < SQ_INTEGRATOR_RK4 || def->kind > SQ_INTEGRATOR_RK8PD) {
+    sq__err(err, err_sz, "integrator: unknown kind %d (rk4, rkf45, rk8pd)", (int)def->kind);
+    return SQ_ERR_INPUT;
+  }
+  if (!isfinite(def->dt_s) || def->dt_s <= 0.0 || def->dt_s > 1.0) {
+    sq__err(err, err_sz, "integrator: dt = %g s: must be in (0, 1]", def->dt_s);
+    return SQ_ERR_INPUT;
+  }
+  if (def->kind != SQ_INTEGRATOR_RK4 &&
+      (!(def->abs_tol > 0.0) || !(def->rel_tol >= 0.0) || !(def->min_dt_s > 0.0) ||
+       !isfinite(def->abs_tol) || !isfinite(def->rel_tol))) {
+    sq__err(err, err_sz, "integrator: tolerances abs %g, rel %g and min_dt %g s must be > 0",
+            def->abs_tol, def->rel_tol, def->min_dt_s);
+    return SQ_ERR_INPUT;
+  }
+  sqIntegrator *in = calloc(1, sizeof *in);
+  if (!in) return SQ_ERR_NOMEM;
+  in->def = *def;
+  in->m = m;
+  in->dim = 2 * m->dof;
+  size_t d = (size_t)(in->dim > 0 ? in->dim : 1);
+  in->k1 = calloc(6 * d, sizeof(double));
+  if (!in->k1 || sq__scratch_init(&in->w, m) != SQ_OK) {
+    sq_integrator_free(in);
+    return SQ_ERR_NOMEM;
+  }
+  in->k2 = in->k1 + d;
+  in->k3 = in->k2 + d;
+  in->k4 = in->k3 + d;
+  in->yt = in->k4 + d;
+  in->ynew = in->yt + d;
+  in->h = def->dt_s;
+  if (def->kind != SQ_INTEGRATOR_RK4 && in->dim > 0) {
+    const gsl_odeiv2_step_type *T =
+        def->kind == SQ_INTEGRATOR_RKF45 ? gsl_odeiv2_step_rkf45 : gsl_odeiv2_step_rk8pd;
+    in->sys.function = gsl_rhs;
+    in->sys.jacobian = NULL;
+    in->sys.dimension = d;
+    in->sys.params = in;
+    in->gstep = gsl_odeiv2_step_alloc(T, d);
+    in->gctl = gsl_odeiv2_control_y_new(def->abs_tol, def->rel_tol);
+    in->gev = gsl_odeiv2_evolve_alloc(d);
+    if (!in->gstep || !in->gctl || !in->gev) {
+      sq_integrator_free(in);
+      return SQ_ERR_NOMEM;
+    }
+  }
+  *out = in;
+  return SQ_OK;
+}
+
+static sqStatus rhs_status(int r) {
+  if (r == 0) return SQ_OK;
+  return r > 0 ? SQ_ERR_NONFINITE : SQ_ERR_SOLVE;
+}
+
+static sqStatus rk4_step(const sqModel *m, sqState *s, sqIntegrator *in, double h) {
+  int n = in->dim, r;
+  const double *y = s->y;
+  double t = s->t;
+#define SQ_EVAL(tt, yy, kk)                         \
+  do {                                              \
+    s->stats.rhs_evals++;                           \
+    r = sq__rhs(m, (tt), (yy), (kk), &in->w);       \
+    if (r != 0) return rhs_status(r);               \
+  } while (0)
+  SQ_EVAL(t, y, in->k1);
+  for (int i = 0; i < n; i++) in->yt[i] = y[i] + 0.5 * h * in->k1[i];
+  SQ_EVAL(t + 0.5 * h, in->yt, in->k2);
+  for (int i = 0; i < n; i++) in->yt[i] = y[i] + 0.5 * h * in->k2[i];
+  SQ_EVAL(t + 0.5 * h, in->yt, in->k3);
+  for (int i = 0; i < n; i++) in->yt[i] = y[i] + h * in->k3[i];
+  SQ_EVAL(t + h, in->yt, in->k4);
+#undef SQ_EVAL
+  for (int i = 0; i < n; i++) {
+    double v = y[i] + (h / 6.0) * (in->k1[i] + 2.0 * in->k2[i] + 2.0 * in->k3[i] + in->k4[i]);
+    if (!isfinite(v)) return SQ_ERR_NONFINITE;
+    in->ynew[i] = v;
+  }
+  memcpy(s->y, in->ynew, sizeof(double) * (size_t)n);
+  s->t = t + h;
+  s->stats.steps++;
+  return SQ_OK;
+}
+
+static sqStatus adaptive_step(sqState *s, sqIntegrator *in, double t_max) {
+  in->cur = s;
+  memcpy(in->ynew, s->y, sizeof(double) * (size_t)in->dim);
+  double t = s->t;
+  size_t fails0 = in->gev->failed_steps;
+  int g = gsl_odeiv2_evolve_apply(in->gev, in->gctl, in->gstep, &in->sys, &t, t_max, &in->h,
+                                  in->ynew);
+  s->stats.rejected += in->gev->failed_steps - fails0;
+  if (g != GSL_SUCCESS) return in->rhs_status < 0 ? SQ_ERR_SOLVE : SQ_ERR_NONFINITE;
+  for (int i = 0; i < in->dim; i++)
+    if (!isfinite(in->ynew[i])) return SQ_ERR_NONFINITE;
+  if (in->h < in->def.min_dt_s) return SQ_ERR_STEP_COLLAPSE;
+  memcpy(s->y, in->ynew, sizeof(double) * (size_t)in->dim);
+  s->t = t;
+  s->stats.steps++;
+  return SQ_OK;
+}
+
+sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
+  double room = t_max - s->t;
+  if (!(room > 0.0)) return SQ_OK;
+  if (in->dim == 0) { /* nothing moves but the kinematic paths */
+    s->t += room < in->def.dt_s ? room : in->def.dt_s;
+    s->stats.steps++;
+    return SQ_OK;
+  }
+  if (in->def.kind == SQ_INTEGRATOR_RK4) {
+    double h = in->def.dt_s;
+    /* take the remainder in one step rather than leave a sliver */
+    int last = room < h * (1.0 + 1e-9);
+    if (last) h = room;
+    sqStatus st = rk4_step(m, s, in, h);
+    if (st == SQ_OK && last) s->t = t_max;
+    return st;
+  }
+  return adaptive_step(s, in, t_max);
+}
+
+sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end) {
+  while (s->t < t_end) {
+    sqStatus st = sq_step(m, s, in, t_end);
+    if (st != SQ_OK) return st;
+  }
+  return SQ_OK;
+}
+
+sqStatus sq_eval_rhs(const sqModel *m, sqState *s, sqIntegrator *in) {
+  s->stats.rhs_evals++;
+  return rhs_status(sq__rhs(m, s->t, s->y, in->k1, &in->w));
+}

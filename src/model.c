@@ -1,0 +1,344 @@
+/*
+ * model.c: definitions -> validated, immutable model.
+ *
+ * Per segment j (0-based; the paper's segment j+1):
+ *   mass      m_j = rho A_j ds_j
+ *   inertia   I_j = m_j ds_j^2 / 12 + rho ds_j I_A,j   (about the centre of
+ *             mass, in-plane: the rod term plus the section's own spread)
+ *   joint     k_j = E I_A,j / ds_j  (paper eq. 7), the spring at the joint
+ *             at node j between segments j-1 and j; k_0 is the base spring
+ *   damping   c_j = 2 zeta sqrt(k_j J_j), J_j = I_j + m_j ds_j^2 / 4, the
+ *             inertia about the proximal joint (docs/model.md)
+ */
+#include "internal.h"
+
+#include <gsl/gsl_eigen.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_matrix.h>
+#include <math.h>
+#include <stdlib.h>
+#include <stdio.h>
+#include <string.h>
+
+sqWorldDef sq_default_world_def(void) {
+  sqWorldDef w;
+  memset(&w, 0, sizeof w);
+  return w;
+}
+
+static int positive_finite(double x) { return isfinite(x) && x > 0.0; }
+
+static sqStatus validate_body(const sqBodyDef *d, int b, char *err, size_t err_sz) {
+  const char *nm = d->name ? d->name : "body";
+  if (d->segment_count < 1 || d->segment_count > SQ_MAX_SEGMENTS) {
+    sq__err(err, err_sz, "body %d (%s): segment_count = %d: must be from 1 to %d", b, nm,
+            d->segment_count, SQ_MAX_SEGMENTS);
+    return SQ_ERR_INPUT;
+  }
+  for (int j = 0; j < d->segment_count; j++) {
+    const sqSegmentDef *s = &d->segments[j];
+    if (!positive_finite(s->length_mm) || !positive_finite(s->thickness_mm) ||
+        !positive_finite(s->width_mm)) {
+      sq__err(err, err_sz,
+              "body %d (%s) segment %d: length %g, thickness %g, width %g mm: all must be > 0",
+              b, nm, j + 1, s->length_mm, s->thickness_mm, s->width_mm);
+      return SQ_ERR_INPUT;
+    }
+    if (s->kind == SQ_SECTION_U &&
+        (!positive_finite(s->wall_height_mm) || s->width_mm <= 2.0 * s->thickness_mm ||
+         s->wall_height_mm < s->thickness_mm)) {
+      sq__err(err, err_sz,
+              "body %d (%s) segment %d: U-section needs wall height >= thickness and width > "
+              "2 x thickness (h %g, t %g, b %g mm)",
+              b, nm, j + 1, s->wall_height_mm, s->thickness_mm, s->width_mm);
+      return SQ_ERR_INPUT;
+    }
+    if (s->kind != SQ_SECTION_U && s->kind != SQ_SECTION_RECT) {
+      sq__err(err, err_sz, "body %d (%s) segment %d: unknown section kind %d", b, nm, j + 1,
+              (int)s->kind);
+      return SQ_ERR_INPUT;
+    }
+  }
+  if (!positive_finite(d->youngs_modulus_MPa) || !positive_finite(d->density_kg_m3)) {
+    sq__err(err, err_sz, "body %d (%s): E = %g MPa and density = %g kg/m^3 must be > 0", b, nm,
+            d->youngs_modulus_MPa, d->density_kg_m3);
+    return SQ_ERR_INPUT;
+  }
+  if (!isfinite(d->damping_ratio) || d->damping_ratio < 0.0 || d->damping_ratio > 10.0) {
+    sq__err(err, err_sz, "body %d (%s): damping ratio = %g: must be in [0, 10]", b, nm,
+            d->damping_ratio);
+    return SQ_ERR_INPUT;
+  }
+  if (!d->kinematic) {
+    if (d->base_rule == SQ_BASE_SPRING_GIVEN && !positive_finite(d->base_stiffness_Nmm_per_rad)) {
+      sq__err(err, err_sz, "body %d (%s): base stiffness = %g N*mm/rad: must be > 0", b, nm,
+              d->base_stiffness_Nmm_per_rad);
+      return SQ_ERR_INPUT;
+    }
+    if (d->base_rule == SQ_BASE_SPRING_ZERO_SLOPE && d->segment_count < 2) {
+      sq__err(err, err_sz,
+              "body %d (%s): the zero-slope base rule needs at least 2 segments (3 nodes), has %d",
+              b, nm, d->segment_count);
+      return SQ_ERR_INPUT;
+    }
+    if (d->base_rule != SQ_BASE_SPRING_GIVEN && d->base_rule != SQ_BASE_SPRING_ZERO_SLOPE) {
+      sq__err(err, err_sz, "body %d (%s): unknown base rule %d", b, nm, (int)d->base_rule);
+      return SQ_ERR_INPUT;
+    }
+  }
+  if (!isfinite(d->rest_direction_deg) || !isfinite(d->initial_direction_deg) ||
+      !isfinite(d->path.x0_mm) || !isfinite(d->path.y0_mm) || !isfinite(d->path.vx_mm_s) ||
+      !isfinite(d->path.vy_mm_s)) {
+    sq__err(err, err_sz, "body %d (%s): angles and path values must be finite", b, nm);
+    return SQ_ERR_INPUT;
+  }
+  if (d->path.kind != SQ_PATH_FIXED && d->path.kind != SQ_PATH_CONSTANT_VELOCITY) {
+    sq__err(err, err_sz, "body %d (%s): unknown path kind %d", b, nm, (int)d->path.kind);
+    return SQ_ERR_INPUT;
+  }
+  return SQ_OK;
+}
+
+static void free_body(sqBodyModel *bm) {
+  free(bm->ds); /* one block holds all arrays */
+  free(bm->props);
+}
+
+void sq_model_free(sqModel *m) {
+  if (!m) return;
+  for (int b = 0; b < m->body_count; b++) free_body(&m->bodies[b]);
+  free(m->bodies);
+  free(m);
+}
+
+static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm) {
+  int n = d->segment_count;
+  double *blk = calloc((size_t)n * 8, sizeof(double));
+  bm->props = calloc((size_t)n, sizeof(sqSegmentProps));
+  if (!blk || !bm->props) {
+    free(blk);
+    free(bm->props);
+    bm->props = NULL;
+    return SQ_ERR_NOMEM;
+  }
+  bm->ds = blk;
+  bm->mass = blk + n;
+  bm->icm = blk + 2 * n;
+  bm->k = blk + 3 * n;
+  bm->c = blk + 4 * n;
+  bm->mu_off = blk + 5 * n;
+  bm->mu_diag = blk + 6 * n;
+  bm->mass_beyond = blk + 7 * n;
+  snprintf(bm->name, sizeof bm->name, "%s", d->name ? d->name : "body");
+  bm->n = n;
+  bm->kinematic = d->kinematic;
+  bm->group = d->group;
+  bm->path = d->path;
+  bm->rest0 = d->rest_direction_deg * SQ_DEG;
+  bm->init_dir = d->initial_direction_deg * SQ_DEG;
+  double rho = d->density_kg_m3 * SQ_KGM3_TO_TMM3, E = d->youngs_modulus_MPa;
+  bm->length = 0.0;
+  for (int j = 0; j < n; j++) {
+    const sqSegmentDef *s = &d->segments[j];
+    double A, IA;
+    sq__section(s, &A, &IA);
+    double ds = s->length_mm;
+    bm->ds[j] = ds;
+    bm->mass[j] = rho * A * ds;
+    bm->icm[j] = bm->mass[j] * ds * ds / 12.0 + rho * ds * IA;
+    bm->k[j] = E * IA / ds;
+    bm->length += ds;
+    sqSegmentProps *p = &bm->props[j];
+    p->length_mm = ds;
+    p->thickness_mm = s->thickness_mm;
+    p->width_mm = s->width_mm;
+    p->wall_height_mm = s->kind == SQ_SECTION_U ? s->wall_height_mm : 0.0;
+    p->area_mm2 = A;
+    p->I_area_mm4 = IA;
+    p->mass_kg = bm->mass[j] / SQ_KG_TO_T;
+    p->inertia_kg_mm2 = bm->icm[j] / SQ_KG_TO_T;
+  }
+  if (d->kinematic) {
+    for (int j = 0; j < n; j++) bm->k[j] = 0.0;
+  } else if (d->base_rule == SQ_BASE_SPRING_ZERO_SLOPE) {
+    bm->k[0] = sq_zero_slope_factor(n) * bm->k[0];
+  } else {
+    bm->k[0] = d->base_stiffness_Nmm_per_rad;
+  }
+  double beyond = 0.0;
+  for (int j = n - 1; j >= 0; j--) {
+    bm->mass_beyond[j] = beyond;
+    bm->mu_off[j] = 0.5 * bm->mass[j] + beyond;
+    bm->mu_diag[j] = 0.25 * bm->mass[j] + beyond;
+    beyond += bm->mass[j];
+  }
+  for (int j = 0; j < n; j++) {
+    double J = bm->icm[j] + 0.25 * bm->mass[j] * bm->ds[j] * bm->ds[j];
+    bm->c[j] = d->kinematic ? 0.0 : 2.0 * d->damping_ratio * sqrt(bm->k[j] * J);
+    bm->props[j].k_joint_Nmm_per_rad = bm->k[j];
+    bm->props[j].damping_Nmms_per_rad = bm->c[j];
+  }
+  return SQ_OK;
+}
+
+sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t err_sz) {
+  *out = NULL;
+  gsl_set_error_handler_off();
+  if (!def || def->body_count < 1 || def->body_count > SQ_MAX_BODIES || !def->bodies) {
+    sq__err(err, err_sz, "world: body_count = %d: must be from 1 to %d", def ? def->body_count : 0,
+            SQ_MAX_BODIES);
+    return SQ_ERR_INPUT;
+  }
+  if (def->load_count < 0 || def->load_count > SQ_MAX_LOADS) {
+    sq__err(err, err_sz, "world: load_count = %d: must be from 0 to %d", def->load_count,
+            SQ_MAX_LOADS);
+    return SQ_ERR_INPUT;
+  }
+  if (!isfinite(def->gravity_mm_s2)) {
+    sq__err(err, err_sz, "world: gravity must be finite");
+    return SQ_ERR_INPUT;
+  }
+  for (int b = 0; b < def->body_count; b++) {
+    sqStatus st = validate_body(&def->bodies[b], b, err, err_sz);
+    if (st != SQ_OK) return st;
+  }
+  for (int l = 0; l < def->load_count; l++) {
+    const sqLoadDef *ld = &def->loads[l];
+    if (ld->body < 0 || ld->body >= def->body_count || def->bodies[ld->body].kinematic) {
+      sq__err(err, err_sz, "load %d: body %d is not a flexible body of this world", l, ld->body);
+      return SQ_ERR_INPUT;
+    }
+    const sqBodyDef *bd = &def->bodies[ld->body];
+    if (ld->segment < 1 || ld->segment > bd->segment_count) {
+      sq__err(err, err_sz, "load %d: segment %d: must be from 1 to %d", l, ld->segment,
+              bd->segment_count);
+      return SQ_ERR_INPUT;
+    }
+    double ds = bd->segments[ld->segment - 1].length_mm;
+    if (!isfinite(ld->r_mm) || ld->r_mm < 0.0 || ld->r_mm > ds || !isfinite(ld->fx_N) ||
+        !isfinite(ld->fy_N) || !isfinite(ld->ramp_s) || ld->ramp_s < 0.0) {
+      sq__err(err, err_sz,
+              "load %d: r = %g mm must be in [0, %g], forces finite, ramp >= 0 s", l, ld->r_mm, ds);
+      return SQ_ERR_INPUT;
+    }
+  }
+  sqModel *m = calloc(1, sizeof *m);
+  if (!m) return SQ_ERR_NOMEM;
+  m->bodies = calloc((size_t)def->body_count, sizeof(sqBodyModel));
+  if (!m->bodies) {
+    free(m);
+    return SQ_ERR_NOMEM;
+  }
+  m->body_count = def->body_count;
+  int dof = 0;
+  for (int b = 0; b < def->body_count; b++) {
+    sqStatus st = build_body(&def->bodies[b], &m->bodies[b]);
+    if (st != SQ_OK) {
+      m->body_count = b;
+      sq_model_free(m);
+      sq__err(err, err_sz, "out of memory building body %d", b);
+      return st;
+    }
+    m->bodies[b].dof0 = dof;
+    m->bodies[b].seg0 = m->total_segments;
+    m->total_segments += m->bodies[b].n;
+    if (!m->bodies[b].kinematic) {
+      dof += m->bodies[b].n;
+      if (m->bodies[b].n > m->max_n) m->max_n = m->bodies[b].n;
+    }
+  }
+  m->dof = dof;
+  m->load_count = def->load_count;
+  memcpy(m->loads, def->loads, sizeof(sqLoadDef) * (size_t)def->load_count);
+  m->gravity = def->gravity_mm_s2;
+  *out = m;
+  return SQ_OK;
+}
+
+int sq_model_body_count(const sqModel *m) { return m->body_count; }
+int sq_model_dof(const sqModel *m) { return m->dof; }
+
+int sq_model_segment_count(const sqModel *m, int body) {
+  if (body < 0 || body >= m->body_count) return 0;
+  return m->bodies[body].n;
+}
+
+const char *sq_model_body_name(const sqModel *m, int body) {
+  if (body < 0 || body >= m->body_count) return "";
+  return m->bodies[body].name;
+}
+
+double sq_model_body_length_mm(const sqModel *m, int body) {
+  if (body < 0 || body >= m->body_count) return 0.0;
+  return m->bodies[body].length;
+}
+
+sqStatus sq_model_segment(const sqModel *m, int body, int seg, sqSegmentProps *out) {
+  if (body < 0 || body >= m->body_count || seg < 1 || seg > m->bodies[body].n)
+    return SQ_ERR_INPUT;
+  *out = m->bodies[body].props[seg - 1];
+  return SQ_OK;
+}
+
+/* Linearised stiffness and mass matrices of one flexible body about its
+ * initial straight configuration, and their generalised eigenvalues. */
+static sqStatus body_frequencies(const sqBodyModel *bm, double *wmin, double *wmax) {
+  int n = bm->n;
+  gsl_matrix *K = gsl_matrix_calloc((size_t)n, (size_t)n);
+  gsl_matrix *M = gsl_matrix_calloc((size_t)n, (size_t)n);
+  gsl_vector *ev = gsl_vector_alloc((size_t)n);
+  gsl_eigen_gensymm_workspace *ws = gsl_eigen_gensymm_alloc((size_t)n);
+  sqStatus st = SQ_OK;
+  if (!K || !M || !ev || !ws) {
+    st = SQ_ERR_NOMEM;
+    goto done;
+  }
+  for (int j = 0; j < n; j++) {
+    /* V = 1/2 k_0 phi_0^2 + sum_{j>=1} 1/2 k_j (phi_j - phi_{j-1})^2 */
+    *gsl_matrix_ptr(K, (size_t)j, (size_t)j) += bm->k[j];
+    if (j > 0) {
+      *gsl_matrix_ptr(K, (size_t)(j - 1), (size_t)(j - 1)) += bm->k[j];
+      *gsl_matrix_ptr(K, (size_t)j, (size_t)(j - 1)) -= bm->k[j];
+      *gsl_matrix_ptr(K, (size_t)(j - 1), (size_t)j) -= bm->k[j];
+    }
+    for (int i = 0; i < n; i++) {
+      double v = i == j ? bm->icm[j] + bm->ds[j] * bm->ds[j] * bm->mu_diag[j]
+                        : bm->ds[i] * bm->ds[j] * bm->mu_off[i > j ? i : j];
+      gsl_matrix_set(M, (size_t)i, (size_t)j, v);
+    }
+  }
+  if (gsl_eigen_gensymm(K, M, ev, ws) != GSL_SUCCESS) {
+    st = SQ_ERR_SOLVE;
+    goto done;
+  }
+  *wmin = INFINITY;
+  *wmax = 0.0;
+  for (int j = 0; j < n; j++) {
+    double w = sqrt(fabs(gsl_vector_get(ev, (size_t)j)));
+    if (w > *wmax) *wmax = w;
+    if (w < *wmin) *wmin = w;
+  }
+done:
+  gsl_eigen_gensymm_free(ws);
+  gsl_vector_free(ev);
+  gsl_matrix_free(M);
+  gsl_matrix_free(K);
+  return st;
+}
+
+static sqStatus model_frequency(const sqModel *m, int want_max, double *out) {
+  double best = want_max ? 0.0 : INFINITY;
+  for (int b = 0; b < m->body_count; b++) {
+    if (m->bodies[b].kinematic) continue;
+    double lo, hi;
+    sqStatus st = body_frequencies(&m->bodies[b], &lo, &hi);
+    if (st != SQ_OK) return st;
+    if (want_max && hi > best) best = hi;
+    if (!want_max && lo < best) best = lo;
+  }
+  *out = best;
+  return SQ_OK;
+}
+
+sqStatus sq_model_max_frequency(const sqModel *m, double *w) { return model_frequency(m, 1, w); }
+sqStatus sq_model_min_frequency(const sqModel *m, double *w) { return model_frequency(m, 0, w); }

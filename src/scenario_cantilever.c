@@ -1,0 +1,198 @@
+/*
+ * scenario_cantilever.c: the validation of paper 3.6 (Fig. 3a).
+ *
+ * An initially vertical pillar clamped at its base carries a dead
+ * horizontal tip load P.  Four answers are computed independently:
+ *   dynamic          the pillar, from rest, with the load raised smoothly,
+ *                    integrated (RK4 by default) until it is at rest;
+ *   discrete_static  the same chain's nonlinear static equilibrium, solved
+ *                    directly (statics.c);
+ *   euler_bernoulli  linear small-deflection beam theory;
+ *   elastica         the exact large-deflection solution (elastica.c).
+ * The pillar base spring follows the zero-slope rule for any n.
+ */
+#include "internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const cant_names[] = {"dynamic", "discrete_static", "euler_bernoulli",
+                                         "elastica"};
+
+const char *sq_cantilever_model_name(sqCantileverModel k) {
+  return (k >= 0 && k < SQ_CANT_MODEL_COUNT) ? cant_names[k] : "unknown";
+}
+
+sqCantileverDef sq_default_cantilever_def(void) {
+  sqCantileverDef d;
+  memset(&d, 0, sizeof d);
+  d.load_N = 0.01;
+  d.segments = 8;
+  d.integrator = sq_default_integrator_def();
+  d.integrator.dt_s = 0.0; /* choose from the highest natural frequency */
+  d.relax_tol_rel = 1e-9;
+  d.t_max_s = 1.0;
+  d.load_ramp_s = 2e-3;
+  return d;
+}
+
+static void record_nodes(const sqModel *m, const sqState *s, int n, double *nx, double *ny) {
+  for (int i = 0; i <= n; i++) sq_state_node(m, s, 0, i, &nx[i], &ny[i]);
+}
+
+/* Run the dynamic relaxation: returns the simulated time at rest. */
+static sqStatus relax(const sqModel *m, sqState *s, const sqCantileverDef *def, double *dt_used,
+                      char *err, size_t err_sz) {
+  sqIntegratorDef idef = def->integrator;
+  double wmax, wmin;
+  sqStatus st = sq_model_max_frequency(m, &wmax);
+  if (st == SQ_OK) st = sq_model_min_frequency(m, &wmin);
+  if (st != SQ_OK) {
+    sq__err(err, err_sz, "cantilever: eigen-analysis of the pillar failed");
+    return st;
+  }
+  /* RK4 is stable for w*dt < 2.78; 1.0 leaves room for the stiffening of
+   * a bent chain and keeps the highest mode well resolved. */
+  if (!(idef.dt_s > 0.0)) idef.dt_s = 1.0 / wmax;
+  *dt_used = idef.dt_s;
+  sqIntegrator *in;
+  if ((st = sq_integrator_new(m, &idef, &in, err, err_sz)) != SQ_OK) return st;
+  /* at rest when the largest rate would move the chain by less than
+   * relax_tol_rel rad over one period of its slowest mode */
+  double rate_tol = def->relax_tol_rel * wmin;
+  double chunk = 2.0 * SQ_PI / wmin; /* one slowest period */
+  double t_min = def->load_ramp_s + 5.0 * chunk;
+  for (;;) {
+    double t_next = s->t + chunk;
+    st = sq_advance(m, s, in, t_next);
+    if (st != SQ_OK) {
+      sq__err(err, err_sz, "cantilever: dynamic run failed at t = %.6g s: %s (try a smaller --dt-s)",
+              s->t, sq_status_message(st));
+      break;
+    }
+    double rmax = 0.0;
+    for (int j = 1; j <= sq_model_segment_count(m, 0); j++) {
+      double r = fabs(sq_state_rate_rad_s(m, s, 0, j));
+      if (r > rmax) rmax = r;
+    }
+    if (s->t >= t_min && rmax < rate_tol) break;
+    if (s->t >= def->t_max_s) {
+      sq__err(err, err_sz,
+              "cantilever: not at rest after %.3g s (largest rate %.3g rad/s > %.3g); raise t_max "
+              "or relax_tol_rel",
+              s->t, rmax, rate_tol);
+      st = SQ_ERR_BUDGET;
+      break;
+    }
+  }
+  sq_integrator_free(in);
+  return st;
+}
+
+sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult *res, char *err,
+                           size_t err_sz) {
+  memset(res, 0, sizeof *res);
+  if (!isfinite(def->load_N) || fabs(def->load_N) > 100.0) {
+    sq__err(err, err_sz, "cantilever: load = %g N: must be finite, |P| <= 100 N", def->load_N);
+    return SQ_ERR_INPUT;
+  }
+  if (!(def->relax_tol_rel > 0.0) || !(def->t_max_s > 0.0) || !(def->load_ramp_s >= 0.0)) {
+    sq__err(err, err_sz, "cantilever: relax_tol_rel, t_max and load_ramp must be positive");
+    return SQ_ERR_INPUT;
+  }
+  sqBodyDef pillar;
+  sqStatus st = sq_pillar_def(&pillar, def->segments, 0.0, err, err_sz);
+  if (st != SQ_OK) return st;
+  int n = def->segments;
+  double L = 0.0;
+  for (int j = 0; j < n; j++) L += pillar.segments[j].length_mm;
+  double b = pillar.segments[0].width_mm, t = pillar.segments[0].thickness_mm;
+  double EI = pillar.youngs_modulus_MPa * b * t * t * t / 12.0;
+  sqWorldDef w = sq_default_world_def();
+  w.body_count = 1;
+  w.bodies = &pillar;
+  w.load_count = 1;
+  w.loads[0].body = 0;
+  w.loads[0].segment = n;
+  w.loads[0].r_mm = pillar.segments[n - 1].length_mm;
+  w.loads[0].fx_N = def->load_N;
+  w.loads[0].ramp_s = def->load_ramp_s;
+  sqModel *m = NULL;
+  sqState *s = NULL;
+  if ((st = sq_model_build(&w, &m, err, err_sz)) != SQ_OK) return st;
+  if ((st = sq_state_new(m, &s)) != SQ_OK) goto done;
+  res->nodes = n + 1;
+
+  /* dynamic */
+  if ((st = relax(m, s, def, &res->dt_s, err, err_sz)) != SQ_OK) goto done;
+  res->t_relaxed_s = s->t;
+  res->stats = s->stats;
+  record_nodes(m, s, n, res->node_x_mm[SQ_CANT_DYNAMIC], res->node_y_mm[SQ_CANT_DYNAMIC]);
+
+  /* discrete static, from the straight chain */
+  sq_state_reset(m, s);
+  if ((st = sq_static_solve(m, s, 1e-12 * (fabs(def->load_N) * L + 1e-3), 500)) != SQ_OK) {
+    sq__err(err, err_sz, "cantilever: direct static solve failed: %s", sq_status_message(st));
+    goto done;
+  }
+  double *sx = res->node_x_mm[SQ_CANT_DISCRETE_STATIC], *sy = res->node_y_mm[SQ_CANT_DISCRETE_STATIC];
+  record_nodes(m, s, n, sx, sy);
+  double ds = L / n;
+  res->base_fd_slope = (-3.0 * sx[0] + 4.0 * sx[1] - sx[2]) / (2.0 * ds);
+  for (int k = 0; k < 2; k++) {
+    int mk = k == 0 ? SQ_CANT_DYNAMIC : SQ_CANT_DISCRETE_STATIC;
+    res->tip_dx_mm[mk] = res->node_x_mm[mk][n];
+    res->tip_dy_mm[mk] = res->node_y_mm[mk][n] - L;
+  }
+
+  /* Euler-Bernoulli */
+  res->tip_dx_mm[SQ_CANT_EULER_BERNOULLI] = sq_euler_bernoulli_x(L, EI, def->load_N, L);
+  res->tip_dy_mm[SQ_CANT_EULER_BERNOULLI] = 0.0;
+  for (int i = 0; i <= n; i++) {
+    res->node_y_mm[SQ_CANT_EULER_BERNOULLI][i] = sy[i];
+    res->node_x_mm[SQ_CANT_EULER_BERNOULLI][i] = sq_euler_bernoulli_x(L, EI, def->load_N, sy[i]);
+  }
+  for (int k = 0; k < SQ_CANT_DENSE_POINTS; k++) {
+    double y = L * k / (SQ_CANT_DENSE_POINTS - 1);
+    res->dense_y_mm[SQ_CANT_EULER_BERNOULLI][k] = y;
+    res->dense_x_mm[SQ_CANT_EULER_BERNOULLI][k] = sq_euler_bernoulli_x(L, EI, def->load_N, y);
+  }
+
+  /* elastica */
+  sqElasticaTip tip;
+  st = sq_elastica(L, EI, def->load_N, SQ_CANT_DENSE_POINTS, res->dense_x_mm[SQ_CANT_ELASTICA],
+                   res->dense_y_mm[SQ_CANT_ELASTICA], &tip);
+  if (st != SQ_OK) {
+    sq__err(err, err_sz, "cantilever: elastica shooting failed: %s", sq_status_message(st));
+    goto done;
+  }
+  res->tip_dx_mm[SQ_CANT_ELASTICA] = tip.tip_dx_mm;
+  res->tip_dy_mm[SQ_CANT_ELASTICA] = tip.tip_dy_mm;
+  for (int i = 0; i <= n; i++) {
+    double y = sy[i], x = 0.0;
+    /* a discrete node may sit a hair above the elastica's tip height */
+    double ytop = L + tip.tip_dy_mm;
+    if (y > ytop) y = ytop;
+    if (y < 0.0) y = 0.0;
+    st = sq_elastica_x_at_height(L, EI, def->load_N, y, &x);
+    if (st != SQ_OK) { /* slope past 90 degrees: heights are ambiguous */
+      sq__err(err, err_sz, "cantilever: elastica height lookup failed at y = %g mm: %s", y,
+              sq_status_message(st));
+      goto done;
+    }
+    res->node_y_mm[SQ_CANT_ELASTICA][i] = y;
+    res->node_x_mm[SQ_CANT_ELASTICA][i] = x;
+  }
+  /* the discrete models' dense curves are their nodes */
+  for (int mk = 0; mk < 2; mk++)
+    for (int k = 0; k < SQ_CANT_DENSE_POINTS; k++) {
+      res->dense_x_mm[mk][k] = NAN;
+      res->dense_y_mm[mk][k] = NAN;
+    }
+  st = SQ_OK;
+done:
+  sq_state_free(s);
+  sq_model_free(m);
+  return st;
+}
