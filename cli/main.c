@@ -1,0 +1,40 @@
+/* main.c: the squama command-line tool: subcommand dispatch and help. */
+#include "cli.h"
+
+#include <string.h>
+
+static const char usage[] =
+    "squama: a snake's ventral scale catching on a flexible pillar\n"
+    "        (Marvi, Cook, Streator, Hu: \"Snakes move their scales to increase friction\")\n"
+    "\n"
+    "usage: squama <command> [options]     squama <command> --help for its options\n"
+    "\n"
+    "commands:\n"
+    "  reproduce   run every study of the paper into a report folder\n"
+    "  describe    print a body's derived segment table (CSV, with units)\n"
+    "  cantilever  the cantilever validation of paper 3.6 (Fig. 3a)\n"
+    "  version     print the version and git revision\n"
+    "\n"
+    "exit status: 0 success, 1 runtime error (I/O), 2 bad input, 3 numerical failure\n"
+    "docs: docs/cli.md, docs/model.md, docs/formats.md\n";
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    fputs(usage, stderr);
+    return EXIT_INPUT;
+  }
+  const char *c = argv[1];
+  if (strcmp(c, "--help") == 0 || strcmp(c, "-h") == 0 || strcmp(c, "help") == 0) {
+    fputs(usage, stdout);
+    return EXIT_OK;
+  }
+  if (strcmp(c, "version") == 0 || strcmp(c, "--version") == 0) {
+    printf("squama %s (git %s)\n", sq_version(), sq_git_revision());
+    return EXIT_OK;
+  }
+  if (strcmp(c, "describe") == 0) return cmd_describe(argc, argv);
+  if (strcmp(c, "cantilever") == 0) return cmd_cantilever(argc, argv);
+  if (strcmp(c, "reproduce") == 0) return cmd_reproduce(argc, argv);
+  fprintf(stderr, "squama: unknown command '%s' (squama --help lists them)\n", c);
+  return EXIT_INPUT;
+}

@@ -1,0 +1,71 @@
+/* out.c: output files that are never left half-written, and provenance. */
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+int out_mkdir_p(const char *dir) {
+  char buf[4096];
+  size_t n = strlen(dir);
+  if (n == 0 || n >= sizeof buf) return -1;
+  memcpy(buf, dir, n + 1);
+  for (size_t i = 1; i <= n; i++) {
+    if (buf[i] == '/' || buf[i] == '\0') {
+      char c = buf[i];
+      buf[i] = '\0';
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+      struct stat sb;
+      if (stat(buf, &sb) != 0 || !S_ISDIR(sb.st_mode)) return -1;
+      buf[i] = c;
+    }
+  }
+  return 0;
+}
+
+int out_open(OutFile *o, const char *dir, const char *name) {
+  memset(o, 0, sizeof *o);
+  if (snprintf(o->path, sizeof o->path, "%s/%s", dir, name) >= (int)sizeof o->path) return -1;
+  if (snprintf(o->tmp, sizeof o->tmp, "%s/.%s.tmp.%ld", dir, name, (long)getpid()) >=
+      (int)sizeof o->tmp)
+    return -1;
+  o->f = fopen(o->tmp, "w");
+  if (!o->f) {
+    fprintf(stderr, "squama: cannot write %s: %s\n", o->tmp, strerror(errno));
+    return -1;
+  }
+  return 0;
+}
+
+int out_commit(OutFile *o) {
+  int bad = ferror(o->f);
+  if (fclose(o->f) != 0) bad = 1;
+  o->f = NULL;
+  if (bad || rename(o->tmp, o->path) != 0) {
+    fprintf(stderr, "squama: cannot write %s: %s\n", o->path, strerror(errno));
+    remove(o->tmp);
+    return -1;
+  }
+  return 0;
+}
+
+void out_abort(OutFile *o) {
+  if (o->f) fclose(o->f);
+  o->f = NULL;
+  remove(o->tmp);
+}
+
+void csv_num(FILE *f, double v) {
+  if (isnan(v)) return;
+  fprintf(f, "%.10g", v);
+}
+
+void out_provenance(FILE *f, int argc, char **argv) {
+  fprintf(f, "[provenance]\nsquama_version = %s\ngit_revision = %s\ncommand =", sq_version(),
+          sq_git_revision());
+  for (int i = 0; i < argc; i++) fprintf(f, " %s", argv[i]);
+  fprintf(f, "\n");
+}
