@@ -1,0 +1,64 @@
+#define _POSIX_C_SOURCE 199309L
+/*
+ * bench_step.c: cost of the right-hand side and of RK4 steps for the
+ * 8-segment pillar and the 16-segment scale + pillar system.
+ * usage: bench_step [OUT.csv] ; writes CSV (stdout if no file):
+ *   system,segments,dof,dt_s,steps,wall_s,steps_per_s,rhs_evals,ns_per_rhs
+ */
+#include <squama/squama.h>
+#include <stdio.h>
+#include <time.h>
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static int bench(FILE *out, const char *name, const sqBodyDef *bodies, int nb) {
+  sqWorldDef w = sq_default_world_def();
+  w.body_count = nb;
+  w.bodies = bodies;
+  sqModel *m;
+  char err[256];
+  if (sq_model_build(&w, &m, err, sizeof err) != SQ_OK) {
+    fprintf(stderr, "%s\n", err);
+    return 1;
+  }
+  double wmax;
+  sq_model_max_frequency(m, &wmax);
+  sqIntegratorDef id = sq_default_integrator_def();
+  id.dt_s = 1.0 / wmax;
+  sqState *s;
+  sqIntegrator *in;
+  sq_state_new(m, &s);
+  sq_integrator_new(m, &id, &in, err, sizeof err);
+  int segs = 0;
+  for (int b = 0; b < nb; b++) segs += bodies[b].segment_count;
+  const long steps = 200000;
+  double t0 = now();
+  for (long k = 0; k < steps; k++) sq_step(m, s, in, 1e9);
+  double wall = now() - t0;
+  sqStats st = sq_state_stats(s);
+  fprintf(out, "%s,%d,%d,%.3g,%ld,%.4f,%.0f,%llu,%.1f\n", name, segs, sq_model_dof(m), id.dt_s,
+          steps, wall, steps / wall, (unsigned long long)st.rhs_evals, 1e9 * wall / st.rhs_evals);
+  sq_integrator_free(in);
+  sq_state_free(s);
+  sq_model_free(m);
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  FILE *out = argc > 1 ? fopen(argv[1], "w") : stdout;
+  if (!out) return 1;
+  fprintf(out, "system,segments,dof,dt_s,steps,wall_s,steps_per_s,rhs_evals,ns_per_rhs\n");
+  sqBodyDef b[2];
+  char err[256];
+  sq_pillar_def(&b[0], 8, 0.0, err, sizeof err);
+  int rc = bench(out, "pillar", b, 1);
+  sq_scale_def(&b[0], 8, 5.0, 4.0, err, sizeof err);
+  sq_pillar_def(&b[1], 8, 9.0, err, sizeof err);
+  rc |= bench(out, "scale+pillar", b, 2);
+  if (out != stdout) fclose(out);
+  return rc;
+}

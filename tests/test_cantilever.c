@@ -1,0 +1,125 @@
+/* test_cantilever.c: the Fig. 3a validation against independent results:
+ * linear beam theory at small load, the exact elastica (and a classical
+ * tabulated elastica value), second-order convergence of the discrete
+ * chain, the zero-slope base rule, and dynamic relaxation = direct solve. */
+#include "check.h"
+
+#include <squama/squama.h>
+#include <stdlib.h>
+
+static const double L = 4.0;
+static double EI(void) { return 2280.0 * 24.2 * 0.12 * 0.12 * 0.12 / 12.0; }
+
+static sqCantileverResult *run(double P, int n, int dynamic_needed) {
+  sqCantileverDef d = sq_default_cantilever_def();
+  d.load_N = P;
+  d.segments = n;
+  if (!dynamic_needed) d.t_max_s = 1.0;
+  sqCantileverResult *r = malloc(sizeof *r);
+  char err[512] = "";
+  sqStatus st = sq_cantilever_run(&d, r, err, sizeof err);
+  CHECK(st == SQ_OK, "cantilever P=%g n=%d: %s", P, n, err);
+  return r;
+}
+
+int main(void) {
+  /* Elastica against the classical table (Bisshopp & Drucker 1945, and
+   * Timoshenko & Gere): for P L^2 / EI = 1 the tip moves 0.3017 L along
+   * the load and 0.0566 L along the axis. */
+  {
+    double P = EI() / (L * L), x[5], y[5];
+    sqElasticaTip tip;
+    CHECK(sq_elastica(L, EI(), P, 5, x, y, &tip) == SQ_OK, "elastica");
+    CHECK(fabs(tip.tip_dx_mm / L - 0.3017) < 2e-4, "elastica dx/L = %.5f, table 0.3017",
+          tip.tip_dx_mm / L);
+    CHECK(fabs(-tip.tip_dy_mm / L - 0.0566) < 2e-4, "elastica -dy/L = %.5f, table 0.0566",
+          -tip.tip_dy_mm / L);
+    /* small loads: elastica -> Euler-Bernoulli, with relative correction O(load^2) */
+    double p = 1e-4;
+    CHECK(sq_elastica(L, EI(), p, 5, x, y, &tip) == SQ_OK, "elastica small");
+    CHECK_CLOSE(tip.tip_dx_mm, p * L * L * L / (3 * EI()), 1e-6, "elastica -> EB");
+    double xh;
+    CHECK(sq_elastica_x_at_height(L, EI(), p, 2.0, &xh) == SQ_OK, "height");
+    CHECK_CLOSE(xh, sq_euler_bernoulli_x(L, EI(), p, 2.0), 1e-5, "elastica at mid-height -> EB");
+  }
+
+  /* All four models at 0.01, 0.1 and 1 N on 8 segments. */
+  double loads[3] = {0.01, 0.1, 1.0};
+  for (int k = 0; k < 3; k++) {
+    sqCantileverResult *r = run(loads[k], 8, 1);
+    const double *dx = r->tip_dx_mm;
+    /* dynamic relaxation reaches the directly solved equilibrium */
+    CHECK_CLOSE(dx[SQ_CANT_DYNAMIC], dx[SQ_CANT_DISCRETE_STATIC], 1e-4, "dynamic vs static tip");
+    CHECK(fabs(r->tip_dy_mm[SQ_CANT_DYNAMIC] - r->tip_dy_mm[SQ_CANT_DISCRETE_STATIC]) <=
+              1e-4 * fabs(r->tip_dy_mm[SQ_CANT_DISCRETE_STATIC]) + 1e-12,
+          "dynamic vs static tip dy at %g N", loads[k]);
+    CHECK(r->tip_dy_mm[SQ_CANT_ELASTICA] <= 0 && r->tip_dy_mm[SQ_CANT_DISCRETE_STATIC] <= 0,
+          "the tip drops");
+    if (k == 0) {
+      /* small load: linear theory holds; the discrete chain's linear error
+       * is -1/n^2 (docs/model.md), the elastica's nonlinearity ~1e-5 */
+      double eb = dx[SQ_CANT_EULER_BERNOULLI];
+      CHECK(fabs(dx[SQ_CANT_DISCRETE_STATIC] / eb - (1.0 - 1.0 / 64)) < 1e-3,
+            "discrete/EB = %.6f, linear theory of the chain 1 - 1/n^2 = %.6f",
+            dx[SQ_CANT_DISCRETE_STATIC] / eb, 1 - 1.0 / 64);
+      CHECK(fabs(dx[SQ_CANT_ELASTICA] / eb - 1) < 1e-4, "elastica/EB - 1 = %.3g",
+            dx[SQ_CANT_ELASTICA] / eb - 1);
+      /* zero-slope rule: the base finite-difference slope vanishes */
+      CHECK(fabs(r->base_fd_slope) < 1e-6, "base FD slope %.3g", r->base_fd_slope);
+      /* profile: every discrete node lies on the linear curve within
+       * (1.2)/n^2 of the tip deflection (the error is largest near the base,
+       * where one spring stands for half a segment of curvature) */
+      for (int i = 1; i <= 8; i++) {
+        double xe = r->node_x_mm[SQ_CANT_EULER_BERNOULLI][i], xd = r->node_x_mm[SQ_CANT_DISCRETE_STATIC][i];
+        CHECK(fabs(xd - xe) < 1.2 * eb / 64, "node %d: %.5g vs EB %.5g", i, xd, xe);
+      }
+    }
+    if (k == 2) {
+      /* 1 N is a large deflection: linear theory over-predicts */
+      CHECK(dx[SQ_CANT_EULER_BERNOULLI] > 1.2 * dx[SQ_CANT_ELASTICA], "EB %.3g vs elastica %.3g",
+            dx[SQ_CANT_EULER_BERNOULLI], dx[SQ_CANT_ELASTICA]);
+      CHECK(fabs(dx[SQ_CANT_DISCRETE_STATIC] / dx[SQ_CANT_ELASTICA] - 1) < 0.03,
+            "discrete within 3%% of the elastica at 1 N: %.4f", dx[1] / dx[3]);
+    }
+    free(r);
+  }
+
+  /* Second-order convergence of the static chain to the elastica. */
+  double Ps[2] = {0.1, 1.0};
+  for (int k = 0; k < 2; k++) {
+    double e[4];
+    int ns[4] = {8, 16, 32, 64};
+    for (int i = 0; i < 4; i++) {
+      sqCantileverDef d = sq_default_cantilever_def();
+      /* static only: reuse the library pieces directly */
+      sqBodyDef p;
+      char err[256];
+      sq_pillar_def(&p, ns[i], 0.0, err, sizeof err);
+      sqWorldDef w = sq_default_world_def();
+      w.body_count = 1;
+      w.bodies = &p;
+      w.load_count = 1;
+      w.loads[0] = (sqLoadDef){0, ns[i], L / ns[i], Ps[k], 0.0, 0.0};
+      sqModel *m;
+      sqState *s;
+      CHECK(sq_model_build(&w, &m, err, sizeof err) == SQ_OK, "%s", err);
+      sq_state_new(m, &s);
+      CHECK(sq_static_solve(m, s, 1e-12 * Ps[k] * L, 500) == SQ_OK, "static n=%d", ns[i]);
+      double x, y;
+      sq_state_node(m, s, 0, ns[i], &x, &y);
+      sqElasticaTip tip;
+      double xs[2], ys[2];
+      sq_elastica(L, EI(), Ps[k], 2, xs, ys, &tip);
+      e[i] = fabs(x - tip.tip_dx_mm) / tip.tip_dx_mm;
+      (void)d;
+      sq_state_free(s);
+      sq_model_free(m);
+    }
+    for (int i = 0; i < 3; i++) {
+      double p = log2(e[i] / e[i + 1]);
+      CHECK(p > 1.8 && p < 2.2, "P=%g: order %.3f between n=%d and %d (errors %.3g, %.3g)", Ps[k],
+            p, ns[i], ns[i + 1], e[i], e[i + 1]);
+    }
+  }
+  return check_done("test_cantilever");
+}

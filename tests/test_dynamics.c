@@ -1,0 +1,317 @@
+/* test_dynamics.c: the right-hand side and the integrators against
+ * independent results: a torsion pendulum's and a compound pendulum's
+ * analytic periods, the cantilever's first natural frequency from beam
+ * theory, RK4's fourth order, energy conservation without damping, and
+ * Galilean invariance of a uniformly moving base. */
+#include "check.h"
+
+#include <squama/squama.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+static sqModel *build(const sqWorldDef *w) {
+  sqModel *m = NULL;
+  char err[256];
+  sqStatus st = sq_model_build(w, &m, err, sizeof err);
+  CHECK(st == SQ_OK, "build: %s", err);
+  return m;
+}
+
+static sqIntegrator *integ(const sqModel *m, sqIntegratorKind k, double dt) {
+  sqIntegratorDef id = sq_default_integrator_def();
+  id.kind = k;
+  id.dt_s = dt;
+  sqIntegrator *in = NULL;
+  char err[256];
+  CHECK(sq_integrator_new(m, &id, &in, err, sizeof err) == SQ_OK, "integrator: %s", err);
+  return in;
+}
+
+/* Mean period from upward zero crossings of angle(seg 1) - ref. */
+static double period(const sqModel *m, sqState *s, sqIntegrator *in, double ref, double t_max) {
+  double prev = sq_state_angle_rad(m, s, 0, 1) - ref, tprev = 0.0, tc[4] = {0};
+  int n = 0;
+  while (n < 4 && sq_state_time_s(s) < t_max) {
+    CHECK(sq_step(m, s, in, 1e9) == SQ_OK, "step");
+    double a = sq_state_angle_rad(m, s, 0, 1) - ref, t = sq_state_time_s(s);
+    if (prev < 0 && a >= 0) tc[n++] = tprev + (t - tprev) * (-prev) / (a - prev);
+    prev = a;
+    tprev = t;
+  }
+  CHECK(n == 4, "found %d zero crossings", n);
+  return (tc[3] - tc[0]) / 3.0;
+}
+
+/* One rigid segment on a torsional spring: T = 2 pi sqrt(J/k), J about the pivot. */
+static void test_torsion_pendulum(void) {
+  sqBodyDef d = sq_default_body_def();
+  d.segment_count = 1;
+  d.segments[0] = (sqSegmentDef){10.0, 1.0, 2.0, 0.0, SQ_SECTION_RECT};
+  d.youngs_modulus_MPa = 1000;
+  d.density_kg_m3 = 2500;
+  d.base_stiffness_Nmm_per_rad = 50.0;
+  d.rest_direction_deg = 90;
+  d.initial_direction_deg = 90.5;
+  sqWorldDef w = sq_default_world_def();
+  w.body_count = 1;
+  w.bodies = &d;
+  sqModel *m = build(&w);
+  sqState *s;
+  sq_state_new(m, &s);
+  /* by hand, tonne and mm: m = rho b t L; J = m L^2/3 + rho L (b t^3/12) */
+  double rho = 2500e-12, mass = rho * 2.0 * 1.0 * 10.0;
+  double J = mass * 100.0 / 3.0 + rho * 10.0 * (2.0 * 1.0 / 12.0);
+  double T = 2 * PI * sqrt(J / 50.0);
+  sqIntegrator *in = integ(m, SQ_INTEGRATOR_RK4, T / 2000);
+  CHECK_CLOSE(period(m, s, in, PI / 2, 10 * T), T, 1e-6, "torsion pendulum period");
+  sq_integrator_free(in);
+  sq_state_free(s);
+  sq_model_free(m);
+}
+
+/* A rigid rod hanging under gravity on a weak spring: small-amplitude
+ * T = 2 pi sqrt(J / (k + m g L/2)). */
+static void test_compound_pendulum(void) {
+  sqBodyDef d = sq_default_body_def();
+  d.segment_count = 1;
+  d.segments[0] = (sqSegmentDef){20.0, 0.5, 1.0, 0.0, SQ_SECTION_RECT};
+  d.youngs_modulus_MPa = 1000;
+  d.density_kg_m3 = 7800;
+  d.base_stiffness_Nmm_per_rad = 1e-6;
+  d.rest_direction_deg = -90;
+  d.initial_direction_deg = -90.2;
+  sqWorldDef w = sq_default_world_def();
+  w.body_count = 1;
+  w.bodies = &d;
+  w.gravity_mm_s2 = 9806.65;
+  sqModel *m = build(&w);
+  sqState *s;
+  sq_state_new(m, &s);
+  double rho = 7800e-12, mass = rho * 1.0 * 0.5 * 20.0;
+  double J = mass * 400.0 / 3.0 + rho * 20.0 * (1.0 * 0.125 / 12.0);
+  double T = 2 * PI * sqrt(J / (1e-6 + mass * 9806.65 * 10.0));
+  sqIntegrator *in = integ(m, SQ_INTEGRATOR_RK4, T / 2000);
+  /* amplitude 0.2 deg: the finite-amplitude correction theta0^2/16 is 8e-7 */
+  CHECK_CLOSE(period(m, s, in, -PI / 2, 10 * T), T, 3e-6, "compound pendulum period");
+  sq_integrator_free(in);
+  sq_state_free(s);
+  sq_model_free(m);
+}
+
+static sqModel *pillar(int n, double zeta) {
+  static sqBodyDef d; /* read-only after build; the model copies what it needs */
+  char err[256];
+  sq_pillar_def(&d, n, 0.0, err, sizeof err);
+  d.damping_ratio = zeta;
+  sqWorldDef w = sq_default_world_def();
+  w.body_count = 1;
+  w.bodies = &d;
+  return build(&w);
+}
+
+/* The discrete chain's first natural frequency converges to the clamped
+ * Euler-Bernoulli cantilever's, w1 = 1.8751^2 sqrt(EI / (rho A L^4)). */
+static void test_first_frequency(void) {
+  double EI = 2280.0 * 24.2 * pow(0.12, 3) / 12.0, rhoA = 1390e-12 * 24.2 * 0.12;
+  double beta = 1.87510406871196;
+  double w_eb = beta * beta * sqrt(EI / (rhoA * pow(4.0, 4)));
+  double err8 = 0, err32 = 0;
+  for (int k = 0; k < 2; k++) {
+    int n = k ? 32 : 8;
+    sqModel *m = pillar(n, 0.0);
+    double w1;
+    CHECK(sq_model_min_frequency(m, &w1) == SQ_OK, "eigen");
+    *(k ? &err32 : &err8) = fabs(w1 - w_eb) / w_eb;
+    sq_model_free(m);
+  }
+  CHECK(err8 < 0.02, "n = 8: first frequency %.3g off beam theory", err8);
+  CHECK(err32 < 0.002, "n = 32: first frequency %.3g off beam theory", err32);
+  CHECK(err32 < err8 / 8, "converges at second order: %.3g -> %.3g", err8, err32);
+}
+
+/* A smooth bent shape, released from rest. */
+static void bend(const sqModel *m, sqState *s, double amp) {
+  int n = sq_model_segment_count(m, 0);
+  double a[SQ_MAX_SEGMENTS];
+  for (int j = 0; j < n; j++) {
+    double u = (j + 0.5) / n;
+    a[j] = PI / 2 - amp * (2 * u - u * u);
+  }
+  sq_state_set_angles(m, s, 0, a);
+}
+
+/* All segment angles after t_end from the bent start. */
+static void angles_after(sqModel *m, sqIntegratorKind k, double dt, double tol, double t_end,
+                         double *out) {
+  sqState *s;
+  sq_state_new(m, &s);
+  bend(m, s, 0.2);
+  sqIntegratorDef id = sq_default_integrator_def();
+  id.kind = k;
+  id.dt_s = dt;
+  id.abs_tol = id.rel_tol = tol;
+  sqIntegrator *in = NULL;
+  char err[256];
+  CHECK(sq_integrator_new(m, &id, &in, err, sizeof err) == SQ_OK, "integrator: %s", err);
+  CHECK(sq_advance(m, s, in, t_end) == SQ_OK, "advance");
+  for (int j = 1; j <= sq_model_segment_count(m, 0); j++) out[j - 1] = sq_state_angle_rad(m, s, 0, j);
+  sq_integrator_free(in);
+  sq_state_free(s);
+}
+
+static double maxdiff(const double *a, const double *b, int n) {
+  double d = 0;
+  for (int j = 0; j < n; j++)
+    if (fabs(a[j] - b[j]) > d) d = fabs(a[j] - b[j]);
+  return d;
+}
+
+/* Undamped, so that the stiff modes' errors are not damped away; the
+ * error is the largest angle error against a tight rk8pd reference. */
+static void test_rk4_order(void) {
+  sqModel *m = pillar(8, 0.0);
+  double wmax;
+  sq_model_max_frequency(m, &wmax);
+  /* four halvings; the order is the least-squares slope of log error
+   * against log step (single ratios wobble as modes' errors interfere) */
+  double t_end = 1e-3, dt = 0.25 / wmax, ref[8], a[8], e[4];
+  angles_after(m, SQ_INTEGRATOR_RK8PD, 1e-8, 1e-14, t_end, ref);
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (int k = 0; k < 4; k++) {
+    angles_after(m, SQ_INTEGRATOR_RK4, dt / (1 << k), 0, t_end, a);
+    e[k] = maxdiff(a, ref, 8);
+    double x = -k * log(2.0), y = log(e[k]);
+    sx += x; sy += y; sxx += x * x; sxy += x * y;
+  }
+  double p = (4 * sxy - sx * sy) / (4 * sxx - sx * sx);
+  printf("rk4 errors %.3e %.3e %.3e %.3e: fitted order %.3f\n", e[0], e[1], e[2], e[3], p);
+  CHECK(p > 3.8 && p < 4.2, "RK4 observed order %.3f", p);
+  CHECK(e[3] < e[2] && e[2] < e[1] && e[1] < e[0], "errors fall with the step");
+  sq_model_free(m);
+}
+
+static double total(sqEnergy e) { return e.kinetic_mJ + e.spring_mJ + e.gravity_mJ + e.load_mJ; }
+
+/* Damping off: RK4's energy error per step on a mode is about (w dt)^6/144;
+ * at w_max dt = 0.2 that is 4.4e-7 for the stiffest mode, and the smooth
+ * initial shape puts little energy there: bound 1e-5 over 5000 steps. */
+static void test_energy(void) {
+  sqModel *m = pillar(8, 0.0);
+  double wmax;
+  sq_model_max_frequency(m, &wmax);
+  sqState *s;
+  sq_state_new(m, &s);
+  bend(m, s, 0.2);
+  double e0 = total(sq_state_energy(m, s)), drift = 0;
+  sqIntegrator *in = integ(m, SQ_INTEGRATOR_RK4, 0.2 / wmax);
+  for (int k = 0; k < 5000; k++) {
+    sq_step(m, s, in, 1e9);
+    double d = fabs(total(sq_state_energy(m, s)) - e0) / e0;
+    if (d > drift) drift = d;
+  }
+  printf("energy drift over 5000 undamped RK4 steps: %.3e\n", drift);
+  CHECK(drift < 1e-5, "undamped energy drift %.3e", drift);
+  /* and with damping the energy must fall */
+  sq_model_free(m);
+  m = pillar(8, 0.1);
+  sq_integrator_free(in);
+  in = integ(m, SQ_INTEGRATOR_RK4, 0.2 / wmax);
+  sq_state_reset(m, s);
+  bend(m, s, 0.2);
+  double prev = total(sq_state_energy(m, s));
+  int rises = 0;
+  for (int k = 0; k < 2000; k++) {
+    sq_step(m, s, in, 1e9);
+    double e = total(sq_state_energy(m, s));
+    if (e > prev * (1 + 1e-12)) rises++;
+    prev = e;
+  }
+  CHECK(rises == 0, "damped energy rose %d times", rises);
+  CHECK(prev < 0.9 * e0, "damped energy fell: %.3g of %.3g", prev, e0);
+  sq_integrator_free(in);
+  sq_state_free(s);
+  sq_model_free(m);
+}
+
+/* A pillar whose base moves at constant velocity stays straight and rides
+ * along: no fictitious forces in a uniformly moving frame. */
+static void test_galilean(void) {
+  static sqBodyDef d;
+  char err[256];
+  sq_pillar_def(&d, 8, 0.0, err, sizeof err);
+  d.path.kind = SQ_PATH_CONSTANT_VELOCITY;
+  d.path.vx_mm_s = 26.2;
+  sqWorldDef w = sq_default_world_def();
+  w.body_count = 1;
+  w.bodies = &d;
+  sqModel *m = build(&w);
+  sqState *s;
+  sq_state_new(m, &s);
+  sqIntegrator *in = integ(m, SQ_INTEGRATOR_RK4, 1e-6);
+  /* zero angular rates: every node moves with the base from the start */
+  CHECK(sq_advance(m, s, in, 1e-3) == SQ_OK, "advance");
+  double maxdev = 0;
+  for (int j = 1; j <= 8; j++) {
+    double dv = fabs(sq_state_angle_rad(m, s, 0, j) - PI / 2);
+    if (dv > maxdev) maxdev = dv;
+  }
+  double x, y;
+  sq_state_node(m, s, 0, 8, &x, &y);
+  CHECK(maxdev < 1e-13, "angles moved by %.3g rad", maxdev);
+  CHECK_CLOSE(x, 26.2e-3, 1e-9, "tip rides with the base");
+  sq_integrator_free(in);
+  sq_state_free(s);
+  sq_model_free(m);
+}
+
+/* The adaptive GSL steppers agree with fine RK4. */
+static void test_adaptive(void) {
+  sqModel *m = pillar(8, 0.1);
+  double a[8], b[8], c[8];
+  angles_after(m, SQ_INTEGRATOR_RKF45, 1e-7, 1e-11, 1e-3, a);
+  angles_after(m, SQ_INTEGRATOR_RK8PD, 1e-7, 1e-11, 1e-3, b);
+  angles_after(m, SQ_INTEGRATOR_RK4, 2e-8, 0, 1e-3, c);
+  CHECK(maxdiff(a, c, 8) < 1e-8, "rkf45 vs rk4: %.3g rad", maxdiff(a, c, 8));
+  CHECK(maxdiff(b, c, 8) < 1e-8, "rk8pd vs rk4: %.3g rad", maxdiff(b, c, 8));
+  sq_model_free(m);
+}
+
+static void test_bad_integrator(void) {
+  sqModel *m = pillar(8, 0.1);
+  sqIntegratorDef id = sq_default_integrator_def();
+  id.dt_s = -1;
+  sqIntegrator *in = NULL;
+  char err[256] = "";
+  CHECK(sq_integrator_new(m, &id, &in, err, sizeof err) == SQ_ERR_INPUT && !in, "negative dt");
+  CHECK(strstr(err, "dt") != NULL, "message: %s", err);
+  CHECK(sq_integrator_kind_from_name("rk8pd") == SQ_INTEGRATOR_RK8PD, "name");
+  CHECK(sq_integrator_kind_from_name("euler") == -1, "unknown name");
+  /* a step far past stability blows up and is reported, the state kept finite */
+  sqState *s;
+  sq_state_new(m, &s);
+  bend(m, s, 0.2);
+  double wmax;
+  sq_model_max_frequency(m, &wmax);
+  in = integ(m, SQ_INTEGRATOR_RK4, 50.0 / wmax);
+  sqStatus st = SQ_OK;
+  for (int k = 0; k < 100000 && st == SQ_OK; k++) st = sq_step(m, s, in, 1e9);
+  CHECK(st == SQ_ERR_NONFINITE || st == SQ_ERR_SOLVE, "unstable step reported: %s", sq_status_name(st));
+  CHECK(isfinite(sq_state_angle_rad(m, s, 0, 8)), "state left at last finite step");
+  sq_integrator_free(in);
+  sq_state_free(s);
+  sq_model_free(m);
+}
+
+int main(void) {
+  test_torsion_pendulum();
+  test_compound_pendulum();
+  test_first_frequency();
+  test_rk4_order();
+  test_energy();
+  test_galilean();
+  test_adaptive();
+  test_bad_integrator();
+  return check_done("test_dynamics");
+}
