@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# install-deps.sh: the Debian 12 packages squama needs to build and test.
+# Installs only what is missing; uses sudo when not root.
+set -euo pipefail
+pkgs=(build-essential cmake pkg-config git clang libgsl-dev libinih-dev)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  [ "$(id -u)" = 0 ] || SUDO="sudo"
+  echo "install-deps: installing ${missing[*]}"
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
