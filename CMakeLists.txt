@@ -56,16 +56,20 @@ add_library(squama
   src/model.c
   src/state.c
   src/dynamics.c
+  src/contact.c
   src/integrate.c
   src/statics.c
   src/elastica.c
   src/scenario_cantilever.c
   src/util.c
+  src/run_config.c
+  src/run.c
+  src/io_path.c
 )
 target_include_directories(squama
   PUBLIC  ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(squama PUBLIC PkgConfig::GSL m)
+target_link_libraries(squama PUBLIC PkgConfig::GSL PkgConfig::INIH m)
 
 add_executable(squama_cli
   cli/main.c
@@ -74,10 +78,12 @@ add_executable(squama_cli
   cli/cmd_describe.c
   cli/cmd_cantilever.c
   cli/cmd_reproduce.c
+  cli/cmd_run.c
 )
 set_target_properties(squama_cli PROPERTIES OUTPUT_NAME squama)
+target_compile_definitions(squama_cli PRIVATE _POSIX_C_SOURCE=200809L)
 target_include_directories(squama_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(squama_cli PRIVATE squama PkgConfig::INIH)
+target_link_libraries(squama_cli PRIVATE squama)
 
 if(SQUAMA_TESTS)
   enable_testing()

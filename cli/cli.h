@@ -48,6 +48,15 @@ void out_provenance(FILE *f, int argc, char **argv);
 int cmd_describe(int argc, char **argv);
 int cmd_cantilever(int argc, char **argv);
 int cmd_reproduce(int argc, char **argv);
+int cmd_run(int argc, char **argv);
+
+/* Load a run file and apply --set overrides; prints the error itself. */
+int load_run_with_sets(const char *file, const char **sets, int nsets, sqRunDef *def,
+                       const char *cmd);
+/* Run into dir: timeseries.csv, frames.csv, summary.csv, run.ini. */
+int run_to_dir(const sqRunDef *def, const char *dir, int quiet, int argc, char **argv,
+               sqRunSummary *sum_out);
+void write_summary(FILE *f, const sqRunSummary *s);
 
 /* Run the cantilever study for loads into dir (used by reproduce too);
  * prints a table to `table` if non-NULL. */

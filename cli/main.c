@@ -13,6 +13,7 @@ static const char usage[] =
     "  reproduce   run every study of the paper into a report folder\n"
     "  describe    print a body's derived segment table (CSV, with units)\n"
     "  cantilever  the cantilever validation of paper 3.6 (Fig. 3a)\n"
+    "  run         run a run file: engagement, glass arm or load-cell (Figs. 3b, 4, 5)\n"
     "  version     print the version and git revision\n"
     "\n"
     "exit status: 0 success, 1 runtime error (I/O), 2 bad input, 3 numerical failure\n"
@@ -35,6 +36,7 @@ int main(int argc, char **argv) {
   if (strcmp(c, "describe") == 0) return cmd_describe(argc, argv);
   if (strcmp(c, "cantilever") == 0) return cmd_cantilever(argc, argv);
   if (strcmp(c, "reproduce") == 0) return cmd_reproduce(argc, argv);
+  if (strcmp(c, "run") == 0) return cmd_run(argc, argv);
   fprintf(stderr, "squama: unknown command '%s' (squama --help lists them)\n", c);
   return EXIT_INPUT;
 }

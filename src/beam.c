@@ -62,6 +62,7 @@ sqBodyDef sq_default_body_def(void) {
   d.rest_direction_deg = 90.0;
   d.initial_direction_deg = 90.0;
   d.path.kind = SQ_PATH_FIXED;
+  d.material = SQ_MAT_PLASTIC;
   return d;
 }
 
@@ -91,6 +92,7 @@ sqStatus sq_scale_def(sqBodyDef *def, int segments, double theta0_deg,
   def->rest_direction_deg = -theta0_deg;
   def->initial_direction_deg = -theta0_deg;
   def->group = 2;
+  def->material = SQ_MAT_SCALE;
   int nw = segments / 2, nt = segments / 2;
   double dsw = SCALE_WALLED_MM / nw, dst = SCALE_TIP_MM / nt;
   for (int j = 0; j < segments; j++) {

@@ -35,7 +35,8 @@ sqStatus sq__scratch_init(sqScratch *w, const sqModel *m) {
   int n = m->max_n > 0 ? m->max_n : 1, ns = m->total_segments > 0 ? m->total_segments : 1;
   w->max_n = n;
   w->total_segments = ns;
-  w->fx = calloc((size_t)(7 * ns + n * n + 3 * n), sizeof(double));
+  int nn = m->total_nodes > 0 ? m->total_nodes : 1;
+  w->fx = calloc((size_t)(7 * ns + n * n + 3 * n + 4 * nn), sizeof(double));
   if (!w->fx) return SQ_ERR_NOMEM;
   w->fy = w->fx + ns;
   w->tau = w->fy + ns;
@@ -46,22 +47,16 @@ sqStatus sq__scratch_init(sqScratch *w, const sqModel *m) {
   w->M = w->sn + ns;
   w->q = w->M + n * n;
   w->acc = w->q + n;
+  w->nx = w->acc + n;
+  w->ny = w->nx + nn;
+  w->nvx = w->ny + nn;
+  w->nvy = w->nvx + nn;
   return SQ_OK;
 }
 
 void sq__scratch_free(sqScratch *w) {
   free(w->fx);
   memset(w, 0, sizeof *w);
-}
-
-/* A force (N) on segment j (0-based) of body b at r (mm) from its proximal node. */
-static void add_force(const sqBodyModel *bm, sqScratch *w, int j, double r, double fx, double fy) {
-  int g = bm->seg0 + j;
-  w->fx[g] += fx;
-  w->fy[g] += fy;
-  w->tau[g] += r * (-w->sn[g] * fx + w->cs[g] * fy);
-  w->rfx[g] += r * fx;
-  w->rfy[g] += r * fy;
 }
 
 /* Directions' cosines and sines of every flexible body's segments. */
@@ -81,14 +76,14 @@ static void external_forces(const sqModel *m, double t, double scale, sqScratch 
   for (int l = 0; l < m->load_count; l++) {
     const sqLoadDef *ld = &m->loads[l];
     double f = scale >= 0.0 ? scale : sq__load_factor(ld, t);
-    add_force(&m->bodies[ld->body], w, ld->segment - 1, ld->r_mm, f * ld->fx_N, f * ld->fy_N);
+    sq__add_force(&m->bodies[ld->body], w, ld->segment - 1, ld->r_mm, f * ld->fx_N, f * ld->fy_N);
   }
   if (m->gravity != 0.0) {
     for (int b = 0; b < m->body_count; b++) {
       const sqBodyModel *bm = &m->bodies[b];
       if (bm->kinematic) continue;
       for (int j = 0; j < bm->n; j++)
-        add_force(bm, w, j, 0.5 * bm->ds[j], 0.0, -bm->mass[j] * m->gravity);
+        sq__add_force(bm, w, j, 0.5 * bm->ds[j], 0.0, -bm->mass[j] * m->gravity);
     }
   }
 }
@@ -116,24 +111,49 @@ static void generalised(const sqBodyModel *bm, const double *ang, const double *
     for (int j = 0; j < n; j++) q[j] -= bm->c[j] * rates[j];
 }
 
-int sq__rhs(const sqModel *m, double t, const double *y, double *dydt, sqScratch *w) {
+void sq__nodes(const sqModel *m, double t, const double *y, sqScratch *w) {
+  trig(m, y, w);
+  const double *rates = y + m->dof;
+  for (int b = 0; b < m->body_count; b++) {
+    const sqBodyModel *bm = &m->bodies[b];
+    double p[2], v[2], a[2];
+    sq__path_eval(bm, t, p, v, a);
+    int k = bm->node0;
+    w->nx[k] = p[0];
+    w->ny[k] = p[1];
+    w->nvx[k] = v[0];
+    w->nvy[k] = v[1];
+    for (int j = 0; j < bm->n; j++) {
+      int g = bm->seg0 + j;
+      double om = bm->kinematic ? 0.0 : rates[bm->dof0 + j];
+      w->nx[k + j + 1] = w->nx[k + j] + bm->ds[j] * w->cs[g];
+      w->ny[k + j + 1] = w->ny[k + j] + bm->ds[j] * w->sn[g];
+      w->nvx[k + j + 1] = w->nvx[k + j] - bm->ds[j] * om * w->sn[g];
+      w->nvy[k + j + 1] = w->nvy[k + j] + bm->ds[j] * om * w->cs[g];
+    }
+  }
+}
+
+int sq__rhs(const sqModel *m, double t, const double *y, double *dydt, sqScratch *w,
+            const sqState *hist) {
   const double *rates = y + m->dof;
   size_t ns = (size_t)m->total_segments;
   memset(w->fx, 0, 5 * ns * sizeof(double));
-  trig(m, y, w);
+  sq__nodes(m, t, y, w);
   external_forces(m, t, -1.0, w);
+  if (hist && hist->ncon > 0) sq__contact_forces(m, y, w, hist);
   for (int b = 0; b < m->body_count; b++) {
     const sqBodyModel *bm = &m->bodies[b];
     if (bm->kinematic) continue;
     /* inertia of the moving base and centripetal terms, at each centre of mass */
     double p[2], v[2], a[2];
-    sq__path_eval(&bm->path, t, p, v, a);
+    sq__path_eval(bm, t, p, v, a);
     double ax = a[0], ay = a[1];
     for (int j = 0; j < bm->n; j++) {
       int g = bm->seg0 + j;
       double om = rates[bm->dof0 + j], h = 0.5 * bm->ds[j];
       double cx = ax - h * om * om * w->cs[g], cy = ay - h * om * om * w->sn[g];
-      add_force(bm, w, j, h, -bm->mass[j] * cx, -bm->mass[j] * cy);
+      sq__add_force(bm, w, j, h, -bm->mass[j] * cx, -bm->mass[j] * cy);
       ax -= bm->ds[j] * om * om * w->cs[g];
       ay -= bm->ds[j] * om * om * w->sn[g];
     }

@@ -60,7 +60,7 @@ const char *sq_integrator_kind_name(sqIntegratorKind k) {
 static int gsl_rhs(double t, const double y[], double dydt[], void *params) {
   sqIntegrator *in = params;
   in->cur->stats.rhs_evals++;
-  int r = sq__rhs(in->m, t, y, dydt, &in->w);
+  int r = sq__rhs(in->m, t, y, dydt, &in->w, in->cur);
   in->rhs_status = r;
   if (r == 0) return GSL_SUCCESS;
   return r > 0 ? GSL_FAILURE : GSL_EBADFUNC;
@@ -142,7 +142,7 @@ static sqStatus rk4_step(const sqModel *m, sqState *s, sqIntegrator *in, double 
 #define SQ_EVAL(tt, yy, kk)                         \
   do {                                              \
     s->stats.rhs_evals++;                           \
-    r = sq__rhs(m, (tt), (yy), (kk), &in->w);       \
+    r = sq__rhs(m, (tt), (yy), (kk), &in->w, s);       \
     if (r != 0) return rhs_status(r);               \
   } while (0)
   SQ_EVAL(t, y, in->k1);
@@ -182,9 +182,8 @@ static sqStatus adaptive_step(sqState *s, sqIntegrator *in, double t_max) {
   return SQ_OK;
 }
 
-sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
+static sqStatus step_once(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
   double room = t_max - s->t;
-  if (!(room > 0.0)) return SQ_OK;
   if (in->dim == 0) { /* nothing moves but the kinematic paths */
     s->t += room < in->def.dt_s ? room : in->def.dt_s;
     s->stats.steps++;
@@ -202,6 +201,20 @@ sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
   return adaptive_step(s, in, t_max);
 }
 
+/* A step, then the contact history's update at the accepted state: the
+ * history never changes inside a step's stages. */
+sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
+  if (!(t_max - s->t > 0.0)) return SQ_OK;
+  if (s->contacts_dirty) {
+    sqStatus st = sq__contact_update(m, s, &in->w);
+    s->contacts_dirty = 0;
+    if (st != SQ_OK) return st;
+  }
+  sqStatus st = step_once(m, s, in, t_max);
+  if (st != SQ_OK) return st;
+  return sq__contact_update(m, s, &in->w);
+}
+
 sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end) {
   while (s->t < t_end) {
     sqStatus st = sq_step(m, s, in, t_end);
@@ -212,5 +225,10 @@ sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end
 
 sqStatus sq_eval_rhs(const sqModel *m, sqState *s, sqIntegrator *in) {
   s->stats.rhs_evals++;
-  return rhs_status(sq__rhs(m, s->t, s->y, in->k1, &in->w));
+  if (s->contacts_dirty) {
+    sqStatus st = sq__contact_update(m, s, &in->w);
+    s->contacts_dirty = 0;
+    if (st != SQ_OK) return st;
+  }
+  return rhs_status(sq__rhs(m, s->t, s->y, in->k1, &in->w, s));
 }

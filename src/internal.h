@@ -10,6 +10,7 @@
 
 #include "squama/squama.h"
 
+#include <gsl/gsl_interp.h>
 #include <stdarg.h>
 
 #define SQ_KG_TO_T 1e-3
@@ -26,7 +27,11 @@ typedef struct {
   int dof0;         /* index of this body's first angle in the state vector */
   int seg0;         /* index of this body's first segment in per-segment scratch */
   int group;
-  sqPathDef path;
+  int material;
+  int node0;        /* index of this body's node 0 in per-node scratch */
+  sqPathDef path;   /* path.table points into tab_* below */
+  double *tab_t, *tab_x, *tab_y;  /* copied path table (NULL if none) */
+  gsl_interp *interp_x, *interp_y;
   double rest0;     /* rest direction of segment 0 (rad) */
   double init_dir;  /* initial direction (rad) */
   double length;    /* total length (mm) */
@@ -47,16 +52,39 @@ struct sqModel {
   int dof;          /* total angles */
   int max_n;        /* largest segment count of a flexible body */
   int total_segments; /* all bodies' segments */
+  int total_nodes;  /* all bodies' nodes */
+  sqContactDef contact;
   int load_count;
   sqLoadDef loads[SQ_MAX_LOADS];
   double gravity;   /* mm/s^2 */
 };
+
+/* One tracked contact: node `node` of body a against the segments of body
+ * b.  History (side, anchor, stick/slip) changes only after an accepted
+ * step (contact.c). */
+typedef struct {
+  int a, node, b;
+  int seg;          /* segment of b (0-based) under the node */
+  int side;         /* +1: the node is on the +normal side of b */
+  int active;
+  int slipping;
+  double anchor;    /* d_so: stick anchor, arc length along b (mm) */
+  double arc;       /* contact point, arc length along b (mm) */
+  double overlap, fn, ft, fx, fy, px, py;
+} sqContact;
 
 struct sqState {
   double t;
   int dim;          /* 2 * dof */
   double *y;        /* angles (dof) then rates (dof) */
   sqStats stats;
+  int ncon, capcon; /* tracked contacts */
+  sqContact *con, *con_next;
+  int contacts_dirty; /* the configuration was set: rebuild before stepping */
+  double *aabb;     /* 4 per body: xmin, ymin, xmax, ymax */
+  int *order;       /* broad-phase order of bodies by box xmin, body_count */
+  int *pairs, npairs, cappairs; /* broad-phase pairs (a, b) */
+  double max_overlap; /* largest overlap at the last update (mm) */
 };
 
 /* Scratch buffers for one right-hand-side evaluation. */
@@ -68,13 +96,27 @@ typedef struct {
   double *q;               /* generalised force */
   double *acc;             /* solved accelerations */
   double *cs, *sn;         /* cos, sin of segment directions */
+  double *nx, *ny;         /* node positions (all bodies) */
+  double *nvx, *nvy;       /* node velocities (all bodies) */
 } sqScratch;
 
 sqStatus sq__scratch_init(sqScratch *w, const sqModel *m);
 void sq__scratch_free(sqScratch *w);
 
 /* Base kinematics of a body at time t: position, velocity, acceleration. */
-void sq__path_eval(const sqPathDef *p, double t, double pos[2], double vel[2], double acc[2]);
+void sq__path_eval(const sqBodyModel *bm, double t, double pos[2], double vel[2], double acc[2]);
+
+/* A force (N) on segment j (0-based) of body bm at r (mm) from its
+ * proximal node, into the per-segment accumulators (cs/sn must be current). */
+static inline void sq__add_force(const sqBodyModel *bm, sqScratch *w, int j, double r, double fx,
+                                 double fy) {
+  int g = bm->seg0 + j;
+  w->fx[g] += fx;
+  w->fy[g] += fy;
+  w->tau[g] += r * (-w->sn[g] * fx + w->cs[g] * fy);
+  w->rfx[g] += r * fx;
+  w->rfy[g] += r * fy;
+}
 
 /* Smooth ramp factor of a dead load at time t. */
 double sq__load_factor(const sqLoadDef *l, double t);
@@ -84,7 +126,23 @@ double sq__load_factor(const sqLoadDef *l, double t);
  * rates; dydt likewise.  Returns 0 on success, > 0 if recoverable (a
  * non-finite value: a stepper may retry with a smaller step), < 0 fatal.
  */
-int sq__rhs(const sqModel *m, double t, const double *y, double *dydt, sqScratch *w);
+int sq__rhs(const sqModel *m, double t, const double *y, double *dydt, sqScratch *w,
+            const sqState *hist);
+
+/* Positions (and, if rates != NULL, velocities) of every node into w. */
+void sq__nodes(const sqModel *m, double t, const double *y, sqScratch *w);
+
+/* Contact forces from the history in `hist` at configuration y, added to
+ * the per-segment accumulators of w (nodes must be current in w). */
+void sq__contact_forces(const sqModel *m, const double *y, sqScratch *w, const sqState *hist);
+
+/* After an accepted step (or a reset): update tracks, anchors, stick/slip,
+ * and the reported forces.  Returns SQ_ERR_PENETRATION if an overlap went
+ * past the limit, SQ_ERR_NOMEM if the track buffer cannot grow. */
+sqStatus sq__contact_update(const sqModel *m, sqState *s, sqScratch *w);
+
+/* Contact penalty energy of the tracked contacts. */
+double sq__contact_energy(const sqModel *m, const sqState *s);
 
 /* Generalised forces at rest (springs, dead loads times load_scale,
  * gravity; no damping, no base-motion inertia), for statics: q has dof

@@ -13,6 +13,7 @@
 #include "internal.h"
 
 #include <gsl/gsl_eigen.h>
+#include <gsl/gsl_interp.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_matrix.h>
 #include <math.h>
@@ -20,13 +21,64 @@
 #include <stdio.h>
 #include <string.h>
 
+static int positive_finite(double x) { return isfinite(x) && x > 0.0; }
+
+sqContactDef sq_default_contact_def(void) {
+  sqContactDef c;
+  memset(&c, 0, sizeof c);
+  c.enabled = 1;
+  c.Kn_N_per_mm = 930.0;
+  c.d_ref_mm = 0.009;
+  c.Ks_N_per_mm = 930.0;
+  c.damping_Ns_per_mm = 0.0;
+  c.band_mm = 10.0 * c.d_ref_mm;
+  c.penetration_limit_mm = 3.0 * c.d_ref_mm;
+  c.end_caps = 1;
+  double mu[SQ_MAT_COUNT][SQ_MAT_COUNT] = {
+      /*            scale plastic glass wood */
+      /* scale   */ {0.13, 0.13, 0.29, 0.13},
+      /* plastic */ {0.13, 0.30, 0.30, 0.30},
+      /* glass   */ {0.29, 0.30, 0.30, 0.30},
+      /* wood    */ {0.13, 0.30, 0.30, 0.30}};
+  memcpy(c.mu, mu, sizeof mu);
+  return c;
+}
+
 sqWorldDef sq_default_world_def(void) {
   sqWorldDef w;
   memset(&w, 0, sizeof w);
+  w.contact = sq_default_contact_def();
   return w;
 }
 
-static int positive_finite(double x) { return isfinite(x) && x > 0.0; }
+static sqStatus validate_contact(const sqContactDef *c, char *err, size_t err_sz) {
+  if (!c->enabled) return SQ_OK;
+  if (!positive_finite(c->Kn_N_per_mm) || !positive_finite(c->d_ref_mm) ||
+      !(isfinite(c->Ks_N_per_mm) && c->Ks_N_per_mm >= 0.0) ||
+      !(isfinite(c->damping_Ns_per_mm) && c->damping_Ns_per_mm >= 0.0)) {
+    sq__err(err, err_sz,
+            "contact: Kn = %g N/mm and d_ref = %g mm must be > 0, Ks = %g N/mm and damping = %g "
+            "N*s/mm >= 0",
+            c->Kn_N_per_mm, c->d_ref_mm, c->Ks_N_per_mm, c->damping_Ns_per_mm);
+    return SQ_ERR_INPUT;
+  }
+  if (!(c->band_mm >= c->d_ref_mm) || !isfinite(c->band_mm) ||
+      !positive_finite(c->penetration_limit_mm)) {
+    sq__err(err, err_sz,
+            "contact: band = %g mm must be >= d_ref and the penetration limit = %g mm > 0",
+            c->band_mm, c->penetration_limit_mm);
+    return SQ_ERR_INPUT;
+  }
+  for (int i = 0; i < SQ_MAT_COUNT; i++)
+    for (int j = 0; j < SQ_MAT_COUNT; j++)
+      if (!(isfinite(c->mu[i][j]) && c->mu[i][j] >= 0.0 && c->mu[i][j] <= 10.0)) {
+        sq__err(err, err_sz, "contact: friction coefficient mu[%d][%d] = %g: must be in [0, 10]",
+                i, j, c->mu[i][j]);
+        return SQ_ERR_INPUT;
+      }
+  return SQ_OK;
+}
+
 
 static sqStatus validate_body(const sqBodyDef *d, int b, char *err, size_t err_sz) {
   const char *nm = d->name ? d->name : "body";
@@ -92,8 +144,32 @@ static sqStatus validate_body(const sqBodyDef *d, int b, char *err, size_t err_s
     sq__err(err, err_sz, "body %d (%s): angles and path values must be finite", b, nm);
     return SQ_ERR_INPUT;
   }
-  if (d->path.kind != SQ_PATH_FIXED && d->path.kind != SQ_PATH_CONSTANT_VELOCITY) {
+  if (d->path.kind != SQ_PATH_FIXED && d->path.kind != SQ_PATH_CONSTANT_VELOCITY &&
+      d->path.kind != SQ_PATH_TABLE) {
     sq__err(err, err_sz, "body %d (%s): unknown path kind %d", b, nm, (int)d->path.kind);
+    return SQ_ERR_INPUT;
+  }
+  if (d->path.kind == SQ_PATH_TABLE) {
+    const sqPathTable *tb = &d->path.table;
+    if (tb->count < 2 || !tb->t_s || !tb->dx_mm || !tb->dy_mm) {
+      sq__err(err, err_sz, "body %d (%s): a path table needs at least 2 points", b, nm);
+      return SQ_ERR_INPUT;
+    }
+    for (int i = 0; i < tb->count; i++) {
+      if (!isfinite(tb->t_s[i]) || !isfinite(tb->dx_mm[i]) || !isfinite(tb->dy_mm[i])) {
+        sq__err(err, err_sz, "body %d (%s): path point %d is not finite", b, nm, i + 1);
+        return SQ_ERR_INPUT;
+      }
+      if (i > 0 && !(tb->t_s[i] > tb->t_s[i - 1])) {
+        sq__err(err, err_sz,
+                "body %d (%s): path times must increase strictly: point %d has t = %g s after %g s",
+                b, nm, i + 1, tb->t_s[i], tb->t_s[i - 1]);
+        return SQ_ERR_INPUT;
+      }
+    }
+  }
+  if ((int)d->material < 0 || d->material >= SQ_MAT_COUNT) {
+    sq__err(err, err_sz, "body %d (%s): unknown material %d", b, nm, (int)d->material);
     return SQ_ERR_INPUT;
   }
   return SQ_OK;
@@ -102,6 +178,9 @@ static sqStatus validate_body(const sqBodyDef *d, int b, char *err, size_t err_s
 static void free_body(sqBodyModel *bm) {
   free(bm->ds); /* one block holds all arrays */
   free(bm->props);
+  free(bm->tab_t); /* one block holds the path table */
+  if (bm->interp_x) gsl_interp_free(bm->interp_x);
+  if (bm->interp_y) gsl_interp_free(bm->interp_y);
 }
 
 void sq_model_free(sqModel *m) {
@@ -117,8 +196,6 @@ static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm) {
   bm->props = calloc((size_t)n, sizeof(sqSegmentProps));
   if (!blk || !bm->props) {
     free(blk);
-    free(bm->props);
-    bm->props = NULL;
     return SQ_ERR_NOMEM;
   }
   bm->ds = blk;
@@ -133,7 +210,27 @@ static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm) {
   bm->n = n;
   bm->kinematic = d->kinematic;
   bm->group = d->group;
+  bm->material = (int)d->material;
   bm->path = d->path;
+  if (d->path.kind == SQ_PATH_TABLE) {
+    int c = d->path.table.count;
+    bm->tab_t = malloc(sizeof(double) * 3 * (size_t)c);
+    const gsl_interp_type *T = c > 2 ? gsl_interp_steffen : gsl_interp_linear;
+    bm->interp_x = gsl_interp_alloc(T, (size_t)c);
+    bm->interp_y = gsl_interp_alloc(T, (size_t)c);
+    if (!bm->tab_t || !bm->interp_x || !bm->interp_y) return SQ_ERR_NOMEM;
+    bm->tab_x = bm->tab_t + c;
+    bm->tab_y = bm->tab_x + c;
+    memcpy(bm->tab_t, d->path.table.t_s, sizeof(double) * (size_t)c);
+    memcpy(bm->tab_x, d->path.table.dx_mm, sizeof(double) * (size_t)c);
+    memcpy(bm->tab_y, d->path.table.dy_mm, sizeof(double) * (size_t)c);
+    if (gsl_interp_init(bm->interp_x, bm->tab_t, bm->tab_x, (size_t)c) != GSL_SUCCESS ||
+        gsl_interp_init(bm->interp_y, bm->tab_t, bm->tab_y, (size_t)c) != GSL_SUCCESS)
+      return SQ_ERR_INPUT;
+    bm->path.table.t_s = bm->tab_t;
+    bm->path.table.dx_mm = bm->tab_x;
+    bm->path.table.dy_mm = bm->tab_y;
+  }
   bm->rest0 = d->rest_direction_deg * SQ_DEG;
   bm->init_dir = d->initial_direction_deg * SQ_DEG;
   double rho = d->density_kg_m3 * SQ_KGM3_TO_TMM3, E = d->youngs_modulus_MPa;
@@ -202,6 +299,10 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
     sqStatus st = validate_body(&def->bodies[b], b, err, err_sz);
     if (st != SQ_OK) return st;
   }
+  {
+    sqStatus st = validate_contact(&def->contact, err, err_sz);
+    if (st != SQ_OK) return st;
+  }
   for (int l = 0; l < def->load_count; l++) {
     const sqLoadDef *ld = &def->loads[l];
     if (ld->body < 0 || ld->body >= def->body_count || def->bodies[ld->body].kinematic) {
@@ -234,7 +335,7 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
   for (int b = 0; b < def->body_count; b++) {
     sqStatus st = build_body(&def->bodies[b], &m->bodies[b]);
     if (st != SQ_OK) {
-      m->body_count = b;
+      m->body_count = b + 1;
       sq_model_free(m);
       sq__err(err, err_sz, "out of memory building body %d", b);
       return st;
@@ -242,6 +343,8 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
     m->bodies[b].dof0 = dof;
     m->bodies[b].seg0 = m->total_segments;
     m->total_segments += m->bodies[b].n;
+    m->bodies[b].node0 = m->total_nodes;
+    m->total_nodes += m->bodies[b].n + 1;
     if (!m->bodies[b].kinematic) {
       dof += m->bodies[b].n;
       if (m->bodies[b].n > m->max_n) m->max_n = m->bodies[b].n;
@@ -251,6 +354,7 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
   m->load_count = def->load_count;
   memcpy(m->loads, def->loads, sizeof(sqLoadDef) * (size_t)def->load_count);
   m->gravity = def->gravity_mm_s2;
+  m->contact = def->contact;
   *out = m;
   return SQ_OK;
 }

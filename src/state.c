@@ -11,8 +11,13 @@ sqStatus sq_state_new(const sqModel *m, sqState **out) {
   if (!s) return SQ_ERR_NOMEM;
   s->dim = 2 * m->dof;
   s->y = calloc((size_t)(s->dim > 0 ? s->dim : 1), sizeof(double));
-  if (!s->y) {
-    free(s);
+  s->capcon = 16;
+  s->con = calloc((size_t)s->capcon, sizeof(sqContact));
+  s->con_next = calloc((size_t)s->capcon, sizeof(sqContact));
+  s->aabb = calloc((size_t)(4 * m->body_count), sizeof(double));
+  s->order = calloc((size_t)m->body_count, sizeof(int));
+  if (!s->y || !s->con || !s->con_next || !s->aabb || !s->order) {
+    sq_state_free(s);
     return SQ_ERR_NOMEM;
   }
   sq_state_reset(m, s);
@@ -23,6 +28,11 @@ sqStatus sq_state_new(const sqModel *m, sqState **out) {
 void sq_state_free(sqState *s) {
   if (!s) return;
   free(s->y);
+  free(s->con);
+  free(s->con_next);
+  free(s->aabb);
+  free(s->order);
+  free(s->pairs);
   free(s);
 }
 
@@ -35,6 +45,10 @@ void sq_state_reset(const sqModel *m, sqState *s) {
     for (int j = 0; j < bm->n; j++) s->y[bm->dof0 + j] = bm->init_dir;
   }
   memset(&s->stats, 0, sizeof s->stats);
+  s->ncon = 0;
+  s->contacts_dirty = 1;
+  s->max_overlap = 0.0;
+  for (int b = 0; b < m->body_count; b++) s->order[b] = b;
 }
 
 double sq_state_time_s(const sqState *s) { return s->t; }
@@ -47,6 +61,8 @@ sqStatus sq_state_set_angles(const sqModel *m, sqState *s, int body, const doubl
     if (!isfinite(a[j])) return SQ_ERR_INPUT;
     s->y[bm->dof0 + j] = a[j];
   }
+  s->ncon = 0; /* a new configuration: no contact history carries over */
+  s->contacts_dirty = 1;
   return SQ_OK;
 }
 
@@ -64,7 +80,8 @@ double sq_state_rate_rad_s(const sqModel *m, const sqState *s, int body, int seg
   return bm->kinematic ? 0.0 : s->y[m->dof + bm->dof0 + seg - 1];
 }
 
-void sq__path_eval(const sqPathDef *p, double t, double pos[2], double vel[2], double acc[2]) {
+void sq__path_eval(const sqBodyModel *bm, double t, double pos[2], double vel[2], double acc[2]) {
+  const sqPathDef *p = &bm->path;
   pos[0] = p->x0_mm;
   pos[1] = p->y0_mm;
   vel[0] = vel[1] = acc[0] = acc[1] = 0.0;
@@ -73,6 +90,26 @@ void sq__path_eval(const sqPathDef *p, double t, double pos[2], double vel[2], d
     pos[1] += p->vy_mm_s * t;
     vel[0] = p->vx_mm_s;
     vel[1] = p->vy_mm_s;
+  } else if (p->kind == SQ_PATH_TABLE) {
+    int n = p->table.count;
+    const double *tt = bm->tab_t;
+    if (t <= tt[0]) {
+      pos[0] += bm->tab_x[0];
+      pos[1] += bm->tab_y[0];
+    } else if (t >= tt[n - 1]) {
+      pos[0] += bm->tab_x[n - 1];
+      pos[1] += bm->tab_y[n - 1];
+    } else {
+      /* a NULL accelerator makes GSL bisect: no mutable cache in the model */
+      pos[0] += gsl_interp_eval(bm->interp_x, tt, bm->tab_x, t, NULL);
+      pos[1] += gsl_interp_eval(bm->interp_y, tt, bm->tab_y, t, NULL);
+      vel[0] = gsl_interp_eval_deriv(bm->interp_x, tt, bm->tab_x, t, NULL);
+      vel[1] = gsl_interp_eval_deriv(bm->interp_y, tt, bm->tab_y, t, NULL);
+      if (n > 2) {
+        acc[0] = gsl_interp_eval_deriv2(bm->interp_x, tt, bm->tab_x, t, NULL);
+        acc[1] = gsl_interp_eval_deriv2(bm->interp_y, tt, bm->tab_y, t, NULL);
+      }
+    }
   }
 }
 
@@ -80,7 +117,7 @@ void sq__node(const sqModel *m, const double *y, double t, int b, int node, doub
               double *yy) {
   const sqBodyModel *bm = &m->bodies[b];
   double p[2], v[2], a[2];
-  sq__path_eval(&bm->path, t, p, v, a);
+  sq__path_eval(bm, t, p, v, a);
   for (int j = 0; j < node && j < bm->n; j++) {
     double ang = sq__angle(m, y, b, j);
     p[0] += bm->ds[j] * cos(ang);
@@ -102,13 +139,14 @@ double sq__load_factor(const sqLoadDef *l, double t) {
 }
 
 sqEnergy sq_state_energy(const sqModel *m, const sqState *s) {
-  sqEnergy e = {0, 0, 0, 0};
+  sqEnergy e = {0, 0, 0, 0, 0};
+  e.contact_mJ = sq__contact_energy(m, s);
   const double *w = s->y + m->dof;
   for (int b = 0; b < m->body_count; b++) {
     const sqBodyModel *bm = &m->bodies[b];
     if (bm->kinematic) continue;
     double p[2], v[2], a[2];
-    sq__path_eval(&bm->path, s->t, p, v, a);
+    sq__path_eval(bm, s->t, p, v, a);
     double prev = bm->rest0;
     for (int j = 0; j < bm->n; j++) {
       double ang = s->y[bm->dof0 + j], om = w[bm->dof0 + j];
@@ -137,4 +175,35 @@ sqEnergy sq_state_energy(const sqModel *m, const sqState *s) {
     e.load_mJ -= sq__load_factor(ld, s->t) * (ld->fx_N * px + ld->fy_N * py);
   }
   return e;
+}
+
+int sq_state_contact_count(const sqState *s) { return s->ncon; }
+
+sqStatus sq_state_contact(const sqState *s, int i, sqContactInfo *o) {
+  if (i < 0 || i >= s->ncon) return SQ_ERR_INPUT;
+  const sqContact *c = &s->con[i];
+  o->node_body = c->a;
+  o->node = c->node;
+  o->seg_body = c->b;
+  o->segment = c->seg + 1;
+  o->active = c->active;
+  o->slipping = c->slipping;
+  o->s_mm = c->arc;
+  o->overlap_mm = c->overlap;
+  o->normal_N = c->fn;
+  o->tangential_N = c->ft;
+  o->fx_N = c->fx;
+  o->fy_N = c->fy;
+  o->x_mm = c->px;
+  o->y_mm = c->py;
+  return SQ_OK;
+}
+
+sqStatus sq_state_refresh_contacts(const sqModel *m, sqState *s) {
+  sqScratch w;
+  if (sq__scratch_init(&w, m) != SQ_OK) return SQ_ERR_NOMEM;
+  sqStatus st = sq__contact_update(m, s, &w);
+  sq__scratch_free(&w);
+  s->contacts_dirty = 0;
+  return st;
 }

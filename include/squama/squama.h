@@ -98,15 +98,38 @@ typedef enum {
 
 typedef enum {
   SQ_PATH_FIXED = 0,     /**< base stays at (x0, y0) */
-  SQ_PATH_CONSTANT_VELOCITY = 1 /**< base at (x0 + vx t, y0 + vy t) */
+  SQ_PATH_CONSTANT_VELOCITY = 1, /**< base at (x0 + vx t, y0 + vy t) */
+  SQ_PATH_TABLE = 2      /**< base at (x0 + dx(t), y0 + dy(t)) from a table */
 } sqPathKind;
+
+/**
+ * A tabulated displacement of the base: times strictly increasing (s),
+ * displacements (mm) relative to the path's (x0, y0).  Interpolated with
+ * GSL's Steffen spline (monotone, C1: continuous velocity, bounded
+ * acceleration) for 3 or more points, linearly for 2.  Before the first
+ * time and after the last the base holds still at the end values.
+ */
+typedef struct {
+  int count;
+  const double *t_s, *dx_mm, *dy_mm; /**< count values each; copied by sq_model_build */
+} sqPathTable;
 
 /** The prescribed motion of a body's base node. */
 typedef struct {
   sqPathKind kind;
   double x0_mm, y0_mm;      /**< base position at t = 0 (mm) */
   double vx_mm_s, vy_mm_s;  /**< velocity for CONSTANT_VELOCITY (mm/s), e.g. 26.2 */
+  sqPathTable table;        /**< for SQ_PATH_TABLE */
 } sqPathDef;
+
+/** Materials, for the friction coefficient of each pair. */
+typedef enum {
+  SQ_MAT_SCALE = 0,   /**< snake scale (keratin) */
+  SQ_MAT_PLASTIC = 1, /**< the pillars' transparency film */
+  SQ_MAT_GLASS = 2,   /**< the glass arm and the load-cell arm */
+  SQ_MAT_WOOD = 3,    /**< the block the pillars stand in (the floor) */
+  SQ_MAT_COUNT = 4
+} sqMaterial;
 
 /**
  * A chain body: node 0 at the base, node n at the tip; joint i (i = 1..n)
@@ -126,6 +149,7 @@ typedef struct {
   double initial_direction_deg;/**< initial direction of the (straight) chain (deg, CCW from +x) */
   int kinematic;               /**< 1: rigid, moved only by its path (a glass arm, the floor) */
   int group;                   /**< bodies of one group do not touch each other */
+  sqMaterial material;         /**< for friction; default SQ_MAT_PLASTIC */
   sqPathDef path;
 } sqBodyDef;
 
@@ -176,12 +200,34 @@ typedef struct {
   double ramp_s;         /**< 0: on at t = 0; else raised as smoothstep over ramp_s (s) */
 } sqLoadDef;
 
+/**
+ * Penalty contact between the nodes of one body and the segments of
+ * another (paper 3.2), with stick-slip friction.  docs/model.md#contact.
+ */
+typedef struct {
+  int enabled;                 /**< 0: bodies pass through each other (default 1) */
+  double Kn_N_per_mm;          /**< normal penalty stiffness, paper's "0.93 MPa" read as 930 N/mm */
+  double d_ref_mm;             /**< distance at which contact begins (mm), paper 0.009 */
+  double Ks_N_per_mm;          /**< tangential (stick) stiffness; not printed: default = Kn */
+  double damping_Ns_per_mm;    /**< optional normal dashpot (N*s/mm); default 0, as the paper */
+  double band_mm;              /**< nodes closer than this are tracked (side memory), default 10 d_ref */
+  double penetration_limit_mm; /**< overlap d_ref - d beyond which a run fails, default 3 d_ref */
+  int end_caps;                /**< 1 (default): a node past a body's end touches the end node
+                                    (a rounded end of radius d_ref); 0: the paper's literal rule */
+  double mu[SQ_MAT_COUNT][SQ_MAT_COUNT]; /**< friction coefficient of each material pair */
+} sqContactDef;
+
+/** Defaults: the paper's K_n, d_ref and mu (scale-plastic 0.13, scale-glass
+ * 0.29), glass-plastic 0.3 (not printed), scale-wood 0.13 (not printed). */
+sqContactDef sq_default_contact_def(void);
+
 typedef struct {
   int body_count;
   const sqBodyDef *bodies;     /**< body_count definitions; copied by sq_model_build */
   int load_count;
   sqLoadDef loads[SQ_MAX_LOADS];
   double gravity_mm_s2;        /**< acceleration of gravity in -y (mm/s^2); 0 = off (default) */
+  sqContactDef contact;
 } sqWorldDef;
 
 sqWorldDef sq_default_world_def(void);
@@ -245,7 +291,30 @@ typedef struct {
   double spring_mJ;    /**< torsional spring energy */
   double gravity_mJ;   /**< gravitational potential (0 at y = 0) */
   double load_mJ;      /**< potential of the dead loads, -F.x at full load */
+  double contact_mJ;   /**< penalty energy: 1/2 Kn overlap^2 + 1/2 Ks (stick stretch)^2 */
 } sqEnergy;
+
+/** One tracked node-segment contact, as of the last accepted step. */
+typedef struct {
+  int node_body, node;     /**< the node: body index and node index 0..n */
+  int seg_body, segment;   /**< the opposing body and its segment 1..n under the node */
+  int active;              /**< 1: in contact (d < d_ref) */
+  int slipping;            /**< 1: slipping at mu N; 0: sticking */
+  double s_mm;             /**< arc length along seg_body from its base to the contact point */
+  double overlap_mm;       /**< d_ref - d (> 0 when active) */
+  double normal_N;         /**< normal force magnitude */
+  double tangential_N;     /**< friction force along seg_body (+ toward its tip), on the node */
+  double fx_N, fy_N;       /**< total contact force on the node; the opposite acts on seg_body */
+  double x_mm, y_mm;       /**< contact point */
+} sqContactInfo;
+
+/** Number of tracked contacts (active or within the tracking band). */
+int sq_state_contact_count(const sqState *s);
+/** Contact i, 0 <= i < count, in a fixed order (node body, opposing body, node). */
+sqStatus sq_state_contact(const sqState *s, int i, sqContactInfo *out);
+/** Recompute the contact set from the state's configuration (call after
+ * sq_state_set_angles; sq_step does it itself when needed). */
+sqStatus sq_state_refresh_contacts(const sqModel *m, sqState *s);
 
 sqEnergy sq_state_energy(const sqModel *m, const sqState *s);
 
@@ -380,6 +449,147 @@ typedef struct {
 /** Run all four models of Fig. 3a for one load. */
 sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult *res,
                            char *err, size_t err_sz);
+
+/** @} */
+
+
+/** @defgroup run Runs: the paper's experiments from a run file @{ */
+
+typedef enum {
+  SQ_RUN_ENGAGEMENT = 0, /**< scale on a pillar from the first-frame start (Figs. 4, 5) */
+  SQ_RUN_GLASS_ARM = 1,  /**< a rigid glass arm pushing a pillar (Fig. 3b) */
+  SQ_RUN_LOAD_CELL = 2   /**< a passive scale on the load-cell arm (paper 3.8, Table 3) */
+} sqRunKind;
+
+typedef enum { SQ_RUNPATH_CONSTANT_VELOCITY = 0, SQ_RUNPATH_TABLE = 1 } sqRunPathKind;
+
+/**
+ * Everything a run needs, one field per run-file key (`section.key`);
+ * docs/run-files.md lists them with units, defaults and ranges.
+ */
+typedef struct {
+  sqRunKind kind;
+  /* [run] */
+  double t_end_s;             /**< simulated time limit (s) */
+  double output_interval_s;   /**< timeseries.csv row interval (s) */
+  double frame_interval_s;    /**< frames.csv interval (s) */
+  int stop_on_lost_contact;   /**< end when the engagement is over */
+  double lost_contact_hold_s; /**< contact must stay lost this long to end (s) */
+  double max_wall_s;          /**< wall-time budget (s); 0 = none */
+  double max_steps;           /**< step budget; 0 = none */
+  /* [integrator] */
+  int method;                 /**< sqIntegratorKind */
+  double dt_s, abs_tol, rel_tol;
+  /* [contact] */
+  double Kn_N_per_mm, d_ref_mm, Ks_N_per_mm, damping_Ns_per_mm, band_mm, penetration_limit_mm;
+  double mu_scale_plastic, mu_scale_glass, mu_glass_plastic, mu_scale_wood;
+  int floor;                  /**< the wooden block the pillars stand in, at y = 0 */
+  int end_caps;               /**< rounded body ends (see sqContactDef) */
+  /* [scale] */
+  int scale_segments;
+  double k_base_Nmm_per_rad;
+  double theta0_deg;          /**< initial base angle below the horizontal (engagement) */
+  double theta_free_deg;      /**< free opening angle of the base spring, from the belly line */
+  int theta_free_initial;     /**< 1: theta_free = the initial opening (a passive scale) */
+  double belly_angle_deg;     /**< theta_b: belly line, + when the head side is lower */
+  double scale_E_MPa, scale_density_kg_m3, scale_damping_ratio;
+  /* [pillar] */
+  int pillar_segments;
+  double pillar_E_MPa, pillar_density_kg_m3, pillar_damping_ratio;
+  /* [start] (engagement) */
+  double F0_N;                /**< first-frame contact force on the pillar (N) */
+  double overlap_mm;          /**< first-frame depth of the contact below the pillar top (mm) */
+  /* [path] (the driven base) */
+  int path_kind;              /**< sqRunPathKind */
+  double vx_mm_s, vy_mm_s;
+  char path_file[1024];       /**< relative to the run file's folder */
+  double path_time_unit_s;    /**< seconds per time unit of the file (1 or 1e-3) */
+  double path_length_unit_mm; /**< mm per length unit of the file */
+  /* [glass_arm] */
+  double arm_contact_height_mm, arm_speed_mm_s, arm_gap_mm, arm_length_mm;
+  /* [load_cell] */
+  double lc_k_Nmm_per_rad, lc_length_mm, lc_width_mm, lc_thickness_mm, lc_density_kg_m3;
+  double lc_scale_base_x_mm, lc_scale_base_y_mm; /**< scale base, from the arm's base (mm) */
+  /* where relative file names are resolved (set by the loader) */
+  char base_dir[1024];
+} sqRunDef;
+
+/** The defaults of a kind (the paper's values, docs/run-files.md). */
+sqRunDef sq_default_run_def(sqRunKind kind);
+
+/**
+ * Read a run file (INI, parsed with libinih).  Unknown, duplicate and
+ * missing keys, bad numbers and out-of-range values are errors: err gets
+ * "FILE:LINE: section.key: what is wrong and what is allowed".
+ */
+sqStatus sq_run_load(const char *path, sqRunDef *def, char *err, size_t err_sz);
+/** Set one key ("scale.k_base_Nmm_per_rad") from text, with validation. */
+sqStatus sq_run_set(sqRunDef *def, const char *key, const char *value, char *err, size_t err_sz);
+/** Read a key's value as a number (for sweeps and fits). */
+sqStatus sq_run_get(const sqRunDef *def, const char *key, double *value);
+/** Cross-key checks (after all keys are set). */
+sqStatus sq_run_validate(const sqRunDef *def, char *err, size_t err_sz);
+/** Write every key with its resolved value, as a run file. */
+void sq_run_write_ini(const sqRunDef *def, void *file /* FILE* */);
+/** Key i of the table ("section.key" into name), for help and docs;
+ * returns 0 past the last key. */
+int sq_run_key(int i, char *name, size_t name_sz, const char **unit, const char **doc);
+
+/** One timeseries row; NaN where a column does not apply. */
+typedef struct {
+  double t_s, base_x_mm, base_y_mm, base_disp_mm, base_angle_deg;
+  double scale_tip_x_mm, scale_tip_y_mm, pillar_tip_dx_mm, overlap_mm;
+  double F_N, W_N, contact_s_mm;
+  int n_contacts;
+  int state;                  /**< 0 none, 1 stick, 2 slip */
+} sqSample;
+
+const char *sq_contact_state_name(int state);
+
+typedef struct {
+  int engaged;
+  double first_contact_t_s, lost_contact_t_s, max_horizontal_disp_mm, peak_F_N, min_contact_s_mm;
+  char end_reason[64];        /**< t_end, lost_contact, or a status name */
+  sqStatus status;
+  uint64_t steps, rhs_evals;
+  double wall_s;
+  double dt_s;                /**< the step used (RK4) */
+  double final_opening_deg;   /**< theta_o = theta + theta_b at the end (scale runs) */
+  double final_F_N, final_contact_s_mm;
+  double fail_t_s;            /**< when a numerical failure happened */
+  char message[512];          /**< what happened and what to change, for failures */
+} sqRunSummary;
+
+typedef struct {
+  /** every output interval; return non-zero to stop the run */
+  int (*sample)(void *user, const sqSample *row);
+  /** every frame interval: all bodies' nodes */
+  int (*frame)(void *user, const sqModel *m, const sqState *s);
+  /** now and then: simulated time reached, and the end time */
+  void (*progress)(void *user, double t_s, double t_end_s);
+  void *user;
+  /** if non-NULL and set non-zero (e.g. by a signal handler), the run stops */
+  volatile int *interrupt;
+} sqRunCallbacks;
+
+/**
+ * Build the run's world and initial state, integrate, and report.  Input
+ * errors return SQ_ERR_INPUT before anything is simulated; a numerical
+ * failure ends the run with its status in the summary (the callbacks have
+ * seen every row up to it) and is returned.
+ */
+sqStatus sq_run_execute(const sqRunDef *def, const sqRunCallbacks *cb, sqRunSummary *sum,
+                        char *err, size_t err_sz);
+
+/**
+ * Read a base path: squama's own `t x y` table or a Tracker export
+ * (tab, comma or semicolon separated, optional track-name line, `t x y`
+ * header, comma decimals).  Times are scaled by time_unit_s and lengths by
+ * length_unit_mm; the table is made relative to its first point.  The
+ * arrays are malloc'd into *t, *x, *y (free them).  err: "FILE:LINE: ...".
+ */
+sqStatus sq_path_read(const char *path, double time_unit_s, double length_unit_mm, int *count,
+                      double **t_s, double **x_mm, double **y_mm, char *err, size_t err_sz);
 
 /** @} */
 
