@@ -19,6 +19,7 @@ static const char help[] =
     "\n"
     "  --set K=V   override a key, e.g. --set scale.k_base_Nmm_per_rad=5.12\n"
     "  --quiet     no progress display\n"
+    "  --keys      list every run-file key with its unit and meaning\n"
     "exit status: 0 done, 2 bad input (nothing written), 3 numerical failure\n"
     "(the files are still written, ending where the failure happened)\n";
 
@@ -103,7 +104,7 @@ int load_run_with_sets(const char *file, const char **sets, int nsets, sqRunDef 
   sqStatus st = sq_run_load(file, def, err, sizeof err);
   if (st != SQ_OK) {
     fprintf(stderr, "squama %s: %s\n", cmd, err);
-    return cli_exit_for(st);
+    return st == SQ_ERR_IO ? EXIT_INPUT : cli_exit_for(st); /* an unreadable input is bad input */
   }
   for (int i = 0; i < nsets; i++) {
     char key[256];
@@ -194,6 +195,13 @@ int cmd_run(int argc, char **argv) {
       if (!bad && nsets < 256) sets[nsets++] = v;
     } else if (arg_flag(&a, "--quiet")) {
       quiet = 1;
+    } else if (arg_flag(&a, "--keys")) {
+      char name[128];
+      const char *unit, *doc;
+      printf("%-34s %-10s %s\n", "key", "unit", "meaning");
+      for (int i = 0; sq_run_key(i, name, sizeof name, &unit, &doc); i++)
+        printf("%-34s %-10s %s\n", name, *unit ? unit : "-", doc);
+      return EXIT_OK;
     } else if (argv[a.i][0] != '-' && !file) {
       file = argv[a.i++];
     } else {

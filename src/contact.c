@@ -18,7 +18,10 @@
  *   segment continues without a jump.  On the convex side of a joint the
  *   node may lie beyond both segments' ends: it then touches the joint
  *   itself, with the normal along the line from the joint to the node.
- *   A foot beyond the body's free end means the node has slid off.
+ *   A foot beyond a body's end means the node has slid off; with end caps
+ *   (default) a contact already made carries on around the end node as a
+ *   rounded end of radius d_ref, so its force fades instead of vanishing in
+ *   one step, but no contact starts there.
  * - Friction.  The tangential spring T = -K_s (s - s0) acts along the
  *   opposing body, where s is the arc length along it from its base to the
  *   contact point (a material coordinate, continuous across segments) and
@@ -348,6 +351,10 @@ static sqStatus track_node(const sqModel *m, sqState *s, const sqScratch *w, int
   Feature f;
   int hint = old ? old->seg : nearest_segment(bb, w, px, py);
   if (!find_feature(bb, w, hint, px, py, cd->end_caps, &f)) return SQ_OK; /* slid off an end */
+  /* an end cap only carries a contact on past the end; a node arriving from
+   * beyond an end starts nothing there (it would double a contact that the
+   * end node itself already makes with this node's body) */
+  if (f.cap && !old) return SQ_OK;
   double dx = px - f.qx, dy = py - f.qy;
   if (dx * dx + dy * dy > cd->band_mm * cd->band_mm) return SQ_OK; /* left the band */
   if (*nnext >= s->capcon) {

@@ -62,6 +62,12 @@ static char col_kind(const char *name) {
   return 0;
 }
 
+static int is_blank(const char *s) {
+  for (; *s; s++)
+    if (!isspace((unsigned char)*s)) return 0;
+  return 1;
+}
+
 static int is_number_text(const char *s) {
   char *end;
   if (!*s) return 0;
@@ -115,8 +121,11 @@ sqStatus sq_path_read(const char *path, double tu, double lu, int *count, double
         goto done;
       }
     }
-    char *s = trim(line);
-    if (!*s || *s == '#') continue;
+    /* only the line end is stripped here: trailing tabs are empty cells */
+    while (len > 0 && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = '\0';
+    char *s = line;
+    while (*s == ' ') s++;
+    if (is_blank(s) || *s == '#') continue;
     if (!have_header) {
       delim = strchr(s, '\t') ? '\t' : strchr(s, ';') ? ';' : strchr(s, ',') ? ',' : 0;
       char buf[MAX_LINE];

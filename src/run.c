@@ -24,17 +24,18 @@
 #include <string.h>
 #include <time.h>
 
-enum { MAXB = 4 };
-
 typedef struct {
-  sqBodyDef bodies[MAXB];
+  sqBodyDef *bodies; /* nb used of a block sized for the run's bodies */
   int nb;
+  int *pillars, npillars; /* every pillar body (replicas share the first-frame shape) */
   int scale, pillar, floor, arm, driver, target, driver_node;
   double pillar_angles[SQ_MAX_SEGMENTS];
   int have_pillar_angles;
   double pillar_base_x;
   double *pt, *px, *py;
   int pn;
+  double t_stop; /* > 0: the run ends here (load cell: the base arrives) */
+  double lc_path[3][2];
 } Scene;
 
 const char *sq_contact_state_name(int st) {
@@ -197,6 +198,8 @@ static sqStatus first_frame(const sqRunDef *d, const sqBodyDef *pillar, Scene *s
 }
 
 static void scene_free(Scene *sc) {
+  free(sc->bodies);
+  free(sc->pillars);
   free(sc->pt);
   free(sc->px);
   free(sc->py);
@@ -205,6 +208,10 @@ static void scene_free(Scene *sc) {
 static sqStatus build_scene(const sqRunDef *d, Scene *sc, char *err, size_t err_sz) {
   memset(sc, 0, sizeof *sc);
   sc->scale = sc->pillar = sc->floor = sc->arm = -1;
+  int maxb = 3 + 2 * (d->replicas > 1 ? d->replicas - 1 : 0);
+  sc->bodies = calloc((size_t)maxb, sizeof(sqBodyDef));
+  sc->pillars = calloc((size_t)maxb, sizeof(int));
+  if (!sc->bodies || !sc->pillars) return SQ_ERR_NOMEM;
   sqStatus st;
   if (d->path_kind == SQ_RUNPATH_TABLE) {
     char path[2200];
@@ -222,7 +229,8 @@ static sqStatus build_scene(const sqRunDef *d, Scene *sc, char *err, size_t err_
       *f = sq_default_body_def();
       f->name = "floor";
       f->segment_count = 1;
-      f->segments[0] = (sqSegmentDef){200.0, 10.0, 30.0, 0.0, SQ_SECTION_RECT};
+      double span = 200.0 + (d->replicas - 1) * d->replica_spacing_mm;
+      f->segments[0] = (sqSegmentDef){span, 10.0, 30.0, 0.0, SQ_SECTION_RECT};
       f->youngs_modulus_MPa = 1e4;
       f->density_kg_m3 = 700;
       f->kinematic = 1;
@@ -245,6 +253,19 @@ static sqStatus build_scene(const sqRunDef *d, Scene *sc, char *err, size_t err_
     sc->target = sc->pillar;
     sc->driver_node = d->scale_segments;
     sc->pillar_base_x = 0.0;
+    sc->pillars[sc->npillars++] = sc->pillar;
+    /* identical scale-pillar pairs side by side (for scaling studies);
+     * observations are of the first pair */
+    for (int r = 1; r < d->replicas; r++) {
+      double off = r * d->replica_spacing_mm;
+      sqBodyDef *pr = &sc->bodies[sc->nb];
+      *pr = sc->bodies[sc->pillar];
+      pr->path.x0_mm += off;
+      sc->pillars[sc->npillars++] = sc->nb++;
+      sqBodyDef *srep = &sc->bodies[sc->nb++];
+      *srep = sc->bodies[sc->scale];
+      srep->path.x0_mm += off;
+    }
   } else if (d->kind == SQ_RUN_GLASS_ARM) {
     sqBodyDef *p = &sc->bodies[sc->pillar = sc->nb++];
     if ((st = pillar_of(d, p, err, err_sz)) != SQ_OK) return st;
@@ -280,25 +301,41 @@ static sqStatus build_scene(const sqRunDef *d, Scene *sc, char *err, size_t err_
     a->group = 3;
     a->material = SQ_MAT_GLASS;
     a->initial_direction_deg = a->rest_direction_deg = 90.0;
-    /* the scale tip starts on the arm's face (x = 0) at d = d_ref: no force yet */
-    double L = 9.4, cx = (-d->d_ref_mm - d->lc_scale_base_x_mm) / L;
-    if (cx <= 0.0 || cx > 1.0) {
+    /* The tip first touches the arm's face (x = 0, at d = d_ref) with the
+     * scale open by initial_opening; the base then approaches at constant
+     * speed and height, which opens the scale against its spring while the
+     * tip slides on the arm, and the run ends when the base arrives at the
+     * final position (the frame the load-cell measurement describes). */
+    double L = 9.4, th0 = d->lc_initial_opening_deg - d->belly_angle_deg;
+    double x0 = -d->d_ref_mm - L * cos(th0 * SQ_DEG), x1 = d->lc_scale_base_x_mm;
+    if (!(x1 > x0 + 1e-6)) {
       sq__err(err, err_sz,
-              "load_cell.scale_base_x_mm = %g mm: the scale (9.4 mm) cannot reach the arm's face; "
-              "allowed -9.4 to 0 mm",
-              d->lc_scale_base_x_mm);
+              "load_cell.scale_base_x_mm = %g mm is not past the start x0 = %g mm where the tip "
+              "first touches the arm at load_cell.initial_opening_deg = %g: raise it or lower "
+              "the initial opening",
+              x1, x0, d->lc_initial_opening_deg);
       return SQ_ERR_INPUT;
     }
-    double theta = acos(cx) / SQ_DEG;
-    if (d->lc_scale_base_y_mm - L * sin(theta * SQ_DEG) > d->lc_length_mm) {
+    double y = d->lc_scale_base_y_mm;
+    if (y - L * sin(th0 * SQ_DEG) > d->lc_length_mm || y - L > d->lc_length_mm) {
       sq__err(err, err_sz, "load_cell.scale_base_y_mm = %g mm puts the contact above the arm's top",
-              d->lc_scale_base_y_mm);
+              y);
       return SQ_ERR_INPUT;
     }
     sqBodyDef *s = &sc->bodies[sc->scale = sc->nb++];
-    st = scale_of(d, theta, d->lc_scale_base_x_mm, d->lc_scale_base_y_mm, s, err, err_sz);
+    st = scale_of(d, th0, x0, y, s, err, err_sz);
     if (st != SQ_OK) return st;
-    drive(d, sc, &s->path);
+    sc->t_stop = (x1 - x0) / d->lc_approach_speed_mm_s;
+    sc->lc_path[0][0] = 0.0;
+    sc->lc_path[0][1] = sc->t_stop;
+    sc->lc_path[1][0] = 0.0;
+    sc->lc_path[1][1] = x1 - x0;
+    sc->lc_path[2][0] = sc->lc_path[2][1] = 0.0;
+    s->path.kind = SQ_PATH_TABLE;
+    s->path.table.count = 2;
+    s->path.table.t_s = sc->lc_path[0];
+    s->path.table.dx_mm = sc->lc_path[1];
+    s->path.table.dy_mm = sc->lc_path[2];
     sc->driver = sc->scale;
     sc->target = sc->arm;
     sc->driver_node = d->scale_segments;
@@ -339,6 +376,18 @@ static void engagement(const sqModel *m, const sqState *s, const Scene *sc, Enga
     }
     e->any = 1;
   }
+}
+
+/* Engaged: in contact, and (with a pillar as target) the driver's tip not
+ * yet past the pillar's tip: once a scale has slid over the top, the
+ * released pillar brushing its underside is not an engagement. */
+static int engaged_now(const sqModel *m, const sqState *s, const Scene *sc, const Engagement *e) {
+  if (!e->any) return 0;
+  if (sc->pillar < 0 || sc->target != sc->pillar) return 1;
+  double dx, dy, px, py;
+  sq_state_node(m, s, sc->driver, sc->driver_node, &dx, &dy);
+  sq_state_node(m, s, sc->pillar, sq_model_segment_count(m, sc->pillar), &px, &py);
+  return dx < px;
 }
 
 static int active_count(const sqState *s) {
@@ -430,11 +479,20 @@ sqStatus sq_run_execute(const sqRunDef *d, const sqRunCallbacks *cb, sqRunSummar
   sqModel *m = NULL;
   sqState *s = NULL;
   sqIntegrator *in = NULL;
+  double t_end = d->t_end_s;
+  if (sc.t_stop > 0.0 && sc.t_stop < t_end) t_end = sc.t_stop;
   st = sq_model_build(&w, &m, err, err_sz);
-  scene_free(&sc); /* the model holds its own copy of the path */
-  if (st != SQ_OK) return st;
+  if (st != SQ_OK) {
+    scene_free(&sc);
+    return st;
+  }
   if ((st = sq_state_new(m, &s)) != SQ_OK) goto out;
-  if (sc.have_pillar_angles) sq_state_set_angles(m, s, sc.pillar, sc.pillar_angles);
+  if (sc.have_pillar_angles)
+    for (int i = 0; i < sc.npillars; i++) sq_state_set_angles(m, s, sc.pillars[i], sc.pillar_angles);
+  free(sc.pt); /* the model holds its own copy of the path */
+  free(sc.px);
+  free(sc.py);
+  sc.pt = sc.px = sc.py = NULL;
   if ((st = sq_state_refresh_contacts(m, s)) != SQ_OK) {
     sq__err(err, err_sz, "the initial configuration already penetrates past the contact limit");
     st = SQ_ERR_INPUT;
@@ -450,22 +508,23 @@ sqStatus sq_run_execute(const sqRunDef *d, const sqRunCallbacks *cb, sqRunSummar
 
   double wall0 = now_s(), disp0 = 0.0, last_contact = -1.0;
   double next_out = 0.0, next_frame = 0.0, next_prog = 0.0;
-  int engaged = 0, stop = 0;
+  int engaged = 0, disengaged = 0, stop = 0;
   long k_out = 0, k_frame = 0;
   sqStatus run_st = SQ_OK;
   snprintf(sum->end_reason, sizeof sum->end_reason, "t_end");
   for (;;) {
-    /* observe the accepted state */
+    /* observe the accepted state; a run measures one engagement */
     Engagement e;
     engagement(m, s, &sc, &e);
-    if (e.any) {
-      if (!engaged) {
-        engaged = 1;
-        sum->engaged = 1;
-        sum->first_contact_t_s = s->t;
-        double y0;
-        sq_state_node(m, s, sc.driver, 0, &disp0, &y0);
-      }
+    int on = engaged_now(m, s, &sc, &e);
+    if (on && !engaged && !disengaged) {
+      engaged = 1;
+      sum->engaged = 1;
+      sum->first_contact_t_s = s->t;
+      double y0;
+      sq_state_node(m, s, sc.driver, 0, &disp0, &y0);
+    }
+    if (on && engaged && !disengaged) {
       last_contact = s->t;
       double bx, by;
       sq_state_node(m, s, sc.driver, 0, &bx, &by);
@@ -474,13 +533,15 @@ sqStatus sq_run_execute(const sqRunDef *d, const sqRunCallbacks *cb, sqRunSummar
       if (!(e.F <= sum->peak_F_N)) sum->peak_F_N = e.F;
       if (!(e.s_target >= sum->min_contact_s_mm)) sum->min_contact_s_mm = e.s_target;
     }
-    int lost = engaged && !e.any && s->t - last_contact >= d->lost_contact_hold_s;
-    if (lost && d->stop_on_lost_contact) {
+    if (engaged && !disengaged && !on && s->t - last_contact >= d->lost_contact_hold_s) {
+      disengaged = 1;
       sum->lost_contact_t_s = last_contact;
-      snprintf(sum->end_reason, sizeof sum->end_reason, "lost_contact");
-      stop = 1;
+      if (d->stop_on_lost_contact) {
+        snprintf(sum->end_reason, sizeof sum->end_reason, "lost_contact");
+        stop = 1;
+      }
     }
-    int at_end = s->t >= d->t_end_s || run_st != SQ_OK || stop;
+    int at_end = s->t >= t_end || run_st != SQ_OK || stop;
     if (cb && cb->sample && (s->t >= next_out - 1e-9 * d->output_interval_s || at_end)) {
       sqSample row;
       sample(m, s, &sc, d, disp0, engaged, &row);
@@ -498,8 +559,8 @@ sqStatus sq_run_execute(const sqRunDef *d, const sqRunCallbacks *cb, sqRunSummar
       next_frame = (double)(++k_frame) * d->frame_interval_s;
     }
     if (cb && cb->progress && (s->t >= next_prog || at_end)) {
-      cb->progress(cb->user, s->t, d->t_end_s);
-      next_prog = s->t + d->t_end_s / 200.0;
+      cb->progress(cb->user, s->t, t_end);
+      next_prog = s->t + t_end / 200.0;
     }
     if (at_end) break;
     if (cb && cb->interrupt && *cb->interrupt) {
@@ -515,7 +576,7 @@ sqStatus sq_run_execute(const sqRunDef *d, const sqRunCallbacks *cb, sqRunSummar
       continue;
     }
     double tprev = s->t;
-    sqStatus sst = sq_step(m, s, in, d->t_end_s);
+    sqStatus sst = sq_step(m, s, in, t_end);
     if (sst != SQ_OK) {
       run_st = sst;
       sum->fail_t_s = sst == SQ_ERR_PENETRATION ? s->t : tprev;
@@ -534,7 +595,7 @@ sqStatus sq_run_execute(const sqRunDef *d, const sqRunCallbacks *cb, sqRunSummar
     sum->final_contact_s_mm = e.s_target;
     if (sc.scale >= 0)
       sum->final_opening_deg = -sq_state_angle_rad(m, s, sc.scale, 1) / SQ_DEG + d->belly_angle_deg;
-    if (engaged && !e.any && !isfinite(sum->lost_contact_t_s)) sum->lost_contact_t_s = last_contact;
+    if (engaged && !disengaged && !engaged_now(m, s, &sc, &e)) sum->lost_contact_t_s = last_contact;
   }
   if (!engaged) sum->peak_F_N = NAN;
   sum->steps = s->stats.steps;
@@ -542,6 +603,7 @@ sqStatus sq_run_execute(const sqRunDef *d, const sqRunCallbacks *cb, sqRunSummar
   sum->wall_s = now_s() - wall0;
   st = run_st;
 out:
+  scene_free(&sc);
   sq_integrator_free(in);
   sq_state_free(s);
   sq_model_free(m);

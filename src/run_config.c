@@ -42,6 +42,8 @@ static const Key keys[] = {
     {"run", "lost_contact_hold_s", K_DOUBLE, F(lost_contact_hold_s), 0, 10, "s", "contact must stay lost this long", NULL},
     {"run", "max_wall_s", K_DOUBLE, F(max_wall_s), 0, 1e7, "s", "wall-time budget, 0 = none", NULL},
     {"run", "max_steps", K_DOUBLE, F(max_steps), 0, 1e15, "", "step budget, 0 = none", NULL},
+    {"run", "replicas", K_INT, F(replicas), 1, 500, "", "engagement: identical scale-pillar pairs", NULL},
+    {"run", "replica_spacing_mm", K_DOUBLE, F(replica_spacing_mm), 15, 1e5, "mm", "spacing of the pairs", NULL},
     {"integrator", "method", K_ENUM, F(method), 0, 0, "", "rk4 (fixed step), rkf45 or rk8pd (adaptive)", methods},
     {"integrator", "dt_s", K_DOUBLE, F(dt_s), 1e-12, 1e-2, "s", "RK4 step, or first adaptive step", NULL},
     {"integrator", "abs_tol", K_DOUBLE, F(abs_tol), 1e-16, 1, "", "adaptive absolute tolerance (rad, rad/s)", NULL},
@@ -87,8 +89,10 @@ static const Key keys[] = {
     {"load_cell", "width_mm", K_DOUBLE, F(lc_width_mm), 0.01, 100, "mm", "arm width", NULL},
     {"load_cell", "thickness_mm", K_DOUBLE, F(lc_thickness_mm), 0.01, 100, "mm", "arm thickness", NULL},
     {"load_cell", "density_kg_m3", K_DOUBLE, F(lc_density_kg_m3), 1, 1e5, "kg/m^3", "arm density", NULL},
-    {"load_cell", "scale_base_x_mm", K_DOUBLE, F(lc_scale_base_x_mm), -100, -0.01, "mm", "scale base x from the arm's base", NULL},
+    {"load_cell", "scale_base_x_mm", K_DOUBLE, F(lc_scale_base_x_mm), -9.39, -0.01, "mm", "final scale base x from the arm's base", NULL},
     {"load_cell", "scale_base_y_mm", K_DOUBLE, F(lc_scale_base_y_mm), 0, 1000, "mm", "scale base y from the arm's base", NULL},
+    {"load_cell", "initial_opening_deg", K_DOUBLE, F(lc_initial_opening_deg), 0, 80, "deg", "opening when the tip first touches the arm", NULL},
+    {"load_cell", "approach_speed_mm_s", K_DOUBLE, F(lc_approach_speed_mm_s), 1e-3, 1e4, "mm/s", "base speed toward the arm", NULL},
 };
 #undef F
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
@@ -113,6 +117,8 @@ sqRunDef sq_default_run_def(sqRunKind kind) {
   d.frame_interval_s = 2e-3;
   d.stop_on_lost_contact = 1;
   d.lost_contact_hold_s = 2e-3;
+  d.replicas = 1;
+  d.replica_spacing_mm = 30.0;
   d.method = SQ_INTEGRATOR_RK4;
   d.dt_s = 5e-7;
   d.abs_tol = 1e-9;
@@ -160,12 +166,16 @@ sqRunDef sq_default_run_def(sqRunKind kind) {
   d.lc_density_kg_m3 = 2500.0;
   d.lc_scale_base_x_mm = -7.0;
   d.lc_scale_base_y_mm = 36.0;
+  d.lc_initial_opening_deg = 10.0;
+  d.lc_approach_speed_mm_s = 20.0;
   if (kind == SQ_RUN_GLASS_ARM) {
     d.t_end_s = 0.3;
     d.output_interval_s = 5e-4;
     d.frame_interval_s = 1e-2;
   } else if (kind == SQ_RUN_LOAD_CELL) {
-    d.t_end_s = 0.05;
+    d.t_end_s = 1.0; /* the run ends when the base arrives */
+    d.output_interval_s = 5e-4;
+    d.frame_interval_s = 1e-2;
     d.stop_on_lost_contact = 0;
     d.k_base_Nmm_per_rad = 8.0;
     d.theta_free_deg = 0.0; /* passive: rest flush with the belly */
@@ -200,14 +210,27 @@ static int edit_distance(const char *a, const char *b) {
   return row[lb];
 }
 
+/* lower case without underscores: "K_base" -> "kbase" */
+static void squash(const char *in, char *out, size_t n) {
+  size_t k = 0;
+  for (; *in && k + 1 < n; in++)
+    if (*in != '_') out[k++] = (char)tolower((unsigned char)*in);
+  out[k] = '\0';
+}
+
 static void suggest(const char *section, const char *name, char *out, size_t n) {
-  char full[160], best[160] = "";
+  char full[160], best[160] = "", sq[160];
   int bd = 99;
   snprintf(full, sizeof full, "%s.%s", section, name);
+  squash(name, sq, sizeof sq);
   for (int i = 0; i < NKEYS; i++) {
-    char k[160];
+    char k[160], ks[160];
     snprintf(k, sizeof k, "%s.%s", keys[i].section, keys[i].name);
-    int d = edit_distance(full, k);
+    squash(keys[i].name, ks, sizeof ks);
+    /* a name that starts a key of its section, units left out, counts as close */
+    int d = (strcmp(section, keys[i].section) == 0 && strlen(sq) >= 3 && strncmp(ks, sq, strlen(sq)) == 0)
+                ? 1
+                : edit_distance(full, k);
     if (d < bd) {
       bd = d;
       snprintf(best, sizeof best, "%s", k);
@@ -394,6 +417,8 @@ static char *reader(char *str, int num, void *stream) {
 static int handler(void *user, const char *section, const char *name, const char *value) {
   LoadCtx *c = user;
   if (c->failed) return 0;
+  /* the provenance block of a written run.ini is a record, not input */
+  if (strcmp(section, "provenance") == 0) return 1;
   const Key *k = find_key(section, name);
   if (!k) {
     char hint[200];

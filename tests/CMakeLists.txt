@@ -1,9 +1,10 @@
 # One test executable per concern; all register with ctest.
-set(SQ_TESTS test_beam test_dynamics test_cantilever test_status)
+set(SQ_TESTS test_beam test_dynamics test_cantilever test_status test_contact test_engagement test_run_config)
 foreach(t ${SQ_TESTS})
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE squama)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  target_compile_definitions(${t} PRIVATE SQUAMA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" _POSIX_C_SOURCE=200809L)
   add_test(NAME ${t} COMMAND ${t})
 endforeach()
 add_test(NAME cli COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_cli.sh $<TARGET_FILE:squama_cli>)

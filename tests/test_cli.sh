@@ -50,5 +50,38 @@ expect 2 "$SQ" cantilever --load-N 0.1 --segments 1 --out "$T/e"
 expect 2 "$SQ" cantilever --load-N 0.1
 expect 2 "$SQ" cantilever --load-N 0.1 --out "$T/f" --integrator euler
 
+# squama run: the files and columns of the contract
+EX="$(dirname "$0")/../examples"
+expect 0 "$SQ" run --help
+expect 0 "$SQ" run --keys
+grep -q '^scale.k_base_Nmm_per_rad' "$T/out" && ok || bad "run --keys lists the keys"
+expect 0 "$SQ" run "$EX/engagement_passive.ini" --out "$T/r" --quiet
+head -1 "$T/r/timeseries.csv" | grep -qx 't_s,base_x_mm,base_y_mm,base_disp_mm,base_angle_deg,scale_tip_x_mm,scale_tip_y_mm,pillar_tip_dx_mm,overlap_mm,F_N,W_N,contact_s_mm,n_contacts,state' && ok || bad "timeseries header"
+head -1 "$T/r/summary.csv" | grep -qx 'engaged,first_contact_t_s,lost_contact_t_s,max_horizontal_disp_mm,peak_F_N,min_contact_s_mm,end_reason,steps,rhs_evals,wall_s' && ok || bad "summary header"
+head -1 "$T/r/frames.csv" | grep -qx 't_s,body,node,x_mm,y_mm' && ok || bad "frames header"
+grep -q '^true,0,.*,lost_contact,' "$T/r/summary.csv" && ok || bad "passive engagement ends by losing contact"
+grep -q '^git_revision = ' "$T/r/run.ini" && grep -q '^k_base_Nmm_per_rad = 5.12' "$T/r/run.ini" && ok || bad "run.ini resolved"
+tail -1 "$T/r/timeseries.csv" | grep -q ',none$' && ok || bad "the last row has no contact"
+awk -F, 'NR>1 && $14=="none" && $12!="" {bad=1} END {exit bad}' "$T/r/timeseries.csv" && ok || bad "contact_s empty without contact"
+grep -q ',pillar,8,' "$T/r/frames.csv" && grep -q ',scale,8,' "$T/r/frames.csv" && ok || bad "frames hold the bodies"
+# the resolved run.ini runs again to the same rows
+expect 0 "$SQ" run "$T/r/run.ini" --out "$T/r2" --quiet
+cmp -s "$T/r/timeseries.csv" "$T/r2/timeseries.csv" && ok || bad "run.ini reproduces the run"
+expect 0 "$SQ" run "$EX/glass_arm_a3.ini" --out "$T/g" --quiet --set run.t_end_s=0.01
+awk -F, 'NR==2 {exit ($5=="" && $6=="" && $9=="" ? 0 : 1)}' "$T/g/timeseries.csv" && ok || bad "glass arm: scale columns empty"
+# bad input: exit 2, nothing written
+expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b1" --set scale.kbase=3
+grep -q "did you mean scale.k_base_Nmm_per_rad" "$T/err" && ok || bad "--set suggests the key"
+[ -e "$T/b1" ] && bad "nothing written for bad input" || ok
+printf '[run]\nkind = engagement\nt_end_s = 0.1\n[integrator]\ndt_s = 5e-7\n[scale]\nk_base_Nmm_per_rad = 4\ntheta0_deg = 5\ntheta_free_deg = 14\n[pillar]\nsegmnts = 8\n' > "$T/bad.ini"
+expect 2 "$SQ" run "$T/bad.ini" --out "$T/b2"
+grep -q "bad.ini:11: pillar.segmnts: unknown key; did you mean pillar.segments" "$T/err" && ok || bad "file:line: key in the message: $(cat "$T/err")"
+expect 2 "$SQ" run "$T/missing.ini" --out "$T/b3"
+expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b4" --set integrator.dt_s=abc
+# numerical failure: exit 3 with the time and what to change
+expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/nf" --quiet --set integrator.dt_s=2e-5 --set run.output_interval_s=1e-4
+grep -q "at t = " "$T/err" && grep -q "integrator.dt_s" "$T/err" && ok || bad "failure names the time and the fix: $(cat "$T/err")"
+grep -q ',SQ_ERR_' "$T/nf/summary.csv" && ok || bad "summary records the failure"
+
 echo "cli: $((n-fail)) passed, $fail failed"
 [ "$fail" = 0 ]

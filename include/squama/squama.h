@@ -477,6 +477,8 @@ typedef struct {
   double lost_contact_hold_s; /**< contact must stay lost this long to end (s) */
   double max_wall_s;          /**< wall-time budget (s); 0 = none */
   double max_steps;           /**< step budget; 0 = none */
+  int replicas;               /**< engagement: identical scale-pillar pairs side by side (1) */
+  double replica_spacing_mm;  /**< their spacing along x (mm) */
   /* [integrator] */
   int method;                 /**< sqIntegratorKind */
   double dt_s, abs_tol, rel_tol;
@@ -509,7 +511,9 @@ typedef struct {
   double arm_contact_height_mm, arm_speed_mm_s, arm_gap_mm, arm_length_mm;
   /* [load_cell] */
   double lc_k_Nmm_per_rad, lc_length_mm, lc_width_mm, lc_thickness_mm, lc_density_kg_m3;
-  double lc_scale_base_x_mm, lc_scale_base_y_mm; /**< scale base, from the arm's base (mm) */
+  double lc_scale_base_x_mm, lc_scale_base_y_mm; /**< final scale base, from the arm's base (mm) */
+  double lc_initial_opening_deg; /**< opening theta_o at which the tip first touches the arm */
+  double lc_approach_speed_mm_s; /**< base speed toward the arm (+x) until the final x */
   /* where relative file names are resolved (set by the loader) */
   char base_dir[1024];
 } sqRunDef;

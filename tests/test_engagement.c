@@ -1,0 +1,153 @@
+/* test_engagement.c: the paper's engagement experiments, from the shipped
+ * example files (Figs. 3b, 4, 5).
+ * - the glass arm's initial slope equals 3EI/a^3 and falls as a rises;
+ * - the active scale first slides down the pillar, then up, engaged over
+ *   more than 1 mm of base displacement;
+ * - the passive scale only slides up and loses contact far sooner, for
+ *   k_base from 2 to 12 N*mm/rad;
+ * - results converge as the time step halves. */
+#include "check.h"
+
+#include <squama/squama.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAXS 4000
+
+typedef struct {
+  int n;
+  double disp[MAXS], F[MAXS], s[MAXS];
+} Rows;
+
+static int keep(void *user, const sqSample *r) {
+  Rows *rw = user;
+  if (rw->n < MAXS && isfinite(r->base_disp_mm)) {
+    rw->disp[rw->n] = r->base_disp_mm;
+    rw->F[rw->n] = r->F_N;
+    rw->s[rw->n] = r->contact_s_mm;
+    rw->n++;
+  }
+  return 0;
+}
+
+static sqRunSummary run(const char *example, const char *k1, const char *v1, const char *k2,
+                        const char *v2, Rows *rows) {
+  char path[1024], err[1024] = "";
+  snprintf(path, sizeof path, "%s/examples/%s", SQUAMA_SOURCE_DIR, example);
+  sqRunDef d;
+  CHECK(sq_run_load(path, &d, err, sizeof err) == SQ_OK, "load %s: %s", example, err);
+  if (k1) CHECK(sq_run_set(&d, k1, v1, err, sizeof err) == SQ_OK, "set: %s", err);
+  if (k2) CHECK(sq_run_set(&d, k2, v2, err, sizeof err) == SQ_OK, "set: %s", err);
+  sqRunCallbacks cb;
+  memset(&cb, 0, sizeof cb);
+  cb.sample = keep;
+  cb.user = rows;
+  if (rows) rows->n = 0;
+  sqRunSummary sum;
+  sqStatus st = sq_run_execute(&d, rows ? &cb : NULL, &sum, err, sizeof err);
+  CHECK(st == SQ_OK, "%s: %s %s %s", example, sq_status_name(st), err, sum.message);
+  return sum;
+}
+
+/* least-squares slope of F against displacement near zero: over
+ * 0.002 < disp < 0.03 mm the face tilts by < 1 deg, so friction (which adds
+ * about mu * tilt to F) stays below 0.5 % */
+static double initial_slope(const Rows *r) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (int i = 0; i < r->n; i++) {
+    if (r->disp[i] <= 0.002 || r->disp[i] > 0.03) continue;
+    sx += r->disp[i];
+    sy += r->F[i];
+    sxx += r->disp[i] * r->disp[i];
+    sxy += r->disp[i] * r->F[i];
+    n++;
+  }
+  CHECK(n >= 5, "%d points for the slope", n);
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+/* the glass arm at 2 mm/s (quasi-static: the pillar's first period is
+ * 0.65 ms) over its first 0.04 mm, finely sampled */
+static double slow_slope(const char *example, const char *segments, const char *dt, Rows *rows) {
+  char path[1024], err[512];
+  snprintf(path, sizeof path, "%s/examples/%s", SQUAMA_SOURCE_DIR, example);
+  sqRunDef d;
+  CHECK(sq_run_load(path, &d, err, sizeof err) == SQ_OK, "%s", err);
+  sq_run_set(&d, "pillar.segments", segments, err, sizeof err);
+  sq_run_set(&d, "integrator.dt_s", dt, err, sizeof err);
+  sq_run_set(&d, "glass_arm.speed_mm_s", "2", err, sizeof err);
+  sq_run_set(&d, "run.output_interval_s", "2e-4", err, sizeof err);
+  sq_run_set(&d, "run.t_end_s", "0.03", err, sizeof err);
+  sqRunCallbacks cb;
+  memset(&cb, 0, sizeof cb);
+  cb.sample = keep;
+  cb.user = rows;
+  rows->n = 0;
+  sqRunSummary sum;
+  CHECK(sq_run_execute(&d, &cb, &sum, err, sizeof err) == SQ_OK, "%s: %s", example, err);
+  return initial_slope(rows);
+}
+
+int main(void) {
+  static Rows rows;
+  double EI = 2280.0 * 24.2 * 0.12 * 0.12 * 0.12 / 12.0;
+
+  /* Fig. 3b: the initial slope, then the whole push at the example's speed */
+  double k3 = slow_slope("glass_arm_a3.ini", "8", "5e-7", &rows);
+  double k35 = slow_slope("glass_arm_a3.5.ini", "8", "5e-7", &rows);
+  double k3_16 = slow_slope("glass_arm_a3.ini", "16", "1.25e-7", &rows);
+  printf("glass arm slopes: a=3: %.4f N/mm (3EI/a^3 %.4f), a=3.5: %.4f (%.4f); a=3, 16 segments: "
+         "%.4f\n",
+         k3, 3 * EI / 27.0, k35, 3 * EI / 42.875, k3_16);
+  CHECK_CLOSE(k3, 3 * EI / 27.0, 0.03, "a = 3 mm initial slope vs 3EI/a^3");
+  CHECK_CLOSE(k35, 3 * EI / 42.875, 0.03, "a = 3.5 mm initial slope vs 3EI/a^3");
+  CHECK(k35 < k3, "the slope falls as a rises");
+  /* the 8-segment chain is a little stiff (linear error ~1/n^2): with 16
+   * segments the slope closes on beam theory */
+  CHECK(fabs(k3_16 - 3 * EI / 27.0) < 0.5 * fabs(k3 - 3 * EI / 27.0),
+        "16 segments halve the error at least: %.4f vs %.4f", k3_16, k3);
+  CHECK_CLOSE(k3_16, 3 * EI / 27.0, 0.01, "a = 3 mm, 16 segments, vs 3EI/a^3");
+  sqRunSummary g35 = run("glass_arm_a3.5.ini", NULL, NULL, NULL, NULL, &rows);
+  CHECK(strcmp(g35.end_reason, "lost_contact") == 0, "the arm slides past the tip: %s", g35.end_reason);
+
+  /* Figs. 4b, 5b: active */
+  sqRunSummary act = run("engagement_active.ini", NULL, NULL, NULL, NULL, &rows);
+  double s0 = rows.s[0], smin = s0, s_after = -1;
+  int imin = 0;
+  for (int i = 0; i < rows.n; i++)
+    if (isfinite(rows.s[i]) && rows.s[i] < smin) smin = rows.s[i], imin = i;
+  for (int i = imin; i < rows.n; i++)
+    if (isfinite(rows.s[i]) && rows.s[i] > s_after) s_after = rows.s[i];
+  printf("active: contact from %.3f mm down to %.3f, back up to %.3f; engaged over %.3f mm\n", s0,
+         smin, s_after, act.max_horizontal_disp_mm);
+  CHECK(smin < s0 - 0.5, "the active scale slides down the pillar: %.3f -> %.3f mm", s0, smin);
+  CHECK(s_after > smin + 0.5, "then up: %.3f -> %.3f mm", smin, s_after);
+  CHECK(act.max_horizontal_disp_mm > 1.0, "engaged over %.3f mm > 1 mm", act.max_horizontal_disp_mm);
+  CHECK(strcmp(act.end_reason, "lost_contact") == 0, "active ends by losing contact: %s", act.end_reason);
+
+  /* Figs. 4c, 5c: passive, whatever its stiffness */
+  const char *ks[] = {"2", "4", "5.12", "8", "10", "12"};
+  for (int i = 0; i < 6; i++) {
+    sqRunSummary p = run("engagement_passive.ini", "scale.k_base_Nmm_per_rad", ks[i], NULL, NULL, &rows);
+    double lo = rows.s[0];
+    for (int j = 0; j < rows.n; j++)
+      if (isfinite(rows.s[j]) && rows.s[j] < lo) lo = rows.s[j];
+    printf("passive k = %s: engaged over %.4f mm, lowest contact %.5f (start %.5f)\n", ks[i],
+           p.max_horizontal_disp_mm, lo, rows.s[0]);
+    CHECK(lo > rows.s[0] - 1e-4, "k = %s: the passive scale never slides down (%.5f < %.5f)", ks[i],
+          lo, rows.s[0]);
+    CHECK(p.max_horizontal_disp_mm < act.max_horizontal_disp_mm / 3, "k = %s: loses contact far sooner",
+          ks[i]);
+    CHECK(strcmp(p.end_reason, "lost_contact") == 0, "k = %s: %s", ks[i], p.end_reason);
+  }
+
+  /* time-step convergence of the active engagement */
+  sqRunSummary half = run("engagement_active.ini", "integrator.dt_s", "2.5e-7", NULL, NULL, NULL);
+  printf("dt 5e-7: %.5f mm, dt 2.5e-7: %.5f mm\n", act.max_horizontal_disp_mm,
+         half.max_horizontal_disp_mm);
+  CHECK_CLOSE(half.max_horizontal_disp_mm, act.max_horizontal_disp_mm, 0.01,
+              "engaged distance converges as dt halves");
+  CHECK_CLOSE(half.peak_F_N, act.peak_F_N, 0.02, "peak force converges as dt halves");
+  return check_done("test_engagement");
+}
