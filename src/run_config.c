@@ -584,6 +584,16 @@ sqStatus sq_run_validate(const sqRunDef *d, char *err, size_t err_sz) {
   return SQ_OK;
 }
 
+/* The shortest decimal that reads back to exactly v. */
+static void print_exact(FILE *f, double v) {
+  char buf[40];
+  for (int prec = 6; prec <= 17; prec++) {
+    snprintf(buf, sizeof buf, "%.*g", prec, v);
+    if (strtod(buf, NULL) == v) break;
+  }
+  fputs(buf, f);
+}
+
 void sq_run_write_ini(const sqRunDef *d, void *file) {
   FILE *f = file;
   const char *sec = "";
@@ -596,7 +606,7 @@ void sq_run_write_ini(const sqRunDef *d, void *file) {
     const char *base = (const char *)d + k->off;
     fprintf(f, "%s = ", k->name);
     switch (k->type) {
-    case K_DOUBLE: fprintf(f, "%.17g", *(const double *)base); break;
+    case K_DOUBLE: print_exact(f, *(const double *)base); break;
     case K_INT: fprintf(f, "%d", *(const int *)base); break;
     case K_BOOL: fprintf(f, "%s", *(const int *)base ? "true" : "false"); break;
     case K_ENUM: fprintf(f, "%s", k->choices[*(const int *)base]); break;
@@ -605,7 +615,7 @@ void sq_run_write_ini(const sqRunDef *d, void *file) {
       if (d->theta_free_initial)
         fprintf(f, "initial");
       else
-        fprintf(f, "%.17g", *(const double *)base);
+        print_exact(f, *(const double *)base);
       break;
     }
     if (*k->unit) fprintf(f, "    ; %s", k->unit);
