@@ -81,7 +81,8 @@ add_executable(squama_cli
   cli/cmd_run.c
 )
 set_target_properties(squama_cli PROPERTIES OUTPUT_NAME squama)
-target_compile_definitions(squama_cli PRIVATE _POSIX_C_SOURCE=200809L)
+target_compile_definitions(squama_cli PRIVATE _POSIX_C_SOURCE=200809L
+  SQUAMA_EXAMPLES_DIR="${CMAKE_SOURCE_DIR}/examples")
 target_include_directories(squama_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(squama_cli PRIVATE squama)
 

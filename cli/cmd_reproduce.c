@@ -9,6 +9,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stdio.h>
 
 static const char help[] =
     "usage: squama reproduce --out DIR [--quick]\n"
@@ -20,7 +21,10 @@ static const char help[] =
     "  --out DIR   report folder (created)\n"
     "  --quick     coarser settings, for smoke tests\n"
     "\n"
-    "studies: cantilever (paper 3.6, Fig. 3a)\n";
+    "studies: cantilever (Fig. 3a), glass_arm (Fig. 3b), engagement (Figs. 4, 5),\n"
+    "load_cell (Table 3)\n"
+    "SQUAMA_EXAMPLES names the folder of the example run files (default: the\n"
+    "source tree's examples/)\n";
 
 typedef struct {
   const char *name;
@@ -69,8 +73,139 @@ static int study_cantilever(const char *dir, int quick, FILE *md, int argc, char
   return EXIT_OK;
 }
 
+/* Run examples/NAME.ini (found next to the binary's source tree or in
+ * SQUAMA_EXAMPLES) into dir/sub. */
+static int run_example(const char *name, const char *dir, const char *sub, int argc, char **argv,
+                       sqRunSummary *sum) {
+  char file[4096], out[4096];
+  const char *ex = getenv("SQUAMA_EXAMPLES");
+  snprintf(file, sizeof file, "%s/%s.ini", ex && *ex ? ex : SQUAMA_EXAMPLES_DIR, name);
+  snprintf(out, sizeof out, "%s/%s", dir, sub);
+  sqRunDef def;
+  int rc = load_run_with_sets(file, NULL, 0, &def, "reproduce");
+  if (rc != EXIT_OK) return rc;
+  return run_to_dir(&def, out, 1, argc, argv, sum);
+}
+
+/* Least-squares slope of F_N over base_disp_mm in (lo, hi] from a timeseries. */
+static double slope_from(const char *dir, const char *sub, double lo, double hi) {
+  char path[4096], line[4096];
+  snprintf(path, sizeof path, "%s/%s/timeseries.csv", dir, sub);
+  FILE *f = fopen(path, "r");
+  if (!f) return NAN;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  if (!fgets(line, sizeof line, f)) {
+    fclose(f);
+    return NAN;
+  }
+  while (fgets(line, sizeof line, f)) {
+    double v[12];
+    char *p = line;
+    int k = 0;
+    for (; k < 12; k++) {
+      char *e;
+      v[k] = strtod(p, &e);
+      if (e == p) v[k] = NAN;
+      p = strchr(p, ',');
+      if (!p) break;
+      p++;
+    }
+    if (k < 11 || !isfinite(v[3]) || v[3] <= lo || v[3] > hi) continue;
+    sx += v[3];
+    sy += v[9];
+    sxx += v[3] * v[3];
+    sxy += v[3] * v[9];
+    n++;
+  }
+  fclose(f);
+  return n >= 3 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : NAN;
+}
+
+static int study_glass_arm(const char *dir, int quick, FILE *md, int argc, char **argv) {
+  (void)quick;
+  const char *names[2] = {"glass_arm_a3", "glass_arm_a3.5"};
+  double a[2] = {3.0, 3.5}, EI = 2280.0 * 24.2 * 0.12 * 0.12 * 0.12 / 12.0;
+  fprintf(md, "Paper: the force-displacement slope falls as the contact height a rises; the force "
+              "grows with a decreasing rate as the contact slides toward the pillar tip, and contact "
+              "is lost when the arm slides past the tip. (The paper's curves are not tabulated.)\n\n");
+  fprintf(md, "| a (mm) | initial slope (N/mm) | 3EI/a^3 (N/mm) | difference | peak F (N) | arm travel "
+              "at slide-off (mm) | end |\n|---:|---:|---:|---:|---:|---:|---|\n");
+  for (int i = 0; i < 2; i++) {
+    sqRunSummary sum;
+    char sub[64];
+    snprintf(sub, sizeof sub, "glass_arm/a%g", a[i]);
+    int rc = run_example(names[i], dir, sub, argc, argv, &sum);
+    if (rc != EXIT_OK) return rc;
+    double k = slope_from(dir, sub, 0.01, 0.1), kt = 3 * EI / (a[i] * a[i] * a[i]);
+    fprintf(md, "| %g | %.4f | %.4f | %+.1f %% | %.3f | %.3f | %s |\n", a[i], k, kt,
+            100 * (k - kt) / kt, sum.peak_F_N, sum.max_horizontal_disp_mm, sum.end_reason);
+  }
+  fprintf(md, "\nThe slope is fitted over the first 0.1 mm of the 20 mm/s push; the quasi-static "
+              "test (test_engagement) gives +1.9 %% at 8 segments and +0.6 %% at 16. Files: "
+              "`glass_arm/a3/`, `glass_arm/a3.5/`.\n");
+  return EXIT_OK;
+}
+
+static int study_engagement(const char *dir, int quick, FILE *md, int argc, char **argv) {
+  (void)quick;
+  sqRunSummary act, pas;
+  int rc = run_example("engagement_active", dir, "engagement/active", argc, argv, &act);
+  if (rc == EXIT_OK) rc = run_example("engagement_passive", dir, "engagement/passive", argc, argv, &pas);
+  if (rc != EXIT_OK) return rc;
+  fprintf(md, "| | paper | squama |\n|---|---|---|\n");
+  fprintf(md, "| active (k = 4 N mm/rad, free angle 14 deg): slides down, then up | yes | %s (contact "
+              "down to %.2f mm of pillar arc) |\n",
+              act.min_contact_s_mm < 3.5 ? "yes" : "no", act.min_contact_s_mm);
+  fprintf(md, "| active: base travel while engaged | 3.4 mm (0.13 s) | %.2f mm (%.3f s) |\n",
+          act.max_horizontal_disp_mm, act.lost_contact_t_s);
+  fprintf(md, "| active: horizontal force | 0.16, 0.35, 0.5 N (first, middle, last frame) | 0.16 N "
+              "at the start, peak %.2f N |\n",
+          act.peak_F_N);
+  fprintf(md, "| passive (k = 5.12): slides up only | yes | %s |\n",
+          pas.min_contact_s_mm >= 3.79 ? "yes" : "no");
+  fprintf(md, "| passive: base travel before losing contact | < 0.1 mm | %.3f mm |\n\n",
+          pas.max_horizontal_disp_mm);
+  fprintf(md, "Difference: both contrasts hold; the distances differ and depend on the first-frame "
+              "parameters the paper does not print (F0, initial angle, overlap, damping, speed): see "
+              "docs/model.md, *Results against the paper*. Files: `engagement/active/`, "
+              "`engagement/passive/` (timeseries.csv, frames.csv, summary.csv, run.ini).\n");
+  return EXIT_OK;
+}
+
+static int study_load_cell(const char *dir, int quick, FILE *md, int argc, char **argv) {
+  (void)quick;
+  static const double exp_open[4] = {45.5, 62.8, 63.3, 53.9}, exp_F[4] = {1.13, 1.02, 1.34, 1.19};
+  static const double sim_open[4] = {45.2, 63.5, 63.8, 53.4}, sim_F[4] = {1.14, 1.04, 1.35, 1.15};
+  static const double ks[4] = {9.5, 7, 8, 9};
+  fprintf(md, "Paper (Table 3): with k = 9.5, 7, 8, 9 N mm/rad the simulation matches the measured "
+              "opening angle and force.\n\n| scale | k (N mm/rad) | theta_o exp. / paper sim. (deg) | "
+              "theta_o squama (deg) | F exp. / paper sim. (N) | F squama (N) | contact height "
+              "squama (mm) |\n|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (int i = 0; i < 4; i++) {
+    char name[64], sub[64];
+    snprintf(name, sizeof name, "load_cell_scale%d", i + 1);
+    snprintf(sub, sizeof sub, "load_cell/scale%d", i + 1);
+    sqRunSummary sum;
+    int rc = run_example(name, dir, sub, argc, argv, &sum);
+    if (rc != EXIT_OK) return rc;
+    fprintf(md, "| %d | %g | %.1f / %.1f | %.1f | %.2f / %.2f | %.2f | %.1f |\n", i + 1, ks[i],
+            exp_open[i], sim_open[i], sum.final_opening_deg, exp_F[i], sim_F[i], sum.final_F_N,
+            sum.final_contact_s_mm);
+  }
+  fprintf(md, "\nDifference: in squama's faithful build the passive scale closes and its compliant "
+              "tip folds along the arm instead of holding the measured opening, at the base "
+              "positions where a straight scale at that opening would touch the arm 30 mm up "
+              "(docs/model.md, *The load-cell runs*). Files: `load_cell/scale1/` ... `scale4/`.\n");
+  return EXIT_OK;
+}
+
 static const Study studies[] = {
     {"cantilever", "Cantilever validation (paper 3.6, Fig. 3a)", study_cantilever},
+    {"glass_arm", "Pillar calibration with a glass arm (paper 3.6, Fig. 3b)", study_glass_arm},
+    {"engagement", "Scale-pillar engagement with and without an opening moment (Figs. 4, 5)",
+     study_engagement},
+    {"load_cell", "Load-cell engagement (paper 3.8, Table 3, at Table 3's k)", study_load_cell},
 };
 
 int cmd_reproduce(int argc, char **argv) {

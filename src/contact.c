@@ -484,7 +484,7 @@ sqStatus sq__contact_update(const sqModel *m, sqState *s, sqScratch *w) {
     }
   }
   /* tracks are kept in key order (node body, opposing body, node) */
-  qsort(s->pairs, (size_t)s->npairs, 2 * sizeof(int), cmp_pair);
+  if (s->npairs > 1) qsort(s->pairs, (size_t)s->npairs, 2 * sizeof(int), cmp_pair);
   int nnext = 0;
   for (int p = 0; p < s->npairs; p++) {
     int a = s->pairs[2 * p], b = s->pairs[2 * p + 1];
