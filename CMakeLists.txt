@@ -16,6 +16,7 @@ option(SQUAMA_WERROR     "Treat warnings as errors" ON)
 option(SQUAMA_SANITIZE   "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SQUAMA_TESTS      "Build the test suite" ON)
 option(SQUAMA_BENCH      "Build the benchmarks" ON)
+option(SQUAMA_MPI        "Run sweeps across processes with MPI (if found)" ON)
 
 # Reproducible floating point: no fast-math, no fused multiply-add
 # contraction, so results repeat across machines and compilers.
@@ -32,6 +33,11 @@ endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+find_package(OpenMP REQUIRED COMPONENTS C)
+if(SQUAMA_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
 
 # The version and the git revision are recorded in every output.
 execute_process(COMMAND git rev-parse --short=12 HEAD
@@ -65,11 +71,14 @@ add_library(squama
   src/run_config.c
   src/run.c
   src/io_path.c
+  src/analysis.c
+  src/sweep.c
+  src/fit.c
 )
 target_include_directories(squama
   PUBLIC  ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(squama PUBLIC PkgConfig::GSL PkgConfig::INIH m)
+target_link_libraries(squama PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT m)
 
 add_executable(squama_cli
   cli/main.c
@@ -79,12 +88,22 @@ add_executable(squama_cli
   cli/cmd_cantilever.c
   cli/cmd_reproduce.c
   cli/cmd_run.c
+  cli/cmd_analysis.c
+  cli/cmd_sweep.c
+  cli/cmd_fit.c
 )
 set_target_properties(squama_cli PROPERTIES OUTPUT_NAME squama)
 target_compile_definitions(squama_cli PRIVATE _POSIX_C_SOURCE=200809L
   SQUAMA_EXAMPLES_DIR="${CMAKE_SOURCE_DIR}/examples")
 target_include_directories(squama_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(squama_cli PRIVATE squama)
+target_link_libraries(squama_cli PRIVATE squama OpenMP::OpenMP_C)
+if(SQUAMA_MPI AND MPI_C_FOUND)
+  target_link_libraries(squama_cli PRIVATE MPI::MPI_C)
+  target_compile_definitions(squama_cli PRIVATE SQUAMA_HAVE_MPI=1)
+  message(STATUS "squama: sweeps across processes with MPI")
+else()
+  message(STATUS "squama: built without MPI (sweeps use threads only)")
+endif()
 
 if(SQUAMA_TESTS)
   enable_testing()

@@ -5,6 +5,13 @@
 #include <squama/squama.h>
 #include <stdio.h>
 
+/* SIGINT/SIGTERM: set by the handler that cli_signals_catch installs; long
+ * commands pass it to the library as their interrupt flag (int is
+ * sig_atomic_t on the platforms squama supports). */
+extern volatile int cli_interrupted;
+void cli_signals_catch(void);
+void cli_signals_release(void);
+
 /* Exit statuses (docs/cli.md). */
 enum { EXIT_OK = 0, EXIT_RUNTIME = 1, EXIT_INPUT = 2, EXIT_NUMERICAL = 3 };
 
@@ -49,6 +56,10 @@ int cmd_describe(int argc, char **argv);
 int cmd_cantilever(int argc, char **argv);
 int cmd_reproduce(int argc, char **argv);
 int cmd_run(int argc, char **argv);
+int cmd_estimate_k(int argc, char **argv);
+int cmd_scales_needed(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);
+int cmd_fit(int argc, char **argv);
 
 /* Load a run file and apply --set overrides; prints the error itself. */
 int load_run_with_sets(const char *file, const char **sets, int nsets, sqRunDef *def,

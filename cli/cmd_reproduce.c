@@ -22,7 +22,7 @@ static const char help[] =
     "  --quick     coarser settings, for smoke tests\n"
     "\n"
     "studies: cantilever (Fig. 3a), glass_arm (Fig. 3b), engagement (Figs. 4, 5),\n"
-    "load_cell (Table 3)\n"
+    "load_cell (Table 3 at its k), table2, table3 (fits), fig7 (sweep), scales (section 4)\n"
     "SQUAMA_EXAMPLES names the folder of the example run files (default: the\n"
     "source tree's examples/)\n";
 
@@ -200,12 +200,176 @@ static int study_load_cell(const char *dir, int quick, FILE *md, int argc, char 
   return EXIT_OK;
 }
 
+static int study_table2(const char *dir, int quick, FILE *md, int argc, char **argv) {
+  (void)dir;
+  (void)quick;
+  (void)argc;
+  (void)argv;
+  char file[4096], err[1024];
+  const char *ex = getenv("SQUAMA_EXAMPLES");
+  snprintf(file, sizeof file, "%s/table2.csv", ex && *ex ? ex : SQUAMA_EXAMPLES_DIR);
+  sqLoadCellRow *rows;
+  int n;
+  if (sq_read_load_cell_table(file, &rows, &n, err, sizeof err) != SQ_OK) {
+    fprintf(stderr, "squama reproduce: %s\n", err);
+    return EXIT_INPUT;
+  }
+  sqStiffnessEstimate k[64];
+  double lo, hi;
+  int ok;
+  if (n > 64 || sq_estimate_k(rows, n, 0.29, k, &lo, &hi, &ok, err, sizeof err) != SQ_OK) {
+    free(rows);
+    return EXIT_INPUT;
+  }
+  static const double up[4] = {11.96, 8.36, 10.31, 11.48}, down[4] = {6.29, 5.12, 5.55, 7.21};
+  fprintf(md, "Eq. 8, k = (F d2 +/- 0.29 F d1) / theta_o, with theta_o in radians.\n\n| scale | k up, paper "
+              "| k up, squama | k down, paper | k down, squama |\n|---:|---:|---:|---:|---:|\n");
+  for (int i = 0; i < n && i < 4; i++)
+    fprintf(md, "| %s | %.2f | %.2f | %.2f | %.2f |\n", rows[i].scale, up[i], k[i].k_up_Nmm_per_rad,
+            down[i], k[i].k_down_Nmm_per_rad);
+  fprintf(md, "\nConsistent interval: paper 7.21-8.36 N mm/rad; squama %.2f-%.2f N mm/rad. The "
+              "differences (at most 0.01) come from the rounding of the printed inputs. "
+              "`squama estimate-k examples/table2.csv --out DIR` writes the CSV files.\n",
+          lo, hi);
+  free(rows);
+  return EXIT_OK;
+}
+
+static int study_table3(const char *dir, int quick, FILE *md, int argc, char **argv) {
+  (void)argc;
+  (void)argv;
+  static const double exp_open[4] = {45.5, 62.8, 63.3, 53.9}, exp_F[4] = {1.13, 1.02, 1.34, 1.19};
+  static const double pk[4] = {9.5, 7, 8, 9};
+  int budget = quick ? 20 : 120;
+  fprintf(md, "`squama fit examples/table3_scaleN.ini` varies the scale base (x, y) and k to "
+              "match contact 30 +/- 0.5 mm up the arm, the opening and the force (residual scales "
+              "0.5 mm, 0.5 deg, 0.02 N); here with %d runs per scale, approach at 50 mm/s.\n\n"
+              "| scale | k paper | k fit | x fit (mm) | y fit (mm) | height (mm) | theta_o exp. | "
+              "theta_o fit | F exp. (N) | F fit (N) | objective |\n|---:|---:|---:|---:|---:|---:|---:|"
+              "---:|---:|---:|---:|\n",
+          budget);
+  for (int i = 0; i < 4; i++) {
+    char file[4096], err[1024];
+    const char *ex = getenv("SQUAMA_EXAMPLES");
+    snprintf(file, sizeof file, "%s/table3_scale%d.ini", ex && *ex ? ex : SQUAMA_EXAMPLES_DIR, i + 1);
+    sqRunDef base;
+    sqFitDef f;
+    if (sq_fit_load(file, &base, &f, err, sizeof err) != SQ_OK) {
+      fprintf(stderr, "squama reproduce: %s\n", err);
+      return EXIT_INPUT;
+    }
+    f.max_evals = budget;
+    f.starts = quick ? 1 : 2;
+    sq_run_set(&base, "load_cell.approach_speed_mm_s", "50", err, sizeof err);
+    sqFitResult r;
+    sqStatus st = sq_fit_run(&f, &base, NULL, NULL, NULL, &r, err, sizeof err);
+    if (st != SQ_OK) {
+      fprintf(stderr, "squama reproduce: table 3 scale %d: %s\n", i + 1, err);
+      return cli_exit_for(st);
+    }
+    sqRunDef best = base;
+    sq_fit_apply(&f, r.x, &best, err, sizeof err);
+    char sub[4200];
+    snprintf(sub, sizeof sub, "%s/table3/scale%d", dir, i + 1);
+    run_to_dir(&best, sub, 1, argc, argv, NULL);
+    fprintf(md, "| %d | %g | %.2f | %.3f | %.3f | %.2f | %.1f | %.1f | %.2f | %.2f | %.3g |\n", i + 1,
+            pk[i], r.x[2], r.x[0], r.x[1], r.simulated[0], exp_open[i], r.simulated[1], exp_F[i],
+            r.simulated[2], r.objective);
+  }
+  fprintf(md, "\nDifference: the paper matches all three with k = 7-9.5 N mm/rad. In squama's "
+              "faithful build a passive scale held by the load-cell arm closes unless its spring "
+              "is weak: the fit reaches the measured opening and height only with a weak spring, "
+              "and the force then falls short of the measured one (docs/model.md, *The load-cell "
+              "runs*). The best runs are in `table3/scaleN/`.\n");
+  return EXIT_OK;
+}
+
+static int study_fig7(const char *dir, int quick, FILE *md, int argc, char **argv) {
+  (void)argc;
+  char file[4096], out[4200], csv[4300];
+  const char *ex = getenv("SQUAMA_EXAMPLES");
+  snprintf(file, sizeof file, "%s/fig7_sweep%s.ini", ex && *ex ? ex : SQUAMA_EXAMPLES_DIR,
+           quick ? "_quick" : "");
+  snprintf(out, sizeof out, "%s/fig7", dir);
+  char *av[] = {argv[0], "sweep", file, "--out", out, "--quiet", NULL};
+  int rc = cmd_sweep(6, av);
+  if (rc != EXIT_OK) return rc;
+  snprintf(csv, sizeof csv, "%s/sweep.csv", out);
+  FILE *f = fopen(csv, "r");
+  if (!f) return EXIT_RUNTIME;
+  char line[8192];
+  double best = -1, bt = 0, bk = 0, at_paper = NAN, dpaper = INFINITY, small_free = 0;
+  double fail_disp = 0;
+  char fail_status[64] = "";
+  long n = 0, nfail = 0;
+  if (!fgets(line, sizeof line, f)) line[0] = '\0';
+  while (fgets(line, sizeof line, f)) {
+    double th, kb, disp;
+    char status[64];
+    long idx;
+    char engaged[16];
+    if (sscanf(line, "%ld,%lf,%lf,%63[^,],%15[^,],%lf", &idx, &th, &kb, status, engaged, &disp) < 4)
+      continue;
+    n++;
+    if (strcmp(status, "ok") != 0) {
+      nfail++;
+      if (disp > fail_disp) fail_disp = disp;
+      snprintf(fail_status, sizeof fail_status, "%s", status);
+      continue;
+    }
+    if (disp > best) best = disp, bt = th, bk = kb;
+    double dd = fabs(th - 14) + fabs(kb - 4) / 2;
+    if (dd < dpaper) dpaper = dd, at_paper = disp;
+    if (th <= 2 && disp > small_free) small_free = disp;
+  }
+  fclose(f);
+  fprintf(md, "Sweep of the free angle (0-30 deg) and the base stiffness (1-12 N mm/rad) around the "
+              "active engagement: %ld points (`%s`), %ld failed.\n\n| | paper | squama |\n|---|---|---|\n",
+          n, quick ? "fig7_sweep_quick.ini" : "fig7_sweep.ini", nfail);
+  fprintf(md, "| largest engagement | near k = 4 N mm/rad, free angle 14 deg | %.2f mm at k = %.2f, free "
+              "angle %.1f deg |\n", best, bk, bt);
+  fprintf(md, "| at (14 deg, 4 N mm/rad) | the maximum | %.2f mm (nearest grid point) |\n", at_paper);
+  fprintf(md, "| small free angles | no displacement | at most %.2f mm for free angles up to 2 deg |\n\n",
+          small_free);
+  if (nfail)
+    fprintf(md, "%ld points failed (%s) after riding the pillar for up to %.2f mm: the compliant tip "
+                "curls over the bent pillar and the two jam (docs/model.md, *Fig. 7*).\n\n",
+            nfail, fail_status, fail_disp);
+  fprintf(md, "The whole map is `fig7/sweep.csv` (one row per point).\n");
+  return EXIT_OK;
+}
+
+static int study_scales(const char *dir, int quick, FILE *md, int argc, char **argv) {
+  (void)dir;
+  (void)quick;
+  (void)argc;
+  (void)argv;
+  static const double F[3] = {0.16, 0.35, 0.5}, m[2] = {0.73, 0.85};
+  fprintf(md, "Paper: horizontal forces of 0.16, 0.35 and 0.5 N per scale are about 6 %% of the "
+              "body weight, so about 16 engaged scales hold the snake on a vertical surface.\n\n"
+              "| force (N) | mass (kg) | share of weight | scales needed |\n|---:|---:|---:|---:|\n");
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 2; j++) {
+      sqScalesNeeded r;
+      sq_scales_needed(F[i], m[j], 90, 0, &r);
+      fprintf(md, "| %g | %g | %.1f %% | %d |\n", F[i], m[j], 100 * r.share_of_weight, r.scales_needed);
+    }
+  fprintf(md, "\nDifference: 6 %% is the share at the 0.5 N of the last frame (6.0-7.0 %%), where 15 "
+              "(0.73 kg) to 17 (0.85 kg) scales are needed; at the first frame's 0.16 N it takes "
+              "45-53. `squama scales-needed --from DIR/summary.csv` uses a run's peak force.\n");
+  return EXIT_OK;
+}
+
 static const Study studies[] = {
     {"cantilever", "Cantilever validation (paper 3.6, Fig. 3a)", study_cantilever},
     {"glass_arm", "Pillar calibration with a glass arm (paper 3.6, Fig. 3b)", study_glass_arm},
     {"engagement", "Scale-pillar engagement with and without an opening moment (Figs. 4, 5)",
      study_engagement},
     {"load_cell", "Load-cell engagement (paper 3.8, Table 3, at Table 3's k)", study_load_cell},
+    {"table2", "Base stiffness from load-cell data (paper 3.7, Table 2)", study_table2},
+    {"table3", "Fitting the load-cell engagement (paper 3.8, Table 3)", study_table3},
+    {"fig7", "Free angle x base stiffness sweep (Fig. 7)", study_fig7},
+    {"scales", "Scales needed to hold the snake (section 4)", study_scales},
 };
 
 int cmd_reproduce(int argc, char **argv) {

@@ -25,11 +25,6 @@ static const char help[] =
 
 /* set by SIGINT/SIGTERM; the run stops at its next step and keeps its rows
  * (int is sig_atomic_t on the platforms squama supports) */
-static volatile int interrupt_flag = 0;
-static void on_signal(int sig) {
-  (void)sig;
-  interrupt_flag = 1;
-}
 
 typedef struct {
   FILE *ts, *fr;
@@ -144,17 +139,12 @@ int run_to_dir(const sqRunDef *def, const char *dir, int quiet, int argc, char *
                 "state\n");
   fprintf(fr.f, "t_s,body,node,x_mm,y_mm\n");
   RunOut o = {ts.f, fr.f, {0}, isatty(2), quiet, -1.0};
-  sqRunCallbacks cb = {on_sample, on_frame, on_progress, &o, &interrupt_flag};
-  struct sigaction sa, old_int, old_term;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
+  sqRunCallbacks cb = {on_sample, on_frame, on_progress, &o, &cli_interrupted};
+  cli_signals_catch();
   sqRunSummary sum;
   char err[1024] = "";
   sqStatus st = sq_run_execute(def, &cb, &sum, err, sizeof err);
-  sigaction(SIGINT, &old_int, NULL);
-  sigaction(SIGTERM, &old_term, NULL);
+  cli_signals_release();
   if (st == SQ_ERR_INPUT || st == SQ_ERR_IO || st == SQ_ERR_NOMEM) {
     out_abort(&ts);
     out_abort(&fr);

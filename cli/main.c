@@ -14,6 +14,10 @@ static const char usage[] =
     "  describe    print a body's derived segment table (CSV, with units)\n"
     "  cantilever  the cantilever validation of paper 3.6 (Fig. 3a)\n"
     "  run         run a run file: engagement, glass arm or load-cell (Figs. 3b, 4, 5)\n"
+    "  estimate-k  base stiffness from load-cell measurements (eq. 8, Table 2)\n"
+    "  scales-needed  engaged scales that hold a snake (section 4)\n"
+    "  sweep       a grid of runs over 1-3 parameters, threads and MPI (Fig. 7)\n"
+    "  fit         fit run parameters to measured targets, NLopt (Table 3)\n"
     "  version     print the version and git revision\n"
     "\n"
     "exit status: 0 success, 1 runtime error (I/O), 2 bad input, 3 numerical failure\n"
@@ -30,13 +34,28 @@ int main(int argc, char **argv) {
     return EXIT_OK;
   }
   if (strcmp(c, "version") == 0 || strcmp(c, "--version") == 0) {
-    printf("squama %s (git %s)\n", sq_version(), sq_git_revision());
+    printf("squama %s (git %s)%s%s\n", sq_version(), sq_git_revision(),
+#ifdef _OPENMP
+           " openmp",
+#else
+           "",
+#endif
+#ifdef SQUAMA_HAVE_MPI
+           " mpi"
+#else
+           ""
+#endif
+    );
     return EXIT_OK;
   }
   if (strcmp(c, "describe") == 0) return cmd_describe(argc, argv);
   if (strcmp(c, "cantilever") == 0) return cmd_cantilever(argc, argv);
   if (strcmp(c, "reproduce") == 0) return cmd_reproduce(argc, argv);
   if (strcmp(c, "run") == 0) return cmd_run(argc, argv);
+  if (strcmp(c, "estimate-k") == 0) return cmd_estimate_k(argc, argv);
+  if (strcmp(c, "scales-needed") == 0) return cmd_scales_needed(argc, argv);
+  if (strcmp(c, "sweep") == 0) return cmd_sweep(argc, argv);
+  if (strcmp(c, "fit") == 0) return cmd_fit(argc, argv);
   fprintf(stderr, "squama: unknown command '%s' (squama --help lists them)\n", c);
   return EXIT_INPUT;
 }

@@ -2,6 +2,7 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <signal.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -68,4 +69,25 @@ void out_provenance(FILE *f, int argc, char **argv) {
           sq_git_revision());
   for (int i = 0; i < argc; i++) fprintf(f, " %s", argv[i]);
   fprintf(f, "\n");
+}
+
+volatile int cli_interrupted = 0;
+static struct sigaction old_int, old_term;
+
+static void on_signal(int sig) {
+  (void)sig;
+  cli_interrupted = 1;
+}
+
+void cli_signals_catch(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+}
+
+void cli_signals_release(void) {
+  sigaction(SIGINT, &old_int, NULL);
+  sigaction(SIGTERM, &old_term, NULL);
 }

@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
+#include <threads.h>
 
 static int positive_finite(double x) { return isfinite(x) && x > 0.0; }
 
@@ -278,9 +279,15 @@ static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm) {
   return SQ_OK;
 }
 
+/* GSL's error handler is process-wide; every GSL status is checked here,
+ * so it is switched off once, thread-safely (sweeps build models on many
+ * threads at once). */
+static once_flag gsl_once = ONCE_FLAG_INIT;
+static void gsl_quiet(void) { gsl_set_error_handler_off(); }
+
 sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t err_sz) {
   *out = NULL;
-  gsl_set_error_handler_off();
+  call_once(&gsl_once, gsl_quiet);
   if (!def || def->body_count < 1 || def->body_count > SQ_MAX_BODIES || !def->bodies) {
     sq__err(err, err_sz, "world: body_count = %d: must be from 1 to %d", def ? def->body_count : 0,
             SQ_MAX_BODIES);

@@ -433,10 +433,12 @@ static void advise(sqRunSummary *sum, sqStatus st, double t, const sqRunDef *d) 
     break;
   case SQ_ERR_PENETRATION:
     snprintf(sum->message, sizeof sum->message,
-             "at t = %.9g s a contact overlap passed contact.penetration_limit_mm = %g mm, where "
-             "the penalty model stops meaning anything: try integrator.dt_s = %.3g, or a larger "
-             "contact.Kn_N_per_mm",
-             t, d->penetration_limit_mm, d->dt_s / 4);
+             "at t = %.9g s a contact overlap passed contact.penetration_limit_mm = %g mm (a "
+             "contact force above %.3g N), where the penalty model stops meaning anything. If a "
+             "smaller integrator.dt_s (e.g. %.3g) fails at the same time, the bodies are jammed: "
+             "a larger contact.Kn_N_per_mm only postpones it",
+             t, d->penetration_limit_mm,
+             d->Kn_N_per_mm * (d->penetration_limit_mm), d->dt_s / 4);
     break;
   case SQ_ERR_STEP_COLLAPSE:
     snprintf(sum->message, sizeof sum->message,

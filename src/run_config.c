@@ -394,6 +394,9 @@ typedef struct {
   int failed;
   int line; /* updated by the reader */
   FILE *f;
+  const char *extra;
+  sqExtraKeyFn fn;
+  void *fn_user;
 } LoadCtx;
 
 /* A line reader that counts lines, so messages name the line at fault;
@@ -419,6 +422,15 @@ static int handler(void *user, const char *section, const char *name, const char
   if (c->failed) return 0;
   /* the provenance block of a written run.ini is a record, not input */
   if (strcmp(section, "provenance") == 0) return 1;
+  if (c->extra && c->fn && strcmp(section, c->extra) == 0) {
+    char msg[512] = "";
+    if (c->fn(c->fn_user, name, value, msg, sizeof msg) != SQ_OK) {
+      sq__err(c->err, c->err_sz, "%s:%d: %s.%s: %s", c->path, c->line, section, name, msg);
+      c->failed = 1;
+      return 0;
+    }
+    return 1;
+  }
   const Key *k = find_key(section, name);
   if (!k) {
     char hint[200];
@@ -471,8 +483,16 @@ static int was_seen(const LoadCtx *c, const char *full) {
 }
 
 sqStatus sq_run_load(const char *path, sqRunDef *def, char *err, size_t err_sz) {
+  return sq_run_load_with(path, def, NULL, NULL, NULL, err, err_sz);
+}
+
+sqStatus sq_run_load_with(const char *path, sqRunDef *def, const char *extra, sqExtraKeyFn fn,
+                          void *user, char *err, size_t err_sz) {
   LoadCtx c;
   memset(&c, 0, sizeof c);
+  c.extra = extra;
+  c.fn = fn;
+  c.fn_user = user;
   *def = sq_default_run_def(SQ_RUN_ENGAGEMENT);
   const char *slash = strrchr(path, '/');
   if (slash) {

@@ -1,5 +1,5 @@
 # One test executable per concern; all register with ctest.
-set(SQ_TESTS test_beam test_dynamics test_cantilever test_status test_contact test_engagement test_run_config)
+set(SQ_TESTS test_beam test_dynamics test_cantilever test_status test_contact test_engagement test_run_config test_fit)
 foreach(t ${SQ_TESTS})
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE squama)
@@ -8,3 +8,4 @@ foreach(t ${SQ_TESTS})
   add_test(NAME ${t} COMMAND ${t})
 endforeach()
 add_test(NAME cli COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_cli.sh $<TARGET_FILE:squama_cli>)
+add_test(NAME sweep COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_sweep.sh $<TARGET_FILE:squama_cli> ${CMAKE_SOURCE_DIR}/examples)

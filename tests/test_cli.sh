@@ -83,5 +83,37 @@ expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/nf" --quiet --set inte
 grep -q "at t = " "$T/err" && grep -q "integrator.dt_s" "$T/err" && ok || bad "failure names the time and the fix: $(cat "$T/err")"
 grep -q ',SQ_ERR_' "$T/nf/summary.csv" && ok || bad "summary records the failure"
 
+# estimate-k: Table 2
+expect 0 "$SQ" estimate-k "$EX/table2.csv" --out "$T/k"
+head -1 "$T/k/k_estimates.csv" | grep -qx 'scale,k_up_Nmm_per_rad,k_down_Nmm_per_rad' && ok || bad "k_estimates header"
+head -1 "$T/k/k_interval.csv" | grep -qx 'k_min_Nmm_per_rad,k_max_Nmm_per_rad,consistent' && ok || bad "k_interval header"
+grep -q ',true$' "$T/k/k_interval.csv" && ok || bad "Table 2 is consistent"
+grep -q "consistent with every row: 7.22 to 8.35" "$T/out" && ok || bad "readable table printed"
+printf 'scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm\n1,2.5,45.5,1.13,6.41\n' > "$T/badk.csv"
+expect 2 "$SQ" estimate-k "$T/badk.csv" --out "$T/kb"
+grep -q "badk.csv:2: 5 fields" "$T/err" && ok || bad "table error names the line: $(cat "$T/err")"
+[ -e "$T/kb" ] && bad "nothing written for a bad table" || ok
+# scales-needed
+expect 0 "$SQ" scales-needed --out "$T/s"
+head -1 "$T/s/scales_needed.csv" | grep -qx 'force_N,mass_kg,incline_deg,mu_body,weight_N,load_N,share_of_weight,scales_needed' && ok || bad "scales header"
+grep -q '^0.5,0.73,90,0,.*,15$' "$T/s/scales_needed.csv" && ok || bad "0.5 N, 0.73 kg: 15 scales"
+expect 0 "$SQ" scales-needed --from "$T/r/summary.csv" --mass-kg 0.73
+expect 2 "$SQ" scales-needed --incline-deg 120
+# fit: the files of the contract, on a tiny fit
+{ grep -v '^;' "$EX/glass_arm_a3.ini" | sed 's/^speed_mm_s = 20/speed_mm_s = 200/'
+  printf '\n[fit]\nparameters = glass_arm.contact_height_mm\nlower = 2.8\nupper = 3.4\ntargets = peak_F_N\nmeasured = 0.9\nmax_evals = 6\nstarts = 1\n'; } > "$T/fit.ini"
+expect 0 "$SQ" fit "$T/fit.ini" --out "$T/fit" --quiet
+head -1 "$T/fit/fit.csv" | grep -qx 'parameter,value,unit,lower,upper' && ok || bad "fit.csv header"
+grep -q '^glass_arm.contact_height_mm,.*,mm,2.8,3.4$' "$T/fit/fit.csv" && ok || bad "fit.csv row"
+head -1 "$T/fit/targets.csv" | grep -qx 'target,measured,simulated,residual' && ok || bad "targets.csv header"
+[ -s "$T/fit/best/timeseries.csv" ] && [ -s "$T/fit/best/run.ini" ] && ok || bad "the best run is written"
+[ "$(grep -c . "$T/fit/evals.csv")" = 7 ] && ok || bad "every evaluation logged"
+sed 's/^upper = 3.4/upper = 2.0/' "$T/fit.ini" > "$T/fitbad.ini"
+expect 2 "$SQ" fit "$T/fitbad.ini" --out "$T/fb"
+grep -q "lower 2.8 must be below upper 2" "$T/err" && ok || bad "bad bounds: $(cat "$T/err")"
+sed 's/^targets = peak_F_N/targets = peak_force/' "$T/fit.ini" > "$T/fitbad2.ini"
+expect 2 "$SQ" fit "$T/fitbad2.ini" --out "$T/fb2"
+grep -q "fitbad2.ini:.*: fit.targets: 'peak_force' is not a target" "$T/err" && ok || bad "bad target names the line: $(cat "$T/err")"
+
 echo "cli: $((n-fail)) passed, $fail failed"
 [ "$fail" = 0 ]

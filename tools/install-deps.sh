@@ -2,7 +2,8 @@
 # install-deps.sh: the Debian 12 packages squama needs to build and test.
 # Installs only what is missing; uses sudo when not root.
 set -euo pipefail
-pkgs=(build-essential cmake pkg-config git clang libgsl-dev libinih-dev)
+pkgs=(build-essential cmake pkg-config git clang libomp-dev libgsl-dev libinih-dev libnlopt-dev
+      libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

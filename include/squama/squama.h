@@ -527,6 +527,16 @@ sqRunDef sq_default_run_def(sqRunKind kind);
  * "FILE:LINE: section.key: what is wrong and what is allowed".
  */
 sqStatus sq_run_load(const char *path, sqRunDef *def, char *err, size_t err_sz);
+/** A handler for the keys of one extra section of a run file ([sweep],
+ * [fit]): return SQ_OK or fill err (without file and line: the loader adds
+ * them) and return SQ_ERR_INPUT. */
+typedef sqStatus (*sqExtraKeyFn)(void *user, const char *key, const char *value, char *err,
+                                 size_t err_sz);
+
+/** sq_run_load, with the keys of section `extra` given to fn. */
+sqStatus sq_run_load_with(const char *path, sqRunDef *def, const char *extra, sqExtraKeyFn fn,
+                          void *user, char *err, size_t err_sz);
+
 /** Set one key ("scale.k_base_Nmm_per_rad") from text, with validation. */
 sqStatus sq_run_set(sqRunDef *def, const char *key, const char *value, char *err, size_t err_sz);
 /** Read a key's value as a number (for sweeps and fits). */
@@ -594,6 +604,145 @@ sqStatus sq_run_execute(const sqRunDef *def, const sqRunCallbacks *cb, sqRunSumm
  */
 sqStatus sq_path_read(const char *path, double time_unit_s, double length_unit_mm, int *count,
                       double **t_s, double **x_mm, double **y_mm, char *err, size_t err_sz);
+
+/** @} */
+
+/** @defgroup analysis The paper's analyses (paper 3.7, section 4) @{ */
+
+/** One load-cell measurement (a row of Table 2). */
+typedef struct {
+  char scale[32];        /**< the scale's label */
+  double theta_b_deg;    /**< belly angle, + head side lower */
+  double theta_o_deg;    /**< opening angle from the belly */
+  double F_N;            /**< horizontal contact force from the load cell */
+  double d2_mm;          /**< moment arm of F about the scale's base */
+  double d1_mm;          /**< moment arm of the vertical force W */
+} sqLoadCellRow;
+
+/** Base stiffness from eq. 8, k = (F d2 -/+ W d1) / theta_o with |W| = mu F. */
+typedef struct {
+  double k_up_Nmm_per_rad;   /**< sliding up: friction adds to the opening moment */
+  double k_down_Nmm_per_rad; /**< sliding down: friction opposes it */
+} sqStiffnessEstimate;
+
+/**
+ * Eq. 8 for each row, and the interval consistent with all of them:
+ * [max of the downs, min of the ups]; *consistent = 0 if it is empty.
+ * The angle is theta_o (from the belly), in radians: the paper's printed
+ * numbers are reproduced with it (docs/model.md#table-2).
+ */
+sqStatus sq_estimate_k(const sqLoadCellRow *rows, int n, double mu, sqStiffnessEstimate *out,
+                       double *k_min, double *k_max, int *consistent, char *err, size_t err_sz);
+
+/** Read a measurement table: CSV with the header
+ * scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm (any order).  *rows is
+ * malloc'd.  err: "FILE:LINE: column: what is wrong". */
+sqStatus sq_read_load_cell_table(const char *path, sqLoadCellRow **rows, int *n, char *err,
+                                 size_t err_sz);
+
+/** Section 4: how many engaged scales hold a snake of mass m on an incline. */
+typedef struct {
+  double weight_N;        /**< m g */
+  double load_N;          /**< the load the scales must carry: m g (sin a - mu_body cos a), >= 0 */
+  double share_of_weight; /**< F / (m g) of one scale */
+  int scales_needed;      /**< ceil(load / F); 0 if no load */
+} sqScalesNeeded;
+
+sqStatus sq_scales_needed(double force_N, double mass_kg, double incline_deg, double mu_body,
+                          sqScalesNeeded *out);
+
+/** @} */
+
+/** @defgroup sweep Parameter sweeps (Fig. 7) @{ */
+
+#define SQ_SWEEP_MAX_DIMS 3
+#define SQ_SWEEP_MAX_VALUES 4096
+
+/** A grid over one, two or three run keys; the last dimension varies fastest. */
+typedef struct {
+  int dims;
+  char param[SQ_SWEEP_MAX_DIMS][96];            /**< run keys, "scale.k_base_Nmm_per_rad" */
+  int count[SQ_SWEEP_MAX_DIMS];
+  double values[SQ_SWEEP_MAX_DIMS][SQ_SWEEP_MAX_VALUES];
+} sqSweepDef;
+
+/**
+ * Read a sweep file: a run file with a [sweep] section holding, for d = 1..3,
+ * `paramD = section.key` and either `fromD`, `toD`, `countD` (evenly spaced,
+ * both ends included) or `valuesD = v1, v2, ...`.  Every grid value is
+ * checked against its key's range.  err: "FILE:LINE: key: what is wrong".
+ */
+sqStatus sq_sweep_load(const char *path, sqRunDef *base, sqSweepDef *sw, char *err, size_t err_sz);
+/** Number of grid points. */
+long sq_sweep_points(const sqSweepDef *sw);
+/** The run of point `index`: base with the point's values set. */
+sqStatus sq_sweep_point_def(const sqSweepDef *sw, const sqRunDef *base, long index, sqRunDef *out,
+                            char *err, size_t err_sz);
+/** The sweep.csv header: index, the parameters, status, then the metrics. */
+void sq_sweep_header(const sqSweepDef *sw, char *buf, size_t n);
+/** One sweep.csv row (with its newline) for a point's outcome. */
+void sq_sweep_row(const sqSweepDef *sw, long index, sqStatus st, const sqRunSummary *sum,
+                  char *buf, size_t n);
+/** Write the [sweep] section that sq_sweep_load reads. */
+void sq_sweep_write_ini(const sqSweepDef *sw, void *file /* FILE* */);
+
+/** @} */
+
+/** @defgroup fit Fitting run parameters to measurements (Table 3) @{ */
+
+#define SQ_FIT_MAX 8
+
+/** What a fit can match: numbers read off a run's summary. */
+typedef enum {
+  SQ_TARGET_OPENING_DEG = 0,       /**< final opening theta_o (deg) */
+  SQ_TARGET_F_N = 1,               /**< final horizontal force on the target (N) */
+  SQ_TARGET_CONTACT_HEIGHT_MM = 2, /**< final contact point, arc length up the target (mm) */
+  SQ_TARGET_MAX_DISP_MM = 3,       /**< base travel while engaged (mm) */
+  SQ_TARGET_PEAK_F_N = 4,          /**< peak horizontal force while engaged (N) */
+  SQ_TARGET_COUNT = 5
+} sqFitTarget;
+
+const char *sq_fit_target_name(int target);
+const char *sq_fit_target_unit(int target);
+double sq_fit_target_value(int target, const sqRunSummary *s);
+
+/** A fit: run keys to vary within bounds, targets to match. */
+typedef struct {
+  int nparam;
+  char param[SQ_FIT_MAX][96];
+  double lower[SQ_FIT_MAX], upper[SQ_FIT_MAX], start[SQ_FIT_MAX];
+  int have_start;
+  int ntarget;
+  int target[SQ_FIT_MAX];          /**< sqFitTarget */
+  double measured[SQ_FIT_MAX];
+  double tolerance[SQ_FIT_MAX];    /**< residual scale, in the target's unit */
+  int algorithm;                   /**< 0 sbplx, 1 neldermead, 2 bobyqa, 3 cobyla (NLopt LN_*) */
+  int starts;                      /**< starts sharing the budget (first: start or centre) */
+  double xtol_rel;                 /**< NLopt relative tolerance on the (unit-box) parameters */
+  int max_evals;                   /**< total run budget */
+} sqFitDef;
+
+typedef struct {
+  double x[SQ_FIT_MAX];            /**< best parameters */
+  double simulated[SQ_FIT_MAX];    /**< the targets there */
+  double objective;                /**< sum of ((sim - measured) / tolerance)^2 */
+  int evals, failed_evals, starts_done, nlopt_result, interrupted;
+  sqRunSummary best;               /**< the best run's summary */
+} sqFitResult;
+
+typedef void (*sqFitProgress)(void *user, int evals, int budget, double objective, double best,
+                              const double *x);
+
+/** Read a fit file: a run file with a [fit] section (docs/run-files.md#fits). */
+sqStatus sq_fit_load(const char *path, sqRunDef *base, sqFitDef *fit, char *err, size_t err_sz);
+/** The run of parameters x: base with the fit's keys set to x. */
+sqStatus sq_fit_apply(const sqFitDef *fit, const double *x, sqRunDef *def, char *err, size_t err_sz);
+/** One evaluation: run base with parameters x; returns the objective. */
+double sq_fit_objective(const sqFitDef *fit, const sqRunDef *base, const double *x, double *sim,
+                        sqRunSummary *sum, sqStatus *st);
+/** Search: NLopt within the bounds, several deterministic starts. */
+sqStatus sq_fit_run(const sqFitDef *fit, const sqRunDef *base, sqFitProgress progress, void *user,
+                    volatile int *interrupt, sqFitResult *res, char *err, size_t err_sz);
 
 /** @} */
 

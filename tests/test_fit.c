@@ -1,0 +1,154 @@
+/* test_fit.c: the fitter recovers known parameters from synthetic targets,
+ * and the measurement-table analyses give the paper's printed numbers.
+ * - A glass-arm run with contact height a = 3.2 mm and pillar modulus
+ *   E = 2000 MPa makes the targets (peak force, arm travel at slide-off);
+ *   a fit started elsewhere in the box must find (3.2, 2000) again.
+ * - Table 2: eq. 8 on examples/table2.csv gives the eight printed k within
+ *   rounding, and the interval 7.21-8.36 N*mm/rad.
+ * - Section 4: 0.5 N on a 0.73 kg snake is 7 % of its weight: 15 scales. */
+#include "check.h"
+
+#include <squama/squama.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static void test_recovery(void) {
+  char path[1024], err[1024] = "";
+  snprintf(path, sizeof path, "%s/examples/glass_arm_a3.ini", SQUAMA_SOURCE_DIR);
+  sqRunDef base;
+  CHECK(sq_run_load(path, &base, err, sizeof err) == SQ_OK, "%s", err);
+  sq_run_set(&base, "glass_arm.speed_mm_s", "100", err, sizeof err);
+  sq_run_set(&base, "integrator.dt_s", "1e-6", err, sizeof err);
+  sq_run_set(&base, "run.output_interval_s", "1e-3", err, sizeof err);
+  sqFitDef f;
+  memset(&f, 0, sizeof f);
+  f.nparam = 2;
+  snprintf(f.param[0], sizeof f.param[0], "glass_arm.contact_height_mm");
+  snprintf(f.param[1], sizeof f.param[1], "pillar.youngs_modulus_MPa");
+  f.lower[0] = 2.6, f.upper[0] = 3.8;
+  f.lower[1] = 1500, f.upper[1] = 3000;
+  f.start[0] = 3.6, f.start[1] = 2700;
+  f.have_start = 1;
+  f.ntarget = 2;
+  f.target[0] = SQ_TARGET_PEAK_F_N;
+  f.target[1] = SQ_TARGET_MAX_DISP_MM;
+  f.algorithm = 0;
+  f.starts = 1;
+  f.xtol_rel = 1e-4;
+  f.max_evals = 50;
+  /* the synthetic measurement */
+  double truth[2] = {3.2, 2000.0}, sim[SQ_FIT_MAX];
+  sqRunSummary sum;
+  sqStatus st;
+  sq_fit_objective(&f, &base, truth, sim, &sum, &st);
+  CHECK(st == SQ_OK, "synthetic run: %s", sq_status_name(st));
+  for (int t = 0; t < 2; t++) {
+    f.measured[t] = sim[t];
+    f.tolerance[t] = 1e-3 * fabs(sim[t]);
+  }
+  printf("synthetic targets: peak F %.6f N, travel %.6f mm\n", sim[0], sim[1]);
+  sqFitResult r;
+  st = sq_fit_run(&f, &base, NULL, NULL, NULL, &r, err, sizeof err);
+  CHECK(st == SQ_OK, "fit: %s", err);
+  printf("recovered a = %.5f mm, E = %.2f MPa after %d evaluations (objective %.3g)\n", r.x[0],
+         r.x[1], r.evals, r.objective);
+  CHECK_CLOSE(r.x[0], 3.2, 5e-3, "contact height recovered");
+  CHECK_CLOSE(r.x[1], 2000.0, 5e-3, "pillar modulus recovered");
+  CHECK(r.objective < 1.0, "targets matched within their tolerance: %.3g", r.objective);
+  CHECK(r.evals <= f.max_evals, "budget kept: %d", r.evals);
+  /* the same fit again gives the same answer, to the bit */
+  sqFitResult r2;
+  sq_fit_run(&f, &base, NULL, NULL, NULL, &r2, err, sizeof err);
+  CHECK(r2.x[0] == r.x[0] && r2.x[1] == r.x[1] && r2.evals == r.evals, "deterministic");
+}
+
+static void test_table2(void) {
+  char path[1024], err[1024] = "";
+  snprintf(path, sizeof path, "%s/examples/table2.csv", SQUAMA_SOURCE_DIR);
+  sqLoadCellRow *rows;
+  int n;
+  CHECK(sq_read_load_cell_table(path, &rows, &n, err, sizeof err) == SQ_OK && n == 4, "%s", err);
+  sqStiffnessEstimate k[4];
+  double lo, hi;
+  int ok;
+  CHECK(sq_estimate_k(rows, n, 0.29, k, &lo, &hi, &ok, err, sizeof err) == SQ_OK, "%s", err);
+  /* printed to 2 decimals from inputs printed to 2-3 digits: within 0.015 */
+  static const double up[4] = {11.96, 8.36, 10.31, 11.48}, down[4] = {6.29, 5.12, 5.55, 7.21};
+  for (int i = 0; i < 4; i++) {
+    CHECK(fabs(k[i].k_up_Nmm_per_rad - up[i]) <= 0.015, "scale %d up: %.4f vs %.2f", i + 1,
+          k[i].k_up_Nmm_per_rad, up[i]);
+    CHECK(fabs(k[i].k_down_Nmm_per_rad - down[i]) <= 0.015, "scale %d down: %.4f vs %.2f", i + 1,
+          k[i].k_down_Nmm_per_rad, down[i]);
+  }
+  CHECK(ok && fabs(lo - 7.21) <= 0.015 && fabs(hi - 8.36) <= 0.015, "interval %.3f-%.3f vs 7.21-8.36",
+        lo, hi);
+  /* dividing by theta (from the horizontal) instead would not give the table */
+  sqLoadCellRow alt[4];
+  memcpy(alt, rows, sizeof alt);
+  for (int i = 0; i < 4; i++) alt[i].theta_o_deg = rows[i].theta_o_deg - rows[i].theta_b_deg;
+  sqStiffnessEstimate ka[4];
+  sq_estimate_k(alt, 4, 0.29, ka, &lo, &hi, &ok, err, sizeof err);
+  CHECK(fabs(ka[2].k_up_Nmm_per_rad - up[2]) > 1.0, "theta, not theta_o, misses scale 3: %.2f",
+        ka[2].k_up_Nmm_per_rad);
+  /* no consistent k when the rows disagree */
+  rows[0].F_N = 3.0;
+  sq_estimate_k(rows, n, 0.29, k, &lo, &hi, &ok, err, sizeof err);
+  CHECK(!ok && lo > hi, "inconsistent rows detected");
+  free(rows);
+}
+
+static void test_scales_needed(void) {
+  sqScalesNeeded r;
+  CHECK(sq_scales_needed(0.5, 0.73, 90, 0, &r) == SQ_OK, "scales");
+  CHECK_CLOSE(r.weight_N, 0.73 * 9.80665, 1e-12, "weight");
+  CHECK(fabs(r.share_of_weight - 0.0698) < 5e-4 && r.scales_needed == 15, "0.5 N of 7.16 N: %d",
+        r.scales_needed);
+  sq_scales_needed(0.5, 0.85, 90, 0, &r);
+  CHECK(fabs(r.share_of_weight - 0.060) < 5e-4 && r.scales_needed == 17, "0.85 kg: 6 %%, %d",
+        r.scales_needed);
+  sq_scales_needed(0.5, 0.73, 30, 0, &r);
+  CHECK(r.scales_needed == 8, "a 30 deg incline halves the load: %d", r.scales_needed);
+  sq_scales_needed(0.5, 0.73, 10, 0.3, &r);
+  CHECK(r.scales_needed == 0 && r.load_N == 0, "body friction alone holds a shallow incline");
+  CHECK(sq_scales_needed(-1, 0.73, 90, 0, &r) == SQ_ERR_INPUT, "negative force refused");
+}
+
+static void test_bad_tables(void) {
+  char dir[] = "/tmp/squama_fit_XXXXXX";
+  if (!mkdtemp(dir)) return;
+  struct {
+    const char *text, *needle;
+  } cases[] = {
+      {"scale,theta_b_deg,theta_o_deg,F_N,d2_mm\n1,2,3,4,5\n", ":1: column d1_mm is missing"},
+      {"scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm\n1,2.5,45.5,abc,6.41,6.87\n", ":2: F_N: 'abc'"},
+      {"scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm\n1,2.5,0,1,6.41,6.87\n", ":2: theta_o_deg = 0"},
+      {"scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm\n1,2.5,45\n", ":2: 3 fields"},
+      {"scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm,extra\n", ":1: unknown column 'extra'"},
+      {"scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm\n", "no data rows"},
+      {"", "empty"},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char p[256];
+    snprintf(p, sizeof p, "%s/t%zu.csv", dir, i);
+    FILE *fp = fopen(p, "w");
+    fputs(cases[i].text, fp);
+    fclose(fp);
+    sqLoadCellRow *rows = NULL;
+    int n;
+    char err[512] = "";
+    CHECK(sq_read_load_cell_table(p, &rows, &n, err, sizeof err) == SQ_ERR_INPUT && !rows,
+          "case %zu refused", i);
+    CHECK(strstr(err, cases[i].needle) != NULL, "case %zu: '%s' in: %s", i, cases[i].needle, err);
+    remove(p);
+  }
+  rmdir(dir);
+}
+
+int main(void) {
+  test_table2();
+  test_scales_needed();
+  test_bad_tables();
+  test_recovery();
+  return check_done("test_fit");
+}
