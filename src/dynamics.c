@@ -236,3 +236,68 @@ void sq__static_jacobian(const sqModel *m, const double *angles, double load_sca
     }
   }
 }
+
+/* Inverse effective mass of body bm along unit direction (ux, uy) at the
+ * point r along segment j: q^T M^-1 q with q the generalised force of a
+ * unit force there (cs/sn must be current in w). */
+static double inverse_mass(const sqBodyModel *bm, const double *ang, int j, double r, double ux,
+                           double uy, sqScratch *w) {
+  int n = bm->n;
+  for (int k = 0; k < n; k++) {
+    int g = bm->seg0 + k;
+    /* only the unit force: Q_k = ds_k n_k.u for k < j, r n_j.u for k = j */
+    w->q[k] = k < j ? bm->ds[k] * (-w->sn[g] * ux + w->cs[g] * uy)
+                    : k == j ? r * (-w->sn[g] * ux + w->cs[g] * uy) : 0.0;
+  }
+  for (int i = 0; i < n; i++) {
+    int gi = bm->seg0 + i;
+    w->M[i * n + i] = bm->icm[i] + bm->ds[i] * bm->ds[i] * bm->mu_diag[i];
+    for (int k = 0; k < i; k++) {
+      int gk = bm->seg0 + k;
+      double c = w->cs[gi] * w->cs[gk] + w->sn[gi] * w->sn[gk];
+      w->M[i * n + k] = w->M[k * n + i] = bm->ds[i] * bm->ds[k] * c * bm->mu_off[i];
+    }
+  }
+  (void)ang;
+  gsl_matrix_view Mv = gsl_matrix_view_array(w->M, (size_t)n, (size_t)n);
+  gsl_vector_view qv = gsl_vector_view_array(w->q, (size_t)n);
+  gsl_vector_view av = gsl_vector_view_array(w->acc, (size_t)n);
+  if (gsl_linalg_cholesky_decomp1(&Mv.matrix) != GSL_SUCCESS ||
+      gsl_linalg_cholesky_solve(&Mv.matrix, &qv.vector, &av.vector) != GSL_SUCCESS)
+    return 0.0;
+  double v = 0.0;
+  for (int k = 0; k < n; k++) v += w->q[k] * w->acc[k];
+  return v;
+}
+
+double sq__omega_bound(const sqModel *m, const sqState *s, sqScratch *w) {
+  double w2 = 0.0;
+  for (int b = 0; b < m->body_count; b++)
+    if (m->bodies[b].omega_max * m->bodies[b].omega_max > w2)
+      w2 = m->bodies[b].omega_max * m->bodies[b].omega_max;
+  sq__nodes(m, s->t, s->y, w);
+  for (int i = 0; i < s->ncon; i++) {
+    const sqContact *c = &s->con[i];
+    if (!c->active || !(c->fn > 0.0)) continue;
+    double ux = c->fx, uy = c->fy, nrm = sqrt(ux * ux + uy * uy);
+    ux /= nrm;
+    uy /= nrm;
+    const sqBodyModel *ba = &m->bodies[c->a], *bb = &m->bodies[c->b];
+    double inv = 0.0;
+    if (!ba->kinematic && c->node > 0)
+      inv += inverse_mass(ba, s->y + ba->dof0, c->node - 1, ba->ds[c->node - 1], ux, uy, w);
+    if (!bb->kinematic) {
+      /* the contact point's segment and place along it */
+      double acc = 0.0, r = c->arc;
+      int j = 0;
+      while (j < bb->n - 1 && r > bb->ds[j]) {
+        r -= bb->ds[j];
+        j++;
+      }
+      (void)acc;
+      inv += inverse_mass(bb, s->y + bb->dof0, j, r, ux, uy, w);
+    }
+    w2 += m->contact.Kn_N_per_mm * inv;
+  }
+  return sqrt(w2);
+}

@@ -18,6 +18,7 @@
 #include <gsl/gsl_odeiv2.h>
 #include <math.h>
 #include <stdlib.h>
+#include <stdlib.h>
 #include <string.h>
 
 struct sqIntegrator {
@@ -33,6 +34,12 @@ struct sqIntegrator {
   gsl_odeiv2_evolve *gev;
   double h;              /* adaptive: current step */
   int rhs_status;        /* last rhs status inside GSL */
+  double *yhalf, *ytwo;  /* the step-doubling check's buffers */
+  int no_input;          /* no moving base, no kinematic motion: energy must not grow */
+  double t_quiet;        /* after this time (the load ramps) */
+  double e_min, e_max;   /* energy extremes seen by the check */
+  double stable_dt;      /* the largest stable RK4 step at the last check (s) */
+  int e_seen;
 };
 
 sqIntegratorDef sq_default_integrator_def(void) {
@@ -42,6 +49,8 @@ sqIntegratorDef sq_default_integrator_def(void) {
   d.abs_tol = 1e-10;
   d.rel_tol = 1e-10;
   d.min_dt_s = 1e-15;
+  d.check_every = 500;
+  d.check_stability = 1;
   return d;
 }
 
@@ -100,7 +109,7 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
   in->m = m;
   in->dim = 2 * m->dof;
   size_t d = (size_t)(in->dim > 0 ? in->dim : 1);
-  in->k1 = calloc(6 * d, sizeof(double));
+  in->k1 = calloc(8 * d, sizeof(double));
   if (!in->k1 || sq__scratch_init(&in->w, m) != SQ_OK) {
     sq_integrator_free(in);
     return SQ_ERR_NOMEM;
@@ -110,7 +119,21 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
   in->k4 = in->k3 + d;
   in->yt = in->k4 + d;
   in->ynew = in->yt + d;
+  in->yhalf = in->ynew + d;
+  in->ytwo = in->yhalf + d;
   in->h = def->dt_s;
+  in->stable_dt = INFINITY;
+  if (def->check_every < 0) {
+    sq__err(err, err_sz, "integrator: check_every = %d must be >= 0", def->check_every);
+    sq_integrator_free(in);
+    return SQ_ERR_INPUT;
+  }
+  in->no_input = 1;
+  for (int b = 0; b < m->body_count; b++)
+    if (m->bodies[b].path.kind != SQ_PATH_FIXED) in->no_input = 0;
+  in->t_quiet = 0.0;
+  for (int l = 0; l < m->load_count; l++)
+    if (m->loads[l].ramp_s > in->t_quiet) in->t_quiet = m->loads[l].ramp_s;
   if (def->kind != SQ_INTEGRATOR_RK4 && in->dim > 0) {
     const gsl_odeiv2_step_type *T =
         def->kind == SQ_INTEGRATOR_RKF45 ? gsl_odeiv2_step_rkf45 : gsl_odeiv2_step_rk8pd;
@@ -135,14 +158,14 @@ static sqStatus rhs_status(int r) {
   return r > 0 ? SQ_ERR_NONFINITE : SQ_ERR_SOLVE;
 }
 
-static sqStatus rk4_step(const sqModel *m, sqState *s, sqIntegrator *in, double h) {
+/* One classical RK4 step of h from (t, y) into out; the state is not touched. */
+static sqStatus rk4_core(const sqModel *m, sqState *s, sqIntegrator *in, double t, const double *y,
+                         double h, double *out) {
   int n = in->dim, r;
-  const double *y = s->y;
-  double t = s->t;
 #define SQ_EVAL(tt, yy, kk)                         \
   do {                                              \
     s->stats.rhs_evals++;                           \
-    r = sq__rhs(m, (tt), (yy), (kk), &in->w, s);       \
+    r = sq__rhs(m, (tt), (yy), (kk), &in->w, s);    \
     if (r != 0) return rhs_status(r);               \
   } while (0)
   SQ_EVAL(t, y, in->k1);
@@ -156,11 +179,40 @@ static sqStatus rk4_step(const sqModel *m, sqState *s, sqIntegrator *in, double 
   for (int i = 0; i < n; i++) {
     double v = y[i] + (h / 6.0) * (in->k1[i] + 2.0 * in->k2[i] + 2.0 * in->k3[i] + in->k4[i]);
     if (!isfinite(v)) return SQ_ERR_NONFINITE;
-    in->ynew[i] = v;
+    out[i] = v;
   }
-  memcpy(s->y, in->ynew, sizeof(double) * (size_t)n);
-  s->t = t + h;
+  return SQ_OK;
+}
+
+/* Classical RK4 is stable for w dt up to 2.785 on an undamped mode; the
+ * bound on w (sq__omega_bound) covers the springs and every active
+ * contact, so a step beyond 2.785 / w is refused before it goes wrong. */
+#define SQ_RK4_STABILITY 2.785
+
+static sqStatus check_stable(const sqModel *m, sqState *s, sqIntegrator *in, double h) {
+  double w = sq__omega_bound(m, s, &in->w);
+  in->stable_dt = w > 0.0 ? SQ_RK4_STABILITY / w : INFINITY;
+  return h > in->stable_dt ? SQ_ERR_UNSTABLE : SQ_OK;
+}
+
+static sqStatus rk4_step(const sqModel *m, sqState *s, sqIntegrator *in, double h) {
+  sqStatus st = rk4_core(m, s, in, s->t, s->y, h, in->ynew);
+  if (st != SQ_OK) return st;
+  int check = in->def.check_every > 0 && s->stats.steps % (uint64_t)in->def.check_every == 0;
+  if (check && in->def.check_stability && (st = check_stable(m, s, in, h)) != SQ_OK) return st;
+  memcpy(s->y, in->ynew, sizeof(double) * (size_t)in->dim);
+  s->t += h;
   s->stats.steps++;
+  if (check && in->no_input && s->t > in->t_quiet) {
+    /* without input, energy may only fall (damping, friction); an
+     * unstable step makes it grow */
+    sqEnergy e = sq_state_energy(m, s);
+    double E = e.kinetic_mJ + e.spring_mJ + e.gravity_mJ + e.load_mJ + e.contact_mJ;
+    if (!in->e_seen || E < in->e_min) in->e_min = E;
+    if (!in->e_seen || fabs(E) > in->e_max) in->e_max = fabs(E);
+    in->e_seen = 1;
+    if (E > in->e_min + 1e-3 * in->e_max + 1e-15) return SQ_ERR_ENERGY;
+  }
   return SQ_OK;
 }
 
@@ -222,6 +274,8 @@ sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end
   }
   return SQ_OK;
 }
+
+double sq_integrator_stable_dt_s(const sqIntegrator *in) { return in->stable_dt; }
 
 sqStatus sq_eval_rhs(const sqModel *m, sqState *s, sqIntegrator *in) {
   s->stats.rhs_evals++;

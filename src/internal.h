@@ -29,6 +29,7 @@ typedef struct {
   int group;
   int material;
   int node0;        /* index of this body's node 0 in per-node scratch */
+  double omega_max; /* highest natural frequency of its springs (rad/s), 0 if rigid */
   sqPathDef path;   /* path.table points into tab_* below */
   double *tab_t, *tab_x, *tab_y;  /* copied path table (NULL if none) */
   gsl_interp *interp_x, *interp_y;
@@ -140,6 +141,12 @@ void sq__contact_forces(const sqModel *m, const double *y, sqScratch *w, const s
  * and the reported forces.  Returns SQ_ERR_PENETRATION if an overlap went
  * past the limit, SQ_ERR_NOMEM if the track buffer cannot grow. */
 sqStatus sq__contact_update(const sqModel *m, sqState *s, sqScratch *w);
+
+/* An upper bound (rad/s) on the highest frequency of the linearised
+ * system at the state: the largest body's spring frequency plus, for every
+ * active contact, K_n over the effective mass at its two points (the
+ * Rayleigh quotient of a sum is at most the sum of the maxima). */
+double sq__omega_bound(const sqModel *m, const sqState *s, sqScratch *w);
 
 /* Contact penalty energy of the tracked contacts. */
 double sq__contact_energy(const sqModel *m, const sqState *s);

@@ -176,6 +176,8 @@ static sqStatus validate_body(const sqBodyDef *d, int b, char *err, size_t err_s
   return SQ_OK;
 }
 
+static sqStatus body_frequencies(const sqBodyModel *bm, double *wmin, double *wmax);
+
 static void free_body(sqBodyModel *bm) {
   free(bm->ds); /* one block holds all arrays */
   free(bm->props);
@@ -358,6 +360,12 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
     }
   }
   m->dof = dof;
+  for (int b = 0; b < m->body_count; b++) {
+    double lo, hi;
+    m->bodies[b].omega_max = 0.0;
+    if (!m->bodies[b].kinematic && body_frequencies(&m->bodies[b], &lo, &hi) == SQ_OK)
+      m->bodies[b].omega_max = hi;
+  }
   m->load_count = def->load_count;
   memcpy(m->loads, def->loads, sizeof(sqLoadDef) * (size_t)def->load_count);
   m->gravity = def->gravity_mm_s2;

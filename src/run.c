@@ -422,8 +422,21 @@ static void sample(const sqModel *m, const sqState *s, const Scene *sc, const sq
   r->state = e.any ? e.state : 0;
 }
 
-static void advise(sqRunSummary *sum, sqStatus st, double t, const sqRunDef *d) {
+static void advise(sqRunSummary *sum, sqStatus st, double t, const sqRunDef *d, double stable_dt) {
   switch (st) {
+  case SQ_ERR_UNSTABLE:
+    snprintf(sum->message, sizeof sum->message,
+             "at t = %.9g s the step %.3g s is beyond RK4's stability limit for the stiffest "
+             "mode then (springs and contacts): the largest stable step there is %.3g s; use "
+             "integrator.dt_s = %.2g or less",
+             t, d->dt_s, stable_dt, 0.5 * stable_dt);
+    break;
+  case SQ_ERR_ENERGY:
+    snprintf(sum->message, sizeof sum->message,
+             "at t = %.9g s the energy grew although nothing drives the system: the step %.3g s "
+             "is unstable; try integrator.dt_s = %.3g",
+             t, d->dt_s, d->dt_s / 4);
+    break;
   case SQ_ERR_NONFINITE:
   case SQ_ERR_SOLVE:
     snprintf(sum->message, sizeof sum->message,
@@ -505,6 +518,7 @@ sqStatus sq_run_execute(const sqRunDef *d, const sqRunCallbacks *cb, sqRunSummar
   id.dt_s = d->dt_s;
   id.abs_tol = d->abs_tol;
   id.rel_tol = d->rel_tol;
+  id.check_every = d->check_every;
   if ((st = sq_integrator_new(m, &id, &in, err, err_sz)) != SQ_OK) goto out;
   sum->dt_s = d->dt_s;
 
@@ -588,7 +602,7 @@ sqStatus sq_run_execute(const sqRunDef *d, const sqRunCallbacks *cb, sqRunSummar
     sum->status = run_st;
     snprintf(sum->end_reason, sizeof sum->end_reason, "%s", sq_status_name(run_st));
     if (!isfinite(sum->fail_t_s)) sum->fail_t_s = s->t;
-    advise(sum, run_st, sum->fail_t_s, d);
+    advise(sum, run_st, sum->fail_t_s, d, sq_integrator_stable_dt_s(in));
   }
   {
     Engagement e;

@@ -48,6 +48,7 @@ static const Key keys[] = {
     {"integrator", "dt_s", K_DOUBLE, F(dt_s), 1e-12, 1e-2, "s", "RK4 step, or first adaptive step", NULL},
     {"integrator", "abs_tol", K_DOUBLE, F(abs_tol), 1e-16, 1, "", "adaptive absolute tolerance (rad, rad/s)", NULL},
     {"integrator", "rel_tol", K_DOUBLE, F(rel_tol), 0, 1, "", "adaptive relative tolerance", NULL},
+    {"integrator", "check_every", K_INT, F(check_every), 0, 1e9, "", "RK4 stability and energy checks every N steps, 0 = off", NULL},
     {"contact", "Kn_N_per_mm", K_DOUBLE, F(Kn_N_per_mm), 1e-6, 1e9, "N/mm", "normal penalty stiffness", NULL},
     {"contact", "d_ref_mm", K_DOUBLE, F(d_ref_mm), 1e-9, 1, "mm", "distance at which contact begins", NULL},
     {"contact", "Ks_N_per_mm", K_DOUBLE, F(Ks_N_per_mm), 0, 1e9, "N/mm", "tangential stick stiffness", NULL},
@@ -123,6 +124,7 @@ sqRunDef sq_default_run_def(sqRunKind kind) {
   d.dt_s = 5e-7;
   d.abs_tol = 1e-9;
   d.rel_tol = 1e-9;
+  d.check_every = 500;
   d.Kn_N_per_mm = c.Kn_N_per_mm;
   d.d_ref_mm = c.d_ref_mm;
   d.Ks_N_per_mm = c.Ks_N_per_mm;

@@ -288,17 +288,40 @@ static void test_bad_integrator(void) {
   CHECK(strstr(err, "dt") != NULL, "message: %s", err);
   CHECK(sq_integrator_kind_from_name("rk8pd") == SQ_INTEGRATOR_RK8PD, "name");
   CHECK(sq_integrator_kind_from_name("euler") == -1, "unknown name");
-  /* a step far past stability blows up and is reported, the state kept finite */
+  /* a step past RK4's limit 2.785 / w_max is refused before it is taken,
+   * with the largest stable step */
   sqState *s;
   sq_state_new(m, &s);
   bend(m, s, 0.2);
   double wmax;
   sq_model_max_frequency(m, &wmax);
-  in = integ(m, SQ_INTEGRATOR_RK4, 50.0 / wmax);
-  sqStatus st = SQ_OK;
+  in = integ(m, SQ_INTEGRATOR_RK4, 3.0 / wmax);
+  sqStatus st = sq_step(m, s, in, 1e9);
+  CHECK(st == SQ_ERR_UNSTABLE, "unstable step refused: %s", sq_status_name(st));
+  CHECK_CLOSE(sq_integrator_stable_dt_s(in), 2.785 / wmax, 1e-9, "largest stable step = 2.785 / w_max");
+  CHECK(sq_state_time_s(s) == 0.0, "the state did not move");
+  sq_integrator_free(in);
+  /* just inside the limit it runs */
+  in = integ(m, SQ_INTEGRATOR_RK4, 2.7 / wmax);
+  for (int k = 0; k < 2000 && st != SQ_ERR_NONFINITE; k++) st = sq_step(m, s, in, 1e9);
+  CHECK(st == SQ_OK, "2.7 / w_max is stable: %s", sq_status_name(st));
+  sq_integrator_free(in);
+  /* with the stability check off, an unstable undamped world is caught by
+   * its energy growing without input, before it overflows */
+  sq_model_free(m);
+  m = pillar(8, 0.0);
+  sq_state_reset(m, s);
+  bend(m, s, 0.2);
+  sqIntegratorDef id2 = sq_default_integrator_def();
+  id2.dt_s = 3.0 / wmax;
+  id2.check_every = 1;
+  id2.check_stability = 0;
+  char err2[256];
+  CHECK(sq_integrator_new(m, &id2, &in, err2, sizeof err2) == SQ_OK, "%s", err2);
+  st = SQ_OK;
   for (int k = 0; k < 100000 && st == SQ_OK; k++) st = sq_step(m, s, in, 1e9);
-  CHECK(st == SQ_ERR_NONFINITE || st == SQ_ERR_SOLVE, "unstable step reported: %s", sq_status_name(st));
-  CHECK(isfinite(sq_state_angle_rad(m, s, 0, 8)), "state left at last finite step");
+  CHECK(st == SQ_ERR_ENERGY, "energy growth reported: %s", sq_status_name(st));
+  CHECK(isfinite(sq_state_angle_rad(m, s, 0, 8)), "state left finite");
   sq_integrator_free(in);
   sq_state_free(s);
   sq_model_free(m);

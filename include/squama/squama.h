@@ -49,6 +49,7 @@ extern "C" {
   X(SQ_ERR_NONFINITE, "NaN or Inf appeared in the state")                        \
   X(SQ_ERR_PENETRATION, "contact overlap went past the contact range")           \
   X(SQ_ERR_ENERGY, "energy grew without input: the step is unstable")           \
+  X(SQ_ERR_UNSTABLE, "one step and two half steps disagree: the step is unstable") \
   X(SQ_ERR_STEP_COLLAPSE, "the adaptive step size collapsed")                    \
   X(SQ_ERR_BUDGET, "the step or wall-time budget was exceeded")                  \
   X(SQ_ERR_SOLVE, "a linear or nonlinear solve failed")                          \
@@ -343,6 +344,13 @@ typedef struct {
   double abs_tol;        /**< adaptive: absolute tolerance on angles (rad) and rates (rad/s) */
   double rel_tol;        /**< adaptive: relative tolerance */
   double min_dt_s;       /**< adaptive: step below this is a collapse (s) */
+  int check_every;       /**< RK4: every this many steps (default 500; 0 = never) check that
+                              dt is within RK4's stability limit 2.785 / w for a bound w on
+                              the highest frequency, springs and active contacts included
+                              (SQ_ERR_UNSTABLE), and, in a world without input, that energy
+                              does not grow (SQ_ERR_ENERGY). The checks only read: results
+                              are the same bits with or without them. */
+  int check_stability;   /**< 1 (default): the stability-limit check; 0: energy check only */
 } sqIntegratorDef;
 
 sqIntegratorDef sq_default_integrator_def(void);
@@ -365,6 +373,9 @@ sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max_s)
 
 /** Advance to t_end_s exactly (the last fixed step is shortened). */
 sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end_s);
+
+/** The largest stable RK4 step at the last check (s); Inf before any. */
+double sq_integrator_stable_dt_s(const sqIntegrator *in);
 
 /** Evaluate the right-hand side once at the state's time (for benchmarks). */
 sqStatus sq_eval_rhs(const sqModel *m, sqState *s, sqIntegrator *in);
@@ -482,6 +493,7 @@ typedef struct {
   /* [integrator] */
   int method;                 /**< sqIntegratorKind */
   double dt_s, abs_tol, rel_tol;
+  int check_every;            /**< see sqIntegratorDef.check_every */
   /* [contact] */
   double Kn_N_per_mm, d_ref_mm, Ks_N_per_mm, damping_Ns_per_mm, band_mm, penetration_limit_mm;
   double mu_scale_plastic, mu_scale_glass, mu_glass_plastic, mu_scale_wood;
