@@ -17,12 +17,18 @@ option(SQUAMA_SANITIZE   "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(SQUAMA_TESTS      "Build the test suite" ON)
 option(SQUAMA_BENCH      "Build the benchmarks" ON)
 option(SQUAMA_MPI        "Run sweeps across processes with MPI (if found)" ON)
+option(SQUAMA_FUZZ       "Build the libFuzzer harnesses (clang)" OFF)
 
 # Reproducible floating point: no fast-math, no fused multiply-add
 # contraction, so results repeat across machines and compilers.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-fast-math)
 if(SQUAMA_WERROR)
   add_compile_options(-Werror)
+endif()
+if(SQUAMA_FUZZ)
+  # coverage for the library; the harnesses link libFuzzer's main
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 if(SQUAMA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
@@ -111,4 +117,7 @@ if(SQUAMA_TESTS)
 endif()
 if(SQUAMA_BENCH)
   add_subdirectory(bench)
+endif()
+if(SQUAMA_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -124,6 +124,12 @@ int load_run_with_sets(const char *file, const char **sets, int nsets, sqRunDef 
 
 int run_to_dir(const sqRunDef *def, const char *dir, int quiet, int argc, char **argv,
                sqRunSummary *sum_out) {
+  char cerr[1024] = "";
+  sqStatus cst = sq_run_check(def, cerr, sizeof cerr);
+  if (cst != SQ_OK) { /* refused before anything is written */
+    fprintf(stderr, "squama run: %s\n", cerr);
+    return cli_exit_for(cst);
+  }
   if (out_mkdir_p(dir) != 0) {
     fprintf(stderr, "squama run: cannot create folder %s\n", dir);
     return EXIT_RUNTIME;

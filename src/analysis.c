@@ -94,17 +94,24 @@ sqStatus sq_read_load_cell_table(const char *path, sqLoadCellRow **rows_out, int
   int lineno = 0, idx[6] = {-1, -1, -1, -1, -1, -1}, ncol = 0, have_header = 0, cap = 0, n = 0;
   sqLoadCellRow *rows = NULL;
   sqStatus st = SQ_OK;
-  while (fgets(line, sizeof line, f)) {
+  long got;
+  while ((got = sq__read_line(f, line, sizeof line)) != 0) {
     lineno++;
-    size_t len = strlen(line);
-    if (len == sizeof line - 1 && line[len - 1] != '\n' && !feof(f)) {
+    if (got == -1) {
       sq__err(err, err_sz, "%s:%d: line is longer than %zu characters", path, lineno, sizeof line - 2);
       st = SQ_ERR_INPUT;
       break;
     }
+    if (got == -2) {
+      sq__err(err, err_sz, "%s:%d: binary data (a NUL byte): not a CSV table", path, lineno);
+      st = SQ_ERR_INPUT;
+      break;
+    }
+    size_t len = (size_t)got;
     for (size_t i = 0; i < len; i++)
       if ((unsigned char)line[i] < 32 && line[i] != '\t' && line[i] != '\n' && line[i] != '\r') {
-        sq__err(err, err_sz, "%s:%d: binary data: not a CSV table", path, lineno);
+        sq__err(err, err_sz, "%s:%d: binary data (a control character): not a CSV table", path,
+                lineno);
         st = SQ_ERR_INPUT;
         goto done;
       }

@@ -93,7 +93,7 @@ sqStatus sq_scale_def(sqBodyDef *def, int segments, double theta0_deg,
   def->initial_direction_deg = -theta0_deg;
   def->group = 2;
   def->material = SQ_MAT_SCALE;
-  int nw = segments / 2, nt = segments / 2;
+  int nw = segments / 2, nt = nw; /* as many tip segments as walled ones */
   double dsw = SCALE_WALLED_MM / nw, dst = SCALE_TIP_MM / nt;
   for (int j = 0; j < segments; j++) {
     sqSegmentDef *s = &def->segments[j];

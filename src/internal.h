@@ -12,6 +12,7 @@
 
 #include <gsl/gsl_interp.h>
 #include <stdarg.h>
+#include <stdio.h>
 
 #define SQ_KG_TO_T 1e-3
 #define SQ_KGM3_TO_TMM3 1e-12
@@ -162,8 +163,8 @@ void sq__static_jacobian(const sqModel *m, const double *angles, double load_sca
                          sqScratch *w);
 
 /* Node position of body b from angles, at time t. */
-void sq__node(const sqModel *m, const double *angles, double t, int b, int node,
-              double *x, double *y);
+void sq__node(const sqModel *m, const double *y, double t, int b, int node, double *x,
+              double *yy);
 
 /* Angle of segment j (0-based) of body b in a state vector. */
 double sq__angle(const sqModel *m, const double *y, int b, int j);
@@ -176,6 +177,11 @@ void sq__err(char *err, size_t err_sz, const char *fmt, ...)
     ;
 
 int sq__finite(double x);
+
+/* One line of a text file into buf (with its newline, NUL-terminated).
+ * Returns the line's length, 0 at the end of the file, -1 if the line is
+ * longer than cap - 2, -2 if it holds a NUL byte (binary data). */
+long sq__read_line(FILE *f, char *buf, size_t cap);
 
 /* Area (mm^2) and centroidal area moment (mm^4) of a section. */
 void sq__section(const sqSegmentDef *s, double *area_mm2, double *I_mm4);

@@ -98,21 +98,23 @@ sqStatus sq_path_read(const char *path, double tu, double lu, int *count, double
     goto done;
   }
   int lineno = 0, have_header = 0, it = -1, ix = -1, iy = -1, ncols = 0, skipped = 0;
-  int name_lines = 0;
+  int name_lines = 0, name_line_no = 0;
+  char name_text[64] = "";
   char delim = 0;
-  while (fgets(line, MAX_LINE, f)) {
+  long got;
+  while ((got = sq__read_line(f, line, MAX_LINE)) != 0) {
     lineno++;
-    size_t len = strlen(line);
-    if (len == MAX_LINE - 1 && line[len - 1] != '\n' && !feof(f)) {
+    if (got == -1) {
       sq__err(err, err_sz, "%s:%d: line is longer than %d characters", path, lineno, MAX_LINE - 2);
       st = SQ_ERR_INPUT;
       goto done;
     }
-    if (memchr(line, '\0', len) != NULL || (len > 0 && strlen(line) != len)) {
+    if (got == -2) {
       sq__err(err, err_sz, "%s:%d: binary data (a NUL byte): not a text table", path, lineno);
       st = SQ_ERR_INPUT;
       goto done;
     }
+    size_t len = (size_t)got;
     for (size_t i = 0; i < len; i++) {
       unsigned char ch = (unsigned char)line[i];
       if (ch < 32 && ch != '\t' && ch != '\n' && ch != '\r') {
@@ -147,12 +149,18 @@ sqStatus sq_path_read(const char *path, double tu, double lu, int *count, double
       /* a track-name line (Tracker) may come first; numbers may not */
       if (name_lines == 0 && !is_number_text(fld[0])) {
         name_lines++;
+        name_line_no = lineno;
+        snprintf(name_text, sizeof name_text, "%s", s);
         continue;
       }
+      char note[160] = "";
+      if (name_lines)
+        snprintf(note, sizeof note, "; line %d ('%.40s') was read as a track name", name_line_no,
+                 name_text);
       sq__err(err, err_sz,
               "%s:%d: expected a header naming the columns t, x and y (e.g. 't x y' or Tracker's "
-              "'t<TAB>x<TAB>y'), got '%.60s'",
-              path, lineno, s);
+              "'t<TAB>x<TAB>y'), got '%.60s'%s",
+              path, lineno, s, note);
       st = SQ_ERR_INPUT;
       goto done;
     }

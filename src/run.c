@@ -203,6 +203,9 @@ static void scene_free(Scene *sc) {
   free(sc->pt);
   free(sc->px);
   free(sc->py);
+  sc->bodies = NULL;
+  sc->pillars = NULL;
+  sc->pt = sc->px = sc->py = NULL;
 }
 
 static sqStatus build_scene(const sqRunDef *d, Scene *sc, char *err, size_t err_sz) {
@@ -473,6 +476,79 @@ static void advise(sqRunSummary *sum, sqStatus st, double t, const sqRunDef *d, 
   }
 }
 
+/* The initial world of a run: its scene, model and state at t = 0 with the
+ * contacts found. On failure nothing is left allocated. */
+static sqStatus run_setup(const sqRunDef *d, Scene *sc, sqModel **mp, sqState **sp, char *err,
+                          size_t err_sz) {
+  *mp = NULL;
+  *sp = NULL;
+  sqStatus st = build_scene(d, sc, err, err_sz);
+  if (st != SQ_OK) {
+    scene_free(sc);
+    return st;
+  }
+  sqWorldDef w = sq_default_world_def();
+  w.body_count = sc->nb;
+  w.bodies = sc->bodies;
+  w.contact = contact_of(d);
+  sqModel *m = NULL;
+  sqState *s = NULL;
+  if ((st = sq_model_build(&w, &m, err, err_sz)) != SQ_OK) goto fail;
+  if ((st = sq_state_new(m, &s)) != SQ_OK) goto fail;
+  if (sc->have_pillar_angles)
+    for (int i = 0; i < sc->npillars; i++) sq_state_set_angles(m, s, sc->pillars[i], sc->pillar_angles);
+  free(sc->pt); /* the model holds its own copy of the path */
+  free(sc->px);
+  free(sc->py);
+  sc->pt = sc->px = sc->py = NULL;
+  if (sq_state_refresh_contacts(m, s) != SQ_OK) {
+    sq__err(err, err_sz,
+            "contact.penetration_limit_mm: the bodies already overlap by %.3g mm at t = 0, more "
+            "than the limit %g mm; start them apart (the path's first point, the pillar's "
+            "position) or raise the limit",
+            s->max_overlap, d->penetration_limit_mm);
+    st = SQ_ERR_INPUT;
+    goto fail;
+  }
+  *mp = m;
+  *sp = s;
+  return SQ_OK;
+fail:
+  sq_state_free(s);
+  sq_model_free(m);
+  scene_free(sc);
+  return st;
+}
+
+static void integrator_def_of(const sqRunDef *d, sqIntegratorDef *id) {
+  *id = sq_default_integrator_def();
+  id->kind = (sqIntegratorKind)d->method;
+  id->dt_s = d->dt_s;
+  id->abs_tol = d->abs_tol;
+  id->rel_tol = d->rel_tol;
+  id->check_every = d->check_every;
+}
+
+sqStatus sq_run_check(const sqRunDef *d, char *err, size_t err_sz) {
+  sqStatus st = sq_run_validate(d, err, err_sz);
+  if (st != SQ_OK) return st;
+  Scene sc;
+  sqModel *m;
+  sqState *s;
+  st = run_setup(d, &sc, &m, &s, err, err_sz);
+  if (st == SQ_OK) {
+    sqIntegratorDef id;
+    integrator_def_of(d, &id);
+    sqIntegrator *in = NULL;
+    st = sq_integrator_new(m, &id, &in, err, err_sz);
+    sq_integrator_free(in);
+    sq_state_free(s);
+    sq_model_free(m);
+    scene_free(&sc);
+  }
+  return st == SQ_ERR_IO ? SQ_ERR_INPUT : st; /* an unreadable input file is bad input */
+}
+
 sqStatus sq_run_execute(const sqRunDef *d, const sqRunCallbacks *cb, sqRunSummary *sum, char *err,
                         size_t err_sz) {
   memset(sum, 0, sizeof *sum);
@@ -483,42 +559,14 @@ sqStatus sq_run_execute(const sqRunDef *d, const sqRunCallbacks *cb, sqRunSummar
   sqStatus st = sq_run_validate(d, err, err_sz);
   if (st != SQ_OK) return st;
   Scene sc;
-  if ((st = build_scene(d, &sc, err, err_sz)) != SQ_OK) {
-    scene_free(&sc);
-    return st;
-  }
-  sqWorldDef w = sq_default_world_def();
-  w.body_count = sc.nb;
-  w.bodies = sc.bodies;
-  w.contact = contact_of(d);
   sqModel *m = NULL;
   sqState *s = NULL;
   sqIntegrator *in = NULL;
+  if ((st = run_setup(d, &sc, &m, &s, err, err_sz)) != SQ_OK) return st;
   double t_end = d->t_end_s;
   if (sc.t_stop > 0.0 && sc.t_stop < t_end) t_end = sc.t_stop;
-  st = sq_model_build(&w, &m, err, err_sz);
-  if (st != SQ_OK) {
-    scene_free(&sc);
-    return st;
-  }
-  if ((st = sq_state_new(m, &s)) != SQ_OK) goto out;
-  if (sc.have_pillar_angles)
-    for (int i = 0; i < sc.npillars; i++) sq_state_set_angles(m, s, sc.pillars[i], sc.pillar_angles);
-  free(sc.pt); /* the model holds its own copy of the path */
-  free(sc.px);
-  free(sc.py);
-  sc.pt = sc.px = sc.py = NULL;
-  if ((st = sq_state_refresh_contacts(m, s)) != SQ_OK) {
-    sq__err(err, err_sz, "the initial configuration already penetrates past the contact limit");
-    st = SQ_ERR_INPUT;
-    goto out;
-  }
-  sqIntegratorDef id = sq_default_integrator_def();
-  id.kind = (sqIntegratorKind)d->method;
-  id.dt_s = d->dt_s;
-  id.abs_tol = d->abs_tol;
-  id.rel_tol = d->rel_tol;
-  id.check_every = d->check_every;
+  sqIntegratorDef id;
+  integrator_def_of(d, &id);
   if ((st = sq_integrator_new(m, &id, &in, err, err_sz)) != SQ_OK) goto out;
   sum->dt_s = d->dt_s;
 

@@ -186,6 +186,14 @@ sqRunDef sq_default_run_def(sqRunKind kind) {
   return d;
 }
 
+/* The field of key k in a definition (the table holds offsetof values). */
+static void *field(sqRunDef *d, const Key *k) { return (void *)((char *)d + k->off); }
+static const void *cfield(const sqRunDef *d, const Key *k) {
+  return (const void *)((const char *)d + k->off);
+}
+static double get_double(const sqRunDef *d, const Key *k) { return *(const double *)cfield(d, k); }
+static int get_int(const sqRunDef *d, const Key *k) { return *(const int *)cfield(d, k); }
+
 static const Key *find_key(const char *section, const char *name) {
   for (int i = 0; i < NKEYS; i++)
     if (strcmp(keys[i].section, section) == 0 && strcmp(keys[i].name, name) == 0) return &keys[i];
@@ -257,7 +265,7 @@ static int parse_number(const char *v, double *out) {
 }
 
 static sqStatus set_key(sqRunDef *d, const Key *k, const char *value, char *err, size_t err_sz) {
-  char *base = (char *)d + k->off;
+  void *base = field(d, k);
   double x;
   switch (k->type) {
   case K_DOUBLE:
@@ -364,13 +372,12 @@ sqStatus sq_run_get(const sqRunDef *d, const char *key, double *value) {
   if (!split_key(key, section, sizeof section, &name)) return SQ_ERR_INPUT;
   const Key *k = find_key(section, name);
   if (!k) return SQ_ERR_INPUT;
-  const char *base = (const char *)d + k->off;
   switch (k->type) {
   case K_DOUBLE:
-  case K_ANGLE_OR_INITIAL: *value = *(const double *)base; return SQ_OK;
+  case K_ANGLE_OR_INITIAL: *value = get_double(d, k); return SQ_OK;
   case K_INT:
   case K_BOOL:
-  case K_ENUM: *value = *(const int *)base; return SQ_OK;
+  case K_ENUM: *value = get_int(d, k); return SQ_OK;
   default: return SQ_ERR_INPUT;
   }
 }
@@ -550,8 +557,8 @@ sqStatus sq_run_load_with(const char *path, sqRunDef *def, const char *extra, sq
   for (int l = 0; l < 2; l++)
     for (int i = 0; lists[l][i]; i++)
       if (!was_seen(&c, lists[l][i])) {
-        sq__err(err, err_sz, "%s: %s: missing; a %s run file must give it", path, lists[l][i],
-                kinds[def->kind]);
+        sq__err(err, err_sz, "%s: %s: missing; a run file of kind %s must give it", path,
+                lists[l][i], kinds[def->kind]);
         return SQ_ERR_INPUT;
       }
   if (def->path_kind == SQ_RUNPATH_TABLE && !was_seen(&c, "path.file")) {
@@ -571,8 +578,7 @@ sqStatus sq_run_validate(const sqRunDef *d, char *err, size_t err_sz) {
   for (int i = 0; i < NKEYS; i++) {
     const Key *k = &keys[i];
     if (k->type != K_DOUBLE && k->type != K_INT) continue;
-    const char *base = (const char *)d + k->off;
-    double v = k->type == K_DOUBLE ? *(const double *)base : *(const int *)base;
+    double v = k->type == K_DOUBLE ? get_double(d, k) : get_int(d, k);
     if (!isfinite(v) || v < k->lo || v > k->hi) {
       sq__err(err, err_sz, "%s.%s: %g %s is out of range: allowed %g to %g %s", k->section,
               k->name, v, k->unit, k->lo, k->hi, k->unit);
@@ -625,19 +631,18 @@ void sq_run_write_ini(const sqRunDef *d, void *file) {
       fprintf(f, "%s[%s]\n", i ? "\n" : "", k->section);
       sec = k->section;
     }
-    const char *base = (const char *)d + k->off;
     fprintf(f, "%s = ", k->name);
     switch (k->type) {
-    case K_DOUBLE: print_exact(f, *(const double *)base); break;
-    case K_INT: fprintf(f, "%d", *(const int *)base); break;
-    case K_BOOL: fprintf(f, "%s", *(const int *)base ? "true" : "false"); break;
-    case K_ENUM: fprintf(f, "%s", k->choices[*(const int *)base]); break;
-    case K_STRING: fprintf(f, "%s", base); break;
+    case K_DOUBLE: print_exact(f, get_double(d, k)); break;
+    case K_INT: fprintf(f, "%d", get_int(d, k)); break;
+    case K_BOOL: fprintf(f, "%s", get_int(d, k) ? "true" : "false"); break;
+    case K_ENUM: fprintf(f, "%s", k->choices[get_int(d, k)]); break;
+    case K_STRING: fprintf(f, "%s", (const char *)cfield(d, k)); break;
     case K_ANGLE_OR_INITIAL:
       if (d->theta_free_initial)
         fprintf(f, "initial");
       else
-        print_exact(f, *(const double *)base);
+        print_exact(f, get_double(d, k));
       break;
     }
     if (*k->unit) fprintf(f, "    ; %s", k->unit);

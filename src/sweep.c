@@ -98,8 +98,11 @@ static sqStatus sweep_key(void *user, const char *key, const char *value, char *
       }
       memcpy(buf, p, l);
       buf[l] = '\0';
-      if (!parse_num(buf, &sw->values[d][n])) {
-        sq__err(err, err_sz, "value %d, '%s', is not a finite number", n + 1, buf);
+      char *b = buf;
+      while (isspace((unsigned char)*b)) b++;
+      for (size_t e = strlen(b); e > 0 && isspace((unsigned char)b[e - 1]);) b[--e] = '\0';
+      if (!parse_num(b, &sw->values[d][n])) {
+        sq__err(err, err_sz, "value %d, '%s', is not a finite number", n + 1, b);
         return SQ_ERR_INPUT;
       }
       n++;

@@ -13,3 +13,22 @@ void sq__err(char *err, size_t err_sz, const char *fmt, ...) {
 }
 
 int sq__finite(double x) { return isfinite(x); }
+
+long sq__read_line(FILE *f, char *buf, size_t cap) {
+  size_t n = 0;
+  int c, nul = 0;
+  while ((c = fgetc(f)) != EOF) {
+    if (c == 0) nul = 1;
+    if (n + 1 >= cap) {
+      /* too long: skip to the end of the line so the caller can report it */
+      while (c != '\n' && c != EOF) c = fgetc(f);
+      buf[0] = '\0';
+      return -1;
+    }
+    buf[n++] = (char)c;
+    if (c == '\n') break;
+  }
+  buf[n] = '\0';
+  if (nul) return -2;
+  return (long)n;
+}

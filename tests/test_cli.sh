@@ -82,6 +82,14 @@ expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b4" --set integrator.d
 expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/nf" --quiet --set integrator.dt_s=2e-5 --set run.output_interval_s=1e-4
 grep -q "at t = " "$T/err" && grep -q "integrator.dt_s" "$T/err" && ok || bad "failure names the time and the fix: $(cat "$T/err")"
 grep -q ',SQ_ERR_' "$T/nf/summary.csv" && ok || bad "summary records the failure"
+expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/nb" --quiet --set run.max_steps=200
+grep -q "run.max_steps" "$T/err" && grep -q ',SQ_ERR_BUDGET,' "$T/nb/summary.csv" && ok || bad "step budget: $(cat "$T/err")"
+expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/nw" --quiet --set run.max_wall_s=1e-6
+grep -q ',SQ_ERR_BUDGET,' "$T/nw/summary.csv" && ok || bad "wall-time budget: $(cat "$T/err")"
+expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/np" --quiet --set contact.penetration_limit_mm=1e-3
+grep -q "contact.penetration_limit_mm" "$T/err" && grep -q ',SQ_ERR_PENETRATION,' "$T/np/summary.csv" && ok || bad "penetration: $(cat "$T/err")"
+expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/n0" --quiet --set contact.penetration_limit_mm=1e-5
+grep -q "already overlap by .* mm at t = 0" "$T/err" && [ ! -e "$T/n0" ] && ok || bad "initial overlap: $(cat "$T/err")"
 
 # estimate-k: Table 2
 expect 0 "$SQ" estimate-k "$EX/table2.csv" --out "$T/k"

@@ -327,6 +327,31 @@ static void test_bad_integrator(void) {
   sq_model_free(m);
 }
 
+/* an adaptive step forced below its floor is reported as a collapse, not
+ * retried for ever: a tolerance no step can meet, with a floor of 1 us */
+static void test_step_collapse(void) {
+  sqModel *m = pillar(8, 0.1);
+  sqState *s;
+  sq_state_new(m, &s);
+  bend(m, s, 0.2);
+  sqIntegratorDef id = sq_default_integrator_def();
+  id.kind = SQ_INTEGRATOR_RKF45;
+  id.dt_s = 1e-5;
+  id.abs_tol = 1e-16;
+  id.rel_tol = 0;
+  id.min_dt_s = 1e-6;
+  sqIntegrator *in = NULL;
+  char err[256] = "";
+  CHECK(sq_integrator_new(m, &id, &in, err, sizeof err) == SQ_OK, "%s", err);
+  sqStatus st = SQ_OK;
+  for (int k = 0; k < 100000 && st == SQ_OK; k++) st = sq_step(m, s, in, 1e9);
+  CHECK(st == SQ_ERR_STEP_COLLAPSE, "collapse reported: %s", sq_status_name(st));
+  CHECK(isfinite(sq_state_angle_rad(m, s, 0, 8)), "state left finite");
+  sq_integrator_free(in);
+  sq_state_free(s);
+  sq_model_free(m);
+}
+
 int main(void) {
   test_torsion_pendulum();
   test_compound_pendulum();
@@ -336,5 +361,6 @@ int main(void) {
   test_galilean();
   test_adaptive();
   test_bad_integrator();
+  test_step_collapse();
   return check_done("test_dynamics");
 }

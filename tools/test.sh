@@ -21,3 +21,31 @@ cmake -S . -B build-asan -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebI
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"
+
+echo "== cppcheck on the library =="
+cppcheck --enable=warning,performance,portability --std=c11 --error-exitcode=1 -q \
+  -I include -I src -I build-test/generated src/
+
+echo "== valgrind memcheck of one short run =="
+valgrind --error-exitcode=9 --leak-check=full --errors-for-leak-kinds=definite,indirect -q \
+  build-test/squama run examples/engagement_passive.ini --out "$(mktemp -d)/vg" --quiet \
+  --set run.t_end_s=0.002
+
+echo "== fuzzing the file readers (libFuzzer, ${SQUAMA_FUZZ_SECONDS:-10} s each) =="
+rm -rf build-fuzz
+cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DSQUAMA_FUZZ=ON -DSQUAMA_TESTS=OFF \
+      -DSQUAMA_BENCH=OFF -DSQUAMA_MPI=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build build-fuzz -j"$jobs"
+for h in run_file:run path:path table:table; do
+  corpus=$(mktemp -d)
+  cp fuzz/corpus/"${h#*:}"/* "$corpus"/
+  log="$corpus.log"
+  if ! build-fuzz/fuzz/fuzz_"${h%%:*}" -max_total_time="${SQUAMA_FUZZ_SECONDS:-10}" -max_len=4096 \
+       -rss_limit_mb=2048 "$corpus" >"$log" 2>&1; then
+    tail -40 "$log"
+    echo "fuzz_${h%%:*}: a crash or sanitizer report (the input is in the current folder)"
+    exit 1
+  fi
+  echo "fuzz_${h%%:*}: $(grep -E '^Done' "$log")"
+done
+echo "all checks passed"

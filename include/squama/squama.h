@@ -598,6 +598,11 @@ typedef struct {
   volatile int *interrupt;
 } sqRunCallbacks;
 
+/** Everything sq_run_execute checks before it integrates (the path file,
+ * the start geometry, the model), without integrating: for callers that
+ * must refuse bad input before they write anything. */
+sqStatus sq_run_check(const sqRunDef *def, char *err, size_t err_sz);
+
 /**
  * Build the run's world and initial state, integrate, and report.  Input
  * errors return SQ_ERR_INPUT before anything is simulated; a numerical
