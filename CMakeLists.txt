@@ -40,6 +40,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+# the CLI's figures (cairo driver) and report.html (GitHub-flavoured markdown)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
 find_package(OpenMP REQUIRED COMPONENTS C)
 if(SQUAMA_MPI)
   find_package(MPI COMPONENTS C)
@@ -97,12 +100,18 @@ add_executable(squama_cli
   cli/cmd_analysis.c
   cli/cmd_sweep.c
   cli/cmd_fit.c
+  cli/cmd_plot.c
+  cli/csvtab.c
+  cli/fig.c
+  cli/plots.c
+  cli/draw.c
+  cli/report_html.c
 )
 set_target_properties(squama_cli PROPERTIES OUTPUT_NAME squama)
 target_compile_definitions(squama_cli PRIVATE _POSIX_C_SOURCE=200809L
   SQUAMA_EXAMPLES_DIR="${CMAKE_SOURCE_DIR}/examples")
 target_include_directories(squama_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(squama_cli PRIVATE squama OpenMP::OpenMP_C)
+target_link_libraries(squama_cli PRIVATE squama OpenMP::OpenMP_C PkgConfig::PLPLOT PkgConfig::CMARK)
 if(SQUAMA_MPI AND MPI_C_FOUND)
   target_link_libraries(squama_cli PRIVATE MPI::MPI_C)
   target_compile_definitions(squama_cli PRIVATE SQUAMA_HAVE_MPI=1)

@@ -89,6 +89,7 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
     free(res);
     return EXIT_RUNTIME;
   }
+  figures_for(dir, 0, table == NULL);
   if (table) {
     fprintf(table, "tip deflection tip_dx_mm (pillar, %d segments)\n", segments);
     fprintf(table, "%10s %14s %16s %16s %14s   %s\n", "load_N", "dynamic", "discrete_static",

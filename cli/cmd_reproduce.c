@@ -10,16 +10,21 @@
 #include <stdlib.h>
 #include <string.h>
 #include <stdio.h>
+#include <unistd.h>
 
 static const char help[] =
-    "usage: squama reproduce --out DIR [--quick]\n"
+    "usage: squama reproduce --out DIR [--quick] [--studies LIST]\n"
     "\n"
     "Runs every study of the paper that squama implements and writes\n"
-    "DIR/report.md: for each study the paper's claim, squama's number and the\n"
-    "difference, with the parameters, version and git revision.\n"
+    "DIR/report.md and DIR/report.html: for each study the paper's claim,\n"
+    "squama's number and the difference, with its figures (PNG and SVG in the\n"
+    "study's folder), and the version and git revision; every run's parameters\n"
+    "are in its run.ini. A study that fails is reported as failed, with why, and\n"
+    "the others still run (exit status 3 then).\n"
     "\n"
-    "  --out DIR   report folder (created)\n"
-    "  --quick     coarser settings, for smoke tests\n"
+    "  --out DIR       report folder (created)\n"
+    "  --quick         coarser settings, for smoke tests (under 2 minutes)\n"
+    "  --studies LIST  only these studies, comma separated (names below)\n"
     "\n"
     "studies: cantilever (Fig. 3a), glass_arm (Fig. 3b), engagement (Figs. 4, 5),\n"
     "load_cell (Table 3 at its k), table2, table3 (fits), fig7 (sweep), scales (section 4)\n"
@@ -27,10 +32,11 @@ static const char help[] =
     "source tree's examples/)\n";
 
 typedef struct {
-  const char *name;
+  const char *name; /* also its folder in the report */
   const char *title;
   /* returns an exit status; appends its section to md */
   int (*run)(const char *dir, int quick, FILE *md, int argc, char **argv);
+  const char *figs[4]; /* "folder/name|caption" of its figures, in the report */
 } Study;
 
 static int study_cantilever(const char *dir, int quick, FILE *md, int argc, char **argv) {
@@ -245,8 +251,8 @@ static int study_table3(const char *dir, int quick, FILE *md, int argc, char **a
               "match contact 30 +/- 0.5 mm up the arm, the opening and the force (residual scales "
               "0.5 mm, 0.5 deg, 0.02 N); here with %d runs per scale, approach at 50 mm/s.\n\n"
               "| scale | k paper | k fit | x fit (mm) | y fit (mm) | height (mm) | theta_o exp. | "
-              "theta_o fit | F exp. (N) | F fit (N) | objective |\n|---:|---:|---:|---:|---:|---:|---:|"
-              "---:|---:|---:|---:|\n",
+              "theta_o fit | F exp. (N) | F fit (N) | residuals: height (mm), theta_o (deg), F (N) | "
+              "objective |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|\n",
           budget);
   for (int i = 0; i < 4; i++) {
     char file[4096], err[1024];
@@ -262,7 +268,7 @@ static int study_table3(const char *dir, int quick, FILE *md, int argc, char **a
     f.starts = quick ? 1 : 2;
     sq_run_set(&base, "load_cell.approach_speed_mm_s", "50", err, sizeof err);
     sqFitResult r;
-    sqStatus st = sq_fit_run(&f, &base, NULL, NULL, NULL, &r, err, sizeof err);
+    sqStatus st = sq_fit_run(&f, &base, NULL, NULL, &cli_interrupted, &r, err, sizeof err);
     if (st != SQ_OK) {
       fprintf(stderr, "squama reproduce: table 3 scale %d: %s\n", i + 1, err);
       return cli_exit_for(st);
@@ -272,9 +278,11 @@ static int study_table3(const char *dir, int quick, FILE *md, int argc, char **a
     char sub[4200];
     snprintf(sub, sizeof sub, "%s/table3/scale%d", dir, i + 1);
     run_to_dir(&best, sub, 1, argc, argv, NULL);
-    fprintf(md, "| %d | %g | %.2f | %.3f | %.3f | %.2f | %.1f | %.1f | %.2f | %.2f | %.3g |\n", i + 1,
-            pk[i], r.x[2], r.x[0], r.x[1], r.simulated[0], exp_open[i], r.simulated[1], exp_F[i],
-            r.simulated[2], r.objective);
+    fprintf(md, "| %d | %g | %.2f | %.3f | %.3f | %.2f | %.1f | %.1f | %.2f | %.2f | %+.2f, %+.1f, "
+                "%+.3f | %.3g |\n",
+            i + 1, pk[i], r.x[2], r.x[0], r.x[1], r.simulated[0], exp_open[i], r.simulated[1],
+            exp_F[i], r.simulated[2], r.simulated[0] - f.measured[0], r.simulated[1] - f.measured[1],
+            r.simulated[2] - f.measured[2], r.objective);
   }
   fprintf(md, "\nDifference: the paper matches all three with k = 7-9.5 N mm/rad. In squama's "
               "faithful build a passive scale held by the load-cell arm closes unless its spring "
@@ -361,20 +369,74 @@ static int study_scales(const char *dir, int quick, FILE *md, int argc, char **a
 }
 
 static const Study studies[] = {
-    {"cantilever", "Cantilever validation (paper 3.6, Fig. 3a)", study_cantilever},
-    {"glass_arm", "Pillar calibration with a glass arm (paper 3.6, Fig. 3b)", study_glass_arm},
+    {"cantilever", "Cantilever validation (paper 3.6, Fig. 3a)", study_cantilever,
+     {"cantilever/fig3a|Fig. 3a: pillar shape under a dead tip load, for the four models at each load"}},
+    {"glass_arm", "Pillar calibration with a glass arm (paper 3.6, Fig. 3b)", study_glass_arm,
+     {"glass_arm/fig3b|Fig. 3b: horizontal force against arm travel at each contact height; x marks "
+      "the slide-off"}},
     {"engagement", "Scale-pillar engagement with and without an opening moment (Figs. 4, 5)",
-     study_engagement},
-    {"load_cell", "Load-cell engagement (paper 3.8, Table 3, at Table 3's k)", study_load_cell},
-    {"table2", "Base stiffness from load-cell data (paper 3.7, Table 2)", study_table2},
-    {"table3", "Fitting the load-cell engagement (paper 3.8, Table 3)", study_table3},
-    {"fig7", "Free angle x base stiffness sweep (Fig. 7)", study_fig7},
-    {"scales", "Scales needed to hold the snake (section 4)", study_scales},
+     study_engagement,
+     {"engagement/fig5|Fig. 5: base angle, overlap and pillar tip deflection against base travel, "
+      "with (active) and without (passive) the opening moment; x marks the loss of contact",
+      "engagement/active/fig4|Fig. 4, active: first contact, deepest engagement and last contact, to "
+      "scale, with the contact force on the pillar",
+      "engagement/passive/fig4|Fig. 4, passive: the same three moments"}},
+    {"load_cell", "Load-cell engagement (paper 3.8, Table 3, at Table 3's k)", study_load_cell,
+     {"load_cell/load_cell|Force on the load-cell arm and base angle against time, scales 1-4",
+      "load_cell/scale1/fig4|Scale 1 on the load-cell arm: first contact, lowest contact, end"}},
+    {"table2", "Base stiffness from load-cell data (paper 3.7, Table 2)", study_table2, {NULL}},
+    {"table3", "Fitting the load-cell engagement (paper 3.8, Table 3)", study_table3,
+     {"table3/load_cell|The best-fit runs of scales 1-4"}},
+    {"fig7", "Free angle x base stiffness sweep (Fig. 7)", study_fig7,
+     {"fig7/fig7|Fig. 7: base travel while engaged over the free angle and the base stiffness; grey "
+      "cells with x failed, + marks the largest"}},
+    {"scales", "Scales needed to hold the snake (section 4)", study_scales, {NULL}},
 };
+
+#define NSTUDIES ((int)(sizeof studies / sizeof studies[0]))
+
+static int fexists(const char *dir, const char *rel, const char *ext) {
+  char p[8400];
+  snprintf(p, sizeof p, "%s/%s.%s", dir, rel, ext);
+  FILE *f = fopen(p, "rb");
+  if (f) fclose(f);
+  return f != NULL;
+}
+
+/* Run a study with its stderr captured (and passed on), so that a failure's
+ * reason can go into the report. */
+static int run_captured(const Study *st, const char *out, int quick, FILE *md, int argc, char **argv,
+                        char *why, size_t why_sz) {
+  why[0] = '\0';
+  FILE *cap = tmpfile();
+  int saved = -1;
+  fflush(stderr);
+  if (cap && (saved = dup(2)) >= 0) dup2(fileno(cap), 2);
+  int rc = st->run(out, quick, md, argc, argv);
+  fflush(stderr);
+  if (saved >= 0) {
+    dup2(saved, 2);
+    close(saved);
+  }
+  if (cap) {
+    rewind(cap);
+    char line[2048];
+    size_t used = 0;
+    while (fgets(line, sizeof line, cap)) {
+      fputs(line, stderr);
+      if (strncmp(line, "squama", 6) == 0 && used + strlen(line) + 1 < why_sz) { /* the messages */
+        memcpy(why + used, line, strlen(line) + 1);
+        used += strlen(line);
+      }
+    }
+    fclose(cap);
+  }
+  return rc;
+}
 
 int cmd_reproduce(int argc, char **argv) {
   Args a = {argc, argv, 2, "reproduce"};
-  const char *v, *out = NULL;
+  const char *v, *out = NULL, *only = NULL;
   int quick = 0, bad = 0;
   while (a.i < argc) {
     if (arg_flag(&a, "--help") || arg_flag(&a, "-h")) {
@@ -382,6 +444,8 @@ int cmd_reproduce(int argc, char **argv) {
       return EXIT_OK;
     } else if (arg_take(&a, "--out", &v, &bad)) {
       out = v;
+    } else if (arg_take(&a, "--studies", &v, &bad)) {
+      only = v;
     } else if (arg_flag(&a, "--quick")) {
       quick = 1;
     } else {
@@ -394,30 +458,109 @@ int cmd_reproduce(int argc, char **argv) {
     fprintf(stderr, "squama reproduce: --out is required\n%s", help);
     return EXIT_INPUT;
   }
+  int want[NSTUDIES];
+  for (int k = 0; k < NSTUDIES; k++) want[k] = only == NULL;
+  if (only) {
+    const char *p = only;
+    while (*p) {
+      const char *c = strchr(p, ',');
+      size_t n = c ? (size_t)(c - p) : strlen(p);
+      int found = 0;
+      for (int k = 0; k < NSTUDIES; k++)
+        if (strlen(studies[k].name) == n && strncmp(studies[k].name, p, n) == 0) want[k] = found = 1;
+      if (!found) {
+        fprintf(stderr, "squama reproduce: --studies: unknown study '%.*s'; the studies are", (int)n, p);
+        for (int k = 0; k < NSTUDIES; k++) fprintf(stderr, " %s", studies[k].name);
+        fprintf(stderr, "\n");
+        return EXIT_INPUT;
+      }
+      if (!c) break;
+      p = c + 1;
+    }
+  }
   if (out_mkdir_p(out) != 0) {
     fprintf(stderr, "squama reproduce: cannot create folder %s\n", out);
     return EXIT_RUNTIME;
   }
-  OutFile md;
-  if (out_open(&md, out, "report.md") != 0) return EXIT_RUNTIME;
-  fprintf(md.f, "# squama: reproduction of Marvi, Cook, Streator, Hu\n\n");
-  fprintf(md.f, "squama %s, git revision %s%s.\n\n", sq_version(), sq_git_revision(),
-          quick ? ", quick settings" : "");
-  int nst = (int)(sizeof studies / sizeof studies[0]), failed = 0;
-  for (int k = 0; k < nst; k++) {
-    fprintf(stderr, "[%d/%d] %s ...\n", k + 1, nst, studies[k].title);
-    fprintf(md.f, "## %s\n\n", studies[k].title);
-    int rc = studies[k].run(out, quick, md.f, argc, argv);
+  char *mdtext = NULL;
+  size_t mdlen = 0;
+  FILE *md = open_memstream(&mdtext, &mdlen);
+  if (!md) return EXIT_RUNTIME;
+  fprintf(md, "# squama: reproduction of Marvi, Cook, Streator, Hu\n\n");
+  fprintf(md, "*Snakes move their scales to increase friction*: every table and figure the paper's "
+              "model makes, rebuilt by squama %s (git revision %s)%s, next to the paper's own numbers.\n\n",
+          sq_version(), sq_git_revision(), quick ? " with the quick settings" : "");
+  fprintf(md, "Command: `");
+  for (int i = 0; i < argc; i++) fprintf(md, "%s%s", i ? " " : "", argv[i]);
+  fprintf(md, "`. Every run's parameters are in its folder's `run.ini` (with the version, revision "
+              "and command that made it); the model and its readings of the paper are in "
+              "`docs/model.md`.\n\n");
+  int nrun = 0, failed = 0;
+  char failed_names[512] = "";
+  for (int k = 0; k < NSTUDIES; k++) nrun += want[k];
+  /* SIGINT/SIGTERM: the study running stops at its next step, the rest are
+   * not started, and the report says so */
+  cli_signals_catch();
+  int interrupted = 0;
+  for (int k = 0, i = 0; k < NSTUDIES; k++) {
+    if (!want[k]) continue;
+    const Study *st = &studies[k];
+    if (cli_interrupted) {
+      if (!interrupted) fprintf(md, "## Interrupted\n\nThe reproduction was interrupted (SIGINT or "
+                                    "SIGTERM); these studies were not run:");
+      fprintf(md, " %s", st->name);
+      interrupted++;
+      continue;
+    }
+    fprintf(stderr, "[%d/%d] %s ...\n", ++i, nrun, st->title);
+    fprintf(md, "## %s\n\n", st->title);
+    char why[4096];
+    int rc = run_captured(st, out, quick, md, argc, argv, why, sizeof why);
     if (rc != EXIT_OK) {
       failed++;
-      fprintf(md.f, "**FAILED** (exit status %d); see the messages printed on stderr.\n\n", rc);
-      fprintf(stderr, "[%d/%d] %s FAILED (exit %d)\n", k + 1, nst, studies[k].name, rc);
-    } else {
-      fprintf(md.f, "\n");
+      snprintf(failed_names + strlen(failed_names), sizeof failed_names - strlen(failed_names),
+               "%s%s", failed > 1 ? ", " : "", st->name);
+      fprintf(md, "\n\n**FAILED** (exit status %d: %s).%s\n\n", rc,
+              rc == EXIT_INPUT ? "bad input" : rc == EXIT_NUMERICAL ? "numerical failure" : "runtime error",
+              why[0] ? " Its messages:" : " It printed no message.");
+      if (why[0]) fprintf(md, "```\n%s```\n\n", why);
+      fprintf(stderr, "[%d/%d] %s FAILED (exit %d)\n", i, nrun, st->name, rc);
+      continue;
+    }
+    char sub[4200];
+    snprintf(sub, sizeof sub, "%s/%s", out, st->name);
+    int have_dir = 0;
+    for (int j = 0; j < 4 && st->figs[j]; j++) have_dir = 1;
+    if (have_dir) plot_dir(sub, NULL, 1); /* the study's combined figures */
+    fprintf(md, "\n");
+    for (int j = 0; j < 4 && st->figs[j]; j++) {
+      const char *bar = strchr(st->figs[j], '|');
+      char rel[256];
+      snprintf(rel, sizeof rel, "%.*s", (int)(bar - st->figs[j]), st->figs[j]);
+      if (fexists(out, rel, "png"))
+        fprintf(md, "![%s](%s.png)\n\n*%s* ([SVG](%s.svg))\n\n", bar + 1, rel, bar + 1, rel);
+      else
+        fprintf(md, "*%s*: the figure %s.png could not be drawn.\n\n", bar + 1, rel);
     }
   }
-  fprintf(md.f, "## Summary\n\n%d of %d studies ran; %d failed.\n", nst - failed, nst, failed);
-  if (out_commit(&md) != 0) return EXIT_RUNTIME;
-  fprintf(stderr, "report: %s/report.md (%d of %d studies ok)\n", out, nst - failed, nst);
-  return failed ? EXIT_NUMERICAL : EXIT_OK;
+  cli_signals_release();
+  if (interrupted) fprintf(md, ".\n\n");
+  fprintf(md, "## Summary\n\n%d of %d studies ran%s%s%s.\n", nrun - failed - interrupted, nrun,
+          failed ? "; failed: " : "; none failed", failed_names, interrupted ? "; interrupted" : "");
+  if (fclose(md) != 0) {
+    free(mdtext);
+    return EXIT_RUNTIME;
+  }
+  OutFile o;
+  int werr = out_open(&o, out, "report.md") != 0;
+  if (!werr) {
+    fwrite(mdtext, 1, mdlen, o.f);
+    werr = out_commit(&o) != 0;
+  }
+  if (!werr) werr = report_html(out, mdtext, mdlen) != 0;
+  free(mdtext);
+  if (werr) return EXIT_RUNTIME;
+  fprintf(stderr, "report: %s/report.md, %s/report.html (%d of %d studies ok)\n", out, out,
+          nrun - failed, nrun);
+  return interrupted || cli_interrupted ? EXIT_RUNTIME : failed ? EXIT_NUMERICAL : EXIT_OK;
 }

@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 static const char help[] =
-    "usage: squama run FILE.ini --out DIR [--set section.key=value ...] [--quiet]\n"
+    "usage: squama run FILE.ini --out DIR [--set section.key=value ...] [--quiet] [--no-figures]\n"
     "\n"
     "Runs a run file (docs/run-files.md): an engagement of a scale with a pillar,\n"
     "a glass arm pushing a pillar, or a scale on the load-cell arm.  Writes\n"
@@ -19,6 +19,7 @@ static const char help[] =
     "\n"
     "  --set K=V   override a key, e.g. --set scale.k_base_Nmm_per_rad=5.12\n"
     "  --quiet     no progress display\n"
+    "  --no-figures  do not draw fig4/fig5 (or fig3b, load_cell) PNG and SVG\n"
     "  --keys      list every run-file key with its unit and meaning\n"
     "exit status: 0 done, 2 bad input (nothing written), 3 numerical failure\n"
     "(the files are still written, ending where the failure happened)\n";
@@ -144,7 +145,7 @@ int run_to_dir(const sqRunDef *def, const char *dir, int quiet, int argc, char *
                 "scale_tip_y_mm,pillar_tip_dx_mm,overlap_mm,F_N,W_N,contact_s_mm,n_contacts,"
                 "state\n");
   fprintf(fr.f, "t_s,body,node,x_mm,y_mm\n");
-  RunOut o = {ts.f, fr.f, {0}, isatty(2), quiet, -1.0};
+  RunOut o = {ts.f, fr.f, {0}, isatty(2), quiet & RUN_QUIET, -1.0};
   sqRunCallbacks cb = {on_sample, on_frame, on_progress, &o, &cli_interrupted};
   cli_signals_catch();
   sqRunSummary sum;
@@ -169,6 +170,7 @@ int run_to_dir(const sqRunDef *def, const char *dir, int quiet, int argc, char *
   sq_run_write_ini(def, ini.f);
   if (out_commit(&ts) || out_commit(&fr) || out_commit(&sm) || out_commit(&ini)) return EXIT_RUNTIME;
   if (sum_out) *sum_out = sum;
+  if (st != SQ_ERR_INTERRUPTED && !(quiet & RUN_NO_FIGURES)) figures_for(dir, 1, quiet & RUN_QUIET);
   if (st != SQ_OK) {
     fprintf(stderr, "squama run: %s: %s\n", sq_status_name(st), sum.message);
     return st == SQ_ERR_INTERRUPTED ? EXIT_RUNTIME : EXIT_NUMERICAL;
@@ -190,7 +192,9 @@ int cmd_run(int argc, char **argv) {
     } else if (arg_take(&a, "--set", &v, &bad)) {
       if (!bad && nsets < 256) sets[nsets++] = v;
     } else if (arg_flag(&a, "--quiet")) {
-      quiet = 1;
+      quiet |= RUN_QUIET;
+    } else if (arg_flag(&a, "--no-figures")) {
+      quiet |= RUN_NO_FIGURES;
     } else if (arg_flag(&a, "--keys")) {
       char name[128];
       const char *unit, *doc;
@@ -215,7 +219,7 @@ int cmd_run(int argc, char **argv) {
   if (rc != EXIT_OK) return rc;
   sqRunSummary sum;
   rc = run_to_dir(&def, out, quiet, argc, argv, &sum);
-  if (rc == EXIT_OK && !quiet)
+  if (rc == EXIT_OK && !(quiet & RUN_QUIET))
     fprintf(stderr,
             "engaged %s, max horizontal displacement %.4g mm, peak F %.4g N, end: %s "
             "(%llu steps, %.2f s)\n",

@@ -321,6 +321,7 @@ int cmd_sweep(int argc, char **argv) {
         if (!quiet)
           fprintf(stderr, "sweep: %s/sweep.csv: %ld points, %ld failed (their status is in the file)\n",
                   out, res.npoints, nfail);
+        if (rc == EXIT_OK) figures_for(out, 0, quiet);
       }
     } else {
       fprintf(stderr,

@@ -18,6 +18,9 @@ static const char usage[] =
     "  scales-needed  engaged scales that hold a snake (section 4)\n"
     "  sweep       a grid of runs over 1-3 parameters, threads and MPI (Fig. 7)\n"
     "  fit         fit run parameters to measured targets, NLopt (Table 3)\n"
+    "  plot        draw the paper's figures from an earlier result folder (PNG + SVG)\n"
+    "  draw        the bodies of a run at chosen times, with the contact force (Fig. 4)\n"
+    "  animate     the whole run as an MP4 or GIF animation (ffmpeg)\n"
     "  version     print the version and git revision\n"
     "\n"
     "exit status: 0 success, 1 runtime error (I/O), 2 bad input, 3 numerical failure\n"
@@ -56,6 +59,9 @@ int main(int argc, char **argv) {
   if (strcmp(c, "scales-needed") == 0) return cmd_scales_needed(argc, argv);
   if (strcmp(c, "sweep") == 0) return cmd_sweep(argc, argv);
   if (strcmp(c, "fit") == 0) return cmd_fit(argc, argv);
+  if (strcmp(c, "plot") == 0) return cmd_plot(argc, argv);
+  if (strcmp(c, "draw") == 0) return cmd_draw(argc, argv);
+  if (strcmp(c, "animate") == 0) return cmd_animate(argc, argv);
   fprintf(stderr, "squama: unknown command '%s' (squama --help lists them)\n", c);
   return EXIT_INPUT;
 }

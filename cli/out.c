@@ -79,7 +79,11 @@ static void on_signal(int sig) {
   cli_interrupted = 1;
 }
 
+/* Nested catches (reproduce around its runs) install and restore once. */
+static int catch_depth;
+
 void cli_signals_catch(void) {
+  if (catch_depth++ > 0) return;
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_signal;
@@ -88,6 +92,7 @@ void cli_signals_catch(void) {
 }
 
 void cli_signals_release(void) {
+  if (catch_depth == 0 || --catch_depth > 0) return;
   sigaction(SIGINT, &old_int, NULL);
   sigaction(SIGTERM, &old_term, NULL);
 }

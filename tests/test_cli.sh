@@ -2,11 +2,7 @@
 # test_cli.sh: the squama CLI's contract: commands, files, columns, exit codes.
 set -u
 SQ="$1"
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail=0; n=0
-ok()  { n=$((n+1)); }
-bad() { n=$((n+1)); fail=$((fail+1)); echo "FAILED: $*" >&2; }
+. "$(dirname "$0")/lib.sh"
 expect() { # expect STATUS CMD...
   local want=$1; shift
   "$@" >"$T/out" 2>"$T/err"; local got=$?

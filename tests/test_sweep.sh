@@ -5,11 +5,7 @@
 # file:line:key, and a failing point is recorded and the sweep goes on.
 set -u
 SQ="$1"; EX="$2"
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail=0; n=0
-ok()  { n=$((n+1)); }
-bad() { n=$((n+1)); fail=$((fail+1)); echo "FAILED: $*" >&2; }
+. "$(dirname "$0")/lib.sh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 
 # a small grid around the active engagement: 3 x 4 points, short runs

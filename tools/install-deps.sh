@@ -4,7 +4,7 @@
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config git clang libomp-dev libgsl-dev libinih-dev libnlopt-dev
       libopenmpi-dev openmpi-bin libclang-rt-14-dev cppcheck valgrind
-      libplplot-dev plplot-driver-cairo)
+      libplplot-dev plplot-driver-cairo libcmark-gfm-dev libcmark-gfm-extensions-dev ffmpeg)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -19,7 +19,10 @@ echo "== clang + ASan + UBSan build and tests =="
 cmake -S . -B build-asan -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DSQUAMA_SANITIZE=ON -DSQUAMA_BENCH=OFF -DSQUAMA_MPI=OFF >/dev/null
 cmake --build build-asan -j"$jobs"
+# fontconfig and pango (under PLplot's cairo driver) keep font caches they
+# never free: tests/lsan.supp names them, and nothing of squama's
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp":print_suppressions=0 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"
 
 echo "== cppcheck on the library =="
@@ -28,7 +31,7 @@ cppcheck --enable=warning,performance,portability --std=c11 --error-exitcode=1 -
 
 echo "== valgrind memcheck of one short run =="
 valgrind --error-exitcode=9 --leak-check=full --errors-for-leak-kinds=definite,indirect -q \
-  build-test/squama run examples/engagement_passive.ini --out "$(mktemp -d)/vg" --quiet \
+  build-test/squama run examples/engagement_passive.ini --out "$(mktemp -d)/vg" --quiet --no-figures \
   --set run.t_end_s=0.002
 
 echo "== fuzzing the file readers (libFuzzer, ${SQUAMA_FUZZ_SECONDS:-10} s each) =="

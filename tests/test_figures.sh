@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# test_figures.sh: every figure command draws a non-empty PNG of the size it
+# promises (and its SVG) from a small run; `squama plot` redraws from the CSV
+# files alone; draw and animate refuse bad input and say what is missing.
+set -u
+SQ="$1"; EX="$2"
+. "$(dirname "$0")/lib.sh"
+
+# png FILE W H: a PNG of W x H pixels that is not blank.  A blank white
+# image of these sizes compresses to under 4 kB; a drawn figure does not.
+png() {
+  local f=$1 w=$2 h=$3
+  if [ ! -s "$f" ]; then bad "$f missing"; return; fi
+  local sig dims
+  sig=$(od -An -tx1 -N8 "$f" | tr -d ' \n')
+  [ "$sig" = 89504e470d0a1a0a ] || { bad "$f is not a PNG"; return; }
+  dims=$(od -An -tu1 -j16 -N8 "$f" | awk '{print $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8}')
+  [ "$dims" = "$w $h" ] || { bad "$f is $dims, want $w $h"; return; }
+  [ "$(stat -c %s "$f")" -gt 8000 ] || { bad "$f looks blank ($(stat -c %s "$f") bytes)"; return; }
+  ok
+}
+svg() {
+  local f=$1
+  [ -s "$f" ] && grep -q '<svg' "$f" && [ "$(grep -c '<path' "$f")" -gt 20 ] && ok || bad "$f: not a drawn SVG"
+}
+
+# a short engagement run: its figures come with it
+"$SQ" run "$EX/engagement_active.ini" --out "$T/act" --quiet --set run.t_end_s=0.03 2>"$T/err" || bad "run: $(cat "$T/err")"
+png "$T/act/fig5.png" 900 1100; svg "$T/act/fig5.svg"
+h4=$(od -An -tu1 -j20 -N4 "$T/act/fig4.png" | awk '{print $1*16777216+$2*65536+$3*256+$4}')
+[ "$h4" -ge 330 ] && [ "$h4" -le 700 ] && ok || bad "fig4 height $h4 outside 330-700"
+png "$T/act/fig4.png" 1570 "$h4"
+svg "$T/act/fig4.svg"
+# --no-figures
+"$SQ" run "$EX/engagement_passive.ini" --out "$T/pas" --quiet --no-figures --set run.t_end_s=0.02 || bad "run --no-figures"
+[ ! -e "$T/pas/fig5.png" ] && ok || bad "--no-figures drew a figure"
+# plot redraws from the CSV files alone, one figure for the two runs
+rm -f "$T/act"/fig*.png "$T/act"/fig*.svg
+"$SQ" plot "$T" --quiet 2>"$T/err" || bad "plot: $(cat "$T/err")"
+png "$T/act/fig5.png" 900 1100
+png "$T/fig5.png" 900 1100; svg "$T/fig5.svg"
+# glass arm: Fig. 3b
+"$SQ" run "$EX/glass_arm_a3.ini" --out "$T/ga" --quiet --set run.t_end_s=0.05 2>"$T/err" || bad "glass arm: $(cat "$T/err")"
+png "$T/ga/fig3b.png" 900 600; svg "$T/ga/fig3b.svg"
+# cantilever: Fig. 3a, one panel per load
+"$SQ" cantilever --load-N 0.01,1 --out "$T/c" >/dev/null 2>"$T/err" || bad "cantilever: $(cat "$T/err")"
+png "$T/c/fig3a.png" 900 520; svg "$T/c/fig3a.svg"
+# a 3 x 2 sweep: Fig. 7
+sed -e 's/^t_end_s = 0.2/t_end_s = 0.02/' -e 's/^count1 = 7/count1 = 3/' -e 's/^count2 = 6/count2 = 2/' \
+  "$EX/fig7_sweep_quick.ini" > "$T/sw.ini"
+"$SQ" sweep "$T/sw.ini" --out "$T/sw" --quiet 2>"$T/err" || bad "sweep: $(cat "$T/err")"
+png "$T/sw/fig7.png" 1000 720; svg "$T/sw/fig7.svg"
+# a failed point is drawn as failed: make one fail and redraw
+awk -F, 'BEGIN {OFS=","} NR == 3 {$4 = "SQ_ERR_PENETRATION"} {print}' "$T/sw/sweep.csv" > "$T/sw2.csv"
+mkdir -p "$T/swf" && mv "$T/sw2.csv" "$T/swf/sweep.csv"
+"$SQ" plot "$T/swf" --quiet && png "$T/swf/fig7.png" 1000 720 || bad "plot of a sweep with a failed point"
+"$SQ" plot "$T/swf" --metric peak_F_N --quiet && ok || bad "plot --metric"
+"$SQ" plot "$T/swf" --metric no_such_column 2>"$T/err"; [ $? = 2 ] && grep -q "no column 'no_such_column'" "$T/err" && ok || bad "unknown metric: $(cat "$T/err")"
+
+# draw at chosen times: two panels
+"$SQ" draw "$T/act" --at 0.001,0.02 --name two --quiet || bad "draw --at"
+png "$T/act/two.png" 1060 "$h4"
+"$SQ" draw "$T/act" --at abc 2>"$T/err"; [ $? = 2 ] && ok || bad "draw --at abc accepted"
+"$SQ" draw "$T/nowhere" 2>"$T/err"; [ $? = 2 ] && grep -q "no such folder" "$T/err" && ok || bad "draw of a missing folder"
+"$SQ" draw "$T/c" 2>"$T/err"; [ $? = 2 ] && grep -q "frames.csv" "$T/err" && ok || bad "draw without frames.csv: $(cat "$T/err")"
+"$SQ" plot "$T/nowhere" 2>"$T/err"; [ $? = 2 ] && ok || bad "plot of a missing folder"
+mkdir -p "$T/empty"; "$SQ" plot "$T/empty" 2>"$T/err"; [ $? = 2 ] && grep -q "no results" "$T/err" && ok || bad "plot of an empty folder"
+# a truncated CSV is an error naming the file and line, not a crash
+mkdir -p "$T/trunc"; cp "$T/act/run.ini" "$T/trunc/"; head -c 300 "$T/act/timeseries.csv" > "$T/trunc/timeseries.csv"
+"$SQ" plot "$T/trunc" 2>"$T/err"; [ $? = 2 ] && grep -q "timeseries.csv:[0-9]*: .* fields" "$T/err" && ok || bad "truncated timeseries: $(cat "$T/err")"
+
+# animate: without ffmpeg on PATH it says so, keeps the frames, exits 1
+PATH=/nonexistent "$SQ" animate "$T/act" --quiet 2>"$T/err"; rc=$?
+[ $rc = 1 ] && grep -q "ffmpeg was not found" "$T/err" && ok || bad "animate without ffmpeg (rc $rc): $(cat "$T/err")"
+png "$T/act/animation_frames/frame_00000.png" 550 "$h4"
+if command -v ffmpeg >/dev/null; then
+  "$SQ" animate "$T/act" --quiet --max-frames 10 2>"$T/err" || bad "animate: $(cat "$T/err")"
+  [ "$(stat -c %s "$T/act/engagement.mp4" 2>/dev/null || echo 0)" -gt 2000 ] && ok || bad "engagement.mp4"
+  [ ! -e "$T/act/animation_frames" ] && ok || bad "frames left after a made animation"
+  "$SQ" animate "$T/act" --quiet --gif --max-frames 5 && [ -s "$T/act/engagement.gif" ] && ok || bad "engagement.gif"
+else
+  echo "test_figures: ffmpeg not installed: the MP4 and GIF checks were skipped" >&2
+fi
+"$SQ" animate "$T/act" --fps 0 2>/dev/null; [ $? = 2 ] && ok || bad "animate --fps 0 accepted"
+
+echo "figures: $((n - fail)) passed, $fail failed"
+[ "$fail" = 0 ]

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# test_report.sh: `squama reproduce` writes report.md and report.html with
+# every study's table and figures; a study made to fail (a broken example
+# file) is reported as failed, with its message, and the others still run.
+# usage: test_report.sh SQUAMA EXAMPLES full|subset
+#   full: every study at --quick (the gcc build); subset: the fast studies
+#   (the sanitizer build, where the sweep and fits would take long)
+set -u
+SQ="$1"; EX="$2"; MODE="${3:-full}"
+. "$(dirname "$0")/lib.sh"
+
+# each study's table, by its header
+declare -A table=(
+  [cantilever]='| load (N) | dynamic | discrete static |'
+  [glass_arm]='| a (mm) | initial slope (N/mm) |'
+  [engagement]='| active: base travel while engaged |'
+  [load_cell]='| scale | k (N mm/rad) | theta_o exp. / paper sim. (deg) |'
+  [table2]='| scale | k up, paper | k up, squama |'
+  [table3]='| scale | k paper | k fit |'
+  [fig7]='| largest engagement |'
+  [scales]='| force (N) | mass (kg) | share of weight |'
+)
+declare -A figs=(
+  [cantilever]='cantilever/fig3a' [glass_arm]='glass_arm/fig3b' [engagement]='engagement/fig5 engagement/active/fig4'
+  [load_cell]='load_cell/load_cell' [table3]='table3/load_cell' [fig7]='fig7/fig7'
+)
+if [ "$MODE" = full ]; then
+  studies="cantilever glass_arm engagement load_cell table2 table3 fig7 scales"
+  sel=()
+else
+  studies="cantilever engagement table2 scales"
+  sel=(--studies cantilever,engagement,table2,scales)
+fi
+
+"$SQ" reproduce --quick --out "$T/r" "${sel[@]}" >"$T/out" 2>"$T/err"; rc=$?
+[ $rc = 0 ] && ok || bad "reproduce exit $rc: $(tail -5 "$T/err")"
+for s in $studies; do
+  grep -qF "${table[$s]}" "$T/r/report.md" && ok || bad "report.md lacks the $s table"
+  for f in ${figs[$s]:-}; do
+    [ -s "$T/r/$f.png" ] && [ -s "$T/r/$f.svg" ] && grep -qF "]($f.png)" "$T/r/report.md" && ok || bad "figure $f"
+  done
+done
+grep -q "squama $("$SQ" version | awk '{print $2}')" "$T/r/report.md" && grep -q "git revision" "$T/r/report.md" && ok || bad "version and revision in the report"
+grep -q "none failed" "$T/r/report.md" && ok || bad "summary says none failed"
+[ "$(grep -c '<table>' "$T/r/report.html")" -ge "$(echo $studies | wc -w)" ] && ok || bad "report.html has the tables"
+grep -q '<img src="cantilever/fig3a.png"' "$T/r/report.html" && ok || bad "report.html shows the figures"
+ls "$T/r" | grep -q '\.tmp\.' && bad "temporary files left" || ok
+
+# a study made to fail: a broken example file
+cp -r "$EX" "$T/ex"
+printf '[run]\nkind = engagement\nt_end_s = banana\n' > "$T/ex/engagement_active.ini"
+SQUAMA_EXAMPLES="$T/ex" "$SQ" reproduce --quick --out "$T/f" --studies cantilever,engagement,scales >"$T/out" 2>"$T/err"; rc=$?
+[ $rc = 3 ] && ok || bad "a failed study gives exit 3, got $rc"
+grep -q '\*\*FAILED\*\* (exit status 2: bad input)' "$T/f/report.md" && ok || bad "the failure is in the report"
+grep -q 'engagement_active.ini:3: run.t_end_s' "$T/f/report.md" && ok || bad "with its message: $(grep -A3 FAILED "$T/f/report.md")"
+grep -qF "${table[cantilever]}" "$T/f/report.md" && grep -qF "${table[scales]}" "$T/f/report.md" && ok || bad "the other studies still ran"
+grep -q "2 of 3 studies ran; failed: engagement" "$T/f/report.md" && ok || bad "summary names the failed study"
+[ -s "$T/f/report.html" ] && ok || bad "report.html written despite the failure"
+# SIGINT: the running study stops, the rest are not started, the report says so
+"$SQ" reproduce --quick --out "$T/i" --studies engagement,glass_arm,scales >"$T/out" 2>"$T/err" &
+pid=$!
+sleep 0.5
+kill -INT $pid
+wait $pid; rc=$?
+[ $rc = 1 ] && ok || bad "interrupted reproduce exits 1, got $rc"
+grep -q "interrupted" "$T/i/report.md" && grep -q "not run: .*scales" "$T/i/report.md" && ok || bad "the report says what was not run: $(tail -5 "$T/i/report.md")"
+ls "$T/i" | grep -q '\.tmp\.' && bad "temporary files left after SIGINT" || ok
+# bad options
+"$SQ" reproduce --out "$T/x" --studies nosuch 2>"$T/err"; [ $? = 2 ] && grep -q "unknown study 'nosuch'" "$T/err" && [ ! -e "$T/x" ] && ok || bad "unknown study"
+
+echo "report: $((n - fail)) passed, $fail failed"
+[ "$fail" = 0 ]
