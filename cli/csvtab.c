@@ -59,19 +59,18 @@ int csv_read(const char *path, CsvTable *t, char *err, size_t err_sz) {
     if (buf[i] == '\n') lines++;
   lines++;
   char *p = buf;
-  while (*p == '#') { /* leading comments */
+  while (*p == '#' || *p == '\n' || *p == '\r') { /* comments and blank lines before the header */
     char *nl = strchr(p, '\n');
-    if (!nl) break;
-    p = nl + 1;
+    p = nl ? nl + 1 : buf + n;
+  }
+  if (!*p) {
+    free(buf);
+    snprintf(err, err_sz, "%s: no header line (an empty file, or only comments)", path);
+    return -1;
   }
   int ncol = 1;
   for (char *q = p; *q && *q != '\n'; q++)
     if (*q == ',') ncol++;
-  if (!*p) {
-    free(buf);
-    snprintf(err, err_sz, "%s: empty file", path);
-    return -1;
-  }
   t->cell = malloc(sizeof(char *) * (size_t)ncol * lines);
   if (!t->cell) {
     free(buf);

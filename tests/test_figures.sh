@@ -69,6 +69,10 @@ mkdir -p "$T/empty"; "$SQ" plot "$T/empty" 2>"$T/err"; [ $? = 2 ] && grep -q "no
 mkdir -p "$T/trunc"; cp "$T/act/run.ini" "$T/trunc/"; head -c 300 "$T/act/timeseries.csv" > "$T/trunc/timeseries.csv"
 "$SQ" plot "$T/trunc" 2>"$T/err"; [ $? = 2 ] && grep -q "timeseries.csv:[0-9]*: .* fields" "$T/err" && ok || bad "truncated timeseries: $(cat "$T/err")"
 
+# a file of comments only (found by fuzz_csv) is refused, not read past its end
+mkdir -p "$T/cm"; printf '#a,#2 cobxA' > "$T/cm/sweep.csv"
+"$SQ" plot "$T/cm" 2>"$T/err"; [ $? = 2 ] && grep -q "no header line" "$T/err" && ok || bad "comment-only CSV: $(cat "$T/err")"
+
 # animate: without ffmpeg on PATH it says so, keeps the frames, exits 1
 PATH=/nonexistent "$SQ" animate "$T/act" --quiet 2>"$T/err"; rc=$?
 [ $rc = 1 ] && grep -q "ffmpeg was not found" "$T/err" && ok || bad "animate without ffmpeg (rc $rc): $(cat "$T/err")"

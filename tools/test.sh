@@ -39,7 +39,7 @@ rm -rf build-fuzz
 cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DSQUAMA_FUZZ=ON -DSQUAMA_TESTS=OFF \
       -DSQUAMA_BENCH=OFF -DSQUAMA_MPI=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build-fuzz -j"$jobs"
-for h in run_file:run path:path table:table; do
+for h in run_file:run path:path table:table csv:csv; do
   corpus=$(mktemp -d)
   cp fuzz/corpus/"${h#*:}"/* "$corpus"/
   log="$corpus.log"
