@@ -228,7 +228,7 @@ static int frames_load(const char *dir, Frames *f, char *err, size_t err_sz) {
   }
   double size = fmin(x1 - x0, y1 - y0);
   f->arrow_mm_per_N = Fmax > 0 ? 0.3 * size / Fmax : 1.0;
-  f->box[1] += 0.55 * size; /* room for the arrow and its label */
+  f->box[1] += 0.9 * size; /* room for the arrow and its label */
   return 0;
 }
 
@@ -272,7 +272,12 @@ int draw_frames(const char *dir, const double *t, int n, const char *name, int q
     }
     if (!isfinite(td)) td = 0.5 * (tf + tl);
     sel[0] = nearest_frame(&f, tf), sel[1] = nearest_frame(&f, td), sel[2] = nearest_frame(&f, tl);
-    ns = 3;
+    /* a contact that never slides down has its deepest point at the start:
+     * show the middle of the engagement instead, and no frame twice */
+    if (sel[1] == sel[0] || sel[1] == sel[2]) sel[1] = nearest_frame(&f, 0.5 * (tf + tl));
+    ns = 1;
+    for (int i = 1; i < 3; i++)
+      if (sel[i] != sel[ns - 1]) sel[ns++] = sel[i];
   }
   f.sel = sel;
   f.nsel = ns;
