@@ -74,13 +74,6 @@ sqStatus sq_scales_needed(double F, double m, double incline_deg, double mu_body
 
 static const char *const cols[6] = {"scale", "theta_b_deg", "theta_o_deg", "F_N", "d2_mm", "d1_mm"};
 
-static char *trim(char *s) {
-  while (isspace((unsigned char)*s)) s++;
-  size_t n = strlen(s);
-  while (n > 0 && isspace((unsigned char)s[n - 1])) s[--n] = '\0';
-  return s;
-}
-
 sqStatus sq_read_load_cell_table(const char *path, sqLoadCellRow **rows_out, int *n_out, char *err,
                                  size_t err_sz) {
   *rows_out = NULL;
@@ -115,7 +108,7 @@ sqStatus sq_read_load_cell_table(const char *path, sqLoadCellRow **rows_out, int
         st = SQ_ERR_INPUT;
         goto done;
       }
-    char *s = trim(line);
+    char *s = sq__trim(line);
     if (!*s || *s == '#') continue;
     char *fld[16];
     int nf = 0;
@@ -126,7 +119,7 @@ sqStatus sq_read_load_cell_table(const char *path, sqLoadCellRow **rows_out, int
       *c = '\0';
       p = c + 1;
     }
-    for (int i = 0; i < nf; i++) fld[i] = trim(fld[i]);
+    for (int i = 0; i < nf; i++) fld[i] = sq__trim(fld[i]);
     if (!have_header) {
       for (int i = 0; i < nf; i++) {
         int known = 0;

@@ -178,6 +178,9 @@ void sq__err(char *err, size_t err_sz, const char *fmt, ...)
 
 int sq__finite(double x);
 
+/* s without its leading and trailing white space (trailing cut in place). */
+char *sq__trim(char *s);
+
 /* One line of a text file into buf (with its newline, NUL-terminated).
  * Returns the line's length, 0 at the end of the file, -1 if the line is
  * longer than cap - 2, -2 if it holds a NUL byte (binary data). */

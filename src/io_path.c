@@ -46,13 +46,6 @@ static int split(char *line, char delim, char **f, int max) {
   return n;
 }
 
-static char *trim(char *s) {
-  while (isspace((unsigned char)*s)) s++;
-  size_t n = strlen(s);
-  while (n > 0 && isspace((unsigned char)s[n - 1])) s[--n] = '\0';
-  return s;
-}
-
 /* Column name -> 't', 'x', 'y' or 0: "t", "t_s", "t (s)", "T". */
 static char col_kind(const char *name) {
   char c = (char)tolower((unsigned char)name[0]);
@@ -72,7 +65,7 @@ static int is_number_text(const char *s) {
   char *end;
   if (!*s) return 0;
   strtod(s, &end);
-  return *trim(end) == '\0';
+  return *sq__trim(end) == '\0';
 }
 
 sqStatus sq_path_read(const char *path, double tu, double lu, int *count, double **t_out,
@@ -136,7 +129,7 @@ sqStatus sq_path_read(const char *path, double tu, double lu, int *count, double
       int nf = split(buf, delim, fld, MAX_COLS);
       it = ix = iy = -1;
       for (int i = 0; i < nf; i++) {
-        char k = col_kind(trim(fld[i]));
+        char k = col_kind(sq__trim(fld[i]));
         if (k == 't' && it < 0) it = i;
         if (k == 'x' && ix < 0) ix = i;
         if (k == 'y' && iy < 0) iy = i;
@@ -177,7 +170,7 @@ sqStatus sq_path_read(const char *path, double tu, double lu, int *count, double
     double v[3];
     int idx[3] = {it, ix, iy}, empty = 0;
     for (int c = 0; c < 3; c++) {
-      char *tok = trim(fld[idx[c]]);
+      char *tok = sq__trim(fld[idx[c]]);
       if (!*tok) {
         empty = 1;
         break;

@@ -98,9 +98,7 @@ static sqStatus sweep_key(void *user, const char *key, const char *value, char *
       }
       memcpy(buf, p, l);
       buf[l] = '\0';
-      char *b = buf;
-      while (isspace((unsigned char)*b)) b++;
-      for (size_t e = strlen(b); e > 0 && isspace((unsigned char)b[e - 1]);) b[--e] = '\0';
+      char *b = sq__trim(buf);
       if (!parse_num(b, &sw->values[d][n])) {
         sq__err(err, err_sz, "value %d, '%s', is not a finite number", n + 1, b);
         return SQ_ERR_INPUT;

@@ -1,8 +1,10 @@
 /* util.c: small helpers shared by the library. */
 #include "internal.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 void sq__err(char *err, size_t err_sz, const char *fmt, ...) {
   if (!err || err_sz == 0) return;
@@ -13,6 +15,13 @@ void sq__err(char *err, size_t err_sz, const char *fmt, ...) {
 }
 
 int sq__finite(double x) { return isfinite(x); }
+
+char *sq__trim(char *s) {
+  while (isspace((unsigned char)*s)) s++;
+  size_t n = strlen(s);
+  while (n > 0 && isspace((unsigned char)s[n - 1])) s[--n] = '\0';
+  return s;
+}
 
 long sq__read_line(FILE *f, char *buf, size_t cap) {
   size_t n = 0;
