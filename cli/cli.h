@@ -43,6 +43,8 @@ typedef struct {
 } OutFile;
 
 int out_mkdir_p(const char *dir);
+/* 1 if DIR/NAME is a regular file */
+int out_exists(const char *dir, const char *name);
 int out_open(OutFile *o, const char *dir, const char *name);
 /* Close and rename; returns 0 on success. */
 int out_commit(OutFile *o);
@@ -65,9 +67,9 @@ int cmd_fit(int argc, char **argv);
 int load_run_with_sets(const char *file, const char **sets, int nsets, sqRunDef *def,
                        const char *cmd);
 /* Run into dir: timeseries.csv, frames.csv, summary.csv, run.ini, and the
- * run's figures; quiet is a set of RUN_ flags. */
+ * run's figures; flags is a set of RUN_ flags. */
 enum { RUN_QUIET = 1, RUN_NO_FIGURES = 2 };
-int run_to_dir(const sqRunDef *def, const char *dir, int quiet, int argc, char **argv,
+int run_to_dir(const sqRunDef *def, const char *dir, int flags, int argc, char **argv,
                sqRunSummary *sum_out);
 void write_summary(FILE *f, const sqRunSummary *s);
 
@@ -106,8 +108,6 @@ int fig_write_png(const char *dir, const char *name, int w, int h, FigDrawFn dra
                   char *err, size_t err_sz);
 void fig_range(const double *v, int n, double *lo, double *hi); /* widen [lo, hi] to v */
 void fig_pad(double *lo, double *hi, double frac);
-void fig_axes(double x0, double x1, double y0, double y1, const char *xlab, const char *ylab,
-              const char *title);
 void fig_line(const double *x, const double *y, int n, int color, int style, double width);
 /* glyphs: UTF-8 strings drawn centred on the points */
 #define FIG_CIRCLE "\u25CB"
@@ -125,7 +125,6 @@ void fig_next(int page);
 void fig_viewport(double x0, double x1, double y0, double y1);
 void fig_window(double x0, double x1, double y0, double y1);
 void fig_box(const char *xlab, const char *ylab, const char *title);
-void fig_env_equal(double x0, double x1, double y0, double y1);
 /* color0 >= 0: that palette colour; else cmap1 at cmap1_value in [0, 1] */
 void fig_fill_rect(double x0, double x1, double y0, double y1, double cmap1_value, int color0);
 void fig_arrow(double x, double y, double dx, double dy, int color);
@@ -137,6 +136,9 @@ void fig_mtex(const char *side, double disp, double pos, double just, const char
  * levels); prints what it wrote unless quiet. Returns the figure count, or
  * -1 after printing an error. */
 int plot_dir(const char *dir, const char *metric, int quiet);
+/* Only the figure of the runs in DIR's sub-folders drawn together (what
+ * plot_dir adds to the sub-folders' own figures); the count, or -1. */
+int plot_runs_together(const char *dir, int quiet);
 /* Fig. 4: the bodies at times t (n of them; n = 0: first contact, deepest
  * engagement, last contact; n < 0: the same, and nothing if the bodies never
  * touch) into DIR/NAME.png/.svg. */

@@ -119,7 +119,7 @@ int cmd_fit(int argc, char **argv) {
   sq_fit_apply(&f, r.x, &best, err, sizeof err);
   char sub[4200];
   snprintf(sub, sizeof sub, "%s/best", out);
-  int rc = run_to_dir(&best, sub, 1, argc, argv, NULL);
+  int rc = run_to_dir(&best, sub, RUN_QUIET, argc, argv, NULL);
   if (!quiet) {
     printf("fit: %d evaluations (%d failed), %d start%s, objective %.4g\n", r.evals, r.failed_evals,
            r.starts_done, r.starts_done == 1 ? "" : "s", r.objective);

@@ -90,7 +90,7 @@ static int run_example(const char *name, const char *dir, const char *sub, int a
   sqRunDef def;
   int rc = load_run_with_sets(file, NULL, 0, &def, "reproduce");
   if (rc != EXIT_OK) return rc;
-  return run_to_dir(&def, out, 1, argc, argv, sum);
+  return run_to_dir(&def, out, RUN_QUIET, argc, argv, sum);
 }
 
 /* Least-squares slope of F_N over base_disp_mm in (lo, hi] from a timeseries. */
@@ -277,7 +277,7 @@ static int study_table3(const char *dir, int quick, FILE *md, int argc, char **a
     sq_fit_apply(&f, r.x, &best, err, sizeof err);
     char sub[4200];
     snprintf(sub, sizeof sub, "%s/table3/scale%d", dir, i + 1);
-    run_to_dir(&best, sub, 1, argc, argv, NULL);
+    run_to_dir(&best, sub, RUN_QUIET, argc, argv, NULL);
     fprintf(md, "| %d | %g | %.2f | %.3f | %.3f | %.2f | %.1f | %.1f | %.2f | %.2f | %+.2f, %+.1f, "
                 "%+.3f | %.3g |\n",
             i + 1, pk[i], r.x[2], r.x[0], r.x[1], r.simulated[0], exp_open[i], r.simulated[1],
@@ -394,14 +394,6 @@ static const Study studies[] = {
 };
 
 #define NSTUDIES ((int)(sizeof studies / sizeof studies[0]))
-
-static int fexists(const char *dir, const char *rel, const char *ext) {
-  char p[8400];
-  snprintf(p, sizeof p, "%s/%s.%s", dir, rel, ext);
-  FILE *f = fopen(p, "rb");
-  if (f) fclose(f);
-  return f != NULL;
-}
 
 /* Run a study with its stderr captured (and passed on), so that a failure's
  * reason can go into the report. */
@@ -529,15 +521,15 @@ int cmd_reproduce(int argc, char **argv) {
     }
     char sub[4200];
     snprintf(sub, sizeof sub, "%s/%s", out, st->name);
-    int have_dir = 0;
-    for (int j = 0; j < 4 && st->figs[j]; j++) have_dir = 1;
-    if (have_dir) plot_dir(sub, NULL, 1); /* the study's combined figures */
+    /* each run drew its own figures; add the one of the study's runs together */
+    plot_runs_together(sub, 1);
     fprintf(md, "\n");
     for (int j = 0; j < 4 && st->figs[j]; j++) {
       const char *bar = strchr(st->figs[j], '|');
-      char rel[256];
+      char rel[256], png[300];
       snprintf(rel, sizeof rel, "%.*s", (int)(bar - st->figs[j]), st->figs[j]);
-      if (fexists(out, rel, "png"))
+      snprintf(png, sizeof png, "%s.png", rel);
+      if (out_exists(out, png))
         fprintf(md, "![%s](%s.png)\n\n*%s* ([SVG](%s.svg))\n\n", bar + 1, rel, bar + 1, rel);
       else
         fprintf(md, "*%s*: the figure %s.png could not be drawn.\n\n", bar + 1, rel);

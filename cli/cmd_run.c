@@ -123,7 +123,7 @@ int load_run_with_sets(const char *file, const char **sets, int nsets, sqRunDef 
   return EXIT_OK;
 }
 
-int run_to_dir(const sqRunDef *def, const char *dir, int quiet, int argc, char **argv,
+int run_to_dir(const sqRunDef *def, const char *dir, int flags, int argc, char **argv,
                sqRunSummary *sum_out) {
   char cerr[1024] = "";
   sqStatus cst = sq_run_check(def, cerr, sizeof cerr);
@@ -145,7 +145,7 @@ int run_to_dir(const sqRunDef *def, const char *dir, int quiet, int argc, char *
                 "scale_tip_y_mm,pillar_tip_dx_mm,overlap_mm,F_N,W_N,contact_s_mm,n_contacts,"
                 "state\n");
   fprintf(fr.f, "t_s,body,node,x_mm,y_mm\n");
-  RunOut o = {ts.f, fr.f, {0}, isatty(2), quiet & RUN_QUIET, -1.0};
+  RunOut o = {ts.f, fr.f, {0}, isatty(2), flags & RUN_QUIET, -1.0};
   sqRunCallbacks cb = {on_sample, on_frame, on_progress, &o, &cli_interrupted};
   cli_signals_catch();
   sqRunSummary sum;
@@ -170,7 +170,7 @@ int run_to_dir(const sqRunDef *def, const char *dir, int quiet, int argc, char *
   sq_run_write_ini(def, ini.f);
   if (out_commit(&ts) || out_commit(&fr) || out_commit(&sm) || out_commit(&ini)) return EXIT_RUNTIME;
   if (sum_out) *sum_out = sum;
-  if (st != SQ_ERR_INTERRUPTED && !(quiet & RUN_NO_FIGURES)) figures_for(dir, 1, quiet & RUN_QUIET);
+  if (st != SQ_ERR_INTERRUPTED && !(flags & RUN_NO_FIGURES)) figures_for(dir, 1, flags & RUN_QUIET);
   if (st != SQ_OK) {
     fprintf(stderr, "squama run: %s: %s\n", sq_status_name(st), sum.message);
     return st == SQ_ERR_INTERRUPTED ? EXIT_RUNTIME : EXIT_NUMERICAL;
@@ -182,7 +182,7 @@ int cmd_run(int argc, char **argv) {
   Args a = {argc, argv, 2, "run"};
   const char *v, *out = NULL, *file = NULL;
   const char *sets[256];
-  int nsets = 0, quiet = 0, bad = 0;
+  int nsets = 0, flags = 0, bad = 0;
   while (a.i < argc) {
     if (arg_flag(&a, "--help") || arg_flag(&a, "-h")) {
       fputs(help, stdout);
@@ -192,9 +192,9 @@ int cmd_run(int argc, char **argv) {
     } else if (arg_take(&a, "--set", &v, &bad)) {
       if (!bad && nsets < 256) sets[nsets++] = v;
     } else if (arg_flag(&a, "--quiet")) {
-      quiet |= RUN_QUIET;
+      flags |= RUN_QUIET;
     } else if (arg_flag(&a, "--no-figures")) {
-      quiet |= RUN_NO_FIGURES;
+      flags |= RUN_NO_FIGURES;
     } else if (arg_flag(&a, "--keys")) {
       char name[128];
       const char *unit, *doc;
@@ -218,8 +218,8 @@ int cmd_run(int argc, char **argv) {
   int rc = load_run_with_sets(file, sets, nsets, &def, "run");
   if (rc != EXIT_OK) return rc;
   sqRunSummary sum;
-  rc = run_to_dir(&def, out, quiet, argc, argv, &sum);
-  if (rc == EXIT_OK && !(quiet & RUN_QUIET))
+  rc = run_to_dir(&def, out, flags, argc, argv, &sum);
+  if (rc == EXIT_OK && !(flags & RUN_QUIET))
     fprintf(stderr,
             "engaged %s, max horizontal displacement %.4g mm, peak F %.4g N, end: %s "
             "(%llu steps, %.2f s)\n",

@@ -112,17 +112,6 @@ void fig_pad(double *lo, double *hi, double frac) {
   *hi += frac * d;
 }
 
-void fig_axes(double x0, double x1, double y0, double y1, const char *xlab, const char *ylab,
-              const char *title) {
-  plcol0(FIG_BLACK);
-  plwidth(1.0);
-  pllsty(1);
-  plvsta();
-  plwind(x0, x1, y0, y1);
-  plbox("bcnstf", 0, 0, "bcnstfv", 0, 0);
-  pllab(xlab, ylab, title);
-}
-
 void fig_line(const double *x, const double *y, int n, int color, int style, double width) {
   plcol0(color);
   pllsty(style);
@@ -200,12 +189,6 @@ void fig_box(const char *xlab, const char *ylab, const char *title) {
   plbox("bcnstf", 0, 0, "bcnstfv", 0, 0);
   pllab(xlab, ylab, title);
 }
-void fig_env_equal(double x0, double x1, double y0, double y1) {
-  plcol0(FIG_BLACK);
-  plvasp((y1 - y0) / (x1 - x0));
-  plwind(x0, x1, y0, y1);
-}
-
 void fig_fill_rect(double x0, double x1, double y0, double y1, double cmap1_value, int color0) {
   PLFLT x[4] = {x0, x1, x1, x0}, y[4] = {y0, y0, y1, y1};
   if (color0 >= 0)

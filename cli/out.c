@@ -27,6 +27,13 @@ int out_mkdir_p(const char *dir) {
   return 0;
 }
 
+int out_exists(const char *dir, const char *name) {
+  char p[8400];
+  struct stat sb;
+  snprintf(p, sizeof p, "%s/%s", dir, name);
+  return stat(p, &sb) == 0 && S_ISREG(sb.st_mode);
+}
+
 int out_open(OutFile *o, const char *dir, const char *name) {
   memset(o, 0, sizeof *o);
   if (snprintf(o->path, sizeof o->path, "%s/%s", dir, name) >= (int)sizeof o->path) return -1;

@@ -19,13 +19,6 @@
 
 #define MAXSER 8
 
-static int file_exists(const char *dir, const char *name) {
-  char p[8400];
-  struct stat sb;
-  snprintf(p, sizeof p, "%s/%s", dir, name);
-  return stat(p, &sb) == 0 && S_ISREG(sb.st_mode);
-}
-
 /* A readable axis label from a column or key name: "scale.theta_free_deg"
  * -> "theta_free (deg)". */
 static void label_of(const char *name, char *out, size_t sz) {
@@ -508,17 +501,20 @@ out:
 
 static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
 
-static int plot_dir_depth(const char *dir, const char *metric, int quiet, int depth) {
+/* The figures of dir: its own files' and, recursively two levels down, its
+ * sub-folders' (if own), and one figure of the runs in its sub-folders when
+ * there are two or more of one kind. */
+static int plot_walk(const char *dir, const char *metric, int quiet, int depth, int own) {
   int count = 0, r;
-  if (file_exists(dir, "cantilever_profile.csv")) {
+  if (own && out_exists(dir, "cantilever_profile.csv")) {
     if ((r = plot_fig3a(dir, quiet)) < 0) return -1;
     count += r;
   }
-  if (file_exists(dir, "sweep.csv")) {
+  if (own && out_exists(dir, "sweep.csv")) {
     if ((r = plot_sweep(dir, metric, quiet)) < 0) return -1;
     count += r;
   }
-  if (file_exists(dir, "timeseries.csv") && file_exists(dir, "run.ini")) {
+  if (own && out_exists(dir, "timeseries.csv") && out_exists(dir, "run.ini")) {
     char lab[1][128], p[1][4096];
     const char *b = strrchr(dir, '/');
     if (snprintf(lab[0], sizeof lab[0], "%s", b ? b + 1 : dir) < 0 ||
@@ -542,7 +538,6 @@ static int plot_dir_depth(const char *dir, const char *metric, int quiet, int de
   }
   closedir(d);
   qsort(names, (size_t)nn, sizeof names[0], cmp_str); /* the same order on every machine */
-  /* runs in sub-folders drawn together */
   char (*lab)[128] = malloc(sizeof(*lab) * MAXSER);
   char (*paths)[4096] = malloc(sizeof(*paths) * MAXSER);
   int nr = 0;
@@ -550,27 +545,31 @@ static int plot_dir_depth(const char *dir, const char *metric, int quiet, int de
     if (!names[i]) continue;
     char sub[4096];
     if (snprintf(sub, sizeof sub, "%s/%s", dir, names[i]) >= (int)sizeof sub) continue;
-    if (nr < MAXSER && file_exists(sub, "timeseries.csv") && file_exists(sub, "run.ini") &&
+    if (nr < MAXSER && out_exists(sub, "timeseries.csv") && out_exists(sub, "run.ini") &&
         snprintf(lab[nr], 128, "%s", names[i]) >= 0 && snprintf(paths[nr], 4096, "%s", sub) >= 0)
       nr++;
-    if (count >= 0) {
-      r = plot_dir_depth(sub, metric, quiet, depth + 1);
-      count = r < 0 ? -1 : count + r;
+    if (own) {
+      if ((r = plot_walk(sub, metric, quiet, depth + 1, 1)) < 0) {
+        count = -1;
+        goto out;
+      }
+      count += r;
     }
   }
-  if (count >= 0 && nr >= 2) {
+  if (nr >= 2) {
     r = plot_runs(dir, lab, paths, nr, quiet);
     count = r < 0 ? -1 : count + r;
   }
+out:
   free(lab);
   free(paths);
   for (int i = 0; i < nn; i++) free(names[i]);
   return count;
 }
 
-int plot_dir(const char *dir, const char *metric, int quiet) {
-  return plot_dir_depth(dir, metric, quiet, 0);
-}
+int plot_dir(const char *dir, const char *metric, int quiet) { return plot_walk(dir, metric, quiet, 0, 1); }
+
+int plot_runs_together(const char *dir, int quiet) { return plot_walk(dir, NULL, quiet, 0, 0); }
 
 void figures_for(const char *dir, int is_run, int quiet) {
   int n = plot_dir(dir, NULL, quiet);
