@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(squama VERSION 0.1.0 LANGUAGES C)
+project(squama VERSION 0.2.0 LANGUAGES C)
 
 # squama: a discrete-beam model of a snake's ventral scale catching on a
 # flexible pillar (Marvi, Cook, Streator, Hu).  The physics lives in
@@ -67,19 +67,35 @@ configure_file(src/version.h.in ${CMAKE_BINARY_DIR}/generated/squama_version.h @
 
 add_library(squama
   src/status.c
+  src/util.c
+  src/io_table.c
+  src/io_path.c
   src/beam.c
   src/model.c
+  src/modal.c
   src/state.c
-  src/dynamics.c
+  src/kinematics.c
+  src/chain.c
+  src/passive.c
+  src/broadphase.c
+  src/narrowphase.c
+  src/friction.c
   src/contact.c
+  src/dynamics.c
+  src/observe.c
   src/integrate.c
+  src/driver.c
   src/statics.c
   src/elastica.c
   src/scenario_cantilever.c
-  src/util.c
-  src/run_config.c
+  src/scenario_common.c
+  src/scenario_engagement.c
+  src/scenario_glass_arm.c
+  src/scenario_load_cell.c
+  src/run_keys.c
+  src/run_defaults.c
+  src/run_file.c
   src/run.c
-  src/io_path.c
   src/analysis.c
   src/sweep.c
   src/fit.c
@@ -91,7 +107,7 @@ target_link_libraries(squama PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NL
 
 add_executable(squama_cli
   cli/main.c
-  cli/args.c
+  cli/options.c
   cli/out.c
   cli/cmd_describe.c
   cli/cmd_cantilever.c
@@ -101,9 +117,11 @@ add_executable(squama_cli
   cli/cmd_sweep.c
   cli/cmd_fit.c
   cli/cmd_plot.c
-  cli/csvtab.c
+  cli/paper.c
+  cli/studies.c
   cli/fig.c
   cli/plots.c
+  cli/plot_sweep.c
   cli/draw.c
   cli/report_html.c
 )

@@ -53,11 +53,12 @@ int main(int argc, char **argv) {
   if (!out) return 1;
   fprintf(out, "system,segments,dof,dt_s,steps,wall_s,steps_per_s,rhs_evals,ns_per_rhs\n");
   sqBodyDef b[2];
+  sqSegmentDef s0[SQ_MAX_SEGMENTS], s1[SQ_MAX_SEGMENTS];
   char err[256];
-  sq_pillar_def(&b[0], 8, 0.0, err, sizeof err);
+  sq_pillar_def(&b[0], s0, 8, 0.0, err, sizeof err);
   int rc = bench(out, "pillar", b, 1);
-  sq_scale_def(&b[0], 8, 5.0, 4.0, err, sizeof err);
-  sq_pillar_def(&b[1], 8, 9.0, err, sizeof err);
+  sq_scale_def(&b[0], s0, 8, 5.0, 4.0, err, sizeof err);
+  sq_pillar_def(&b[1], s1, 8, 9.0, err, sizeof err);
   rc |= bench(out, "scale+pillar", b, 2);
   if (out != stdout) fclose(out);
   return rc;

@@ -18,22 +18,47 @@ enum { EXIT_OK = 0, EXIT_RUNTIME = 1, EXIT_INPUT = 2, EXIT_NUMERICAL = 3 };
 /* Map a library status to an exit status. */
 int cli_exit_for(sqStatus st);
 
-/* Option parsing: --name value or --name=value. */
+/* One command's options: a table read by getopt_long (options.c). */
 typedef struct {
-  int argc;
-  char **argv;
-  int i;            /* next argument */
-  const char *cmd;  /* subcommand, for messages */
-} Args;
+  const char *name;    /* long name without "--": "out" */
+  const char *arg;     /* its value's name ("DIR"), or NULL for a flag */
+  const char *help;    /* one line */
+  int repeat;          /* 1: may be given many times (--set) */
+} CliOption;
 
-/* Returns 1 and sets *val if argv[i] is --name (consuming its value). */
-int arg_take(Args *a, const char *name, const char **val, int *bad);
-int arg_flag(Args *a, const char *name);
-/* Strict number parsing: the whole string, finite. */
-int parse_double(const char *s, double *out);
-int parse_int(const char *s, int *out);
-/* Comma list of numbers; returns count or -1. */
-int parse_double_list(const char *s, double *out, int max);
+typedef struct {
+  const char *cmd;     /* "run" */
+  const char *usage;   /* "FILE.ini --out DIR [options]" */
+  const char *about;   /* paragraphs after the usage line */
+  const CliOption *opts;
+  int nopts;
+  int max_positional;  /* positional arguments allowed */
+} CliCommand;
+
+typedef struct {
+  const char **value;  /* per option: its (last) value, "" for a given flag, NULL if absent */
+  const char ***list;  /* per repeatable option: every value */
+  int *count;          /* per option: times given */
+  const char **pos;    /* positional arguments */
+  int npos;
+  int help;            /* --help or -h was given */
+} CliArgs;
+
+/* Parse argv[2..] (argv[1] is the command) by the table; prints the error
+ * (an unknown option, a missing value) and returns EXIT_INPUT, or EXIT_OK.
+ * With --help it prints the help and sets a->help. */
+int cli_parse(const CliCommand *c, int argc, char **argv, CliArgs *a);
+void cli_args_free(CliArgs *a);
+/* The value of option `name`, NULL if absent. */
+const char *cli_opt(const CliCommand *c, const CliArgs *a, const char *name);
+/* All values of a repeatable option; *n gets their count. */
+const char **cli_opts(const CliCommand *c, const CliArgs *a, const char *name, int *n);
+/* The command's help: usage, about, options, exit statuses. */
+void cli_help(const CliCommand *c, FILE *f);
+/* Strict number parsing of an option value; prints the error and returns 0
+ * if it is not a number (in [lo, hi] for the int form). */
+int cli_number(const CliCommand *c, const char *opt, const char *v, double *out);
+int cli_int(const CliCommand *c, const char *opt, const char *v, int lo, int hi, int *out);
 
 /* An output file written to a temporary name and renamed when complete. */
 typedef struct {
@@ -43,6 +68,10 @@ typedef struct {
 } OutFile;
 
 int out_mkdir_p(const char *dir);
+/* Why the last out_mkdir_p failed (strerror). */
+const char *out_reason(void);
+/* 1, after saying so, if dir exists and is not a folder. */
+int out_refuse_file(const char *dir, const char *cmd);
 /* 1 if DIR/NAME is a regular file */
 int out_exists(const char *dir, const char *name);
 int out_open(OutFile *o, const char *dir, const char *name);
@@ -63,35 +92,33 @@ int cmd_scales_needed(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
 
+/* Apply --set overrides (section.key=value) to a run; prints the error. */
+int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd);
 /* Load a run file and apply --set overrides; prints the error itself. */
-int load_run_with_sets(const char *file, const char **sets, int nsets, sqRunDef *def,
+int load_run_with_sets(const char *file, const char **sets, int nsets, sqRun **run,
                        const char *cmd);
-/* Run into dir: timeseries.csv, frames.csv, summary.csv, run.ini, and the
- * run's figures; flags is a set of RUN_ flags. */
+/* Run into dir: timeseries.csv, frames.csv, summary.csv, timing.csv,
+ * run.ini, and the run's figures; flags is a set of RUN_ flags. */
 enum { RUN_QUIET = 1, RUN_NO_FIGURES = 2 };
-int run_to_dir(const sqRunDef *def, const char *dir, int flags, int argc, char **argv,
-               sqRunSummary *sum_out);
-void write_summary(FILE *f, const sqRunSummary *s);
+int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **argv,
+               sqRunResult *res_out);
+/* A result value as a CSV cell (empty where it does not apply). */
+void csv_value(FILE *f, const sqValue *v);
 
 /* Run the cantilever study for loads into dir (used by reproduce too);
  * prints a table to `table` if non-NULL. */
 int cantilever_study(const double *loads, int nloads, int segments, sqIntegratorDef integ,
                      const char *dir, FILE *table, int argc, char **argv,
-                     sqCantileverResult **results_out);
+                     sqCantileverResult ***results_out);
 
-/* ---- CSV files read back (csvtab.c) ---- */
-typedef struct {
-  char *buf;   /* the file, split in place */
-  char **cell; /* (nrow + 1) x ncol: row 0 is the header */
-  int ncol, nrow;
-} CsvTable;
-int csv_read(const char *path, CsvTable *t, char *err, size_t err_sz);
-void csv_free(CsvTable *t);
-int csv_col(const CsvTable *t, const char *name); /* -1 if absent */
-const char *csv_str(const CsvTable *t, int row, int col);
-double csv_num_at(const CsvTable *t, int row, int col); /* NaN if empty or not a number */
-int csv_require(const CsvTable *t, const char *path, const char *const *names, int *cols, int n,
-                char *err, size_t err_sz);
+/* ---- squama's own CSV files read back (options.c) ---- */
+int cli_table_read(const char *path, sqTable **t, char *err, size_t err_sz);
+int cli_table_require(const sqTable *t, const char *const *names, int *cols, int n, char *err,
+                      size_t err_sz);
+
+/* The kind of a run (its run.ini), for the figures. */
+enum { CLI_KIND_ENGAGEMENT = 0, CLI_KIND_GLASS_ARM = 1, CLI_KIND_LOAD_CELL = 2, CLI_KIND_OTHER = 3 };
+int cli_kind(const sqRun *r);
 
 /* ---- figures over PLplot (fig.c) ---- */
 enum {
@@ -139,6 +166,11 @@ int plot_dir(const char *dir, const char *metric, int quiet);
 /* Only the figure of the runs in DIR's sub-folders drawn together (what
  * plot_dir adds to the sub-folders' own figures); the count, or -1. */
 int plot_runs_together(const char *dir, int quiet);
+/* A readable axis label from a column or key name (plots.c):
+ * "scale.theta_free_deg" -> "theta_free (deg)". */
+void label_of(const char *name, char *out, size_t sz);
+/* Fig. 7 of DIR/sweep.csv (plot_sweep.c): 1 drawn, 0 nothing to draw, -1 error. */
+int plot_sweep(const char *dir, const char *metric, int quiet);
 /* Fig. 4: the bodies at times t (n of them; n = 0: first contact, deepest
  * engagement, last contact; n < 0: the same, and nothing if the bodies never
  * touch) into DIR/NAME.png/.svg. */
@@ -146,6 +178,32 @@ int draw_frames(const char *dir, const double *t, int n, const char *name, int q
 /* The whole run as an animation, DIR/engagement.mp4 (or .gif), at most
  * max_frames frames; returns an exit status. */
 int animate_frames(const char *dir, double fps, int max_frames, int gif, int quiet);
+
+/* ---- the paper's printed numbers (paper.c) and its studies (studies.c) ---- */
+typedef struct {
+  sqTable *claims, *table2, *table3; /* the CSV files of examples/paper */
+} Paper;
+/* The examples folder: SQUAMA_EXAMPLES, else the source tree's. */
+const char *examples_dir(void);
+int paper_load(Paper *p, char *err, size_t err_sz);
+void paper_free(Paper *p);
+/* A claim (claims.csv) by study and quantity; NaN if the paper has none. */
+double paper_claim(const Paper *p, const char *study, const char *quantity);
+/* A numeric cell of a paper table by column name (NaN if absent). */
+double paper_cell(const sqTable *t, int row, const char *column);
+
+/* One study of `squama reproduce`: runs into DIR/NAME, appends its section
+ * to md, returns an exit status. */
+typedef int (*StudyFn)(const char *dir, int quick, FILE *md, const Paper *paper, int argc,
+                       char **argv);
+int study_cantilever(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+int study_glass_arm(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+int study_engagement(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+int study_load_cell(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+int study_table2(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+int study_table3(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+int study_fig7(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+int study_scales(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
 
 /* DIR/report.html from the markdown text (report_html.c); 0 or -1. */
 int report_html(const char *dir, const char *md_text, size_t len);

@@ -3,60 +3,57 @@
 
 #include <string.h>
 
-static const char help[] =
-    "usage: squama describe --body scale|pillar [--segments N] [--k-base-Nmm-per-rad K]\n"
-    "\n"
+static const CliOption describe_opts[] = {
+    {"body", "B", "scale or pillar", 0},
+    {"segments", "N", "scale: even, default 8; pillar: >= 2, default 8", 0},
+    {"k-base-Nmm-per-rad", "K", "the scale's base spring (N*mm/rad), default 4; not for the pillar", 0},
+};
+
+static const CliCommand describe_cmd = {
+    "describe", "--body scale|pillar [--segments N] [--k-base-Nmm-per-rad K]",
     "Prints the body's derived segment table as CSV on stdout (paper 3.4):\n"
     "  segment,length_mm,thickness_mm,width_mm,wall_height_mm,area_mm2,mass_kg,\n"
     "  inertia_kg_mm2,I_area_mm4,k_joint_Nmm_per_rad,damping_Nmms_per_rad\n"
     "k_joint of segment i is the spring at its proximal joint; segment 1's is\n"
-    "the base spring (pillar: the zero-slope rule 2n/(n-1) k; scale: --k-base).\n"
-    "\n"
-    "  --body B                scale or pillar\n"
-    "  --segments N            scale: even, default 8; pillar: >= 2, default 8\n"
-    "  --k-base-Nmm-per-rad K  scale base spring (N*mm/rad), default 4\n";
+    "the base spring (pillar: the zero-slope rule 2n/(n-1) k; scale: --k-base).\n",
+    describe_opts, (int)(sizeof describe_opts / sizeof describe_opts[0]), 0};
 
 int cmd_describe(int argc, char **argv) {
-  Args a = {argc, argv, 2, "describe"};
-  const char *body = NULL, *v;
-  int segments = 8, bad = 0;
-  double kbase = 4.0;
-  while (a.i < argc) {
-    if (arg_flag(&a, "--help") || arg_flag(&a, "-h")) {
-      fputs(help, stdout);
-      return EXIT_OK;
-    } else if (arg_take(&a, "--body", &v, &bad)) {
-      body = v;
-    } else if (arg_take(&a, "--segments", &v, &bad)) {
-      if (!bad && !parse_int(v, &segments)) {
-        fprintf(stderr, "squama describe: --segments: '%s' is not a whole number\n", v);
-        return EXIT_INPUT;
-      }
-    } else if (arg_take(&a, "--k-base-Nmm-per-rad", &v, &bad)) {
-      if (!bad && !parse_double(v, &kbase)) {
-        fprintf(stderr, "squama describe: --k-base-Nmm-per-rad: '%s' is not a number\n", v);
-        return EXIT_INPUT;
-      }
-    } else {
-      fprintf(stderr, "squama describe: unknown option '%s'\n%s", argv[a.i], help);
-      return EXIT_INPUT;
-    }
-    if (bad) return EXIT_INPUT;
+  CliArgs a;
+  int rc = cli_parse(&describe_cmd, argc, argv, &a);
+  if (rc != EXIT_OK || a.help) {
+    cli_args_free(&a);
+    return rc;
   }
+  const char *body = cli_opt(&describe_cmd, &a, "body"), *v;
+  const char *kb = cli_opt(&describe_cmd, &a, "k-base-Nmm-per-rad");
+  int segments = 8;
+  double kbase = 4.0;
+  rc = EXIT_INPUT;
+  if ((v = cli_opt(&describe_cmd, &a, "segments")) &&
+      !cli_int(&describe_cmd, "segments", v, -1000000, 1000000, &segments))
+    goto end;
+  if (kb && !cli_number(&describe_cmd, "k-base-Nmm-per-rad", kb, &kbase)) goto end;
   if (!body) {
     fprintf(stderr, "squama describe: --body is required (scale or pillar)\n");
-    return EXIT_INPUT;
+    goto end;
   }
   sqBodyDef def;
+  sqSegmentDef seg[SQ_MAX_SEGMENTS];
   char err[512] = "";
   sqStatus st;
   if (strcmp(body, "scale") == 0) {
-    st = sq_scale_def(&def, segments, 0.0, kbase, err, sizeof err);
+    st = sq_scale_def(&def, seg, segments, 0.0, kbase, err, sizeof err);
   } else if (strcmp(body, "pillar") == 0) {
-    st = sq_pillar_def(&def, segments, 0.0, err, sizeof err);
+    if (kb) {
+      fprintf(stderr, "squama describe: --k-base-Nmm-per-rad: the pillar's base spring follows the "
+                      "zero-slope rule (paper 3.6); the option is the scale's\n");
+      goto end;
+    }
+    st = sq_pillar_def(&def, seg, segments, 0.0, err, sizeof err);
   } else {
     fprintf(stderr, "squama describe: --body: '%s' is not scale or pillar\n", body);
-    return EXIT_INPUT;
+    goto end;
   }
   sqModel *m = NULL;
   if (st == SQ_OK) {
@@ -67,7 +64,8 @@ int cmd_describe(int argc, char **argv) {
   }
   if (st != SQ_OK) {
     fprintf(stderr, "squama describe: %s\n", err);
-    return cli_exit_for(st);
+    rc = cli_exit_for(st);
+    goto end;
   }
   printf("segment,length_mm,thickness_mm,width_mm,wall_height_mm,area_mm2,mass_kg,"
          "inertia_kg_mm2,I_area_mm4,k_joint_Nmm_per_rad,damping_Nmms_per_rad\n");
@@ -79,5 +77,8 @@ int cmd_describe(int argc, char **argv) {
            p.I_area_mm4, p.k_joint_Nmm_per_rad, p.damping_Nmms_per_rad);
   }
   sq_model_free(m);
-  return EXIT_OK;
+  rc = EXIT_OK;
+end:
+  cli_args_free(&a);
+  return rc;
 }

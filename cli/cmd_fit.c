@@ -7,17 +7,32 @@
 #include <string.h>
 #include <unistd.h>
 
-static const char help[] =
-    "usage: squama fit FILE.ini --out DIR [--quiet]\n"
-    "\n"
+static const CliOption fit_opts[] = {
+    {"out", "DIR", "output folder (created)", 0},
+    {"quiet", NULL, "no progress display", 0},
+};
+
+static const CliCommand fit_cmd = {
+    "fit", "FILE.ini --out DIR [--quiet]",
     "Fits run parameters to measured targets with NLopt's derivative-free\n"
     "methods (paper 3.8, Table 3). FILE.ini is a run file with a [fit] section\n"
     "(docs/run-files.md#fits): parameters, lower, upper, [start], targets,\n"
     "measured, [tolerance], [algorithm], [starts], [xtol_rel], [max_evals].\n"
     "Writes DIR/fit.csv (parameter,value,unit,lower,upper), DIR/targets.csv\n"
     "(target,measured,simulated,residual), DIR/evals.csv (every evaluation), and\n"
-    "the best run in DIR/best/ (timeseries.csv, summary.csv, frames.csv, run.ini).\n";
+    "the best run in DIR/best/ (timeseries.csv, summary.csv, frames.csv, run.ini).\n",
+    fit_opts, (int)(sizeof fit_opts / sizeof fit_opts[0]), 1};
 
+/* The unit of a target: its name's ending. */
+static const char *target_unit(const char *t) {
+  static const char *const u[][2] = {{"_deg", "deg"}, {"_mm", "mm"}, {"_N", "N"}, {"_s", "s"}};
+  size_t n = strlen(t);
+  for (int i = 0; i < 4; i++) {
+    size_t m = strlen(u[i][0]);
+    if (n > m && !strcmp(t + n - m, u[i][0])) return u[i][1];
+  }
+  return "";
+}
 
 typedef struct {
   FILE *evals;
@@ -42,84 +57,78 @@ static void on_eval(void *user, int evals, int budget, double obj, double best, 
 static const char *key_unit(const char *key) {
   char name[128];
   const char *unit, *doc;
-  for (int i = 0; sq_run_key(i, name, sizeof name, &unit, &doc); i++)
+  for (int i = 0; sq_run_key(NULL, i, name, sizeof name, &unit, &doc); i++)
     if (!strcmp(name, key)) return unit;
   return "";
 }
 
 int cmd_fit(int argc, char **argv) {
-  Args a = {argc, argv, 2, "fit"};
-  const char *v, *out = NULL, *file = NULL;
-  int quiet = 0, bad = 0;
-  while (a.i < argc) {
-    if (arg_flag(&a, "--help") || arg_flag(&a, "-h")) {
-      fputs(help, stdout);
-      return EXIT_OK;
-    } else if (arg_take(&a, "--out", &v, &bad)) {
-      out = v;
-    } else if (arg_flag(&a, "--quiet")) {
-      quiet = 1;
-    } else if (argv[a.i][0] != '-' && !file) {
-      file = argv[a.i++];
-    } else {
-      fprintf(stderr, "squama fit: unknown option '%s'\n%s", argv[a.i], help);
-      return EXIT_INPUT;
-    }
-    if (bad) return EXIT_INPUT;
+  CliArgs a;
+  int rc = cli_parse(&fit_cmd, argc, argv, &a);
+  if (rc != EXIT_OK || a.help) {
+    cli_args_free(&a);
+    return rc;
   }
+  const char *out = cli_opt(&fit_cmd, &a, "out"), *file = a.npos ? a.pos[0] : NULL;
+  int quiet = cli_opt(&fit_cmd, &a, "quiet") != NULL;
+  cli_args_free(&a);
   if (!file || !out) {
-    fprintf(stderr, "squama fit: a fit file and --out are required\n%s", help);
+    fprintf(stderr, "squama fit: a fit file and --out are required (squama fit --help)\n");
     return EXIT_INPUT;
   }
-  sqRunDef base;
+  sqRun *base;
   sqFitDef f;
   char err[1024] = "";
   sqStatus st = sq_fit_load(file, &base, &f, err, sizeof err);
   if (st != SQ_OK) {
     fprintf(stderr, "squama fit: %s\n", err);
-    return EXIT_INPUT;
+    return st == SQ_ERR_NOMEM ? EXIT_RUNTIME : EXIT_INPUT;
   }
+  rc = EXIT_RUNTIME;
   if (out_mkdir_p(out) != 0) {
-    fprintf(stderr, "squama fit: cannot create folder %s\n", out);
-    return EXIT_RUNTIME;
+    fprintf(stderr, "squama fit: cannot create folder %s: %s\n", out, out_reason());
+    goto end;
   }
   OutFile ev;
-  if (out_open(&ev, out, "evals.csv") != 0) return EXIT_RUNTIME;
+  if (out_open(&ev, out, "evals.csv") != 0) goto end;
   fprintf(ev.f, "eval");
   for (int i = 0; i < f.nparam; i++) fprintf(ev.f, ",%s", f.param[i]);
   fprintf(ev.f, ",objective\n");
   FitOut fo = {ev.f, &f, isatty(2), quiet};
   cli_signals_catch();
   sqFitResult r;
-  st = sq_fit_run(&f, &base, on_eval, &fo, &cli_interrupted, &r, err, sizeof err);
+  st = sq_fit_run(&f, base, on_eval, &fo, &cli_interrupted, &r, err, sizeof err);
   cli_signals_release();
   if (!quiet && fo.tty) fputc('\n', stderr);
-  if (out_commit(&ev) != 0) return EXIT_RUNTIME;
+  if (out_commit(&ev) != 0) goto end;
   if (st != SQ_OK && r.evals == 0) {
     fprintf(stderr, "squama fit: %s\n", err);
-    return cli_exit_for(st);
+    rc = cli_exit_for(st);
+    goto end;
   }
   OutFile fp, ft;
-  if (out_open(&fp, out, "fit.csv") != 0 || out_open(&ft, out, "targets.csv") != 0) return EXIT_RUNTIME;
+  if (out_open(&fp, out, "fit.csv") != 0 || out_open(&ft, out, "targets.csv") != 0) goto end;
   fprintf(fp.f, "parameter,value,unit,lower,upper\n");
   for (int i = 0; i < f.nparam; i++)
     fprintf(fp.f, "%s,%.10g,%s,%.10g,%.10g\n", f.param[i], r.x[i], key_unit(f.param[i]), f.lower[i],
             f.upper[i]);
   fprintf(ft.f, "target,measured,simulated,residual\n");
   for (int t = 0; t < f.ntarget; t++) {
-    fprintf(ft.f, "%s,%.10g,", sq_fit_target_name(f.target[t]), f.measured[t]);
+    fprintf(ft.f, "%s,%.10g,", f.target[t], f.measured[t]);
     csv_num(ft.f, r.simulated[t]);
     fputc(',', ft.f);
     csv_num(ft.f, r.simulated[t] - f.measured[t]);
     fputc('\n', ft.f);
   }
-  if (out_commit(&fp) != 0 || out_commit(&ft) != 0) return EXIT_RUNTIME;
+  if (out_commit(&fp) != 0 || out_commit(&ft) != 0) goto end;
   /* the best run, with its full outputs */
-  sqRunDef best = base;
-  sq_fit_apply(&f, r.x, &best, err, sizeof err);
+  sqRun *best = sq_run_copy(base);
+  if (!best) goto end;
+  sq_fit_apply(&f, r.x, best, err, sizeof err);
   char sub[4200];
   snprintf(sub, sizeof sub, "%s/best", out);
-  int rc = run_to_dir(&best, sub, RUN_QUIET, argc, argv, NULL);
+  rc = run_to_dir(best, sub, RUN_QUIET, argc, argv, NULL);
+  sq_run_free(best);
   if (!quiet) {
     printf("fit: %d evaluations (%d failed), %d start%s, objective %.4g\n", r.evals, r.failed_evals,
            r.starts_done, r.starts_done == 1 ? "" : "s", r.objective);
@@ -127,16 +136,17 @@ int cmd_fit(int argc, char **argv) {
       printf("  %-32s %12.6g %s  [%g, %g]\n", f.param[i], r.x[i], key_unit(f.param[i]), f.lower[i],
              f.upper[i]);
     for (int t = 0; t < f.ntarget; t++)
-      printf("  %-20s measured %10.5g  simulated %10.5g  (%s)\n", sq_fit_target_name(f.target[t]),
-             f.measured[t], r.simulated[t], sq_fit_target_unit(f.target[t]));
+      printf("  %-20s measured %10.5g  simulated %10.5g  (%s)\n", f.target[t], f.measured[t],
+             r.simulated[t], target_unit(f.target[t]));
   }
   if (st == SQ_ERR_INTERRUPTED) {
     fprintf(stderr, "squama fit: interrupted after %d evaluations; the best so far is written\n", r.evals);
-    return EXIT_RUNTIME;
-  }
-  if (st != SQ_OK) {
+    rc = EXIT_RUNTIME;
+  } else if (st != SQ_OK) {
     fprintf(stderr, "squama fit: %s\n", err);
-    return cli_exit_for(st);
+    rc = cli_exit_for(st);
   }
+end:
+  sq_run_free(base);
   return rc;
 }

@@ -7,44 +7,50 @@
 #include <string.h>
 #include <unistd.h>
 
-static const char help[] =
-    "usage: squama run FILE.ini --out DIR [--set section.key=value ...] [--quiet] [--no-figures]\n"
-    "\n"
+static const CliOption run_opts[] = {
+    {"out", "DIR", "output folder (created)", 0},
+    {"set", "K=V", "override a key, e.g. --set scale.k_base_Nmm_per_rad=5.12", 1},
+    {"quiet", NULL, "no progress display", 0},
+    {"no-figures", NULL, "do not draw the run's figures (fig4, fig5, fig3b, load_cell)", 0},
+    {"keys", NULL, "list every run-file key with its unit and meaning, and exit", 0},
+};
+
+static const CliCommand run_cmd = {
+    "run", "FILE.ini --out DIR [--set section.key=value ...] [--quiet] [--no-figures]",
     "Runs a run file (docs/run-files.md): an engagement of a scale with a pillar,\n"
     "a glass arm pushing a pillar, or a scale on the load-cell arm.  Writes\n"
     "  DIR/timeseries.csv  one row per output interval\n"
-    "  DIR/summary.csv     one row: engagement, forces, end reason, cost\n"
+    "  DIR/summary.csv     one row: engagement, forces, end reason, work done\n"
+    "  DIR/timing.csv      the wall time (the one thing that differs between reruns)\n"
     "  DIR/frames.csv      every body's nodes at each frame time (for drawing)\n"
     "  DIR/run.ini         the fully resolved parameters, version and revision\n"
-    "\n"
-    "  --set K=V   override a key, e.g. --set scale.k_base_Nmm_per_rad=5.12\n"
-    "  --quiet     no progress display\n"
-    "  --no-figures  do not draw fig4/fig5 (or fig3b, load_cell) PNG and SVG\n"
-    "  --keys      list every run-file key with its unit and meaning\n"
-    "exit status: 0 done, 2 bad input (nothing written), 3 numerical failure\n"
-    "(the files are still written, ending where the failure happened)\n";
-
-/* set by SIGINT/SIGTERM; the run stops at its next step and keeps its rows
- * (int is sig_atomic_t on the platforms squama supports) */
+    "A numerical failure still writes the files, ending where it happened.\n",
+    run_opts, (int)(sizeof run_opts / sizeof run_opts[0]), 1};
 
 typedef struct {
   FILE *ts, *fr;
-  const char *names[SQ_MAX_BODIES];
-  int tty, quiet;
+  int tty, quiet, header;
   double last_print;
 } RunOut;
 
-static int on_sample(void *user, const sqSample *r) {
+static int on_sample(void *user, const sqRow *r) {
   RunOut *o = user;
   FILE *f = o->ts;
-  double v[] = {r->t_s, r->base_x_mm, r->base_y_mm, r->base_disp_mm, r->base_angle_deg,
-                r->scale_tip_x_mm, r->scale_tip_y_mm, r->pillar_tip_dx_mm, r->overlap_mm,
-                r->F_N, r->W_N, r->contact_s_mm};
-  for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
-    if (i) fputc(',', f);
-    csv_num(f, v[i]);
+  if (!o->header) {
+    for (int i = 0; i < r->count; i++) fprintf(f, "%s%s", i ? "," : "", r->names[i]);
+    fputc('\n', f);
+    o->header = 1;
   }
-  fprintf(f, ",%d,%s\n", r->n_contacts, sq_contact_state_name(r->state));
+  for (int i = 0; i < r->count; i++) {
+    if (i) fputc(',', f);
+    if (r->kinds[i] == SQ_VALUE_TEXT)
+      fputs(r->texts[i] ? r->texts[i] : "", f);
+    else if (r->kinds[i] == SQ_VALUE_COUNT)
+      fprintf(f, "%d", (int)r->values[i]);
+    else
+      csv_num(f, r->values[i]);
+  }
+  fputc('\n', f);
   return ferror(f) ? 1 : 0;
 }
 
@@ -76,32 +82,8 @@ static void on_progress(void *user, double t, double t_end) {
   }
 }
 
-/* Write the summary row; shared with other commands through cli.h. */
-void write_summary(FILE *f, const sqRunSummary *s) {
-  fprintf(f, "engaged,first_contact_t_s,lost_contact_t_s,max_horizontal_disp_mm,peak_F_N,"
-             "min_contact_s_mm,end_reason,steps,rhs_evals,wall_s\n");
-  fprintf(f, "%s,", s->engaged ? "true" : "false");
-  csv_num(f, s->first_contact_t_s);
-  fputc(',', f);
-  csv_num(f, s->lost_contact_t_s);
-  fputc(',', f);
-  csv_num(f, s->max_horizontal_disp_mm);
-  fputc(',', f);
-  csv_num(f, s->peak_F_N);
-  fputc(',', f);
-  csv_num(f, s->min_contact_s_mm);
-  fprintf(f, ",%s,%llu,%llu,%.3f\n", s->end_reason, (unsigned long long)s->steps,
-          (unsigned long long)s->rhs_evals, s->wall_s);
-}
-
-int load_run_with_sets(const char *file, const char **sets, int nsets, sqRunDef *def,
-                       const char *cmd) {
+int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd) {
   char err[1024] = "";
-  sqStatus st = sq_run_load(file, def, err, sizeof err);
-  if (st != SQ_OK) {
-    fprintf(stderr, "squama %s: %s\n", cmd, err);
-    return st == SQ_ERR_IO ? EXIT_INPUT : cli_exit_for(st); /* an unreadable input is bad input */
-  }
   for (int i = 0; i < nsets; i++) {
     char key[256];
     const char *eq = strchr(sets[i], '=');
@@ -111,46 +93,71 @@ int load_run_with_sets(const char *file, const char **sets, int nsets, sqRunDef 
     }
     memcpy(key, sets[i], (size_t)(eq - sets[i]));
     key[eq - sets[i]] = '\0';
-    if (sq_run_set(def, key, eq + 1, err, sizeof err) != SQ_OK) {
+    if (sq_run_set(r, key, eq + 1, err, sizeof err) != SQ_OK) {
       fprintf(stderr, "squama %s: --set: %s\n", cmd, err);
       return EXIT_INPUT;
     }
   }
-  if (sq_run_validate(def, err, sizeof err) != SQ_OK) {
-    fprintf(stderr, "squama %s: %s: %s\n", cmd, file, err);
+  if (sq_run_validate(r, err, sizeof err) != SQ_OK) {
+    fprintf(stderr, "squama %s: %s\n", cmd, err);
     return EXIT_INPUT;
   }
   return EXIT_OK;
 }
 
-int run_to_dir(const sqRunDef *def, const char *dir, int flags, int argc, char **argv,
-               sqRunSummary *sum_out) {
+int load_run_with_sets(const char *file, const char **sets, int nsets, sqRun **run,
+                       const char *cmd) {
+  char err[1024] = "";
+  sqStatus st = sq_run_load(file, run, err, sizeof err);
+  if (st != SQ_OK) {
+    fprintf(stderr, "squama %s: %s\n", cmd, err);
+    return st == SQ_ERR_IO ? EXIT_INPUT : cli_exit_for(st); /* an unreadable input is bad input */
+  }
+  int rc = apply_sets(*run, sets, nsets, cmd);
+  if (rc != EXIT_OK) {
+    sq_run_free(*run);
+    *run = NULL;
+  }
+  return rc;
+}
+
+static void write_summary(FILE *f, const sqRun *run, const sqRunResult *res) {
+  const char *const *cols;
+  int n = sq_run_columns(run, SQ_SHOW_SUMMARY, &cols);
+  for (int i = 0; i < n; i++) fprintf(f, "%s%s", i ? "," : "", cols[i]);
+  fputc('\n', f);
+  for (int i = 0; i < n; i++) {
+    if (i) fputc(',', f);
+    csv_value(f, sq_result_find(res, cols[i]));
+  }
+  fputc('\n', f);
+}
+
+int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **argv,
+               sqRunResult *res_out) {
   char cerr[1024] = "";
-  sqStatus cst = sq_run_check(def, cerr, sizeof cerr);
+  sqStatus cst = sq_run_check(run, cerr, sizeof cerr);
   if (cst != SQ_OK) { /* refused before anything is written */
     fprintf(stderr, "squama run: %s\n", cerr);
     return cli_exit_for(cst);
   }
   if (out_mkdir_p(dir) != 0) {
-    fprintf(stderr, "squama run: cannot create folder %s\n", dir);
+    fprintf(stderr, "squama run: cannot create folder %s: %s\n", dir, out_reason());
     return EXIT_RUNTIME;
   }
-  OutFile ts, fr, sm, ini;
+  OutFile ts, fr, sm, tm, ini;
   if (out_open(&ts, dir, "timeseries.csv") != 0) return EXIT_RUNTIME;
   if (out_open(&fr, dir, "frames.csv") != 0) {
     out_abort(&ts);
     return EXIT_RUNTIME;
   }
-  fprintf(ts.f, "t_s,base_x_mm,base_y_mm,base_disp_mm,base_angle_deg,scale_tip_x_mm,"
-                "scale_tip_y_mm,pillar_tip_dx_mm,overlap_mm,F_N,W_N,contact_s_mm,n_contacts,"
-                "state\n");
   fprintf(fr.f, "t_s,body,node,x_mm,y_mm\n");
-  RunOut o = {ts.f, fr.f, {0}, isatty(2), flags & RUN_QUIET, -1.0};
+  RunOut o = {ts.f, fr.f, isatty(2), flags & RUN_QUIET, 0, -1.0};
   sqRunCallbacks cb = {on_sample, on_frame, on_progress, &o, &cli_interrupted};
   cli_signals_catch();
-  sqRunSummary sum;
+  sqRunResult res;
   char err[1024] = "";
-  sqStatus st = sq_run_execute(def, &cb, &sum, err, sizeof err);
+  sqStatus st = sq_run_execute(run, &cb, &res, err, sizeof err);
   cli_signals_release();
   if (st == SQ_ERR_INPUT || st == SQ_ERR_IO || st == SQ_ERR_NOMEM) {
     out_abort(&ts);
@@ -158,72 +165,83 @@ int run_to_dir(const sqRunDef *def, const char *dir, int flags, int argc, char *
     fprintf(stderr, "squama run: %s\n", err);
     return cli_exit_for(st);
   }
-  if (out_open(&sm, dir, "summary.csv") != 0 || out_open(&ini, dir, "run.ini") != 0) {
+  if (out_open(&sm, dir, "summary.csv") != 0 || out_open(&tm, dir, "timing.csv") != 0 ||
+      out_open(&ini, dir, "run.ini") != 0) {
     out_abort(&ts);
     out_abort(&fr);
     return EXIT_RUNTIME;
   }
-  write_summary(sm.f, &sum);
+  write_summary(sm.f, run, &res);
+  fprintf(tm.f, "wall_s\n%.3f\n", res.wall_s);
   fprintf(ini.f, "# squama run: the fully resolved parameters of this folder\n");
   out_provenance(ini.f, argc, argv);
   fprintf(ini.f, "\n");
-  sq_run_write_ini(def, ini.f);
-  if (out_commit(&ts) || out_commit(&fr) || out_commit(&sm) || out_commit(&ini)) return EXIT_RUNTIME;
-  if (sum_out) *sum_out = sum;
+  char *text = sq_run_to_ini(run);
+  if (text) fputs(text, ini.f);
+  sq_free(text);
+  if (!text || out_commit(&ts) || out_commit(&fr) || out_commit(&sm) || out_commit(&tm) ||
+      out_commit(&ini))
+    return EXIT_RUNTIME;
+  if (res_out) *res_out = res;
   if (st != SQ_ERR_INTERRUPTED && !(flags & RUN_NO_FIGURES)) figures_for(dir, 1, flags & RUN_QUIET);
   if (st != SQ_OK) {
-    fprintf(stderr, "squama run: %s: %s\n", sq_status_name(st), sum.message);
+    fprintf(stderr, "squama run: %s: %s\n", sq_status_name(st), res.message);
     return st == SQ_ERR_INTERRUPTED ? EXIT_RUNTIME : EXIT_NUMERICAL;
   }
   return EXIT_OK;
 }
 
 int cmd_run(int argc, char **argv) {
-  Args a = {argc, argv, 2, "run"};
-  const char *v, *out = NULL, *file = NULL;
-  const char *sets[256];
-  int nsets = 0, flags = 0, bad = 0;
-  while (a.i < argc) {
-    if (arg_flag(&a, "--help") || arg_flag(&a, "-h")) {
-      fputs(help, stdout);
-      return EXIT_OK;
-    } else if (arg_take(&a, "--out", &v, &bad)) {
-      out = v;
-    } else if (arg_take(&a, "--set", &v, &bad)) {
-      if (!bad && nsets < 256) sets[nsets++] = v;
-    } else if (arg_flag(&a, "--quiet")) {
-      flags |= RUN_QUIET;
-    } else if (arg_flag(&a, "--no-figures")) {
-      flags |= RUN_NO_FIGURES;
-    } else if (arg_flag(&a, "--keys")) {
-      char name[128];
-      const char *unit, *doc;
-      printf("%-34s %-10s %s\n", "key", "unit", "meaning");
-      for (int i = 0; sq_run_key(i, name, sizeof name, &unit, &doc); i++)
-        printf("%-34s %-10s %s\n", name, *unit ? unit : "-", doc);
-      return EXIT_OK;
-    } else if (argv[a.i][0] != '-' && !file) {
-      file = argv[a.i++];
-    } else {
-      fprintf(stderr, "squama run: unknown option '%s'\n%s", argv[a.i], help);
-      return EXIT_INPUT;
-    }
-    if (bad) return EXIT_INPUT;
+  CliArgs a;
+  int rc = cli_parse(&run_cmd, argc, argv, &a);
+  if (rc != EXIT_OK || a.help) {
+    cli_args_free(&a);
+    return rc;
   }
-  if (!file || !out) {
-    fprintf(stderr, "squama run: a run file and --out are required\n%s", help);
+  if (cli_opt(&run_cmd, &a, "keys")) {
+    static const char *const kinds[3] = {"engagement", "glass_arm", "load_cell"};
+    static const char *const short_name[3] = {"E", "G", "L"};
+    char name[128], other[128];
+    const char *unit, *doc;
+    printf("%-34s %-10s %-6s %s\n", "key", "unit", "kinds", "meaning");
+    for (int i = 0; sq_run_key(NULL, i, name, sizeof name, &unit, &doc); i++) {
+      char in[8] = "";
+      for (int k = 0; k < 3; k++)
+        for (int j = 0; sq_run_key(kinds[k], j, other, sizeof other, NULL, NULL); j++)
+          if (!strcmp(name, other)) {
+            strcat(in, short_name[k]);
+            break;
+          }
+      printf("%-34s %-10s %-6s %s\n", name, *unit ? unit : "-", in, doc);
+    }
+    printf("kinds: E engagement, G glass_arm, L load_cell\n");
+    cli_args_free(&a);
+    return EXIT_OK;
+  }
+  const char *out = cli_opt(&run_cmd, &a, "out");
+  int flags = (cli_opt(&run_cmd, &a, "quiet") ? RUN_QUIET : 0) |
+              (cli_opt(&run_cmd, &a, "no-figures") ? RUN_NO_FIGURES : 0);
+  if (a.npos != 1 || !out) {
+    fprintf(stderr, "squama run: a run file and --out are required (squama run --help)\n");
+    cli_args_free(&a);
     return EXIT_INPUT;
   }
-  sqRunDef def;
-  int rc = load_run_with_sets(file, sets, nsets, &def, "run");
-  if (rc != EXIT_OK) return rc;
-  sqRunSummary sum;
-  rc = run_to_dir(&def, out, flags, argc, argv, &sum);
-  if (rc == EXIT_OK && !(flags & RUN_QUIET))
-    fprintf(stderr,
-            "engaged %s, max horizontal displacement %.4g mm, peak F %.4g N, end: %s "
-            "(%llu steps, %.2f s)\n",
-            sum.engaged ? "yes" : "no", sum.max_horizontal_disp_mm, sum.peak_F_N, sum.end_reason,
-            (unsigned long long)sum.steps, sum.wall_s);
+  int nsets;
+  const char **sets = cli_opts(&run_cmd, &a, "set", &nsets);
+  sqRun *run;
+  rc = load_run_with_sets(a.pos[0], sets, nsets, &run, "run");
+  if (rc == EXIT_OK) {
+    sqRunResult res;
+    rc = run_to_dir(run, out, flags, argc, argv, &res);
+    if (rc == EXIT_OK && !(flags & RUN_QUIET))
+      fprintf(stderr,
+              "engaged %s, max horizontal displacement %.4g mm, peak F %.4g N, end: %s "
+              "(%.0f steps, %.2f s)\n",
+              sq_result_number(&res, "engaged") != 0.0 ? "yes" : "no",
+              sq_result_number(&res, "max_horizontal_disp_mm"), sq_result_number(&res, "peak_F_N"),
+              res.end_reason, sq_result_number(&res, "steps"), res.wall_s);
+    sq_run_free(run);
+  }
+  cli_args_free(&a);
   return rc;
 }

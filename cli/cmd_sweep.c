@@ -36,22 +36,24 @@
 #include <mpi.h>
 #endif
 
-static const char help[] =
-    "usage: squama sweep FILE.ini --out DIR [--threads N] [--quiet]\n"
-    "       mpirun -n P squama sweep FILE.ini --out DIR [--threads N]\n"
-    "\n"
-    "Runs every point of a grid over one, two or three run keys (Fig. 7). FILE.ini\n"
-    "is a run file with a [sweep] section (docs/run-files.md#sweeps):\n"
+static const CliOption sweep_opts[] = {
+    {"out", "DIR", "output folder (created; a rerun with the same arguments resumes it)", 0},
+    {"threads", "N", "OpenMP threads per process (default: OMP_NUM_THREADS or all cores)", 0},
+    {"quiet", NULL, "no progress display", 0},
+};
+
+static const CliCommand sweep_cmd = {
+    "sweep", "FILE.ini --out DIR [--threads N] [--quiet]\n"
+             "       mpirun -n P squama sweep FILE.ini --out DIR [--threads N]",
+    "Runs every point of a grid over one, two or three keys of any run (Fig. 7).\n"
+    "FILE.ini is a run file with a [sweep] section (docs/run-files.md#sweeps):\n"
     "  param1 = scale.theta_free_deg   from1 = 0   to1 = 30   count1 = 16\n"
     "  param2 = scale.k_base_Nmm_per_rad   values2 = 1, 2, 4, 8, 12\n"
-    "Writes DIR/sweep.csv: index, the parameters, status, then the metrics\n"
-    "(engaged, max_horizontal_disp_mm, peak_F_N, ...), one row per point, the same\n"
-    "bytes at any thread or process count. Killed and started again with the same\n"
-    "arguments, it finishes the remaining points.\n"
-    "\n"
-    "  --threads N  OpenMP threads per process (default: OMP_NUM_THREADS or all cores)\n"
-    "  --quiet      no progress display\n";
-
+    "Writes DIR/sweep.csv: index, the parameters, status, then the run's result\n"
+    "values (engaged, max_horizontal_disp_mm, peak_F_N, ...), one row per point, the\n"
+    "same bytes at any thread or process count. Killed and started again with the\n"
+    "same arguments, it finishes the remaining points.\n",
+    sweep_opts, (int)(sizeof sweep_opts / sizeof sweep_opts[0]), 1};
 
 /* --- the logs ---------------------------------------------------------- */
 
@@ -106,17 +108,16 @@ static void read_logs(const char *dir, Results *r, int fields) {
   }
 }
 
-/* The resolved spec as text: the run, then the grid. */
-static char *spec_text(const sqRunDef *base, const sqSweepDef *sw) {
-  char *buf = NULL;
-  size_t n = 0;
-  FILE *f = open_memstream(&buf, &n);
-  if (!f) return NULL;
-  sqRunDef b = *base;
-  memset(b.base_dir, 0, sizeof b.base_dir); /* where the file sits is not part of it */
-  sq_run_write_ini(&b, f);
-  sq_sweep_write_ini(sw, f);
-  fclose(f);
+/* The resolved spec as text: the run, then the grid (where the file sits
+ * is not part of it). */
+static char *spec_text(const sqRun *base, const sqSweep *sw) {
+  char *run = sq_run_to_ini(base), *grid = sq_sweep_to_ini(sw), *buf = NULL;
+  if (run && grid && (buf = malloc(strlen(run) + strlen(grid) + 1))) {
+    strcpy(buf, run);
+    strcat(buf, grid);
+  }
+  sq_free(run);
+  sq_free(grid);
   return buf;
 }
 
@@ -153,32 +154,21 @@ static void progress(long done, long total, double t0, int tty, double *last) {
 }
 
 int cmd_sweep(int argc, char **argv) {
-  Args a = {argc, argv, 2, "sweep"};
-  const char *v, *out = NULL, *file = NULL;
-  int threads = 0, quiet = 0, bad = 0;
-  while (a.i < argc) {
-    if (arg_flag(&a, "--help") || arg_flag(&a, "-h")) {
-      fputs(help, stdout);
-      return EXIT_OK;
-    } else if (arg_take(&a, "--out", &v, &bad)) {
-      out = v;
-    } else if (arg_take(&a, "--threads", &v, &bad)) {
-      if (!bad && (!parse_int(v, &threads) || threads < 1 || threads > 1024)) {
-        fprintf(stderr, "squama sweep: --threads: '%s' must be a whole number from 1 to 1024\n", v);
-        return EXIT_INPUT;
-      }
-    } else if (arg_flag(&a, "--quiet")) {
-      quiet = 1;
-    } else if (argv[a.i][0] != '-' && !file) {
-      file = argv[a.i++];
-    } else {
-      fprintf(stderr, "squama sweep: unknown option '%s'\n%s", argv[a.i], help);
-      return EXIT_INPUT;
-    }
-    if (bad) return EXIT_INPUT;
+  CliArgs a;
+  int rc = cli_parse(&sweep_cmd, argc, argv, &a);
+  if (rc != EXIT_OK || a.help) {
+    cli_args_free(&a);
+    return rc;
   }
+  const char *out = cli_opt(&sweep_cmd, &a, "out"), *file = a.npos ? a.pos[0] : NULL, *v;
+  int threads = 0, quiet = cli_opt(&sweep_cmd, &a, "quiet") != NULL;
+  if ((v = cli_opt(&sweep_cmd, &a, "threads")) && !cli_int(&sweep_cmd, "threads", v, 1, 1024, &threads)) {
+    cli_args_free(&a);
+    return EXIT_INPUT;
+  }
+  cli_args_free(&a); /* out and file point into argv, which outlives a */
   if (!file || !out) {
-    fprintf(stderr, "squama sweep: a sweep file and --out are required\n%s", help);
+    fprintf(stderr, "squama sweep: a sweep file and --out are required (squama sweep --help)\n");
     return EXIT_INPUT;
   }
   int rank = 0, size = 1;
@@ -190,24 +180,24 @@ int cmd_sweep(int argc, char **argv) {
 #else
 #define SQ_FINISH(rc) return (rc)
 #endif
-  static sqSweepDef sw;
-  sqRunDef base;
+  sqSweep *sw = NULL;
+  sqRun *base = NULL;
   char err[1024] = "";
   sqStatus st = sq_sweep_load(file, &base, &sw, err, sizeof err);
   if (st != SQ_OK) {
     if (rank == 0) fprintf(stderr, "squama sweep: %s\n", err);
-    SQ_FINISH(EXIT_INPUT);
+    SQ_FINISH(st == SQ_ERR_NOMEM ? EXIT_RUNTIME : EXIT_INPUT);
   }
-  char *spec = spec_text(&base, &sw);
+  char *spec = spec_text(base, sw);
   char header[4096];
-  sq_sweep_header(&sw, header, sizeof header);
+  sq_sweep_header(sw, base, header, sizeof header);
   int fields = field_count(header);
   char spec_path[4200];
   snprintf(spec_path, sizeof spec_path, "%s/sweep_spec.ini", out);
-  int rc = EXIT_OK;
+  rc = EXIT_OK;
   if (rank == 0) {
     if (out_mkdir_p(out) != 0) {
-      fprintf(stderr, "squama sweep: cannot create folder %s\n", out);
+      fprintf(stderr, "squama sweep: cannot create folder %s: %s\n", out, out_reason());
       rc = EXIT_RUNTIME;
     } else {
       char *old = slurp(spec_path);
@@ -233,9 +223,13 @@ int cmd_sweep(int argc, char **argv) {
   MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
 #endif
   free(spec);
-  if (rc != EXIT_OK) SQ_FINISH(rc);
+  if (rc != EXIT_OK) {
+    sq_sweep_free(sw);
+    sq_run_free(base);
+    SQ_FINISH(rc);
+  }
 
-  Results res = {sq_sweep_points(&sw), NULL, 0};
+  Results res = {sq_sweep_points(sw), NULL, 0};
   res.rows = calloc((size_t)res.npoints, sizeof(char *));
   if (!res.rows) SQ_FINISH(EXIT_RUNTIME);
   read_logs(out, &res, fields);
@@ -266,19 +260,20 @@ int cmd_sweep(int argc, char **argv) {
   for (long k = 0; k < ntodo; k++) {
     if (cli_interrupted) continue;
     long i = todo[k];
-    sqRunDef def;
+    sqRun *def = NULL;
     char perr[1024], row[8192];
-    sqRunSummary sum;
+    sqRunResult sum;
     memset(&sum, 0, sizeof sum);
-    sqStatus pst = sq_sweep_point_def(&sw, &base, i, &def, perr, sizeof perr);
+    sqStatus pst = sq_sweep_point(sw, base, i, &def, perr, sizeof perr);
     if (pst == SQ_OK) {
       sqRunCallbacks cb;
       memset(&cb, 0, sizeof cb);
       cb.interrupt = &cli_interrupted;
-      pst = sq_run_execute(&def, &cb, &sum, perr, sizeof perr);
+      pst = sq_run_execute(def, &cb, &sum, perr, sizeof perr);
     }
+    sq_run_free(def);
     if (pst == SQ_ERR_INTERRUPTED) continue; /* not a result: run again on resume */
-    sq_sweep_row(&sw, i, pst, &sum, row, sizeof row);
+    sq_sweep_row(sw, base, i, pst, &sum, row, sizeof row);
 #pragma omp critical(sweep_log)
     {
       size_t len = strlen(row);
@@ -336,5 +331,7 @@ int cmd_sweep(int argc, char **argv) {
   for (long i = 0; i < res.npoints; i++) free(res.rows[i]);
   free(res.rows);
   free(todo);
+  sq_sweep_free(sw);
+  sq_run_free(base);
   SQ_FINISH(rc);
 }

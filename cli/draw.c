@@ -18,7 +18,7 @@
 #define MAXBODY 8
 
 typedef struct {
-  CsvTable fr, ts;
+  sqTable *fr, *ts;
   int f_t, f_body, f_x, f_y;
   int s_t, s_F, s_W, s_cs, s_nc;
   double *times; /* distinct frame times */
@@ -32,8 +32,8 @@ typedef struct {
 } Frames;
 
 static void frames_free(Frames *f) {
-  csv_free(&f->fr);
-  csv_free(&f->ts);
+  sq_table_free(f->fr);
+  sq_table_free(f->ts);
   free(f->times);
   free(f->start);
 }
@@ -50,8 +50,8 @@ static int body_color(const char *b) {
 static int ts_row(const Frames *f, double t) {
   int best = -1;
   double bd = INFINITY;
-  for (int r = 0; r < f->ts.nrow; r++) {
-    double d = fabs(csv_num_at(&f->ts, r, f->s_t) - t);
+  for (int r = 0; r < sq_table_rows(f->ts); r++) {
+    double d = fabs(sq_table_value(f->ts, r, f->s_t) - t);
     if (d < bd) bd = d, best = r;
   }
   return best;
@@ -61,8 +61,8 @@ static int ts_row(const Frames *f, double t) {
 static int target_point(const Frames *f, int k, double s, double *px, double *py) {
   double acc = 0, lx = NAN, ly = NAN;
   for (int r = f->start[k]; r < f->start[k + 1]; r++) {
-    if (strcmp(csv_str(&f->fr, r, f->f_body), f->target) != 0) continue;
-    double x = csv_num_at(&f->fr, r, f->f_x), y = csv_num_at(&f->fr, r, f->f_y);
+    if (strcmp(sq_table_text(f->fr, r, f->f_body), f->target) != 0) continue;
+    double x = sq_table_value(f->fr, r, f->f_x), y = sq_table_value(f->fr, r, f->f_y);
     if (isfinite(lx)) {
       double l = hypot(x - lx, y - ly);
       if (acc + l >= s && l > 0) {
@@ -118,14 +118,14 @@ static void draw_panel(const Frames *f, int k, int i, int n) {
   /* bodies: consecutive rows of one name form its chain */
   int r = f->start[k];
   while (r < f->start[k + 1]) {
-    const char *b = csv_str(&f->fr, r, f->f_body);
+    const char *b = sq_table_text(f->fr, r, f->f_body);
     int e = r;
-    while (e < f->start[k + 1] && strcmp(csv_str(&f->fr, e, f->f_body), b) == 0) e++;
+    while (e < f->start[k + 1] && strcmp(sq_table_text(f->fr, e, f->f_body), b) == 0) e++;
     double x[512], y[512];
     int n = 0;
     for (int q = r; q < e && n < 512; q++, n++) {
-      x[n] = csv_num_at(&f->fr, q, f->f_x);
-      y[n] = csv_num_at(&f->fr, q, f->f_y);
+      x[n] = sq_table_value(f->fr, q, f->f_x);
+      y[n] = sq_table_value(f->fr, q, f->f_y);
     }
     int c = body_color(b);
     fig_line(x, y, n, c, 1, strcmp(b, "floor") == 0 ? 4.0 : 3.0);
@@ -134,9 +134,9 @@ static void draw_panel(const Frames *f, int k, int i, int n) {
   }
   /* the contact force on the target, at its contact point */
   int row = ts_row(f, f->times[k]);
-  if (row >= 0 && csv_num_at(&f->ts, row, f->s_nc) > 0) {
-    double F = csv_num_at(&f->ts, row, f->s_F), W = csv_num_at(&f->ts, row, f->s_W);
-    double s = csv_num_at(&f->ts, row, f->s_cs), px, py;
+  if (row >= 0 && sq_table_value(f->ts, row, f->s_nc) > 0) {
+    double F = sq_table_value(f->ts, row, f->s_F), W = sq_table_value(f->ts, row, f->s_W);
+    double s = sq_table_value(f->ts, row, f->s_cs), px, py;
     if (!isfinite(W)) W = 0;
     if (isfinite(F) && isfinite(s) && target_point(f, k, s, &px, &py) == 0) {
       fig_arrow(px, py, F * f->arrow_mm_per_N, W * f->arrow_mm_per_N, FIG_VERMILLION);
@@ -172,29 +172,29 @@ static int frames_load(const char *dir, Frames *f, char *err, size_t err_sz) {
   memset(f, 0, sizeof *f);
   char p[4096];
   snprintf(p, sizeof p, "%s/frames.csv", dir);
-  if (csv_read(p, &f->fr, err, err_sz) != 0) return -1;
+  if (cli_table_read(p, &f->fr, err, err_sz) != 0) return -1;
   static const char *const nf[4] = {"t_s", "body", "x_mm", "y_mm"};
   int c[5];
-  if (csv_require(&f->fr, p, nf, c, 4, err, err_sz) != 0) return -1;
+  if (cli_table_require(f->fr, nf, c, 4, err, err_sz) != 0) return -1;
   f->f_t = c[0], f->f_body = c[1], f->f_x = c[2], f->f_y = c[3];
   snprintf(p, sizeof p, "%s/timeseries.csv", dir);
-  if (csv_read(p, &f->ts, err, err_sz) != 0) return -1;
+  if (cli_table_read(p, &f->ts, err, err_sz) != 0) return -1;
   static const char *const ns[5] = {"t_s", "F_N", "W_N", "contact_s_mm", "n_contacts"};
-  if (csv_require(&f->ts, p, ns, c, 5, err, err_sz) != 0) return -1;
+  if (cli_table_require(f->ts, ns, c, 5, err, err_sz) != 0) return -1;
   f->s_t = c[0], f->s_F = c[1], f->s_W = c[2], f->s_cs = c[3], f->s_nc = c[4];
-  if (f->fr.nrow == 0) {
+  if (sq_table_rows(f->fr) == 0) {
     snprintf(err, err_sz, "%s/frames.csv: no frames", dir);
     return -1;
   }
-  f->times = malloc(sizeof(double) * (size_t)f->fr.nrow);
-  f->start = malloc(sizeof(int) * (size_t)(f->fr.nrow + 1));
+  f->times = malloc(sizeof(double) * (size_t)sq_table_rows(f->fr));
+  f->start = malloc(sizeof(int) * (size_t)(sq_table_rows(f->fr) + 1));
   if (!f->times || !f->start) {
     snprintf(err, err_sz, "out of memory");
     return -1;
   }
   int have_scale = 0, have_pillar = 0;
-  for (int r = 0; r < f->fr.nrow; r++) {
-    double t = csv_num_at(&f->fr, r, f->f_t);
+  for (int r = 0; r < sq_table_rows(f->fr); r++) {
+    double t = sq_table_value(f->fr, r, f->f_t);
     if (!isfinite(t)) {
       snprintf(err, err_sz, "%s/frames.csv:%d: t_s is not a number", dir, r + 2);
       return -1;
@@ -203,17 +203,17 @@ static int frames_load(const char *dir, Frames *f, char *err, size_t err_sz) {
       f->times[f->nframes] = t;
       f->start[f->nframes++] = r;
     }
-    const char *b = csv_str(&f->fr, r, f->f_body);
+    const char *b = sq_table_text(f->fr, r, f->f_body);
     have_scale |= strcmp(b, "scale") == 0;
     have_pillar |= strcmp(b, "pillar") == 0;
   }
-  f->start[f->nframes] = f->fr.nrow;
+  f->start[f->nframes] = sq_table_rows(f->fr);
   snprintf(f->target, sizeof f->target, "%s", have_scale && !have_pillar ? "load_cell_arm" : "pillar");
   /* one box for every panel: every body but the floor, over all frames */
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  for (int r = 0; r < f->fr.nrow; r++) {
-    if (strcmp(csv_str(&f->fr, r, f->f_body), "floor") == 0) continue;
-    double x = csv_num_at(&f->fr, r, f->f_x), y = csv_num_at(&f->fr, r, f->f_y);
+  for (int r = 0; r < sq_table_rows(f->fr); r++) {
+    if (strcmp(sq_table_text(f->fr, r, f->f_body), "floor") == 0) continue;
+    double x = sq_table_value(f->fr, r, f->f_x), y = sq_table_value(f->fr, r, f->f_y);
     fig_range(&x, 1, &x0, &x1);
     fig_range(&y, 1, &y0, &y1);
   }
@@ -222,8 +222,8 @@ static int frames_load(const char *dir, Frames *f, char *err, size_t err_sz) {
   fig_pad(&y0, &y1, 0.08);
   f->box[0] = x0, f->box[1] = x1, f->box[2] = y0, f->box[3] = y1;
   double Fmax = 0;
-  for (int r = 0; r < f->ts.nrow; r++) {
-    double F = hypot(csv_num_at(&f->ts, r, f->s_F), csv_num_at(&f->ts, r, f->s_W));
+  for (int r = 0; r < sq_table_rows(f->ts); r++) {
+    double F = hypot(sq_table_value(f->ts, r, f->s_F), sq_table_value(f->ts, r, f->s_W));
     if (isfinite(F) && F > Fmax) Fmax = F;
   }
   double size = fmin(x1 - x0, y1 - y0);
@@ -255,9 +255,9 @@ int draw_frames(const char *dir, const double *t, int n, const char *name, int q
     /* first contact, deepest engagement (lowest contact along the target),
      * last contact */
     double tf = NAN, tl = NAN, td = NAN, smin = INFINITY;
-    for (int r = 0; r < f.ts.nrow; r++) {
-      if (!(csv_num_at(&f.ts, r, f.s_nc) > 0)) continue;
-      double tt = csv_num_at(&f.ts, r, f.s_t), s = csv_num_at(&f.ts, r, f.s_cs);
+    for (int r = 0; r < sq_table_rows(f.ts); r++) {
+      if (!(sq_table_value(f.ts, r, f.s_nc) > 0)) continue;
+      double tt = sq_table_value(f.ts, r, f.s_t), s = sq_table_value(f.ts, r, f.s_cs);
       if (!isfinite(tf)) tf = tt;
       tl = tt;
       if (isfinite(s) && s < smin) smin = s, td = tt;

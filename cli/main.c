@@ -21,10 +21,40 @@ static const char usage[] =
     "  plot        draw the paper's figures from an earlier result folder (PNG + SVG)\n"
     "  draw        the bodies of a run at chosen times, with the contact force (Fig. 4)\n"
     "  animate     the whole run as an MP4 or GIF animation (ffmpeg)\n"
-    "  version     print the version and git revision\n"
+    "  version     print the version and git revision (also --version)\n"
+    "  help CMD    the options of a command (also squama CMD --help)\n"
     "\n"
     "exit status: 0 success, 1 runtime error (I/O), 2 bad input, 3 numerical failure\n"
     "docs: docs/cli.md, docs/model.md, docs/formats.md\n";
+
+typedef struct {
+  const char *name;
+  int (*fn)(int, char **);
+} Command;
+
+static const Command commands[] = {
+    {"describe", cmd_describe},   {"cantilever", cmd_cantilever}, {"reproduce", cmd_reproduce},
+    {"run", cmd_run},             {"estimate-k", cmd_estimate_k}, {"scales-needed", cmd_scales_needed},
+    {"sweep", cmd_sweep},         {"fit", cmd_fit},               {"plot", cmd_plot},
+    {"draw", cmd_draw},           {"animate", cmd_animate},
+};
+#define NCOMMANDS ((int)(sizeof commands / sizeof commands[0]))
+
+static int version(void) {
+  printf("squama %s (git %s)%s%s\n", sq_version(), sq_git_revision(),
+#ifdef _OPENMP
+         " openmp",
+#else
+         "",
+#endif
+#ifdef SQUAMA_HAVE_MPI
+         " mpi"
+#else
+         ""
+#endif
+  );
+  return EXIT_OK;
+}
 
 int main(int argc, char **argv) {
   if (argc < 2) {
@@ -32,36 +62,22 @@ int main(int argc, char **argv) {
     return EXIT_INPUT;
   }
   const char *c = argv[1];
-  if (strcmp(c, "--help") == 0 || strcmp(c, "-h") == 0 || strcmp(c, "help") == 0) {
+  if (strcmp(c, "--help") == 0 || strcmp(c, "-h") == 0 || (strcmp(c, "help") == 0 && argc == 2)) {
     fputs(usage, stdout);
     return EXIT_OK;
   }
-  if (strcmp(c, "version") == 0 || strcmp(c, "--version") == 0) {
-    printf("squama %s (git %s)%s%s\n", sq_version(), sq_git_revision(),
-#ifdef _OPENMP
-           " openmp",
-#else
-           "",
-#endif
-#ifdef SQUAMA_HAVE_MPI
-           " mpi"
-#else
-           ""
-#endif
-    );
-    return EXIT_OK;
+  if (strcmp(c, "version") == 0 || strcmp(c, "--version") == 0) return version();
+  if (strcmp(c, "help") == 0) { /* squama help CMD: CMD --help */
+    for (int i = 0; i < NCOMMANDS; i++)
+      if (strcmp(argv[2], commands[i].name) == 0) {
+        char *av[] = {argv[0], argv[2], "--help", NULL};
+        return commands[i].fn(3, av);
+      }
+    fprintf(stderr, "squama help: unknown command '%s' (squama --help lists them)\n", argv[2]);
+    return EXIT_INPUT;
   }
-  if (strcmp(c, "describe") == 0) return cmd_describe(argc, argv);
-  if (strcmp(c, "cantilever") == 0) return cmd_cantilever(argc, argv);
-  if (strcmp(c, "reproduce") == 0) return cmd_reproduce(argc, argv);
-  if (strcmp(c, "run") == 0) return cmd_run(argc, argv);
-  if (strcmp(c, "estimate-k") == 0) return cmd_estimate_k(argc, argv);
-  if (strcmp(c, "scales-needed") == 0) return cmd_scales_needed(argc, argv);
-  if (strcmp(c, "sweep") == 0) return cmd_sweep(argc, argv);
-  if (strcmp(c, "fit") == 0) return cmd_fit(argc, argv);
-  if (strcmp(c, "plot") == 0) return cmd_plot(argc, argv);
-  if (strcmp(c, "draw") == 0) return cmd_draw(argc, argv);
-  if (strcmp(c, "animate") == 0) return cmd_animate(argc, argv);
+  for (int i = 0; i < NCOMMANDS; i++)
+    if (strcmp(c, commands[i].name) == 0) return commands[i].fn(argc, argv);
   fprintf(stderr, "squama: unknown command '%s' (squama --help lists them)\n", c);
   return EXIT_INPUT;
 }

@@ -9,20 +9,40 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+static int out_errno; /* why the last out_mkdir_p failed */
+
+const char *out_reason(void) { return strerror(out_errno); }
+
 int out_mkdir_p(const char *dir) {
   char buf[4096];
   size_t n = strlen(dir);
+  out_errno = ENAMETOOLONG;
   if (n == 0 || n >= sizeof buf) return -1;
   memcpy(buf, dir, n + 1);
   for (size_t i = 1; i <= n; i++) {
     if (buf[i] == '/' || buf[i] == '\0') {
       char c = buf[i];
       buf[i] = '\0';
-      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+        out_errno = errno;
+        return -1;
+      }
       struct stat sb;
-      if (stat(buf, &sb) != 0 || !S_ISDIR(sb.st_mode)) return -1;
+      if (stat(buf, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        out_errno = ENOTDIR;
+        return -1;
+      }
       buf[i] = c;
     }
+  }
+  return 0;
+}
+
+int out_refuse_file(const char *dir, const char *cmd) {
+  struct stat sb;
+  if (stat(dir, &sb) == 0 && !S_ISDIR(sb.st_mode)) {
+    fprintf(stderr, "squama %s: --out %s is a file, not a folder\n", cmd, dir);
+    return 1;
   }
   return 0;
 }
@@ -69,6 +89,16 @@ void out_abort(OutFile *o) {
 void csv_num(FILE *f, double v) {
   if (isnan(v)) return;
   fprintf(f, "%.10g", v);
+}
+
+void csv_value(FILE *f, const sqValue *v) {
+  if (!v) return;
+  switch (v->kind) {
+  case SQ_VALUE_BOOL: fputs(v->number != 0.0 ? "true" : "false", f); break;
+  case SQ_VALUE_COUNT: fprintf(f, "%llu", (unsigned long long)v->number); break;
+  case SQ_VALUE_TEXT: fputs(v->text, f); break;
+  default: csv_num(f, v->number);
+  }
 }
 
 void out_provenance(FILE *f, int argc, char **argv) {

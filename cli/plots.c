@@ -21,7 +21,7 @@
 
 /* A readable axis label from a column or key name: "scale.theta_free_deg"
  * -> "theta_free (deg)". */
-static void label_of(const char *name, char *out, size_t sz) {
+void label_of(const char *name, char *out, size_t sz) {
   static const char *const suf[][2] = {
       {"_Nmm_per_rad", "N mm/rad"}, {"_N_per_mm", "N/mm"}, {"_kg_m3", "kg/m#u3#d"},
       {"_mm_s", "mm/s"}, {"_deg", "deg"}, {"_MPa", "MPa"}, {"_mm", "mm"}, {"_kg", "kg"},
@@ -42,7 +42,7 @@ static void label_of(const char *name, char *out, size_t sz) {
 /* ------------------------------------------------------------ Fig. 3a -- */
 
 typedef struct {
-  CsvTable t;
+  sqTable *t;
   int c_model, c_load, c_y, c_x;
   double loads[16];
   int nloads;
@@ -59,14 +59,14 @@ static void draw_fig3a(void *vp) {
   int cols = f->nloads < 3 ? f->nloads : 3, rows = (f->nloads + cols - 1) / cols;
   fig_subpage(cols, rows);
   fig_char_scale(0.8);
-  double *x = malloc(sizeof(double) * (size_t)f->t.nrow), *y = malloc(sizeof(double) * (size_t)f->t.nrow);
+  double *x = malloc(sizeof(double) * (size_t)sq_table_rows(f->t)), *y = malloc(sizeof(double) * (size_t)sq_table_rows(f->t));
   if (!x || !y) goto out;
   for (int l = 0; l < f->nloads; l++) {
     fig_next(0);
     double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
-    for (int r = 0; r < f->t.nrow; r++)
-      if (csv_num_at(&f->t, r, f->c_load) == f->loads[l]) {
-        double a = csv_num_at(&f->t, r, f->c_x), b = csv_num_at(&f->t, r, f->c_y);
+    for (int r = 0; r < sq_table_rows(f->t); r++)
+      if (sq_table_value(f->t, r, f->c_load) == f->loads[l]) {
+        double a = sq_table_value(f->t, r, f->c_x), b = sq_table_value(f->t, r, f->c_y);
         fig_range(&a, 1, &x0, &x1);
         fig_range(&b, 1, &y0, &y1);
       }
@@ -79,13 +79,13 @@ static void draw_fig3a(void *vp) {
     fig_box("horizontal position x (mm)", "height y (mm)", title);
     for (int m = 0; m < 4; m++) {
       int n = 0;
-      for (int r = 0; r < f->t.nrow; r++)
-        if (csv_num_at(&f->t, r, f->c_load) == f->loads[l] &&
-            strcmp(csv_str(&f->t, r, f->c_model), models[m]) == 0) {
+      for (int r = 0; r < sq_table_rows(f->t); r++)
+        if (sq_table_value(f->t, r, f->c_load) == f->loads[l] &&
+            strcmp(sq_table_text(f->t, r, f->c_model), models[m]) == 0) {
           /* the continuous models list the discrete heights first (node
            * given), then the dense curve: draw the curve as a line */
-          x[n] = csv_num_at(&f->t, r, f->c_x);
-          y[n] = csv_num_at(&f->t, r, f->c_y);
+          x[n] = sq_table_value(f->t, r, f->c_x);
+          y[n] = sq_table_value(f->t, r, f->c_y);
           n++;
         }
       if (style[m] > 0 && m >= 2) {
@@ -108,14 +108,15 @@ static int plot_fig3a(const char *dir, int quiet) {
   char path[4096], err[8192];
   snprintf(path, sizeof path, "%s/cantilever_profile.csv", dir);
   Fig3a f;
-  if (csv_read(path, &f.t, err, sizeof err) != 0) goto fail;
+  memset(&f, 0, sizeof f);
+  if (cli_table_read(path, &f.t, err, sizeof err) != 0) goto fail;
   static const char *const need[4] = {"model", "load_N", "y_mm", "x_mm"};
   int c[4];
-  if (csv_require(&f.t, path, need, c, 4, err, sizeof err) != 0) goto fail;
+  if (cli_table_require(f.t, need, c, 4, err, sizeof err) != 0) goto fail;
   f.c_model = c[0], f.c_load = c[1], f.c_y = c[2], f.c_x = c[3];
   f.nloads = 0;
-  for (int r = 0; r < f.t.nrow; r++) {
-    double l = csv_num_at(&f.t, r, f.c_load);
+  for (int r = 0; r < sq_table_rows(f.t); r++) {
+    double l = sq_table_value(f.t, r, f.c_load);
     int seen = 0;
     for (int k = 0; k < f.nloads; k++) seen |= f.loads[k] == l;
     if (!seen && isfinite(l) && f.nloads < 9) f.loads[f.nloads++] = l;
@@ -127,11 +128,11 @@ static int plot_fig3a(const char *dir, int quiet) {
   int cols = f.nloads < 3 ? f.nloads : 3, rows = (f.nloads + cols - 1) / cols;
   if (fig_write(dir, "fig3a", 420 * cols + 60, 520 * rows, draw_fig3a, &f, err, sizeof err) != 0)
     goto fail;
-  csv_free(&f.t);
+  sq_table_free(f.t);
   if (!quiet) fprintf(stderr, "figure: %s/fig3a.png, .svg\n", dir);
   return 1;
 fail:
-  csv_free(&f.t);
+  sq_table_free(f.t);
   fprintf(stderr, "squama plot: %s\n", err);
   return -1;
 }
@@ -146,7 +147,7 @@ typedef struct {
 } Series;
 
 typedef struct {
-  sqRunKind kind;
+  int kind; /* CLI_KIND_* */
   Series s[MAXSER];
   int ns;
 } RunFig;
@@ -156,42 +157,44 @@ static void series_free(Series *s) {
   memset(s, 0, sizeof *s);
 }
 
-static int series_read(const char *dir, const char *label, Series *s, sqRunKind *kind, char *err,
+static int series_read(const char *dir, const char *label, Series *s, int *kind, char *err,
                        size_t err_sz) {
   memset(s, 0, sizeof *s);
   char path[4096];
   snprintf(path, sizeof path, "%s/run.ini", dir);
-  sqRunDef def;
+  sqRun *def;
   if (sq_run_load(path, &def, err, err_sz) != SQ_OK) return -1;
-  *kind = def.kind;
-  if (def.kind == SQ_RUN_GLASS_ARM)
-    snprintf(s->label, sizeof s->label, "a = %g mm", def.arm_contact_height_mm);
+  *kind = cli_kind(def);
+  double a = 0.0;
+  if (*kind == CLI_KIND_GLASS_ARM && sq_run_get(def, "glass_arm.contact_height_mm", &a) == SQ_OK)
+    snprintf(s->label, sizeof s->label, "a = %g mm", a);
   else
     snprintf(s->label, sizeof s->label, "%s", label);
+  sq_run_free(def);
   snprintf(path, sizeof path, "%s/timeseries.csv", dir);
-  CsvTable t;
-  if (csv_read(path, &t, err, err_sz) != 0) return -1;
+  sqTable *t = NULL;
+  if (cli_table_read(path, &t, err, err_sz) != 0) return -1;
   static const char *const need[8] = {"t_s", "base_disp_mm", "base_angle_deg", "pillar_tip_dx_mm",
                                       "overlap_mm", "F_N", "n_contacts", "contact_s_mm"};
   int c[8];
-  if (csv_require(&t, path, need, c, 8, err, err_sz) != 0) {
-    csv_free(&t);
+  if (cli_table_require(t, need, c, 8, err, err_sz) != 0) {
+    sq_table_free(t);
     return -1;
   }
-  s->n = t.nrow;
-  s->t = malloc(sizeof(double) * 8 * (size_t)(t.nrow > 0 ? t.nrow : 1));
+  s->n = sq_table_rows(t);
+  s->t = malloc(sizeof(double) * 8 * (size_t)(sq_table_rows(t) > 0 ? sq_table_rows(t) : 1));
   if (!s->t) {
-    csv_free(&t);
+    sq_table_free(t);
     snprintf(err, err_sz, "%s: out of memory", path);
     return -1;
   }
   double *cols[8];
-  for (int k = 0; k < 8; k++) cols[k] = s->t + (size_t)k * (size_t)t.nrow;
+  for (int k = 0; k < 8; k++) cols[k] = s->t + (size_t)k * (size_t)sq_table_rows(t);
   s->disp = cols[1], s->angle = cols[2], s->tipdx = cols[3], s->overlap = cols[4], s->F = cols[5];
   s->ncont = cols[6], s->cs = cols[7];
-  for (int r = 0; r < t.nrow; r++)
-    for (int k = 0; k < 8; k++) cols[k][r] = csv_num_at(&t, r, c[k]);
-  csv_free(&t);
+  for (int r = 0; r < sq_table_rows(t); r++)
+    for (int k = 0; k < 8; k++) cols[k][r] = sq_table_value(t, r, c[k]);
+  sq_table_free(t);
   s->lost = -1;
   int touched = 0;
   for (int r = 0; r < s->n; r++) {
@@ -227,7 +230,7 @@ static void run_panel(const RunFig *f, int use_time, int which, const char *ylab
   fig_viewport(0.12, 0.96, 0.14, 0.88);
   fig_window(x0, x1, y0, y1);
   fig_box(use_time ? "time t (s)"
-          : f->kind == SQ_RUN_GLASS_ARM ? "arm travel since first contact (mm)"
+          : f->kind == CLI_KIND_GLASS_ARM ? "arm travel since first contact (mm)"
                                         : "base travel since first contact (mm)",
           ylab, title);
   const char *txt[MAXSER + 1];
@@ -246,7 +249,7 @@ static void run_panel(const RunFig *f, int use_time, int which, const char *ylab
     nl++;
   }
   if (any_lost) {
-    txt[nl] = f->kind == SQ_RUN_GLASS_ARM ? "slide-off (contact lost)" : "contact lost";
+    txt[nl] = f->kind == CLI_KIND_GLASS_ARM ? "slide-off (contact lost)" : "contact lost";
     col[nl] = FIG_BLACK, sty[nl] = 0, sym[nl] = FIG_CROSS;
     nl++;
   }
@@ -286,7 +289,7 @@ static int plot_runs(const char *dir, char labels[][128], char paths[][4096], in
   char err[8192];
   int rc = -1;
   for (int i = 0; i < n && i < MAXSER; i++) {
-    sqRunKind k;
+    int k;
     if (series_read(paths[i], labels[i], &f.s[f.ns], &k, err, sizeof err) != 0) {
       fprintf(stderr, "squama plot: %s\n", err);
       goto out;
@@ -302,9 +305,9 @@ static int plot_runs(const char *dir, char labels[][128], char paths[][4096], in
     rc = 0;
     goto out;
   }
-  const char *name = f.kind == SQ_RUN_GLASS_ARM ? "fig3b" : f.kind == SQ_RUN_ENGAGEMENT ? "fig5" : "load_cell";
-  FigDrawFn fn = f.kind == SQ_RUN_GLASS_ARM ? draw_fig3b : f.kind == SQ_RUN_ENGAGEMENT ? draw_fig5 : draw_load_cell;
-  int h = f.kind == SQ_RUN_GLASS_ARM ? 600 : f.kind == SQ_RUN_ENGAGEMENT ? 1100 : 800;
+  const char *name = f.kind == CLI_KIND_GLASS_ARM ? "fig3b" : f.kind == CLI_KIND_ENGAGEMENT ? "fig5" : "load_cell";
+  FigDrawFn fn = f.kind == CLI_KIND_GLASS_ARM ? draw_fig3b : f.kind == CLI_KIND_ENGAGEMENT ? draw_fig5 : draw_load_cell;
+  int h = f.kind == CLI_KIND_GLASS_ARM ? 600 : f.kind == CLI_KIND_ENGAGEMENT ? 1100 : 800;
   if (fig_write(dir, name, 900, h, fn, &f, err, sizeof err) != 0) {
     fprintf(stderr, "squama plot: %s\n", err);
     goto out;
@@ -313,187 +316,6 @@ static int plot_runs(const char *dir, char labels[][128], char paths[][4096], in
   rc = 1;
 out:
   for (int i = 0; i < f.ns; i++) series_free(&f.s[i]);
-  return rc;
-}
-
-/* ------------------------------------------------------------- Fig. 7 -- */
-
-typedef struct {
-  CsvTable t;
-  int c_p[2], np, c_status, c_metric;
-  char plab[2][128], mlab[128];
-  double *ux, *uy;
-  int nx, ny;
-  double lo, hi;
-  long nfail;
-  char fail_status[64];
-} Fig7;
-
-static int cmp_d(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-static int uniq(double *v, int n) {
-  qsort(v, (size_t)n, sizeof *v, cmp_d);
-  int m = 0;
-  for (int i = 0; i < n; i++)
-    if (isfinite(v[i]) && (m == 0 || v[i] != v[m - 1])) v[m++] = v[i];
-  return m;
-}
-
-static int find(const double *v, int n, double x) {
-  for (int i = 0; i < n; i++)
-    if (v[i] == x) return i;
-  return -1;
-}
-
-static double edge(const double *u, int n, int i) { /* lower edge of cell i (i = n: upper edge of the last) */
-  if (n == 1) return u[0] + (i == 0 ? -0.5 : 0.5);
-  if (i == 0) return u[0] - 0.5 * (u[1] - u[0]);
-  if (i == n) return u[n - 1] + 0.5 * (u[n - 1] - u[n - 2]);
-  return 0.5 * (u[i - 1] + u[i]);
-}
-
-static void draw_fig7(void *vp) {
-  Fig7 *f = vp;
-  fig_next(0);
-  if (f->np == 1) {
-    double x0 = f->ux[0], x1 = f->ux[f->nx - 1], y0 = f->lo, y1 = f->hi;
-    fig_pad(&x0, &x1, 0.03);
-    fig_pad(&y0, &y1, 0.08);
-    fig_viewport(0.12, 0.95, 0.12, 0.9);
-    fig_window(x0, x1, y0, y1);
-    fig_box(f->plab[0], f->mlab, "Parameter sweep");
-    double *x = malloc(sizeof(double) * (size_t)f->t.nrow), *y = malloc(sizeof(double) * (size_t)f->t.nrow);
-    if (!x || !y) {
-      free(x);
-      free(y);
-      return;
-    }
-    int n = 0;
-    for (int r = 0; r < f->t.nrow; r++) {
-      x[n] = csv_num_at(&f->t, r, f->c_p[0]);
-      y[n] = strcmp(csv_str(&f->t, r, f->c_status), "ok") == 0 ? csv_num_at(&f->t, r, f->c_metric) : NAN;
-      n++;
-    }
-    fig_line(x, y, n, FIG_BLUE, 1, 2.0);
-    fig_points(x, y, n, FIG_BLUE, FIG_CIRCLE);
-    for (int r = 0; r < n; r++)
-      if (strcmp(csv_str(&f->t, r, f->c_status), "ok") != 0) {
-        double yy = y0 + 0.05 * (y1 - y0);
-        fig_points(x + r, &yy, 1, FIG_VERMILLION, FIG_CROSS);
-      }
-    free(x);
-    free(y);
-    return;
-  }
-  double x0 = edge(f->ux, f->nx, 0), x1 = edge(f->ux, f->nx, f->nx);
-  double y0 = edge(f->uy, f->ny, 0), y1 = edge(f->uy, f->ny, f->ny);
-  fig_viewport(0.1, 0.84, 0.17, 0.9);
-  fig_window(x0, x1, y0, y1);
-  double span = f->hi > f->lo ? f->hi - f->lo : 1.0;
-  long best_r = -1;
-  double best = -INFINITY;
-  for (int r = 0; r < f->t.nrow; r++) {
-    int ix = find(f->ux, f->nx, csv_num_at(&f->t, r, f->c_p[0]));
-    int iy = find(f->uy, f->ny, csv_num_at(&f->t, r, f->c_p[1]));
-    if (ix < 0 || iy < 0) continue;
-    double v = csv_num_at(&f->t, r, f->c_metric);
-    int ok = strcmp(csv_str(&f->t, r, f->c_status), "ok") == 0;
-    double cx0 = edge(f->ux, f->nx, ix), cx1 = edge(f->ux, f->nx, ix + 1);
-    double cy0 = edge(f->uy, f->ny, iy), cy1 = edge(f->uy, f->ny, iy + 1);
-    if (ok && isfinite(v)) {
-      fig_fill_rect(cx0, cx1, cy0, cy1, (v - f->lo) / span, -1);
-      if (v > best) best = v, best_r = r;
-    } else {
-      fig_fill_rect(cx0, cx1, cy0, cy1, 0, FIG_LIGHTGREY);
-      double cx = 0.5 * (cx0 + cx1), cy = 0.5 * (cy0 + cy1);
-      fig_points(&cx, &cy, 1, FIG_BLACK, FIG_CROSS);
-    }
-  }
-  fig_box(f->plab[0], f->plab[1], "Engagement over the sweep (Fig. 7)");
-  if (best_r >= 0) {
-    double bx = csv_num_at(&f->t, (int)best_r, f->c_p[0]), by = csv_num_at(&f->t, (int)best_r, f->c_p[1]);
-    fig_points(&bx, &by, 1, FIG_WHITE, FIG_PLUS);
-  }
-  char note[256];
-  if (f->nfail)
-    snprintf(note, sizeof note, "grey, x: %ld failed points (%s);  +: the largest value", f->nfail,
-             f->fail_status);
-  else
-    snprintf(note, sizeof note, "+: the largest value");
-  fig_char_scale(0.85);
-  fig_mtex("b", 5.6, 0.0, 0.0, note);
-  fig_char_scale(1.0);
-  fig_colorbar(f->lo, f->hi, f->mlab);
-}
-
-static int plot_sweep(const char *dir, const char *metric, int quiet) {
-  char path[4096], err[8192];
-  snprintf(path, sizeof path, "%s/sweep.csv", dir);
-  Fig7 f;
-  memset(&f, 0, sizeof f);
-  int rc = -1;
-  if (csv_read(path, &f.t, err, sizeof err) != 0) goto fail;
-  f.c_status = csv_col(&f.t, "status");
-  if (f.c_status < 1 || csv_col(&f.t, "index") != 0) {
-    snprintf(err, sizeof err, "%s: not a sweep.csv (no index, ..., status columns)", path);
-    goto fail;
-  }
-  f.np = f.c_status - 1;
-  if (f.np > 2) {
-    if (!quiet) fprintf(stderr, "plot: %s: a %d-parameter sweep has no map; plot two at a time\n", path, f.np);
-    csv_free(&f.t);
-    return 0;
-  }
-  const char *m = metric ? metric : "max_horizontal_disp_mm";
-  f.c_metric = csv_col(&f.t, m);
-  if (f.c_metric < 0) {
-    snprintf(err, sizeof err, "%s: no column '%s' to map (--metric names one of the result columns)", path, m);
-    goto fail;
-  }
-  label_of(m, f.mlab, sizeof f.mlab);
-  for (int k = 0; k < f.np; k++) {
-    f.c_p[k] = 1 + k;
-    label_of(f.t.cell[1 + k], f.plab[k], sizeof f.plab[k]);
-  }
-  size_t n = (size_t)(f.t.nrow > 0 ? f.t.nrow : 1);
-  f.ux = malloc(sizeof(double) * n);
-  f.uy = malloc(sizeof(double) * n);
-  if (!f.ux || !f.uy) {
-    snprintf(err, sizeof err, "out of memory");
-    goto fail;
-  }
-  f.lo = INFINITY, f.hi = -INFINITY;
-  for (int r = 0; r < f.t.nrow; r++) {
-    f.ux[r] = csv_num_at(&f.t, r, f.c_p[0]);
-    f.uy[r] = f.np > 1 ? csv_num_at(&f.t, r, f.c_p[1]) : 0;
-    if (strcmp(csv_str(&f.t, r, f.c_status), "ok") == 0) {
-      double v = csv_num_at(&f.t, r, f.c_metric);
-      fig_range(&v, 1, &f.lo, &f.hi);
-    } else {
-      f.nfail++;
-      snprintf(f.fail_status, sizeof f.fail_status, "%s", csv_str(&f.t, r, f.c_status));
-    }
-  }
-  f.nx = uniq(f.ux, f.t.nrow);
-  f.ny = uniq(f.uy, f.t.nrow);
-  if (f.nx == 0 || f.ny == 0) {
-    snprintf(err, sizeof err, "%s: no points", path);
-    goto fail;
-  }
-  if (!isfinite(f.lo)) f.lo = 0, f.hi = 1;
-  if (fig_write(dir, "fig7", 1000, 720, draw_fig7, &f, err, sizeof err) != 0) goto fail;
-  if (!quiet) fprintf(stderr, "figure: %s/fig7.png, .svg\n", dir);
-  rc = 1;
-  goto out;
-fail:
-  fprintf(stderr, "squama plot: %s\n", err);
-out:
-  free(f.ux);
-  free(f.uy);
-  csv_free(&f.t);
   return rc;
 }
 

@@ -7,7 +7,7 @@ foreach(f fuzz_run_file fuzz_path fuzz_table)
 endforeach()
 
 # the CLI's reader of squama's own CSV files (plot, draw, animate)
-add_executable(fuzz_csv fuzz_csv.c ${CMAKE_SOURCE_DIR}/cli/csvtab.c)
+add_executable(fuzz_csv fuzz_csv.c ${CMAKE_SOURCE_DIR}/cli/options.c)
 target_include_directories(fuzz_csv PRIVATE ${CMAKE_SOURCE_DIR}/cli)
 target_compile_definitions(fuzz_csv PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(fuzz_csv PRIVATE squama)

@@ -11,9 +11,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (sq_path_read(p, 1.0, 1.0, &n, &t, &x, &y, err, sizeof err) == SQ_OK) {
     for (int i = 1; i < n; i++)
       if (!(t[i] > t[i - 1])) abort(); /* the reader promises increasing times */
-    free(t);
-    free(x);
-    free(y);
+    sq_free(t);
   }
   return 0;
 }

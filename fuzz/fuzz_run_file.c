@@ -6,18 +6,23 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   const char *p = fuzz_file(data, size, ".ini");
   char err[1024];
-  sqRunDef d;
+  sqRun *d = NULL;
   if (sq_run_load(p, &d, err, sizeof err) == SQ_OK) {
-    FILE *f = fopen("/dev/null", "w");
-    sq_run_write_ini(&d, f);
-    fclose(f);
+    char *text = sq_run_to_ini(d);
+    if (!text) abort();
+    sq_free(text);
+    sq_run_free(d);
   }
-  static sqSweepDef sw;
-  if (sq_sweep_load(p, &d, &sw, err, sizeof err) == SQ_OK && sq_sweep_points(&sw) > 0) {
-    sqRunDef pt;
-    sq_sweep_point_def(&sw, &d, sq_sweep_points(&sw) - 1, &pt, err, sizeof err);
+  sqSweep *sw = NULL;
+  if (sq_sweep_load(p, &d, &sw, err, sizeof err) == SQ_OK) {
+    sqRun *pt = NULL;
+    if (sq_sweep_points(sw) > 0 &&
+        sq_sweep_point(sw, d, sq_sweep_points(sw) - 1, &pt, err, sizeof err) == SQ_OK)
+      sq_run_free(pt);
+    sq_sweep_free(sw);
+    sq_run_free(d);
   }
   sqFitDef fit;
-  sq_fit_load(p, &d, &fit, err, sizeof err);
+  if (sq_fit_load(p, &d, &fit, err, sizeof err) == SQ_OK) sq_run_free(d);
   return 0;
 }

@@ -17,7 +17,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       for (int i = 0; i < n; i++)
         if (!isfinite(k[i].k_up_Nmm_per_rad)) abort(); /* validated inputs give finite k */
     free(k);
-    free(rows);
+    sq_free(rows);
   }
   return 0;
 }

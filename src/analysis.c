@@ -15,10 +15,8 @@
  * Section 4: a scale resisting F holds F / (m g) of the body's weight; on
  * an incline of angle a the scales must carry m g (sin a - mu_body cos a).
  */
-#include "internal.h"
+#include "core.h"
 
-#include <ctype.h>
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -47,6 +45,12 @@ sqStatus sq_estimate_k(const sqLoadCellRow *rows, int n, double mu, sqStiffnessE
     double W = mu * r->F_N;
     out[i].k_up_Nmm_per_rad = (r->F_N * r->d2_mm + W * r->d1_mm) / th;
     out[i].k_down_Nmm_per_rad = (r->F_N * r->d2_mm - W * r->d1_mm) / th;
+    if (!isfinite(out[i].k_up_Nmm_per_rad) || !isfinite(out[i].k_down_Nmm_per_rad)) {
+      sq__err(err, err_sz,
+              "scale %s: k is not finite (theta_o = %g deg is too small for F = %g N, mu = %g)",
+              r->scale, r->theta_o_deg, r->F_N, mu);
+      return SQ_ERR_INPUT;
+    }
     if (out[i].k_down_Nmm_per_rad > lo) lo = out[i].k_down_Nmm_per_rad;
     if (out[i].k_up_Nmm_per_rad < hi) hi = out[i].k_up_Nmm_per_rad;
   }
@@ -74,149 +78,120 @@ sqStatus sq_scales_needed(double F, double m, double incline_deg, double mu_body
 
 static const char *const cols[6] = {"scale", "theta_b_deg", "theta_o_deg", "F_N", "d2_mm", "d1_mm"};
 
+typedef struct {
+  const char *path;
+  int idx[6], ncol, have_header, n, cap, last_line;
+  sqLoadCellRow *rows;
+} TableCtx;
+
+/* Columns of the printed Table 2 that are results, not inputs: allowed and
+ * passed over, so the paper's table reads as it is. */
+static const char *const printed[4] = {"theta_deg", "W_N", "k_up_Nmm_per_rad", "k_down_Nmm_per_rad"};
+
+static int header(TableCtx *c, const sqTableLine *L, char *err, size_t err_sz) {
+  for (int i = 0; i < L->count; i++) {
+    int known = 0;
+    for (int k = 0; k < 4; k++) known |= strcmp(L->field[i], printed[k]) == 0;
+    for (int k = 0; k < 6; k++)
+      if (strcmp(L->field[i], cols[k]) == 0) {
+        if (c->idx[k] >= 0) {
+          sq__err(err, err_sz, "%s:%d: column %s appears twice", c->path, L->line, cols[k]);
+          return -1;
+        }
+        c->idx[k] = i;
+        known = 1;
+      }
+    if (!known) {
+      sq__err(err, err_sz,
+              "%s:%d: unknown column '%.40s'; the header is "
+              "scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm (and, as printed in Table 2, "
+              "theta_deg,W_N,k_up_Nmm_per_rad,k_down_Nmm_per_rad)",
+              c->path, L->line, L->field[i]);
+      return -1;
+    }
+  }
+  for (int k = 0; k < 6; k++)
+    if (c->idx[k] < 0) {
+      sq__err(err, err_sz, "%s:%d: column %s is missing from the header", c->path, L->line, cols[k]);
+      return -1;
+    }
+  c->ncol = L->count;
+  c->have_header = 1;
+  return 0;
+}
+
+static int table_row(void *user, const sqTableLine *L, char *err, size_t err_sz) {
+  TableCtx *c = user;
+  c->last_line = L->line;
+  if (!c->have_header) return header(c, L, err, err_sz);
+  if (L->count != c->ncol) {
+    sq__err(err, err_sz, "%s:%d: %d fields, the header has %d", c->path, L->line, L->count, c->ncol);
+    return -1;
+  }
+  if (c->n == c->cap) {
+    int cap = c->cap ? 2 * c->cap : 16;
+    sqLoadCellRow *r = realloc(c->rows, sizeof *r * (size_t)cap);
+    if (!r) {
+      sq__err(err, err_sz, "%s:%d: out of memory", c->path, L->line);
+      return -1;
+    }
+    c->rows = r;
+    c->cap = cap;
+  }
+  sqLoadCellRow *r = &c->rows[c->n];
+  const char *label = L->field[c->idx[0]];
+  if (!*label || strlen(label) >= sizeof r->scale) {
+    sq__err(err, err_sz, "%s:%d: scale: a label of 1 to %zu characters is needed", c->path,
+            L->line, sizeof r->scale - 1);
+    return -1;
+  }
+  snprintf(r->scale, sizeof r->scale, "%s", label);
+  double *dst[5] = {&r->theta_b_deg, &r->theta_o_deg, &r->F_N, &r->d2_mm, &r->d1_mm};
+  static const double lo[5] = {-90, 0, 0, 0, 0}, hi[5] = {90, 180, 1e3, 1e3, 1e3};
+  for (int k = 1; k < 6; k++) {
+    const char *text = L->field[c->idx[k]];
+    double v;
+    if (!sq_parse_number(text, &v)) {
+      sq__err(err, err_sz, "%s:%d: %s: '%.40s' is not a finite number", c->path, L->line, cols[k],
+              text);
+      return -1;
+    }
+    if (v < lo[k - 1] || v > hi[k - 1] || (k == 2 && v <= 0.0)) {
+      sq__err(err, err_sz, "%s:%d: %s = %g is out of range (%g to %g)", c->path, L->line, cols[k],
+              v, lo[k - 1], hi[k - 1]);
+      return -1;
+    }
+    *dst[k - 1] = v;
+  }
+  c->n++;
+  return 0;
+}
+
 sqStatus sq_read_load_cell_table(const char *path, sqLoadCellRow **rows_out, int *n_out, char *err,
                                  size_t err_sz) {
   *rows_out = NULL;
   *n_out = 0;
-  FILE *f = fopen(path, "rb");
-  if (!f) {
-    sq__err(err, err_sz, "%s: cannot open: %s", path, strerror(errno));
-    return SQ_ERR_IO;
-  }
-  char line[4096];
-  int lineno = 0, idx[6] = {-1, -1, -1, -1, -1, -1}, ncol = 0, have_header = 0, cap = 0, n = 0;
-  sqLoadCellRow *rows = NULL;
-  sqStatus st = SQ_OK;
-  long got;
-  while ((got = sq__read_line(f, line, sizeof line)) != 0) {
-    lineno++;
-    if (got == -1) {
-      sq__err(err, err_sz, "%s:%d: line is longer than %zu characters", path, lineno, sizeof line - 2);
-      st = SQ_ERR_INPUT;
-      break;
-    }
-    if (got == -2) {
-      sq__err(err, err_sz, "%s:%d: binary data (a NUL byte): not a CSV table", path, lineno);
-      st = SQ_ERR_INPUT;
-      break;
-    }
-    size_t len = (size_t)got;
-    for (size_t i = 0; i < len; i++)
-      if ((unsigned char)line[i] < 32 && line[i] != '\t' && line[i] != '\n' && line[i] != '\r') {
-        sq__err(err, err_sz, "%s:%d: binary data (a control character): not a CSV table", path,
-                lineno);
-        st = SQ_ERR_INPUT;
-        goto done;
-      }
-    char *s = sq__trim(line);
-    if (!*s || *s == '#') continue;
-    char *fld[16];
-    int nf = 0;
-    for (char *p = s; nf < 16;) {
-      fld[nf++] = p;
-      char *c = strchr(p, ',');
-      if (!c) break;
-      *c = '\0';
-      p = c + 1;
-    }
-    for (int i = 0; i < nf; i++) fld[i] = sq__trim(fld[i]);
-    if (!have_header) {
-      for (int i = 0; i < nf; i++) {
-        int known = 0;
-        for (int c = 0; c < 6; c++)
-          if (strcmp(fld[i], cols[c]) == 0) {
-            if (idx[c] >= 0) {
-              sq__err(err, err_sz, "%s:%d: column %s appears twice", path, lineno, cols[c]);
-              st = SQ_ERR_INPUT;
-              goto done;
-            }
-            idx[c] = i;
-            known = 1;
-          }
-        if (!known) {
-          sq__err(err, err_sz,
-                  "%s:%d: unknown column '%s'; the header is "
-                  "scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm",
-                  path, lineno, fld[i]);
-          st = SQ_ERR_INPUT;
-          goto done;
-        }
-      }
-      for (int c = 0; c < 6; c++)
-        if (idx[c] < 0) {
-          sq__err(err, err_sz, "%s:%d: column %s is missing from the header", path, lineno, cols[c]);
-          st = SQ_ERR_INPUT;
-          goto done;
-        }
-      ncol = nf;
-      have_header = 1;
-      continue;
-    }
-    if (nf != ncol) {
-      sq__err(err, err_sz, "%s:%d: %d fields, the header has %d", path, lineno, nf, ncol);
-      st = SQ_ERR_INPUT;
-      break;
-    }
-    if (n == cap) {
-      if (cap >= 100000) {
-        sq__err(err, err_sz, "%s:%d: more than 100000 rows", path, lineno);
-        st = SQ_ERR_INPUT;
-        break;
-      }
-      cap = cap ? 2 * cap : 16;
-      sqLoadCellRow *r = realloc(rows, sizeof *rows * (size_t)cap);
-      if (!r) {
-        st = SQ_ERR_NOMEM;
-        break;
-      }
-      rows = r;
-    }
-    sqLoadCellRow *r = &rows[n];
-    if (!*fld[idx[0]] || strlen(fld[idx[0]]) >= sizeof r->scale) {
-      sq__err(err, err_sz, "%s:%d: scale: a label of 1 to %zu characters is needed", path, lineno,
-              sizeof r->scale - 1);
-      st = SQ_ERR_INPUT;
-      break;
-    }
-    snprintf(r->scale, sizeof r->scale, "%s", fld[idx[0]]);
-    double *dst[5] = {&r->theta_b_deg, &r->theta_o_deg, &r->F_N, &r->d2_mm, &r->d1_mm};
-    static const double lo[5] = {-90, 0, 0, 0, 0}, hi[5] = {90, 180, 1e3, 1e3, 1e3};
-    for (int c = 1; c < 6; c++) {
-      char *e;
-      errno = 0;
-      double v = strtod(fld[idx[c]], &e);
-      if (!*fld[idx[c]] || *e || errno == ERANGE || !isfinite(v)) {
-        sq__err(err, err_sz, "%s:%d: %s: '%s' is not a finite number", path, lineno, cols[c],
-                fld[idx[c]]);
-        st = SQ_ERR_INPUT;
-        goto done;
-      }
-      if (v < lo[c - 1] || v > hi[c - 1] || (c == 2 && v <= 0.0)) {
-        sq__err(err, err_sz, "%s:%d: %s = %g is out of range (%g to %g)", path, lineno, cols[c], v,
-                lo[c - 1], hi[c - 1]);
-        st = SQ_ERR_INPUT;
-        goto done;
-      }
-      *dst[c - 1] = v;
-    }
-    n++;
-  }
-  if (st == SQ_OK && !have_header) {
-    sq__err(err, err_sz, "%s:%d: empty: no header scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm", path,
-            lineno > 0 ? lineno : 1);
+  TableCtx c;
+  memset(&c, 0, sizeof c);
+  c.path = path;
+  for (int k = 0; k < 6; k++) c.idx[k] = -1;
+  sqTableDef d = sq_default_table_def();
+  d.delimiter = ',';
+  sqStatus st = sq_table_scan(path, &d, table_row, &c, err, err_sz);
+  if (st == SQ_OK && !c.have_header) {
+    sq__err(err, err_sz, "%s:%d: empty: no header scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm",
+            path, c.last_line > 0 ? c.last_line : 1);
     st = SQ_ERR_INPUT;
   }
-  if (st == SQ_OK && n == 0) {
-    sq__err(err, err_sz, "%s:%d: no data rows after the header", path, lineno);
+  if (st == SQ_OK && c.n == 0) {
+    sq__err(err, err_sz, "%s:%d: no data rows after the header", path, c.last_line);
     st = SQ_ERR_INPUT;
   }
-done:
-  fclose(f);
   if (st != SQ_OK) {
-    free(rows);
+    free(c.rows);
     return st;
   }
-  *rows_out = rows;
-  *n_out = n;
+  *rows_out = c.rows;
+  *n_out = c.n;
   return SQ_OK;
 }

@@ -8,7 +8,7 @@
  * height h (paper: A = 2ht + t(b - 2t)); its centroid sits above the plate,
  * and the parallel-axis terms are included.
  */
-#include "internal.h"
+#include "model.h"
 
 #include <math.h>
 #include <string.h>
@@ -54,6 +54,8 @@ double sq_zero_slope_factor(int n) {
   return 2.0 * (double)n / (double)(n - 1);
 }
 
+double sq__scale_length_mm(void) { return SCALE_LENGTH_MM; }
+
 sqBodyDef sq_default_body_def(void) {
   sqBodyDef d;
   memset(&d, 0, sizeof d);
@@ -66,7 +68,7 @@ sqBodyDef sq_default_body_def(void) {
   return d;
 }
 
-sqStatus sq_scale_def(sqBodyDef *def, int segments, double theta0_deg,
+sqStatus sq_scale_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double theta0_deg,
                       double base_stiffness_Nmm_per_rad, char *err, size_t err_sz) {
   if (segments < 2 || segments % 2 != 0 || segments > SQ_MAX_SEGMENTS) {
     sq__err(err, err_sz, "scale segments = %d: must be even, from 2 to %d (half walled, half tip)",
@@ -93,10 +95,11 @@ sqStatus sq_scale_def(sqBodyDef *def, int segments, double theta0_deg,
   def->initial_direction_deg = -theta0_deg;
   def->group = 2;
   def->material = SQ_MAT_SCALE;
+  def->segments = seg;
   int nw = segments / 2, nt = nw; /* as many tip segments as walled ones */
   double dsw = SCALE_WALLED_MM / nw, dst = SCALE_TIP_MM / nt;
   for (int j = 0; j < segments; j++) {
-    sqSegmentDef *s = &def->segments[j];
+    sqSegmentDef *s = &seg[j];
     double s_mid;
     if (j < nw) {
       double f = (double)j / nw; /* paper: (i-1)/4 at segment i */
@@ -118,7 +121,8 @@ sqStatus sq_scale_def(sqBodyDef *def, int segments, double theta0_deg,
   return SQ_OK;
 }
 
-sqStatus sq_pillar_def(sqBodyDef *def, int segments, double base_x_mm, char *err, size_t err_sz) {
+sqStatus sq_pillar_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double base_x_mm,
+                       char *err, size_t err_sz) {
   if (segments < 2 || segments > SQ_MAX_SEGMENTS) {
     sq__err(err, err_sz,
             "pillar segments = %d: must be from 2 to %d (the zero-slope base rule needs 3 nodes)",
@@ -136,8 +140,9 @@ sqStatus sq_pillar_def(sqBodyDef *def, int segments, double base_x_mm, char *err
   def->initial_direction_deg = 90.0;
   def->group = 1;
   def->path.x0_mm = base_x_mm;
+  def->segments = seg;
   for (int j = 0; j < segments; j++) {
-    sqSegmentDef *s = &def->segments[j];
+    sqSegmentDef *s = &seg[j];
     s->kind = SQ_SECTION_RECT;
     s->length_mm = PILLAR_LENGTH_MM / segments;
     s->width_mm = PILLAR_WIDTH_MM;

@@ -13,7 +13,7 @@
  *
  * Linear Euler-Bernoulli: x(y) = P y^2 (3L - y) / (6 EI), no shortening.
  */
-#include "internal.h"
+#include "core.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>

@@ -12,18 +12,18 @@
  * Both paths leave the state untouched on failure: a step is computed into
  * a buffer, checked for finiteness, and only then accepted.
  */
-#include "internal.h"
+#include "dynamics.h"
+#include "observe.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 #include <math.h>
 #include <stdlib.h>
-#include <stdlib.h>
 #include <string.h>
 
 struct sqIntegrator {
   sqIntegratorDef def;
-  const sqModel *m;
+  const sqModel *m;      /* the model of the step being taken (set by every call) */
   sqState *cur;          /* state being advanced (for the rhs counter) */
   sqScratch w;
   int dim;
@@ -217,7 +217,6 @@ static sqStatus rk4_step(const sqModel *m, sqState *s, sqIntegrator *in, double 
 }
 
 static sqStatus adaptive_step(sqState *s, sqIntegrator *in, double t_max) {
-  in->cur = s;
   memcpy(in->ynew, s->y, sizeof(double) * (size_t)in->dim);
   double t = s->t;
   size_t fails0 = in->gev->failed_steps;
@@ -253,17 +252,24 @@ static sqStatus step_once(const sqModel *m, sqState *s, sqIntegrator *in, double
   return adaptive_step(s, in, t_max);
 }
 
+/* The model and state this call works on: the same for every method. */
+static sqStatus bind(const sqModel *m, sqState *s, sqIntegrator *in) {
+  if (s->dim != in->dim || 2 * m->dof != in->dim || m->total_segments > in->w.total_segments ||
+      m->max_n > in->w.max_n)
+    return SQ_ERR_INPUT;
+  in->m = m;
+  in->cur = s;
+  return SQ_OK;
+}
+
 /* A step, then the contact history's update at the accepted state: the
  * history never changes inside a step's stages. */
 sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
-  if (!(t_max - s->t > 0.0)) return SQ_OK;
-  if (s->contacts_dirty) {
-    sqStatus st = sq__contact_update(m, s, &in->w);
-    s->contacts_dirty = 0;
-    if (st != SQ_OK) return st;
-  }
-  sqStatus st = step_once(m, s, in, t_max);
+  sqStatus st = bind(m, s, in);
   if (st != SQ_OK) return st;
+  if (!(t_max - s->t > 0.0)) return SQ_OK;
+  if ((st = sq__contact_ensure(m, s, &in->w)) != SQ_OK) return st;
+  if ((st = step_once(m, s, in, t_max)) != SQ_OK) return st;
   return sq__contact_update(m, s, &in->w);
 }
 
@@ -277,12 +283,10 @@ sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end
 
 double sq_integrator_stable_dt_s(const sqIntegrator *in) { return in->stable_dt; }
 
-sqStatus sq_eval_rhs(const sqModel *m, sqState *s, sqIntegrator *in) {
+sqStatus sq_eval_rhs(const sqModel *m, sqState *s, sqIntegrator *in, double *dydt) {
+  sqStatus st = bind(m, s, in);
+  if (st != SQ_OK) return st;
   s->stats.rhs_evals++;
-  if (s->contacts_dirty) {
-    sqStatus st = sq__contact_update(m, s, &in->w);
-    s->contacts_dirty = 0;
-    if (st != SQ_OK) return st;
-  }
-  return rhs_status(sq__rhs(m, s->t, s->y, in->k1, &in->w, s));
+  if ((st = sq__contact_ensure(m, s, &in->w)) != SQ_OK) return st;
+  return rhs_status(sq__rhs(m, s->t, s->y, dydt ? dydt : in->k1, &in->w, s));
 }

@@ -1,6 +1,6 @@
 /*
  * io_path.c: base paths from text tables, including exports of the
- * Tracker video-analysis tool.
+ * Tracker video-analysis tool, read through the one table reader.
  *
  * Accepted layout: blank lines and lines starting with '#' are skipped; an
  * optional track-name line (Tracker writes e.g. "mass A"); a header line
@@ -11,40 +11,16 @@
  * comma (locales that write 0,125).  Tracker leaves a cell empty where a
  * point was not marked: such rows are skipped.  Times must increase.
  */
-#include "internal.h"
+#include "io_table.h"
 
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define MAX_LINE 65536
-#define MAX_COLS 64
-
-/* Split line into fields by delimiter (0: runs of blanks). Returns count. */
-static int split(char *line, char delim, char **f, int max) {
-  int n = 0;
-  char *p = line;
-  if (delim == 0) {
-    while (*p && n < max) {
-      while (*p == ' ' || *p == '\t') p++;
-      if (!*p) break;
-      f[n++] = p;
-      while (*p && *p != ' ' && *p != '\t') p++;
-      if (*p) *p++ = '\0';
-    }
-    return n;
-  }
-  f[n++] = p;
-  for (; *p && n < max; p++)
-    if (*p == delim) {
-      *p = '\0';
-      f[n++] = p + 1;
-    }
-  return n;
-}
+#define MAX_ROWS 10000000L
 
 /* Column name -> 't', 'x', 'y' or 0: "t", "t_s", "t (s)", "T". */
 static char col_kind(const char *name) {
@@ -55,17 +31,106 @@ static char col_kind(const char *name) {
   return 0;
 }
 
-static int is_blank(const char *s) {
-  for (; *s; s++)
-    if (!isspace((unsigned char)*s)) return 0;
-  return 1;
+typedef struct {
+  const char *path;
+  double tu, lu;
+  int have_header, it, ix, iy, ncols, skipped, name_line;
+  char name_text[64];
+  int last_line;
+  long n, cap;
+  double *blk; /* t[cap], x[cap], y[cap] in one block */
+} PathCtx;
+
+static int grow(PathCtx *c) {
+  long cap = c->cap ? 2 * c->cap : 256;
+  double *b = realloc(c->blk, sizeof(double) * 3 * (size_t)cap);
+  if (!b) return -1;
+  /* move y, then x, to their places in the larger block */
+  memmove(b + 2 * cap, b + 2 * c->cap, sizeof(double) * (size_t)c->n);
+  memmove(b + cap, b + c->cap, sizeof(double) * (size_t)c->n);
+  c->blk = b;
+  c->cap = cap;
+  return 0;
 }
 
-static int is_number_text(const char *s) {
-  char *end;
-  if (!*s) return 0;
-  strtod(s, &end);
-  return *sq__trim(end) == '\0';
+static int path_row(void *user, const sqTableLine *L, char *err, size_t err_sz) {
+  PathCtx *c = user;
+  c->last_line = L->line;
+  if (!c->have_header) {
+    c->it = c->ix = c->iy = -1;
+    for (int i = 0; i < L->count; i++) {
+      char k = col_kind(L->field[i]);
+      if (k == 't' && c->it < 0) c->it = i;
+      if (k == 'x' && c->ix < 0) c->ix = i;
+      if (k == 'y' && c->iy < 0) c->iy = i;
+    }
+    if (c->it >= 0 && c->ix >= 0 && c->iy >= 0) {
+      c->have_header = 1;
+      c->ncols = L->count;
+      return SQ__TABLE_LOCK;
+    }
+    double v;
+    /* a track-name line (Tracker) may come first; numbers may not */
+    if (!c->name_line && L->count > 0 && !sq_parse_number(L->field[0], &v)) {
+      c->name_line = L->line;
+      size_t k = 0;
+      for (int i = 0; i < L->count && k + 2 < sizeof c->name_text; i++)
+        k += (size_t)snprintf(c->name_text + k, sizeof c->name_text - k, "%s%s", i ? " " : "",
+                              L->field[i]);
+      return 0;
+    }
+    char got[64] = "", note[160] = "";
+    size_t k = 0;
+    for (int i = 0; i < L->count && k + 2 < sizeof got; i++)
+      k += (size_t)snprintf(got + k, sizeof got - k, "%s%s", i ? " " : "", L->field[i]);
+    if (c->name_line)
+      snprintf(note, sizeof note, "; line %d ('%.40s') was read as a track name", c->name_line,
+               c->name_text);
+    sq__err(err, err_sz,
+            "%s:%d: expected a header naming the columns t, x and y (e.g. 't x y' or Tracker's "
+            "'t<TAB>x<TAB>y'), got '%.60s'%s",
+            c->path, L->line, got, note);
+    return -1;
+  }
+  int need = c->it > c->ix ? c->it : c->ix;
+  if (c->iy > need) need = c->iy;
+  if (L->count <= need) {
+    sq__err(err, err_sz, "%s:%d: %d fields, the header has %d (wrong delimiter?)", c->path, L->line,
+            L->count, c->ncols);
+    return -1;
+  }
+  double v[3];
+  int idx[3] = {c->it, c->ix, c->iy};
+  for (int k = 0; k < 3; k++) {
+    char *tok = L->field[idx[k]];
+    if (!*tok) {
+      c->skipped++; /* an unmarked frame */
+      return 0;
+    }
+    if (L->delimiter != ',')
+      for (char *p = tok; *p; p++)
+        if (*p == ',') *p = '.';
+    if (!sq_parse_number(tok, &v[k])) {
+      sq__err(err, err_sz, "%s:%d: column %d ('%c'): '%.40s' is not a finite number", c->path,
+              L->line, idx[k] + 1, "txy"[k], tok);
+      return -1;
+    }
+  }
+  double *t = c->blk;
+  if (c->n > 0 && !(v[0] * c->tu > t[c->n - 1])) {
+    sq__err(err, err_sz, "%s:%d: time %g does not increase (previous row had %g)", c->path, L->line,
+            v[0], t[c->n - 1] / c->tu);
+    return -1;
+  }
+  if (c->n == c->cap && grow(c) != 0) {
+    sq__err(err, err_sz, "%s:%d: out of memory", c->path, L->line);
+    return -1;
+  }
+  c->blk[c->n] = v[0] * c->tu;
+  c->blk[c->cap + c->n] = v[1] * c->lu;
+  c->blk[2 * c->cap + c->n] = v[2] * c->lu;
+  c->n++;
+  return 0;
 }
 
 sqStatus sq_path_read(const char *path, double tu, double lu, int *count, double **t_out,
@@ -76,182 +141,40 @@ sqStatus sq_path_read(const char *path, double tu, double lu, int *count, double
     sq__err(err, err_sz, "%s: time and length units must be positive", path);
     return SQ_ERR_INPUT;
   }
-  FILE *f = fopen(path, "rb");
-  if (!f) {
-    sq__err(err, err_sz, "%s: cannot open: %s", path, strerror(errno));
-    return SQ_ERR_IO;
-  }
-  char *line = malloc(MAX_LINE);
-  int cap = 256, n = 0;
-  double *t = malloc(sizeof(double) * (size_t)cap), *x = malloc(sizeof(double) * (size_t)cap),
-         *y = malloc(sizeof(double) * (size_t)cap);
-  sqStatus st = SQ_OK;
-  if (!line || !t || !x || !y) {
-    st = SQ_ERR_NOMEM;
-    goto done;
-  }
-  int lineno = 0, have_header = 0, it = -1, ix = -1, iy = -1, ncols = 0, skipped = 0;
-  int name_lines = 0, name_line_no = 0;
-  char name_text[64] = "";
-  char delim = 0;
-  long got;
-  while ((got = sq__read_line(f, line, MAX_LINE)) != 0) {
-    lineno++;
-    if (got == -1) {
-      sq__err(err, err_sz, "%s:%d: line is longer than %d characters", path, lineno, MAX_LINE - 2);
-      st = SQ_ERR_INPUT;
-      goto done;
-    }
-    if (got == -2) {
-      sq__err(err, err_sz, "%s:%d: binary data (a NUL byte): not a text table", path, lineno);
-      st = SQ_ERR_INPUT;
-      goto done;
-    }
-    size_t len = (size_t)got;
-    for (size_t i = 0; i < len; i++) {
-      unsigned char ch = (unsigned char)line[i];
-      if (ch < 32 && ch != '\t' && ch != '\n' && ch != '\r') {
-        sq__err(err, err_sz, "%s:%d: control character 0x%02x: not a text table", path, lineno, ch);
-        st = SQ_ERR_INPUT;
-        goto done;
-      }
-    }
-    /* only the line end is stripped here: trailing tabs are empty cells */
-    while (len > 0 && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = '\0';
-    char *s = line;
-    while (*s == ' ') s++;
-    if (is_blank(s) || *s == '#') continue;
-    if (!have_header) {
-      delim = strchr(s, '\t') ? '\t' : strchr(s, ';') ? ';' : strchr(s, ',') ? ',' : 0;
-      char buf[MAX_LINE];
-      snprintf(buf, sizeof buf, "%s", s);
-      char *fld[MAX_COLS];
-      int nf = split(buf, delim, fld, MAX_COLS);
-      it = ix = iy = -1;
-      for (int i = 0; i < nf; i++) {
-        char k = col_kind(sq__trim(fld[i]));
-        if (k == 't' && it < 0) it = i;
-        if (k == 'x' && ix < 0) ix = i;
-        if (k == 'y' && iy < 0) iy = i;
-      }
-      if (it >= 0 && ix >= 0 && iy >= 0) {
-        have_header = 1;
-        ncols = nf;
-        continue;
-      }
-      /* a track-name line (Tracker) may come first; numbers may not */
-      if (name_lines == 0 && !is_number_text(fld[0])) {
-        name_lines++;
-        name_line_no = lineno;
-        snprintf(name_text, sizeof name_text, "%s", s);
-        continue;
-      }
-      char note[160] = "";
-      if (name_lines)
-        snprintf(note, sizeof note, "; line %d ('%.40s') was read as a track name", name_line_no,
-                 name_text);
-      sq__err(err, err_sz,
-              "%s:%d: expected a header naming the columns t, x and y (e.g. 't x y' or Tracker's "
-              "'t<TAB>x<TAB>y'), got '%.60s'%s",
-              path, lineno, s, note);
-      st = SQ_ERR_INPUT;
-      goto done;
-    }
-    char *fld[MAX_COLS];
-    int nf = split(s, delim, fld, MAX_COLS);
-    int need = it > ix ? it : ix;
-    if (iy > need) need = iy;
-    if (nf <= need) {
-      sq__err(err, err_sz, "%s:%d: %d fields, the header has %d (wrong delimiter?)", path, lineno,
-              nf, ncols);
-      st = SQ_ERR_INPUT;
-      goto done;
-    }
-    double v[3];
-    int idx[3] = {it, ix, iy}, empty = 0;
-    for (int c = 0; c < 3; c++) {
-      char *tok = sq__trim(fld[idx[c]]);
-      if (!*tok) {
-        empty = 1;
-        break;
-      }
-      if (delim != ',')
-        for (char *p = tok; *p; p++)
-          if (*p == ',') *p = '.';
-      char *end;
-      errno = 0;
-      v[c] = strtod(tok, &end);
-      if (*end || errno == ERANGE || !isfinite(v[c])) {
-        sq__err(err, err_sz, "%s:%d: column %d ('%c'): '%.40s' is not a finite number", path,
-                lineno, idx[c] + 1, "txy"[c], tok);
-        st = SQ_ERR_INPUT;
-        goto done;
-      }
-    }
-    if (empty) {
-      skipped++;
-      continue;
-    }
-    if (n > 0 && !(v[0] * tu > t[n - 1])) {
-      sq__err(err, err_sz, "%s:%d: time %g does not increase (previous row had %g)", path, lineno,
-              v[0], t[n - 1] / tu);
-      st = SQ_ERR_INPUT;
-      goto done;
-    }
-    if (n == cap) {
-      if (cap >= 10000000) {
-        sq__err(err, err_sz, "%s:%d: more than %d rows", path, lineno, cap);
-        st = SQ_ERR_INPUT;
-        goto done;
-      }
-      cap *= 2;
-      double *a = realloc(t, sizeof(double) * (size_t)cap);
-      if (a) t = a;
-      double *b = realloc(x, sizeof(double) * (size_t)cap);
-      if (b) x = b;
-      double *c2 = realloc(y, sizeof(double) * (size_t)cap);
-      if (c2) y = c2;
-      if (!a || !b || !c2) {
-        st = SQ_ERR_NOMEM;
-        goto done;
-      }
-    }
-    t[n] = v[0] * tu;
-    x[n] = v[1] * lu;
-    y[n] = v[2] * lu;
-    n++;
-  }
-  if (ferror(f)) {
-    sq__err(err, err_sz, "%s: read error", path);
-    st = SQ_ERR_IO;
-    goto done;
-  }
-  if (!have_header) {
-    sq__err(err, err_sz, "%s:%d: no header naming the columns t, x and y", path, lineno);
+  PathCtx c;
+  memset(&c, 0, sizeof c);
+  c.path = path;
+  c.tu = tu;
+  c.lu = lu;
+  sqTableDef d = sq_default_table_def();
+  d.max_line_bytes = MAX_LINE;
+  d.max_rows = MAX_ROWS;
+  d.max_bytes = 1LL << 34;
+  sqStatus st = sq_table_scan(path, &d, path_row, &c, err, err_sz);
+  if (st == SQ_OK && !c.have_header) {
+    sq__err(err, err_sz, "%s:%d: no header naming the columns t, x and y", path,
+            c.last_line > 0 ? c.last_line : 1);
     st = SQ_ERR_INPUT;
-    goto done;
   }
-  if (n < 2) {
-    sq__err(err, err_sz, "%s:%d: a path needs at least 2 rows with t, x and y, found %d%s", path,
-            lineno, n, skipped ? " (rows with empty cells are skipped)" : "");
+  if (st == SQ_OK && c.n < 2) {
+    sq__err(err, err_sz, "%s:%d: a path needs at least 2 rows with t, x and y, found %ld%s", path,
+            c.last_line, c.n, c.skipped ? " (rows with empty cells are skipped)" : "");
     st = SQ_ERR_INPUT;
-    goto done;
   }
-  for (int i = n - 1; i >= 0; i--) {
+  if (st != SQ_OK) {
+    free(c.blk);
+    return st;
+  }
+  /* pack t, x, y next to each other, relative to the first row */
+  double *t = c.blk, *x = c.blk + c.n, *y = c.blk + 2 * c.n;
+  memmove(x, c.blk + c.cap, sizeof(double) * (size_t)c.n);
+  memmove(y, c.blk + 2 * c.cap, sizeof(double) * (size_t)c.n);
+  for (long i = c.n - 1; i >= 0; i--) {
     t[i] -= t[0];
     x[i] -= x[0];
     y[i] -= y[0];
   }
-done:
-  fclose(f);
-  free(line);
-  if (st != SQ_OK) {
-    free(t);
-    free(x);
-    free(y);
-    return st;
-  }
-  *count = n;
+  *count = (int)c.n;
   *t_out = t;
   *x_out = x;
   *y_out = y;

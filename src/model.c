@@ -10,12 +10,10 @@
  *   damping   c_j = 2 zeta sqrt(k_j J_j), J_j = I_j + m_j ds_j^2 / 4, the
  *             inertia about the proximal joint (docs/model.md)
  */
-#include "internal.h"
+#include "model.h"
 
-#include <gsl/gsl_eigen.h>
 #include <gsl/gsl_interp.h>
 #include <gsl/gsl_errno.h>
-#include <gsl/gsl_matrix.h>
 #include <math.h>
 #include <stdlib.h>
 #include <stdio.h>
@@ -24,68 +22,112 @@
 
 static int positive_finite(double x) { return isfinite(x) && x > 0.0; }
 
+static const sqMaterialDef paper_materials[4] = {{"scale"}, {"plastic"}, {"glass"}, {"wood"}};
+
+sqContactPairDef sq_default_contact_pair(int material_a, int material_b, double mu) {
+  sqContactPairDef p;
+  p.material_a = material_a;
+  p.material_b = material_b;
+  p.mu = mu;
+  p.Kn_N_per_mm = 930.0;
+  p.d_ref_mm = 0.009;
+  p.Ks_N_per_mm = 930.0;
+  p.damping_Ns_per_mm = 0.0;
+  return p;
+}
+
+/* The paper's friction: scale on plastic 0.13 (and scale on scale, not
+ * printed), scale on glass 0.29; scale on wood not printed: 0.13. */
+static const sqContactPairDef paper_pairs[4] = {
+    {SQ_MAT_SCALE, SQ_MAT_SCALE, 0.13, 930.0, 0.009, 930.0, 0.0},
+    {SQ_MAT_SCALE, SQ_MAT_PLASTIC, 0.13, 930.0, 0.009, 930.0, 0.0},
+    {SQ_MAT_SCALE, SQ_MAT_GLASS, 0.29, 930.0, 0.009, 930.0, 0.0},
+    {SQ_MAT_SCALE, SQ_MAT_WOOD, 0.13, 930.0, 0.009, 930.0, 0.0}};
+
 sqContactDef sq_default_contact_def(void) {
   sqContactDef c;
   memset(&c, 0, sizeof c);
   c.enabled = 1;
-  c.Kn_N_per_mm = 930.0;
-  c.d_ref_mm = 0.009;
-  c.Ks_N_per_mm = 930.0;
-  c.damping_Ns_per_mm = 0.0;
-  c.band_mm = 10.0 * c.d_ref_mm;
-  c.penetration_limit_mm = 3.0 * c.d_ref_mm;
+  c.other = sq_default_contact_pair(0, 0, 0.30); /* glass-plastic and the rest: not printed */
+  c.band_mm = 10.0 * c.other.d_ref_mm;
+  c.penetration_limit_mm = 3.0 * c.other.d_ref_mm;
   c.end_caps = 1;
-  double mu[SQ_MAT_COUNT][SQ_MAT_COUNT] = {
-      /*            scale plastic glass wood */
-      /* scale   */ {0.13, 0.13, 0.29, 0.13},
-      /* plastic */ {0.13, 0.30, 0.30, 0.30},
-      /* glass   */ {0.29, 0.30, 0.30, 0.30},
-      /* wood    */ {0.13, 0.30, 0.30, 0.30}};
-  memcpy(c.mu, mu, sizeof mu);
   return c;
 }
 
 sqWorldDef sq_default_world_def(void) {
   sqWorldDef w;
   memset(&w, 0, sizeof w);
+  w.material_count = 4;
+  w.materials = paper_materials;
+  w.pair_count = 4;
+  w.pairs = paper_pairs;
   w.contact = sq_default_contact_def();
   return w;
 }
 
-static sqStatus validate_contact(const sqContactDef *c, char *err, size_t err_sz) {
-  if (!c->enabled) return SQ_OK;
-  if (!positive_finite(c->Kn_N_per_mm) || !positive_finite(c->d_ref_mm) ||
-      !(isfinite(c->Ks_N_per_mm) && c->Ks_N_per_mm >= 0.0) ||
-      !(isfinite(c->damping_Ns_per_mm) && c->damping_Ns_per_mm >= 0.0)) {
+static sqStatus validate_pair(const sqContactPairDef *p, const char *what, double band, char *err,
+                              size_t err_sz) {
+  if (!positive_finite(p->Kn_N_per_mm) || !positive_finite(p->d_ref_mm) ||
+      !(isfinite(p->Ks_N_per_mm) && p->Ks_N_per_mm >= 0.0) ||
+      !(isfinite(p->damping_Ns_per_mm) && p->damping_Ns_per_mm >= 0.0)) {
     sq__err(err, err_sz,
-            "contact: Kn = %g N/mm and d_ref = %g mm must be > 0, Ks = %g N/mm and damping = %g "
-            "N*s/mm >= 0",
-            c->Kn_N_per_mm, c->d_ref_mm, c->Ks_N_per_mm, c->damping_Ns_per_mm);
+            "contact %s: Kn = %g N/mm and d_ref = %g mm must be > 0, Ks = %g N/mm and damping = "
+            "%g N*s/mm >= 0",
+            what, p->Kn_N_per_mm, p->d_ref_mm, p->Ks_N_per_mm, p->damping_Ns_per_mm);
     return SQ_ERR_INPUT;
   }
-  if (!(c->band_mm >= c->d_ref_mm) || !isfinite(c->band_mm) ||
-      !positive_finite(c->penetration_limit_mm)) {
+  if (!(isfinite(p->mu) && p->mu >= 0.0 && p->mu <= 10.0)) {
+    sq__err(err, err_sz, "contact %s: friction coefficient mu = %g: must be in [0, 10]", what, p->mu);
+    return SQ_ERR_INPUT;
+  }
+  if (!(band >= p->d_ref_mm)) {
+    sq__err(err, err_sz, "contact %s: the band %g mm must be at least d_ref = %g mm", what, band,
+            p->d_ref_mm);
+    return SQ_ERR_INPUT;
+  }
+  return SQ_OK;
+}
+
+static sqStatus validate_contact(const sqWorldDef *w, char *err, size_t err_sz) {
+  const sqContactDef *c = &w->contact;
+  if (w->material_count < 1 || w->material_count > 64 || !w->materials) {
+    sq__err(err, err_sz, "world: material_count = %d: must be from 1 to 64, with a table",
+            w->material_count);
+    return SQ_ERR_INPUT;
+  }
+  if (w->pair_count < 0 || (w->pair_count > 0 && !w->pairs)) {
+    sq__err(err, err_sz, "world: pair_count = %d: needs a table of pairs", w->pair_count);
+    return SQ_ERR_INPUT;
+  }
+  if (!c->enabled) return SQ_OK;
+  if (!isfinite(c->band_mm) || !positive_finite(c->penetration_limit_mm)) {
     sq__err(err, err_sz,
             "contact: band = %g mm must be >= d_ref and the penetration limit = %g mm > 0",
             c->band_mm, c->penetration_limit_mm);
     return SQ_ERR_INPUT;
   }
-  for (int i = 0; i < SQ_MAT_COUNT; i++)
-    for (int j = 0; j < SQ_MAT_COUNT; j++)
-      if (!(isfinite(c->mu[i][j]) && c->mu[i][j] >= 0.0 && c->mu[i][j] <= 10.0)) {
-        sq__err(err, err_sz, "contact: friction coefficient mu[%d][%d] = %g: must be in [0, 10]",
-                i, j, c->mu[i][j]);
-        return SQ_ERR_INPUT;
-      }
-  return SQ_OK;
+  sqStatus st = validate_pair(&c->other, "(unlisted pairs)", c->band_mm, err, err_sz);
+  for (int i = 0; i < w->pair_count && st == SQ_OK; i++) {
+    const sqContactPairDef *p = &w->pairs[i];
+    char what[64];
+    snprintf(what, sizeof what, "pair %d", i);
+    if (p->material_a < 0 || p->material_a >= w->material_count || p->material_b < 0 ||
+        p->material_b >= w->material_count) {
+      sq__err(err, err_sz, "contact pair %d: materials %d and %d: must be from 0 to %d", i,
+              p->material_a, p->material_b, w->material_count - 1);
+      return SQ_ERR_INPUT;
+    }
+    st = validate_pair(p, what, c->band_mm, err, err_sz);
+  }
+  return st;
 }
 
-
-static sqStatus validate_body(const sqBodyDef *d, int b, char *err, size_t err_sz) {
+static sqStatus validate_body(const sqBodyDef *d, int b, int nmat, char *err, size_t err_sz) {
   const char *nm = d->name ? d->name : "body";
-  if (d->segment_count < 1 || d->segment_count > SQ_MAX_SEGMENTS) {
-    sq__err(err, err_sz, "body %d (%s): segment_count = %d: must be from 1 to %d", b, nm,
-            d->segment_count, SQ_MAX_SEGMENTS);
+  if (d->segment_count < 1 || d->segment_count > SQ_MAX_SEGMENTS || !d->segments) {
+    sq__err(err, err_sz, "body %d (%s): segment_count = %d: must be from 1 to %d, with segments",
+            b, nm, d->segment_count, SQ_MAX_SEGMENTS);
     return SQ_ERR_INPUT;
   }
   for (int j = 0; j < d->segment_count; j++) {
@@ -169,14 +211,13 @@ static sqStatus validate_body(const sqBodyDef *d, int b, char *err, size_t err_s
       }
     }
   }
-  if ((int)d->material < 0 || d->material >= SQ_MAT_COUNT) {
-    sq__err(err, err_sz, "body %d (%s): unknown material %d", b, nm, (int)d->material);
+  if (d->material < 0 || d->material >= nmat) {
+    sq__err(err, err_sz, "body %d (%s): material %d: the world has materials 0 to %d", b, nm,
+            d->material, nmat - 1);
     return SQ_ERR_INPUT;
   }
   return SQ_OK;
 }
-
-static sqStatus body_frequencies(const sqBodyModel *bm, double *wmin, double *wmax);
 
 static void free_body(sqBodyModel *bm) {
   free(bm->ds); /* one block holds all arrays */
@@ -188,14 +229,17 @@ static void free_body(sqBodyModel *bm) {
 
 void sq_model_free(sqModel *m) {
   if (!m) return;
-  for (int b = 0; b < m->body_count; b++) free_body(&m->bodies[b]);
+  if (m->bodies)
+    for (int b = 0; b < m->body_count; b++) free_body(&m->bodies[b]);
   free(m->bodies);
+  free(m->pair);
+  free(m->loads);
   free(m);
 }
 
 static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm) {
   int n = d->segment_count;
-  double *blk = calloc((size_t)n * 8, sizeof(double));
+  double *blk = calloc((size_t)n * 8 + 1, sizeof(double));
   bm->props = calloc((size_t)n, sizeof(sqSegmentProps));
   if (!blk || !bm->props) {
     free(blk);
@@ -208,12 +252,12 @@ static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm) {
   bm->c = blk + 4 * n;
   bm->mu_off = blk + 5 * n;
   bm->mu_diag = blk + 6 * n;
-  bm->mass_beyond = blk + 7 * n;
+  bm->arc0 = blk + 7 * n; /* n + 1 values */
   snprintf(bm->name, sizeof bm->name, "%s", d->name ? d->name : "body");
   bm->n = n;
   bm->kinematic = d->kinematic;
   bm->group = d->group;
-  bm->material = (int)d->material;
+  bm->material = d->material;
   bm->path = d->path;
   if (d->path.kind == SQ_PATH_TABLE) {
     int c = d->path.table.count;
@@ -248,6 +292,7 @@ static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm) {
     bm->icm[j] = bm->mass[j] * ds * ds / 12.0 + rho * ds * IA;
     bm->k[j] = E * IA / ds;
     bm->length += ds;
+    bm->arc0[j + 1] = bm->length;
     sqSegmentProps *p = &bm->props[j];
     p->length_mm = ds;
     p->thickness_mm = s->thickness_mm;
@@ -267,7 +312,6 @@ static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm) {
   }
   double beyond = 0.0;
   for (int j = n - 1; j >= 0; j--) {
-    bm->mass_beyond[j] = beyond;
     bm->mu_off[j] = 0.5 * bm->mass[j] + beyond;
     bm->mu_diag[j] = 0.25 * bm->mass[j] + beyond;
     beyond += bm->mass[j];
@@ -295,23 +339,18 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
             SQ_MAX_BODIES);
     return SQ_ERR_INPUT;
   }
-  if (def->load_count < 0 || def->load_count > SQ_MAX_LOADS) {
-    sq__err(err, err_sz, "world: load_count = %d: must be from 0 to %d", def->load_count,
-            SQ_MAX_LOADS);
+  if (def->load_count < 0 || (def->load_count > 0 && !def->loads)) {
+    sq__err(err, err_sz, "world: load_count = %d: needs a table of loads", def->load_count);
     return SQ_ERR_INPUT;
   }
-  if (!isfinite(def->gravity_mm_s2)) {
+  if (!isfinite(def->gravity_mm_s2[0]) || !isfinite(def->gravity_mm_s2[1])) {
     sq__err(err, err_sz, "world: gravity must be finite");
     return SQ_ERR_INPUT;
   }
-  for (int b = 0; b < def->body_count; b++) {
-    sqStatus st = validate_body(&def->bodies[b], b, err, err_sz);
-    if (st != SQ_OK) return st;
-  }
-  {
-    sqStatus st = validate_contact(&def->contact, err, err_sz);
-    if (st != SQ_OK) return st;
-  }
+  sqStatus st = validate_contact(def, err, err_sz);
+  for (int b = 0; b < def->body_count && st == SQ_OK; b++)
+    st = validate_body(&def->bodies[b], b, def->material_count, err, err_sz);
+  if (st != SQ_OK) return st;
   for (int l = 0; l < def->load_count; l++) {
     const sqLoadDef *ld = &def->loads[l];
     if (ld->body < 0 || ld->body >= def->body_count || def->bodies[ld->body].kinematic) {
@@ -334,17 +373,36 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
   }
   sqModel *m = calloc(1, sizeof *m);
   if (!m) return SQ_ERR_NOMEM;
+  int nmat = def->material_count;
   m->bodies = calloc((size_t)def->body_count, sizeof(sqBodyModel));
-  if (!m->bodies) {
-    free(m);
+  m->pair = calloc((size_t)nmat * (size_t)nmat, sizeof(sqPairParams));
+  m->loads = calloc((size_t)(def->load_count > 0 ? def->load_count : 1), sizeof(sqLoadDef));
+  if (!m->bodies || !m->pair || !m->loads) {
+    sq_model_free(m);
     return SQ_ERR_NOMEM;
   }
-  m->body_count = def->body_count;
+  /* contact parameters of every material pair: the unlisted default, then
+   * the table (a later entry for the same pair wins) */
+  const sqContactPairDef *o = &def->contact.other;
+  for (int i = 0; i < nmat * nmat; i++)
+    m->pair[i] = (sqPairParams){o->mu, o->Kn_N_per_mm, o->d_ref_mm, o->Ks_N_per_mm,
+                                o->damping_Ns_per_mm};
+  for (int i = 0; i < def->pair_count; i++) {
+    const sqContactPairDef *p = &def->pairs[i];
+    sqPairParams v = {p->mu, p->Kn_N_per_mm, p->d_ref_mm, p->Ks_N_per_mm, p->damping_Ns_per_mm};
+    m->pair[p->material_a * nmat + p->material_b] = v;
+    m->pair[p->material_b * nmat + p->material_a] = v;
+  }
+  m->material_count = nmat;
+  m->contact_enabled = def->contact.enabled;
+  m->end_caps = def->contact.end_caps;
+  m->band = def->contact.band_mm;
+  m->penetration_limit = def->contact.penetration_limit_mm;
   int dof = 0;
   for (int b = 0; b < def->body_count; b++) {
-    sqStatus st = build_body(&def->bodies[b], &m->bodies[b]);
+    m->body_count = b + 1; /* what sq_model_free must release */
+    st = build_body(&def->bodies[b], &m->bodies[b]);
     if (st != SQ_OK) {
-      m->body_count = b + 1;
       sq_model_free(m);
       sq__err(err, err_sz, "out of memory building body %d", b);
       return st;
@@ -363,19 +421,20 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
   for (int b = 0; b < m->body_count; b++) {
     double lo, hi;
     m->bodies[b].omega_max = 0.0;
-    if (!m->bodies[b].kinematic && body_frequencies(&m->bodies[b], &lo, &hi) == SQ_OK)
+    if (!m->bodies[b].kinematic && sq__body_frequencies(&m->bodies[b], &lo, &hi) == SQ_OK)
       m->bodies[b].omega_max = hi;
   }
   m->load_count = def->load_count;
-  memcpy(m->loads, def->loads, sizeof(sqLoadDef) * (size_t)def->load_count);
-  m->gravity = def->gravity_mm_s2;
-  m->contact = def->contact;
+  if (def->load_count > 0) memcpy(m->loads, def->loads, sizeof(sqLoadDef) * (size_t)def->load_count);
+  m->gravity[0] = def->gravity_mm_s2[0];
+  m->gravity[1] = def->gravity_mm_s2[1];
   *out = m;
   return SQ_OK;
 }
 
 int sq_model_body_count(const sqModel *m) { return m->body_count; }
 int sq_model_dof(const sqModel *m) { return m->dof; }
+int sq_model_state_size(const sqModel *m) { return 2 * m->dof; }
 
 int sq_model_segment_count(const sqModel *m, int body) {
   if (body < 0 || body >= m->body_count) return 0;
@@ -385,6 +444,16 @@ int sq_model_segment_count(const sqModel *m, int body) {
 const char *sq_model_body_name(const sqModel *m, int body) {
   if (body < 0 || body >= m->body_count) return "";
   return m->bodies[body].name;
+}
+
+int sq_model_find_body(const sqModel *m, const char *name) {
+  for (int b = 0; b < m->body_count; b++)
+    if (strcmp(m->bodies[b].name, name) == 0) return b;
+  return -1;
+}
+
+int sq_model_body_kinematic(const sqModel *m, int body) {
+  return body >= 0 && body < m->body_count && m->bodies[body].kinematic;
 }
 
 double sq_model_body_length_mm(const sqModel *m, int body) {
@@ -399,58 +468,12 @@ sqStatus sq_model_segment(const sqModel *m, int body, int seg, sqSegmentProps *o
   return SQ_OK;
 }
 
-/* Linearised stiffness and mass matrices of one flexible body about its
- * initial straight configuration, and their generalised eigenvalues. */
-static sqStatus body_frequencies(const sqBodyModel *bm, double *wmin, double *wmax) {
-  int n = bm->n;
-  gsl_matrix *K = gsl_matrix_calloc((size_t)n, (size_t)n);
-  gsl_matrix *M = gsl_matrix_calloc((size_t)n, (size_t)n);
-  gsl_vector *ev = gsl_vector_alloc((size_t)n);
-  gsl_eigen_gensymm_workspace *ws = gsl_eigen_gensymm_alloc((size_t)n);
-  sqStatus st = SQ_OK;
-  if (!K || !M || !ev || !ws) {
-    st = SQ_ERR_NOMEM;
-    goto done;
-  }
-  for (int j = 0; j < n; j++) {
-    /* V = 1/2 k_0 phi_0^2 + sum_{j>=1} 1/2 k_j (phi_j - phi_{j-1})^2 */
-    *gsl_matrix_ptr(K, (size_t)j, (size_t)j) += bm->k[j];
-    if (j > 0) {
-      *gsl_matrix_ptr(K, (size_t)(j - 1), (size_t)(j - 1)) += bm->k[j];
-      *gsl_matrix_ptr(K, (size_t)j, (size_t)(j - 1)) -= bm->k[j];
-      *gsl_matrix_ptr(K, (size_t)(j - 1), (size_t)j) -= bm->k[j];
-    }
-    for (int i = 0; i < n; i++) {
-      double v = i == j ? bm->icm[j] + bm->ds[j] * bm->ds[j] * bm->mu_diag[j]
-                        : bm->ds[i] * bm->ds[j] * bm->mu_off[i > j ? i : j];
-      gsl_matrix_set(M, (size_t)i, (size_t)j, v);
-    }
-  }
-  if (gsl_eigen_gensymm(K, M, ev, ws) != GSL_SUCCESS) {
-    st = SQ_ERR_SOLVE;
-    goto done;
-  }
-  *wmin = INFINITY;
-  *wmax = 0.0;
-  for (int j = 0; j < n; j++) {
-    double w = sqrt(fabs(gsl_vector_get(ev, (size_t)j)));
-    if (w > *wmax) *wmax = w;
-    if (w < *wmin) *wmin = w;
-  }
-done:
-  gsl_eigen_gensymm_free(ws);
-  gsl_vector_free(ev);
-  gsl_matrix_free(M);
-  gsl_matrix_free(K);
-  return st;
-}
-
 static sqStatus model_frequency(const sqModel *m, int want_max, double *out) {
   double best = want_max ? 0.0 : INFINITY;
   for (int b = 0; b < m->body_count; b++) {
     if (m->bodies[b].kinematic) continue;
     double lo, hi;
-    sqStatus st = body_frequencies(&m->bodies[b], &lo, &hi);
+    sqStatus st = sq__body_frequencies(&m->bodies[b], &lo, &hi);
     if (st != SQ_OK) return st;
     if (want_max && hi > best) best = hi;
     if (!want_max && lo < best) best = lo;

@@ -11,7 +11,7 @@
  *   elastica         the exact large-deflection solution (elastica.c).
  * The pillar base spring follows the zero-slope rule for any n.
  */
-#include "internal.h"
+#include "core.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -64,11 +64,11 @@ static sqStatus relax(const sqModel *m, sqState *s, const sqCantileverDef *def, 
   double chunk = 2.0 * SQ_PI / wmin; /* one slowest period */
   double t_min = def->load_ramp_s + 5.0 * chunk;
   for (;;) {
-    double t_next = s->t + chunk;
+    double t_next = sq_state_time_s(s) + chunk;
     st = sq_advance(m, s, in, t_next);
     if (st != SQ_OK) {
       sq__err(err, err_sz, "cantilever: dynamic run failed at t = %.6g s: %s (try a smaller --dt-s)",
-              s->t, sq_status_message(st));
+              sq_state_time_s(s), sq_status_message(st));
       break;
     }
     double rmax = 0.0;
@@ -76,12 +76,12 @@ static sqStatus relax(const sqModel *m, sqState *s, const sqCantileverDef *def, 
       double r = fabs(sq_state_rate_rad_s(m, s, 0, j));
       if (r > rmax) rmax = r;
     }
-    if (s->t >= t_min && rmax < rate_tol) break;
-    if (s->t >= def->t_max_s) {
+    if (sq_state_time_s(s) >= t_min && rmax < rate_tol) break;
+    if (sq_state_time_s(s) >= def->t_max_s) {
       sq__err(err, err_sz,
               "cantilever: not at rest after %.3g s (largest rate %.3g rad/s > %.3g); raise t_max "
               "or relax_tol_rel",
-              s->t, rmax, rate_tol);
+              sq_state_time_s(s), rmax, rate_tol);
       st = SQ_ERR_BUDGET;
       break;
     }
@@ -90,9 +90,28 @@ static sqStatus relax(const sqModel *m, sqState *s, const sqCantileverDef *def, 
   return st;
 }
 
-sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult *res, char *err,
+/* The result and its curves in one block (released with sq_free). */
+static sqCantileverResult *result_new(int nodes) {
+  size_t per = 2 * (size_t)nodes + 2 * SQ_CANT_DENSE_POINTS;
+  sqCantileverResult *r =
+      calloc(1, sizeof *r + sizeof(double) * per * SQ_CANT_MODEL_COUNT);
+  if (!r) return NULL;
+  double *p = (double *)(r + 1);
+  r->nodes = nodes;
+  for (int k = 0; k < SQ_CANT_MODEL_COUNT; k++) {
+    sqCantileverCurve *c = &r->model[k];
+    c->node_x_mm = p;
+    c->node_y_mm = p + nodes;
+    c->dense_x_mm = p + 2 * nodes;
+    c->dense_y_mm = c->dense_x_mm + SQ_CANT_DENSE_POINTS;
+    p += per;
+  }
+  return r;
+}
+
+sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult **out, char *err,
                            size_t err_sz) {
-  memset(res, 0, sizeof *res);
+  *out = NULL;
   if (!isfinite(def->load_N) || fabs(def->load_N) > 100.0) {
     sq__err(err, err_sz, "cantilever: load = %g N: must be finite, |P| <= 100 N", def->load_N);
     return SQ_ERR_INPUT;
@@ -102,7 +121,8 @@ sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult *res, 
     return SQ_ERR_INPUT;
   }
   sqBodyDef pillar;
-  sqStatus st = sq_pillar_def(&pillar, def->segments, 0.0, err, err_sz);
+  sqSegmentDef seg[SQ_MAX_SEGMENTS];
+  sqStatus st = sq_pillar_def(&pillar, seg, def->segments, 0.0, err, err_sz);
   if (st != SQ_OK) return st;
   int n = def->segments;
   double L = 0.0;
@@ -112,23 +132,22 @@ sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult *res, 
   sqWorldDef w = sq_default_world_def();
   w.body_count = 1;
   w.bodies = &pillar;
+  sqLoadDef tip_load = {0, n, pillar.segments[n - 1].length_mm, def->load_N, 0.0, def->load_ramp_s};
   w.load_count = 1;
-  w.loads[0].body = 0;
-  w.loads[0].segment = n;
-  w.loads[0].r_mm = pillar.segments[n - 1].length_mm;
-  w.loads[0].fx_N = def->load_N;
-  w.loads[0].ramp_s = def->load_ramp_s;
+  w.loads = &tip_load;
   sqModel *m = NULL;
   sqState *s = NULL;
-  if ((st = sq_model_build(&w, &m, err, err_sz)) != SQ_OK) return st;
+  sqCantileverResult *res = result_new(n + 1);
+  if (!res) return SQ_ERR_NOMEM;
+  *out = res;
+  if ((st = sq_model_build(&w, &m, err, err_sz)) != SQ_OK) goto done;
   if ((st = sq_state_new(m, &s)) != SQ_OK) goto done;
-  res->nodes = n + 1;
 
   /* dynamic */
   if ((st = relax(m, s, def, &res->dt_s, err, err_sz)) != SQ_OK) goto done;
-  res->t_relaxed_s = s->t;
-  res->stats = s->stats;
-  record_nodes(m, s, n, res->node_x_mm[SQ_CANT_DYNAMIC], res->node_y_mm[SQ_CANT_DYNAMIC]);
+  res->t_relaxed_s = sq_state_time_s(s);
+  res->stats = sq_state_stats(s);
+  record_nodes(m, s, n, res->model[SQ_CANT_DYNAMIC].node_x_mm, res->model[SQ_CANT_DYNAMIC].node_y_mm);
 
   /* discrete static, from the straight chain */
   sq_state_reset(m, s);
@@ -136,39 +155,39 @@ sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult *res, 
     sq__err(err, err_sz, "cantilever: direct static solve failed: %s", sq_status_message(st));
     goto done;
   }
-  double *sx = res->node_x_mm[SQ_CANT_DISCRETE_STATIC], *sy = res->node_y_mm[SQ_CANT_DISCRETE_STATIC];
+  double *sx = res->model[SQ_CANT_DISCRETE_STATIC].node_x_mm, *sy = res->model[SQ_CANT_DISCRETE_STATIC].node_y_mm;
   record_nodes(m, s, n, sx, sy);
   double ds = L / n;
   res->base_fd_slope = (-3.0 * sx[0] + 4.0 * sx[1] - sx[2]) / (2.0 * ds);
   for (int k = 0; k < 2; k++) {
     int mk = k == 0 ? SQ_CANT_DYNAMIC : SQ_CANT_DISCRETE_STATIC;
-    res->tip_dx_mm[mk] = res->node_x_mm[mk][n];
-    res->tip_dy_mm[mk] = res->node_y_mm[mk][n] - L;
+    res->model[mk].tip_dx_mm = res->model[mk].node_x_mm[n];
+    res->model[mk].tip_dy_mm = res->model[mk].node_y_mm[n] - L;
   }
 
   /* Euler-Bernoulli */
-  res->tip_dx_mm[SQ_CANT_EULER_BERNOULLI] = sq_euler_bernoulli_x(L, EI, def->load_N, L);
-  res->tip_dy_mm[SQ_CANT_EULER_BERNOULLI] = 0.0;
+  res->model[SQ_CANT_EULER_BERNOULLI].tip_dx_mm = sq_euler_bernoulli_x(L, EI, def->load_N, L);
+  res->model[SQ_CANT_EULER_BERNOULLI].tip_dy_mm = 0.0;
   for (int i = 0; i <= n; i++) {
-    res->node_y_mm[SQ_CANT_EULER_BERNOULLI][i] = sy[i];
-    res->node_x_mm[SQ_CANT_EULER_BERNOULLI][i] = sq_euler_bernoulli_x(L, EI, def->load_N, sy[i]);
+    res->model[SQ_CANT_EULER_BERNOULLI].node_y_mm[i] = sy[i];
+    res->model[SQ_CANT_EULER_BERNOULLI].node_x_mm[i] = sq_euler_bernoulli_x(L, EI, def->load_N, sy[i]);
   }
   for (int k = 0; k < SQ_CANT_DENSE_POINTS; k++) {
     double y = L * k / (SQ_CANT_DENSE_POINTS - 1);
-    res->dense_y_mm[SQ_CANT_EULER_BERNOULLI][k] = y;
-    res->dense_x_mm[SQ_CANT_EULER_BERNOULLI][k] = sq_euler_bernoulli_x(L, EI, def->load_N, y);
+    res->model[SQ_CANT_EULER_BERNOULLI].dense_y_mm[k] = y;
+    res->model[SQ_CANT_EULER_BERNOULLI].dense_x_mm[k] = sq_euler_bernoulli_x(L, EI, def->load_N, y);
   }
 
   /* elastica */
   sqElasticaTip tip;
-  st = sq_elastica(L, EI, def->load_N, SQ_CANT_DENSE_POINTS, res->dense_x_mm[SQ_CANT_ELASTICA],
-                   res->dense_y_mm[SQ_CANT_ELASTICA], &tip);
+  st = sq_elastica(L, EI, def->load_N, SQ_CANT_DENSE_POINTS, res->model[SQ_CANT_ELASTICA].dense_x_mm,
+                   res->model[SQ_CANT_ELASTICA].dense_y_mm, &tip);
   if (st != SQ_OK) {
     sq__err(err, err_sz, "cantilever: elastica shooting failed: %s", sq_status_message(st));
     goto done;
   }
-  res->tip_dx_mm[SQ_CANT_ELASTICA] = tip.tip_dx_mm;
-  res->tip_dy_mm[SQ_CANT_ELASTICA] = tip.tip_dy_mm;
+  res->model[SQ_CANT_ELASTICA].tip_dx_mm = tip.tip_dx_mm;
+  res->model[SQ_CANT_ELASTICA].tip_dy_mm = tip.tip_dy_mm;
   for (int i = 0; i <= n; i++) {
     double y = sy[i], x = 0.0;
     /* a discrete node may sit a hair above the elastica's tip height */
@@ -181,18 +200,22 @@ sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult *res, 
               sq_status_message(st));
       goto done;
     }
-    res->node_y_mm[SQ_CANT_ELASTICA][i] = y;
-    res->node_x_mm[SQ_CANT_ELASTICA][i] = x;
+    res->model[SQ_CANT_ELASTICA].node_y_mm[i] = y;
+    res->model[SQ_CANT_ELASTICA].node_x_mm[i] = x;
   }
   /* the discrete models' dense curves are their nodes */
   for (int mk = 0; mk < 2; mk++)
     for (int k = 0; k < SQ_CANT_DENSE_POINTS; k++) {
-      res->dense_x_mm[mk][k] = NAN;
-      res->dense_y_mm[mk][k] = NAN;
+      res->model[mk].dense_x_mm[k] = NAN;
+      res->model[mk].dense_y_mm[k] = NAN;
     }
   st = SQ_OK;
 done:
   sq_state_free(s);
   sq_model_free(m);
+  if (st != SQ_OK) {
+    sq_free(*out);
+    *out = NULL;
+  }
   return st;
 }

@@ -8,7 +8,8 @@
  * increments (load continuation), each solve starting from the last, so a
  * large-deflection equilibrium is found from the straight start.
  */
-#include "internal.h"
+#include "passive.h"
+#include "state.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multiroots.h>

@@ -1,5 +1,5 @@
 /* status.c: names and sentences of the status codes, and the version. */
-#include "internal.h"
+#include "core.h"
 #include "squama_version.h"
 
 static const char *const status_names[] = {

@@ -1,9 +1,11 @@
-/* util.c: small helpers shared by the library. */
-#include "internal.h"
+/* util.c: the library's text toolkit: errors, trimming, numbers and lists. */
+#include "core.h"
 
 #include <ctype.h>
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 void sq__err(char *err, size_t err_sz, const char *fmt, ...) {
@@ -14,7 +16,7 @@ void sq__err(char *err, size_t err_sz, const char *fmt, ...) {
   va_end(ap);
 }
 
-int sq__finite(double x) { return isfinite(x); }
+void sq_free(void *p) { free(p); }
 
 char *sq__trim(char *s) {
   while (isspace((unsigned char)*s)) s++;
@@ -23,21 +25,55 @@ char *sq__trim(char *s) {
   return s;
 }
 
-long sq__read_line(FILE *f, char *buf, size_t cap) {
-  size_t n = 0;
-  int c, nul = 0;
-  while ((c = fgetc(f)) != EOF) {
-    if (c == 0) nul = 1;
-    if (n + 1 >= cap) {
-      /* too long: skip to the end of the line so the caller can report it */
-      while (c != '\n' && c != EOF) c = fgetc(f);
-      buf[0] = '\0';
-      return -1;
-    }
-    buf[n++] = (char)c;
-    if (c == '\n') break;
+int sq_parse_number(const char *v, double *out) {
+  if (!v) return 0;
+  while (isspace((unsigned char)*v)) v++;
+  if (!*v) return 0;
+  char *end;
+  errno = 0;
+  double x = strtod(v, &end);
+  while (isspace((unsigned char)*end)) end++;
+  if (end == v || *end || errno == ERANGE || !isfinite(x)) return 0;
+  *out = x;
+  return 1;
+}
+
+int sq__split_list(char *s, char **items, int max) {
+  int n = 0;
+  char *p = s;
+  for (;;) {
+    if (n >= max) return -1;
+    char *c = strchr(p, ',');
+    if (c) *c = '\0';
+    items[n++] = sq__trim(p);
+    if (!c) return n;
+    p = c + 1;
   }
-  buf[n] = '\0';
-  if (nul) return -2;
-  return (long)n;
+}
+
+int sq_parse_number_list(const char *text, double *out, int max) {
+  if (!text || max < 1) return -1;
+  size_t len = strlen(text);
+  char *buf = malloc(len + 1);
+  char **items = malloc(sizeof(char *) * (size_t)max);
+  int n = -1;
+  if (buf && items) {
+    memcpy(buf, text, len + 1);
+    n = sq__split_list(buf, items, max);
+    for (int i = 0; i < n; i++)
+      if (!sq_parse_number(items[i], &out[i])) {
+        n = -1;
+        break;
+      }
+  }
+  free(buf);
+  free(items);
+  return n;
+}
+
+void sq__format_exact(char *buf, size_t n, double v) {
+  for (int prec = 6; prec <= 17; prec++) {
+    snprintf(buf, n, "%.*g", prec, v);
+    if (strtod(buf, NULL) == v) return;
+  }
 }

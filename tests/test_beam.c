@@ -19,7 +19,8 @@ static sqModel *one(const sqBodyDef *d) {
 int main(void) {
   char err[256];
   sqBodyDef d;
-  CHECK(sq_scale_def(&d, 8, 5.0, 4.0, err, sizeof err) == SQ_OK, "%s", err);
+  sqSegmentDef seg[SQ_MAX_SEGMENTS];
+  CHECK(sq_scale_def(&d, seg, 8, 5.0, 4.0, err, sizeof err) == SQ_OK, "%s", err);
   sqModel *m = one(&d);
   sqSegmentProps p;
 
@@ -82,7 +83,7 @@ int main(void) {
   sq_model_free(m);
 
   /* pillar: uniform; zero-slope base factor 2n/(n-1) */
-  CHECK(sq_pillar_def(&d, 8, 0.0, err, sizeof err) == SQ_OK, "%s", err);
+  CHECK(sq_pillar_def(&d, seg, 8, 0.0, err, sizeof err) == SQ_OK, "%s", err);
   m = one(&d);
   sqSegmentProps p1, p2;
   sq_model_segment(m, 0, 1, &p1);
@@ -96,11 +97,11 @@ int main(void) {
   CHECK(sq_zero_slope_factor(1) == 0.0, "factor n=1 undefined");
 
   /* bad definitions are refused with the field named */
-  CHECK(sq_scale_def(&d, 7, 5.0, 4.0, err, sizeof err) == SQ_ERR_INPUT, "odd scale segments");
+  CHECK(sq_scale_def(&d, seg, 7, 5.0, 4.0, err, sizeof err) == SQ_ERR_INPUT, "odd scale segments");
   CHECK(strstr(err, "segments") != NULL, "message names segments: %s", err);
-  CHECK(sq_pillar_def(&d, 1, 0.0, err, sizeof err) == SQ_ERR_INPUT, "pillar n = 1");
-  CHECK(sq_scale_def(&d, 8, 5.0, -1.0, err, sizeof err) == SQ_ERR_INPUT, "negative k");
-  sq_pillar_def(&d, 8, 0.0, err, sizeof err);
+  CHECK(sq_pillar_def(&d, seg, 1, 0.0, err, sizeof err) == SQ_ERR_INPUT, "pillar n = 1");
+  CHECK(sq_scale_def(&d, seg, 8, 5.0, -1.0, err, sizeof err) == SQ_ERR_INPUT, "negative k");
+  sq_pillar_def(&d, seg, 8, 0.0, err, sizeof err);
   d.youngs_modulus_MPa = -5;
   sqWorldDef w = sq_default_world_def();
   w.body_count = 1;
@@ -109,7 +110,7 @@ int main(void) {
   CHECK(sq_model_build(&w, &bad, err, sizeof err) == SQ_ERR_INPUT && !bad, "negative E refused");
   CHECK(strstr(err, "E = -5") != NULL, "message names E: %s", err);
   d.youngs_modulus_MPa = 2280;
-  d.segments[3].thickness_mm = NAN;
+  seg[3].thickness_mm = NAN;
   CHECK(sq_model_build(&w, &bad, err, sizeof err) == SQ_ERR_INPUT, "NaN thickness refused");
   CHECK(strstr(err, "segment 4") != NULL, "message names the segment: %s", err);
   return check_done("test_beam");

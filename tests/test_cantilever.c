@@ -15,9 +15,9 @@ static sqCantileverResult *run(double P, int n, int dynamic_needed) {
   d.load_N = P;
   d.segments = n;
   if (!dynamic_needed) d.t_max_s = 1.0;
-  sqCantileverResult *r = malloc(sizeof *r);
+  sqCantileverResult *r = NULL;
   char err[512] = "";
-  sqStatus st = sq_cantilever_run(&d, r, err, sizeof err);
+  sqStatus st = sq_cantilever_run(&d, &r, err, sizeof err);
   CHECK(st == SQ_OK, "cantilever P=%g n=%d: %s", P, n, err);
   return r;
 }
@@ -47,13 +47,14 @@ int main(void) {
   double loads[3] = {0.01, 0.1, 1.0};
   for (int k = 0; k < 3; k++) {
     sqCantileverResult *r = run(loads[k], 8, 1);
-    const double *dx = r->tip_dx_mm;
+    double dx[SQ_CANT_MODEL_COUNT];
+    for (int mk = 0; mk < SQ_CANT_MODEL_COUNT; mk++) dx[mk] = r->model[mk].tip_dx_mm;
     /* dynamic relaxation reaches the directly solved equilibrium */
     CHECK_CLOSE(dx[SQ_CANT_DYNAMIC], dx[SQ_CANT_DISCRETE_STATIC], 1e-4, "dynamic vs static tip");
-    CHECK(fabs(r->tip_dy_mm[SQ_CANT_DYNAMIC] - r->tip_dy_mm[SQ_CANT_DISCRETE_STATIC]) <=
-              1e-4 * fabs(r->tip_dy_mm[SQ_CANT_DISCRETE_STATIC]) + 1e-12,
+    CHECK(fabs(r->model[SQ_CANT_DYNAMIC].tip_dy_mm - r->model[SQ_CANT_DISCRETE_STATIC].tip_dy_mm) <=
+              1e-4 * fabs(r->model[SQ_CANT_DISCRETE_STATIC].tip_dy_mm) + 1e-12,
           "dynamic vs static tip dy at %g N", loads[k]);
-    CHECK(r->tip_dy_mm[SQ_CANT_ELASTICA] <= 0 && r->tip_dy_mm[SQ_CANT_DISCRETE_STATIC] <= 0,
+    CHECK(r->model[SQ_CANT_ELASTICA].tip_dy_mm <= 0 && r->model[SQ_CANT_DISCRETE_STATIC].tip_dy_mm <= 0,
           "the tip drops");
     if (k == 0) {
       /* small load: linear theory holds; the discrete chain's linear error
@@ -70,7 +71,7 @@ int main(void) {
        * (1.2)/n^2 of the tip deflection (the error is largest near the base,
        * where one spring stands for half a segment of curvature) */
       for (int i = 1; i <= 8; i++) {
-        double xe = r->node_x_mm[SQ_CANT_EULER_BERNOULLI][i], xd = r->node_x_mm[SQ_CANT_DISCRETE_STATIC][i];
+        double xe = r->model[SQ_CANT_EULER_BERNOULLI].node_x_mm[i], xd = r->model[SQ_CANT_DISCRETE_STATIC].node_x_mm[i];
         CHECK(fabs(xd - xe) < 1.2 * eb / 64, "node %d: %.5g vs EB %.5g", i, xd, xe);
       }
     }
@@ -81,7 +82,7 @@ int main(void) {
       CHECK(fabs(dx[SQ_CANT_DISCRETE_STATIC] / dx[SQ_CANT_ELASTICA] - 1) < 0.03,
             "discrete within 3%% of the elastica at 1 N: %.4f", dx[1] / dx[3]);
     }
-    free(r);
+    sq_free(r);
   }
 
   /* Second-order convergence of the static chain to the elastica. */
@@ -93,13 +94,15 @@ int main(void) {
       sqCantileverDef d = sq_default_cantilever_def();
       /* static only: reuse the library pieces directly */
       sqBodyDef p;
+      sqSegmentDef seg[SQ_MAX_SEGMENTS];
       char err[256];
-      sq_pillar_def(&p, ns[i], 0.0, err, sizeof err);
+      sq_pillar_def(&p, seg, ns[i], 0.0, err, sizeof err);
       sqWorldDef w = sq_default_world_def();
       w.body_count = 1;
       w.bodies = &p;
+      sqLoadDef load = {0, ns[i], L / ns[i], Ps[k], 0.0, 0.0};
       w.load_count = 1;
-      w.loads[0] = (sqLoadDef){0, ns[i], L / ns[i], Ps[k], 0.0, 0.0};
+      w.loads = &load;
       sqModel *m;
       sqState *s;
       CHECK(sq_model_build(&w, &m, err, sizeof err) == SQ_OK, "%s", err);

@@ -53,7 +53,8 @@ expect 0 "$SQ" run --keys
 grep -q '^scale.k_base_Nmm_per_rad' "$T/out" && ok || bad "run --keys lists the keys"
 expect 0 "$SQ" run "$EX/engagement_passive.ini" --out "$T/r" --quiet
 head -1 "$T/r/timeseries.csv" | grep -qx 't_s,base_x_mm,base_y_mm,base_disp_mm,base_angle_deg,scale_tip_x_mm,scale_tip_y_mm,pillar_tip_dx_mm,overlap_mm,F_N,W_N,contact_s_mm,n_contacts,state' && ok || bad "timeseries header"
-head -1 "$T/r/summary.csv" | grep -qx 'engaged,first_contact_t_s,lost_contact_t_s,max_horizontal_disp_mm,peak_F_N,min_contact_s_mm,end_reason,steps,rhs_evals,wall_s' && ok || bad "summary header"
+head -1 "$T/r/summary.csv" | grep -qx 'engaged,first_contact_t_s,lost_contact_t_s,max_horizontal_disp_mm,peak_F_N,min_contact_s_mm,end_reason,steps,rhs_evals' && ok || bad "summary header"
+head -1 "$T/r/timing.csv" | grep -qx 'wall_s' && ok || bad "timing.csv holds the wall time"
 head -1 "$T/r/frames.csv" | grep -qx 't_s,body,node,x_mm,y_mm' && ok || bad "frames header"
 grep -q '^true,0,.*,lost_contact,' "$T/r/summary.csv" && ok || bad "passive engagement ends by losing contact"
 grep -q '^git_revision = ' "$T/r/run.ini" && grep -q '^k_base_Nmm_per_rad = 5.12' "$T/r/run.ini" && ok || bad "run.ini resolved"

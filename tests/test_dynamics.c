@@ -47,8 +47,9 @@ static double period(const sqModel *m, sqState *s, sqIntegrator *in, double ref,
 /* One rigid segment on a torsional spring: T = 2 pi sqrt(J/k), J about the pivot. */
 static void test_torsion_pendulum(void) {
   sqBodyDef d = sq_default_body_def();
+  sqSegmentDef seg = {10.0, 1.0, 2.0, 0.0, SQ_SECTION_RECT};
   d.segment_count = 1;
-  d.segments[0] = (sqSegmentDef){10.0, 1.0, 2.0, 0.0, SQ_SECTION_RECT};
+  d.segments = &seg;
   d.youngs_modulus_MPa = 1000;
   d.density_kg_m3 = 2500;
   d.base_stiffness_Nmm_per_rad = 50.0;
@@ -75,8 +76,9 @@ static void test_torsion_pendulum(void) {
  * T = 2 pi sqrt(J / (k + m g L/2)). */
 static void test_compound_pendulum(void) {
   sqBodyDef d = sq_default_body_def();
+  sqSegmentDef seg = {20.0, 0.5, 1.0, 0.0, SQ_SECTION_RECT};
   d.segment_count = 1;
-  d.segments[0] = (sqSegmentDef){20.0, 0.5, 1.0, 0.0, SQ_SECTION_RECT};
+  d.segments = &seg;
   d.youngs_modulus_MPa = 1000;
   d.density_kg_m3 = 7800;
   d.base_stiffness_Nmm_per_rad = 1e-6;
@@ -85,7 +87,7 @@ static void test_compound_pendulum(void) {
   sqWorldDef w = sq_default_world_def();
   w.body_count = 1;
   w.bodies = &d;
-  w.gravity_mm_s2 = 9806.65;
+  w.gravity_mm_s2[1] = -9806.65;
   sqModel *m = build(&w);
   sqState *s;
   sq_state_new(m, &s);
@@ -101,9 +103,10 @@ static void test_compound_pendulum(void) {
 }
 
 static sqModel *pillar(int n, double zeta) {
-  static sqBodyDef d; /* read-only after build; the model copies what it needs */
+  sqBodyDef d; /* the model copies what it needs */
+  sqSegmentDef seg[SQ_MAX_SEGMENTS];
   char err[256];
-  sq_pillar_def(&d, n, 0.0, err, sizeof err);
+  sq_pillar_def(&d, seg, n, 0.0, err, sizeof err);
   d.damping_ratio = zeta;
   sqWorldDef w = sq_default_world_def();
   w.body_count = 1;
@@ -130,6 +133,8 @@ static void test_first_frequency(void) {
   CHECK(err32 < 0.002, "n = 32: first frequency %.3g off beam theory", err32);
   CHECK(err32 < err8 / 8, "converges at second order: %.3g -> %.3g", err8, err32);
 }
+
+static double total(sqEnergy e) { return e.kinetic_mJ + e.spring_mJ + e.gravity_mJ + e.load_mJ; }
 
 /* A smooth bent shape, released from rest. */
 static void bend(const sqModel *m, sqState *s, double amp) {
@@ -192,8 +197,6 @@ static void test_rk4_order(void) {
   sq_model_free(m);
 }
 
-static double total(sqEnergy e) { return e.kinetic_mJ + e.spring_mJ + e.gravity_mJ + e.load_mJ; }
-
 /* Damping off: RK4's energy error per step on a mode is about (w dt)^6/144;
  * at w_max dt = 0.2 that is 4.4e-7 for the stiffest mode, and the smooth
  * initial shape puts little energy there: bound 1e-5 over 5000 steps. */
@@ -238,9 +241,10 @@ static void test_energy(void) {
 /* A pillar whose base moves at constant velocity stays straight and rides
  * along: no fictitious forces in a uniformly moving frame. */
 static void test_galilean(void) {
-  static sqBodyDef d;
+  sqBodyDef d;
+  sqSegmentDef seg[SQ_MAX_SEGMENTS];
   char err[256];
-  sq_pillar_def(&d, 8, 0.0, err, sizeof err);
+  sq_pillar_def(&d, seg, 8, 0.0, err, sizeof err);
   d.path.kind = SQ_PATH_CONSTANT_VELOCITY;
   d.path.vx_mm_s = 26.2;
   sqWorldDef w = sq_default_world_def();
@@ -288,32 +292,47 @@ static void test_bad_integrator(void) {
   CHECK(strstr(err, "dt") != NULL, "message: %s", err);
   CHECK(sq_integrator_kind_from_name("rk8pd") == SQ_INTEGRATOR_RK8PD, "name");
   CHECK(sq_integrator_kind_from_name("euler") == -1, "unknown name");
-  /* a step past RK4's limit 2.785 / w_max is refused before it is taken,
-   * with the largest stable step */
+  /* RK4's true stability limit on an undamped mode is w dt = 2 sqrt(2)
+   * (|R(iy)| = 1 there): the check must refuse any step beyond it before
+   * it is taken, and not be much more cautious than it */
   sqState *s;
   sq_state_new(m, &s);
   bend(m, s, 0.2);
-  double wmax;
+  double wmax, limit;
   sq_model_max_frequency(m, &wmax);
-  in = integ(m, SQ_INTEGRATOR_RK4, 3.0 / wmax);
+  limit = 2.0 * sqrt(2.0) / wmax;
+  in = integ(m, SQ_INTEGRATOR_RK4, 1.01 * limit);
   sqStatus st = sq_step(m, s, in, 1e9);
-  CHECK(st == SQ_ERR_UNSTABLE, "unstable step refused: %s", sq_status_name(st));
-  CHECK_CLOSE(sq_integrator_stable_dt_s(in), 2.785 / wmax, 1e-9, "largest stable step = 2.785 / w_max");
+  CHECK(st == SQ_ERR_UNSTABLE, "a step past RK4's limit is refused: %s", sq_status_name(st));
+  double stable = sq_integrator_stable_dt_s(in);
+  CHECK(stable <= limit && stable >= 0.95 * limit, "reported stable step %.4g vs the limit %.4g",
+        stable, limit);
   CHECK(sq_state_time_s(s) == 0.0, "the state did not move");
   sq_integrator_free(in);
-  /* just inside the limit it runs */
-  in = integ(m, SQ_INTEGRATOR_RK4, 2.7 / wmax);
-  for (int k = 0; k < 2000 && st != SQ_ERR_NONFINITE; k++) st = sq_step(m, s, in, 1e9);
-  CHECK(st == SQ_OK, "2.7 / w_max is stable: %s", sq_status_name(st));
-  sq_integrator_free(in);
-  /* with the stability check off, an unstable undamped world is caught by
-   * its energy growing without input, before it overflows */
+  /* just inside the reported limit the undamped chain runs, its energy
+   * bounded (RK4 inside its limit damps each mode a little) */
   sq_model_free(m);
   m = pillar(8, 0.0);
   sq_state_reset(m, s);
   bend(m, s, 0.2);
+  in = integ(m, SQ_INTEGRATOR_RK4, 0.98 * stable);
+  double e0 = total(sq_state_energy(m, s)), emax = e0;
+  for (int k = 0; k < 4000 && st != SQ_ERR_NONFINITE; k++) {
+    st = sq_step(m, s, in, 1e9);
+    double e = total(sq_state_energy(m, s));
+    if (e > emax) emax = e;
+  }
+  CHECK(st == SQ_OK, "0.98 of the reported step is stable: %s", sq_status_name(st));
+  CHECK(emax <= e0 * (1 + 1e-9), "undamped energy bounded inside the limit: %.3g of %.3g", emax, e0);
+  sq_integrator_free(in);
+  /* with the stability check off, a step 3 % past the true limit makes
+   * the undamped world unstable: its energy grows without input (the
+   * stiffest mode's amplification is 1.23 a step) and that is caught
+   * before it overflows */
+  sq_state_reset(m, s);
+  bend(m, s, 0.2);
   sqIntegratorDef id2 = sq_default_integrator_def();
-  id2.dt_s = 3.0 / wmax;
+  id2.dt_s = 1.03 * limit;
   id2.check_every = 1;
   id2.check_stability = 0;
   char err2[256];

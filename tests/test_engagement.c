@@ -19,34 +19,56 @@ typedef struct {
   double disp[MAXS], F[MAXS], s[MAXS];
 } Rows;
 
-static int keep(void *user, const sqSample *r) {
+static int column(const sqRow *r, const char *name) {
+  for (int i = 0; i < r->count; i++)
+    if (!strcmp(r->names[i], name)) return i;
+  return -1;
+}
+
+static int keep(void *user, const sqRow *r) {
   Rows *rw = user;
-  if (rw->n < MAXS && isfinite(r->base_disp_mm)) {
-    rw->disp[rw->n] = r->base_disp_mm;
-    rw->F[rw->n] = r->F_N;
-    rw->s[rw->n] = r->contact_s_mm;
+  int cd = column(r, "base_disp_mm"), cf = column(r, "F_N"), cs = column(r, "contact_s_mm");
+  if (rw->n < MAXS && isfinite(r->values[cd])) {
+    rw->disp[rw->n] = r->values[cd];
+    rw->F[rw->n] = r->values[cf];
+    rw->s[rw->n] = r->values[cs];
     rw->n++;
   }
   return 0;
 }
 
-static sqRunSummary run(const char *example, const char *k1, const char *v1, const char *k2,
-                        const char *v2, Rows *rows) {
-  char path[1024], err[1024] = "";
-  snprintf(path, sizeof path, "%s/examples/%s", SQUAMA_SOURCE_DIR, example);
-  sqRunDef d;
-  CHECK(sq_run_load(path, &d, err, sizeof err) == SQ_OK, "load %s: %s", example, err);
-  if (k1) CHECK(sq_run_set(&d, k1, v1, err, sizeof err) == SQ_OK, "set: %s", err);
-  if (k2) CHECK(sq_run_set(&d, k2, v2, err, sizeof err) == SQ_OK, "set: %s", err);
+typedef struct {
+  double disp, peak, min_s;
+  char end[64];
+} Summary;
+
+static Summary run_def(const sqRun *d, const char *what, Rows *rows) {
+  char err[1024] = "";
   sqRunCallbacks cb;
   memset(&cb, 0, sizeof cb);
   cb.sample = keep;
   cb.user = rows;
   if (rows) rows->n = 0;
-  sqRunSummary sum;
-  sqStatus st = sq_run_execute(&d, rows ? &cb : NULL, &sum, err, sizeof err);
-  CHECK(st == SQ_OK, "%s: %s %s %s", example, sq_status_name(st), err, sum.message);
-  return sum;
+  sqRunResult res;
+  sqStatus st = sq_run_execute(d, rows ? &cb : NULL, &res, err, sizeof err);
+  CHECK(st == SQ_OK, "%s: %s %s %s", what, sq_status_name(st), err, res.message);
+  Summary s = {sq_result_number(&res, "max_horizontal_disp_mm"), sq_result_number(&res, "peak_F_N"),
+               sq_result_number(&res, "min_contact_s_mm"), ""};
+  snprintf(s.end, sizeof s.end, "%s", res.end_reason);
+  return s;
+}
+
+static Summary run(const char *example, const char *k1, const char *v1, const char *k2,
+                   const char *v2, Rows *rows) {
+  char path[1024], err[1024] = "";
+  snprintf(path, sizeof path, "%s/examples/%s", SQUAMA_SOURCE_DIR, example);
+  sqRun *d;
+  CHECK(sq_run_load(path, &d, err, sizeof err) == SQ_OK, "load %s: %s", example, err);
+  if (k1) CHECK(sq_run_set(d, k1, v1, err, sizeof err) == SQ_OK, "set: %s", err);
+  if (k2) CHECK(sq_run_set(d, k2, v2, err, sizeof err) == SQ_OK, "set: %s", err);
+  Summary s = run_def(d, example, rows);
+  sq_run_free(d);
+  return s;
 }
 
 /* least-squares slope of F against displacement near zero: over
@@ -72,20 +94,15 @@ static double initial_slope(const Rows *r) {
 static double slow_slope(const char *example, const char *segments, const char *dt, Rows *rows) {
   char path[1024], err[512];
   snprintf(path, sizeof path, "%s/examples/%s", SQUAMA_SOURCE_DIR, example);
-  sqRunDef d;
+  sqRun *d;
   CHECK(sq_run_load(path, &d, err, sizeof err) == SQ_OK, "%s", err);
-  sq_run_set(&d, "pillar.segments", segments, err, sizeof err);
-  sq_run_set(&d, "integrator.dt_s", dt, err, sizeof err);
-  sq_run_set(&d, "glass_arm.speed_mm_s", "2", err, sizeof err);
-  sq_run_set(&d, "run.output_interval_s", "2e-4", err, sizeof err);
-  sq_run_set(&d, "run.t_end_s", "0.03", err, sizeof err);
-  sqRunCallbacks cb;
-  memset(&cb, 0, sizeof cb);
-  cb.sample = keep;
-  cb.user = rows;
-  rows->n = 0;
-  sqRunSummary sum;
-  CHECK(sq_run_execute(&d, &cb, &sum, err, sizeof err) == SQ_OK, "%s: %s", example, err);
+  sq_run_set(d, "pillar.segments", segments, err, sizeof err);
+  sq_run_set(d, "integrator.dt_s", dt, err, sizeof err);
+  sq_run_set(d, "glass_arm.speed_mm_s", "2", err, sizeof err);
+  sq_run_set(d, "run.output_interval_s", "2e-4", err, sizeof err);
+  sq_run_set(d, "run.t_end_s", "0.03", err, sizeof err);
+  run_def(d, example, rows);
+  sq_run_free(d);
   return initial_slope(rows);
 }
 
@@ -108,11 +125,11 @@ int main(void) {
   CHECK(fabs(k3_16 - 3 * EI / 27.0) < 0.5 * fabs(k3 - 3 * EI / 27.0),
         "16 segments halve the error at least: %.4f vs %.4f", k3_16, k3);
   CHECK_CLOSE(k3_16, 3 * EI / 27.0, 0.01, "a = 3 mm, 16 segments, vs 3EI/a^3");
-  sqRunSummary g35 = run("glass_arm_a3.5.ini", NULL, NULL, NULL, NULL, &rows);
-  CHECK(strcmp(g35.end_reason, "lost_contact") == 0, "the arm slides past the tip: %s", g35.end_reason);
+  Summary g35 = run("glass_arm_a3.5.ini", NULL, NULL, NULL, NULL, &rows);
+  CHECK(strcmp(g35.end, "lost_contact") == 0, "the arm slides past the tip: %s", g35.end);
 
   /* Figs. 4b, 5b: active */
-  sqRunSummary act = run("engagement_active.ini", NULL, NULL, NULL, NULL, &rows);
+  Summary act = run("engagement_active.ini", NULL, NULL, NULL, NULL, &rows);
   double s0 = rows.s[0], smin = s0, s_after = -1;
   int imin = 0;
   for (int i = 0; i < rows.n; i++)
@@ -120,34 +137,34 @@ int main(void) {
   for (int i = imin; i < rows.n; i++)
     if (isfinite(rows.s[i]) && rows.s[i] > s_after) s_after = rows.s[i];
   printf("active: contact from %.3f mm down to %.3f, back up to %.3f; engaged over %.3f mm\n", s0,
-         smin, s_after, act.max_horizontal_disp_mm);
+         smin, s_after, act.disp);
   CHECK(smin < s0 - 0.5, "the active scale slides down the pillar: %.3f -> %.3f mm", s0, smin);
   CHECK(s_after > smin + 0.5, "then up: %.3f -> %.3f mm", smin, s_after);
-  CHECK(act.max_horizontal_disp_mm > 1.0, "engaged over %.3f mm > 1 mm", act.max_horizontal_disp_mm);
-  CHECK(strcmp(act.end_reason, "lost_contact") == 0, "active ends by losing contact: %s", act.end_reason);
+  CHECK(act.disp > 1.0, "engaged over %.3f mm > 1 mm", act.disp);
+  CHECK(strcmp(act.end, "lost_contact") == 0, "active ends by losing contact: %s", act.end);
 
   /* Figs. 4c, 5c: passive, whatever its stiffness */
   const char *ks[] = {"2", "4", "5.12", "8", "10", "12"};
   for (int i = 0; i < 6; i++) {
-    sqRunSummary p = run("engagement_passive.ini", "scale.k_base_Nmm_per_rad", ks[i], NULL, NULL, &rows);
+    Summary p = run("engagement_passive.ini", "scale.k_base_Nmm_per_rad", ks[i], NULL, NULL, &rows);
     double lo = rows.s[0];
     for (int j = 0; j < rows.n; j++)
       if (isfinite(rows.s[j]) && rows.s[j] < lo) lo = rows.s[j];
     printf("passive k = %s: engaged over %.4f mm, lowest contact %.5f (start %.5f)\n", ks[i],
-           p.max_horizontal_disp_mm, lo, rows.s[0]);
+           p.disp, lo, rows.s[0]);
     CHECK(lo > rows.s[0] - 1e-4, "k = %s: the passive scale never slides down (%.5f < %.5f)", ks[i],
           lo, rows.s[0]);
-    CHECK(p.max_horizontal_disp_mm < act.max_horizontal_disp_mm / 3, "k = %s: loses contact far sooner",
+    CHECK(p.disp < act.disp / 3, "k = %s: loses contact far sooner",
           ks[i]);
-    CHECK(strcmp(p.end_reason, "lost_contact") == 0, "k = %s: %s", ks[i], p.end_reason);
+    CHECK(strcmp(p.end, "lost_contact") == 0, "k = %s: %s", ks[i], p.end);
   }
 
   /* time-step convergence of the active engagement */
-  sqRunSummary half = run("engagement_active.ini", "integrator.dt_s", "2.5e-7", NULL, NULL, NULL);
-  printf("dt 5e-7: %.5f mm, dt 2.5e-7: %.5f mm\n", act.max_horizontal_disp_mm,
-         half.max_horizontal_disp_mm);
-  CHECK_CLOSE(half.max_horizontal_disp_mm, act.max_horizontal_disp_mm, 0.01,
+  Summary half = run("engagement_active.ini", "integrator.dt_s", "2.5e-7", NULL, NULL, NULL);
+  printf("dt 5e-7: %.5f mm, dt 2.5e-7: %.5f mm\n", act.disp,
+         half.disp);
+  CHECK_CLOSE(half.disp, act.disp, 0.01,
               "engaged distance converges as dt halves");
-  CHECK_CLOSE(half.peak_F_N, act.peak_F_N, 0.02, "peak force converges as dt halves");
+  CHECK_CLOSE(half.peak, act.peak, 0.02, "peak force converges as dt halves");
   return check_done("test_engagement");
 }

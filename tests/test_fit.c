@@ -3,7 +3,7 @@
  * - A glass-arm run with contact height a = 3.2 mm and pillar modulus
  *   E = 2000 MPa makes the targets (peak force, arm travel at slide-off);
  *   a fit started elsewhere in the box must find (3.2, 2000) again.
- * - Table 2: eq. 8 on examples/table2.csv gives the eight printed k within
+ * - Table 2: eq. 8 on examples/paper/table2.csv gives the eight printed k within
  *   rounding, and the interval 7.21-8.36 N*mm/rad.
  * - Section 4: 0.5 N on a 0.73 kg snake is 7 % of its weight: 15 scales. */
 #include "check.h"
@@ -16,11 +16,11 @@
 static void test_recovery(void) {
   char path[1024], err[1024] = "";
   snprintf(path, sizeof path, "%s/examples/glass_arm_a3.ini", SQUAMA_SOURCE_DIR);
-  sqRunDef base;
+  sqRun *base;
   CHECK(sq_run_load(path, &base, err, sizeof err) == SQ_OK, "%s", err);
-  sq_run_set(&base, "glass_arm.speed_mm_s", "100", err, sizeof err);
-  sq_run_set(&base, "integrator.dt_s", "1e-6", err, sizeof err);
-  sq_run_set(&base, "run.output_interval_s", "1e-3", err, sizeof err);
+  sq_run_set(base, "glass_arm.speed_mm_s", "100", err, sizeof err);
+  sq_run_set(base, "integrator.dt_s", "1e-6", err, sizeof err);
+  sq_run_set(base, "run.output_interval_s", "1e-3", err, sizeof err);
   sqFitDef f;
   memset(&f, 0, sizeof f);
   f.nparam = 2;
@@ -31,17 +31,17 @@ static void test_recovery(void) {
   f.start[0] = 3.6, f.start[1] = 2700;
   f.have_start = 1;
   f.ntarget = 2;
-  f.target[0] = SQ_TARGET_PEAK_F_N;
-  f.target[1] = SQ_TARGET_MAX_DISP_MM;
+  snprintf(f.target[0], sizeof f.target[0], "peak_F_N");
+  snprintf(f.target[1], sizeof f.target[1], "max_horizontal_disp_mm");
   f.algorithm = 0;
   f.starts = 1;
   f.xtol_rel = 1e-4;
   f.max_evals = 50;
   /* the synthetic measurement */
   double truth[2] = {3.2, 2000.0}, sim[SQ_FIT_MAX];
-  sqRunSummary sum;
+  sqRunResult sum;
   sqStatus st;
-  sq_fit_objective(&f, &base, truth, sim, &sum, &st);
+  sq_fit_objective(&f, base, truth, sim, &sum, &st);
   CHECK(st == SQ_OK, "synthetic run: %s", sq_status_name(st));
   for (int t = 0; t < 2; t++) {
     f.measured[t] = sim[t];
@@ -49,7 +49,7 @@ static void test_recovery(void) {
   }
   printf("synthetic targets: peak F %.6f N, travel %.6f mm\n", sim[0], sim[1]);
   sqFitResult r;
-  st = sq_fit_run(&f, &base, NULL, NULL, NULL, &r, err, sizeof err);
+  st = sq_fit_run(&f, base, NULL, NULL, NULL, &r, err, sizeof err);
   CHECK(st == SQ_OK, "fit: %s", err);
   printf("recovered a = %.5f mm, E = %.2f MPa after %d evaluations (objective %.3g)\n", r.x[0],
          r.x[1], r.evals, r.objective);
@@ -59,43 +59,73 @@ static void test_recovery(void) {
   CHECK(r.evals <= f.max_evals, "budget kept: %d", r.evals);
   /* the same fit again gives the same answer, to the bit */
   sqFitResult r2;
-  sq_fit_run(&f, &base, NULL, NULL, NULL, &r2, err, sizeof err);
+  sq_fit_run(&f, base, NULL, NULL, NULL, &r2, err, sizeof err);
   CHECK(r2.x[0] == r.x[0] && r2.x[1] == r.x[1] && r2.evals == r.evals, "deterministic");
+  sq_run_free(base);
+}
+
+/* The paper's printed numbers, from the CSV files of examples/paper */
+static double claim(const char *quantity) {
+  char path[1024], err[512];
+  snprintf(path, sizeof path, "%s/examples/paper/claims.csv", SQUAMA_SOURCE_DIR);
+  sqTable *t;
+  double v = NAN;
+  CHECK(sq_table_read(path, NULL, &t, err, sizeof err) == SQ_OK, "%s", err);
+  for (int r = 0; r < sq_table_rows(t); r++)
+    if (!strcmp(sq_table_text(t, r, sq_table_column(t, "quantity")), quantity))
+      v = sq_table_value(t, r, sq_table_column(t, "value"));
+  sq_table_free(t);
+  CHECK(isfinite(v), "claim %s", quantity);
+  return v;
 }
 
 static void test_table2(void) {
   char path[1024], err[1024] = "";
-  snprintf(path, sizeof path, "%s/examples/table2.csv", SQUAMA_SOURCE_DIR);
+  snprintf(path, sizeof path, "%s/examples/paper/table2.csv", SQUAMA_SOURCE_DIR);
   sqLoadCellRow *rows;
   int n;
   CHECK(sq_read_load_cell_table(path, &rows, &n, err, sizeof err) == SQ_OK && n == 4, "%s", err);
   sqStiffnessEstimate k[4];
-  double lo, hi;
+  double lo, hi, mu = claim("mu_scale_glass");
   int ok;
-  CHECK(sq_estimate_k(rows, n, 0.29, k, &lo, &hi, &ok, err, sizeof err) == SQ_OK, "%s", err);
-  /* printed to 2 decimals from inputs printed to 2-3 digits: within 0.015 */
-  static const double up[4] = {11.96, 8.36, 10.31, 11.48}, down[4] = {6.29, 5.12, 5.55, 7.21};
+  CHECK(sq_estimate_k(rows, n, mu, k, &lo, &hi, &ok, err, sizeof err) == SQ_OK, "%s", err);
+  /* the printed k: printed to 2 decimals from inputs printed to 2-3 digits:
+   * within 0.015 */
+  double up[4], down[4];
+  sqTable *t;
+  CHECK(sq_table_read(path, NULL, &t, err, sizeof err) == SQ_OK && sq_table_rows(t) == 4, "%s", err);
+  for (int i = 0; i < 4; i++) {
+    up[i] = sq_table_value(t, i, sq_table_column(t, "k_up_Nmm_per_rad"));
+    down[i] = sq_table_value(t, i, sq_table_column(t, "k_down_Nmm_per_rad"));
+  }
+  sq_table_free(t);
+  double kmin = claim("k_consistent_min_Nmm_per_rad"), kmax = claim("k_consistent_max_Nmm_per_rad");
   for (int i = 0; i < 4; i++) {
     CHECK(fabs(k[i].k_up_Nmm_per_rad - up[i]) <= 0.015, "scale %d up: %.4f vs %.2f", i + 1,
           k[i].k_up_Nmm_per_rad, up[i]);
     CHECK(fabs(k[i].k_down_Nmm_per_rad - down[i]) <= 0.015, "scale %d down: %.4f vs %.2f", i + 1,
           k[i].k_down_Nmm_per_rad, down[i]);
   }
-  CHECK(ok && fabs(lo - 7.21) <= 0.015 && fabs(hi - 8.36) <= 0.015, "interval %.3f-%.3f vs 7.21-8.36",
-        lo, hi);
+  CHECK(ok && fabs(lo - kmin) <= 0.015 && fabs(hi - kmax) <= 0.015, "interval %.3f-%.3f vs %g-%g",
+        lo, hi, kmin, kmax);
   /* dividing by theta (from the horizontal) instead would not give the table */
   sqLoadCellRow alt[4];
   memcpy(alt, rows, sizeof alt);
   for (int i = 0; i < 4; i++) alt[i].theta_o_deg = rows[i].theta_o_deg - rows[i].theta_b_deg;
   sqStiffnessEstimate ka[4];
-  sq_estimate_k(alt, 4, 0.29, ka, &lo, &hi, &ok, err, sizeof err);
+  sq_estimate_k(alt, 4, mu, ka, &lo, &hi, &ok, err, sizeof err);
   CHECK(fabs(ka[2].k_up_Nmm_per_rad - up[2]) > 1.0, "theta, not theta_o, misses scale 3: %.2f",
         ka[2].k_up_Nmm_per_rad);
   /* no consistent k when the rows disagree */
   rows[0].F_N = 3.0;
-  sq_estimate_k(rows, n, 0.29, k, &lo, &hi, &ok, err, sizeof err);
+  sq_estimate_k(rows, n, mu, k, &lo, &hi, &ok, err, sizeof err);
   CHECK(!ok && lo > hi, "inconsistent rows detected");
-  free(rows);
+  /* a k that is not finite is refused, not reported as consistent */
+  rows[0].theta_o_deg = 1e-306;
+  CHECK(sq_estimate_k(rows, n, 10, k, &lo, &hi, &ok, err, sizeof err) == SQ_ERR_INPUT &&
+            strstr(err, "not finite"),
+        "infinite k refused: %s", err);
+  sq_free(rows);
 }
 
 static void test_scales_needed(void) {

@@ -4,7 +4,8 @@
  * squama simulates planar chains of rigid segments joined by torsional
  * springs (a snake's ventral scale, a plastic pillar, rigid probes), after
  * Marvi, Cook, Streator and Hu, "Snakes move their scales to increase
- * friction".  The conventions are in docs/model.md.
+ * friction".  The conventions are in docs/model.md, the layout of the
+ * library in docs/architecture.md.
  *
  * Units at this interface are the paper's: mm, N, s, N*mm/rad, MPa (N/mm^2),
  * kg for masses, kg*mm^2 for mass moments of inertia, degrees for angles a
@@ -17,12 +18,19 @@
  * clockwise below the horizontal: direction = -theta.
  *
  * Shape of the API (after Box2D v3 and MuJoCo):
- *   - definitions (plain structs with sq_default_*() initialisers),
+ *   - definitions: plain structs with sq_default_*() initialisers; arrays
+ *     are a pointer and a count, read (and copied) when the model is built,
  *   - sq_model_build(): definitions -> validated, immutable sqModel,
- *   - sqState: everything that changes during a run,
- *   - sqIntegrator: a stepper and its buffers, bound to one model,
- *   - every fallible call returns an sqStatus; builders fill a caller's
- *     error buffer with the field and value at fault.
+ *   - sqState: everything that changes during a run, contact history too,
+ *   - sqIntegrator: a stepper and its buffers; every call takes the model,
+ *   - sq_drive(): runs any world to its end with observers (columns of a
+ *     time series) and engagement monitors,
+ *   - runs: a run file (sqRun, opaque, keys "section.key") -> a scenario's
+ *     world and observers -> sq_drive -> a result of named values,
+ *   - every fallible call returns an sqStatus; loaders and builders fill a
+ *     caller's error buffer with the file, line, field or key and the value
+ *     at fault.  Memory the library allocates for the caller is released
+ *     with sq_free() unless a *_free() function is named.
  * The library keeps no global mutable state and never exits the process.
  * Note: sq_model_build() switches off GSL's default abort-on-error handler
  * (gsl_set_error_handler_off), because every GSL status is checked here.
@@ -39,8 +47,8 @@ extern "C" {
 
 /** @defgroup status Status codes @{ */
 
-/* X-macro: name, sentence. Values > 0 for numerical failures of a run
- * (the CLI exits 3), input errors are SQ_ERR_INPUT (exit 2). */
+/* X-macro: name, sentence.  Values > SQ_ERR_IO are numerical failures of a
+ * run (the CLI exits 3); input errors are SQ_ERR_INPUT (exit 2). */
 #define SQ_STATUS_LIST(X)                                                        \
   X(SQ_OK, "success")                                                            \
   X(SQ_ERR_INPUT, "invalid input: a definition, option or file value is wrong")  \
@@ -49,7 +57,7 @@ extern "C" {
   X(SQ_ERR_NONFINITE, "NaN or Inf appeared in the state")                        \
   X(SQ_ERR_PENETRATION, "contact overlap went past the contact range")           \
   X(SQ_ERR_ENERGY, "energy grew without input: the step is unstable")           \
-  X(SQ_ERR_UNSTABLE, "one step and two half steps disagree: the step is unstable") \
+  X(SQ_ERR_UNSTABLE, "the step is beyond the integrator's stability limit")      \
   X(SQ_ERR_STEP_COLLAPSE, "the adaptive step size collapsed")                    \
   X(SQ_ERR_BUDGET, "the step or wall-time budget was exceeded")                  \
   X(SQ_ERR_SOLVE, "a linear or nonlinear solve failed")                          \
@@ -68,9 +76,84 @@ const char *sq_status_name(sqStatus s);
 /** A sentence describing a status. */
 const char *sq_status_message(sqStatus s);
 
-/** squama's version ("0.1.0") and the git revision it was built from. */
+/** squama's version ("0.2.0") and the git revision it was built from. */
 const char *sq_version(void);
 const char *sq_git_revision(void);
+
+/** Release memory the library allocated for the caller. */
+void sq_free(void *p);
+
+/** @} */
+
+/** @defgroup toolkit Text: numbers and tables @{ */
+
+/**
+ * The whole of `text` as one finite number (blanks around it allowed).
+ * Returns 1 and sets *out, or 0 (empty, trailing junk, out of range, NaN).
+ */
+int sq_parse_number(const char *text, double *out);
+/** A comma-separated list of at most `max` numbers; returns the count, or
+ * -1 if an item is not a number, is empty, or there are more than `max`. */
+int sq_parse_number_list(const char *text, double *out, int max);
+
+/**
+ * A delimited text table (CSV, or Tracker's tab- or semicolon-separated
+ * exports): read as a stream of rows, each a list of trimmed fields.  The
+ * reader is bounded: a line longer than max_line_bytes, a NUL or control
+ * byte, more than max_rows rows or more than max_bytes bytes end it with an
+ * error naming FILE:LINE, before the rest of the input is read.
+ */
+typedef struct {
+  char delimiter;          /**< ',' '\t' ';' ' '; 0: from the header line (tab, ';', ',', blanks) */
+  int comments;            /**< 1: lines starting with '#' are skipped (default 1) */
+  size_t max_line_bytes;   /**< longest line accepted (default 4096) */
+  long max_rows;           /**< most rows after the header (default 100000) */
+  long long max_bytes;     /**< most bytes read (default 1 GiB) */
+} sqTableDef;
+
+sqTableDef sq_default_table_def(void);
+
+/** One line of a table as the reader hands it on. */
+typedef struct {
+  int line;                /**< line number in the file, from 1 */
+  int count;               /**< number of fields */
+  char *const *field;      /**< trimmed fields (writable; valid during the call) */
+  char delimiter;          /**< the delimiter in use */
+} sqTableLine;
+
+/**
+ * Read `path` and call row() for every line that is not blank or a comment,
+ * in order.  row() returns 0 to go on, 1 to stop early (success), or -1
+ * after filling err (the reader adds nothing).  Returns SQ_OK, SQ_ERR_IO if
+ * the file cannot be opened, or SQ_ERR_INPUT with err "FILE:LINE: ...".
+ */
+sqStatus sq_table_scan(const char *path, const sqTableDef *def,
+                       int (*row)(void *user, const sqTableLine *line, char *err, size_t err_sz),
+                       void *user, char *err, size_t err_sz);
+
+/** A whole table in memory: the first line read is the header. */
+typedef struct sqTable sqTable;
+
+/** Read a table whose first non-comment line names its columns; every row
+ * must have as many fields as the header. */
+sqStatus sq_table_read(const char *path, const sqTableDef *def, sqTable **out, char *err,
+                       size_t err_sz);
+void sq_table_free(sqTable *t);
+int sq_table_rows(const sqTable *t);
+int sq_table_columns(const sqTable *t);
+/** Column index by exact name, or -1. */
+int sq_table_column(const sqTable *t, const char *name);
+const char *sq_table_name(const sqTable *t, int col);
+/** Field text ("" outside the table). */
+const char *sq_table_text(const sqTable *t, int row, int col);
+/** Field as a number: NaN if empty or not a number. */
+double sq_table_value(const sqTable *t, int row, int col);
+/** The file line of row `row`, for messages. */
+int sq_table_line(const sqTable *t, int row);
+/** The columns `names` (n of them) into cols, or SQ_ERR_INPUT with err
+ * "FILE: no column 'NAME'". */
+sqStatus sq_table_require(const sqTable *t, const char *const *names, int *cols, int n, char *err,
+                          size_t err_sz);
 
 /** @} */
 
@@ -98,9 +181,9 @@ typedef enum {
 } sqBaseRule;
 
 typedef enum {
-  SQ_PATH_FIXED = 0,     /**< base stays at (x0, y0) */
+  SQ_PATH_FIXED = 0,             /**< base stays at (x0, y0) */
   SQ_PATH_CONSTANT_VELOCITY = 1, /**< base at (x0 + vx t, y0 + vy t) */
-  SQ_PATH_TABLE = 2      /**< base at (x0 + dx(t), y0 + dy(t)) from a table */
+  SQ_PATH_TABLE = 2              /**< base at (x0 + dx(t), y0 + dy(t)) from a table */
 } sqPathKind;
 
 /**
@@ -123,24 +206,15 @@ typedef struct {
   sqPathTable table;        /**< for SQ_PATH_TABLE */
 } sqPathDef;
 
-/** Materials, for the friction coefficient of each pair. */
-typedef enum {
-  SQ_MAT_SCALE = 0,   /**< snake scale (keratin) */
-  SQ_MAT_PLASTIC = 1, /**< the pillars' transparency film */
-  SQ_MAT_GLASS = 2,   /**< the glass arm and the load-cell arm */
-  SQ_MAT_WOOD = 3,    /**< the block the pillars stand in (the floor) */
-  SQ_MAT_COUNT = 4
-} sqMaterial;
-
 /**
  * A chain body: node 0 at the base, node n at the tip; joint i (i = 1..n)
  * sits at node i-1 and carries a torsional spring on the relative angle of
  * segment i to segment i-1 (joint 1: to the base frame).
  */
 typedef struct {
-  const char *name;            /**< for messages and output ("scale", "pillar") */
+  const char *name;            /**< for messages and output ("scale", "pillar"); copied */
   int segment_count;           /**< n, 1..SQ_MAX_SEGMENTS */
-  sqSegmentDef segments[SQ_MAX_SEGMENTS];
+  const sqSegmentDef *segments;/**< n segments, base to tip; copied by sq_model_build */
   double youngs_modulus_MPa;   /**< E (N/mm^2), e.g. 400 (scale), 2280 (pillar) */
   double density_kg_m3;        /**< rho, e.g. 4900 (scale), 1390 (pillar) */
   double damping_ratio;        /**< zeta per joint, c_i = 2 zeta sqrt(k_i J_i); 0.01 scale, 0.1 pillar */
@@ -150,7 +224,7 @@ typedef struct {
   double initial_direction_deg;/**< initial direction of the (straight) chain (deg, CCW from +x) */
   int kinematic;               /**< 1: rigid, moved only by its path (a glass arm, the floor) */
   int group;                   /**< bodies of one group do not touch each other */
-  sqMaterial material;         /**< for friction; default SQ_MAT_PLASTIC */
+  int material;                /**< index into the world's materials (default 1, plastic) */
   sqPathDef path;
 } sqBodyDef;
 
@@ -160,15 +234,17 @@ sqBodyDef sq_default_body_def(void);
 /**
  * The paper's scale (paper 3.4 as read in docs/model.md): 9.4 mm long,
  * a walled U-section of `segments/2` segments over 7 mm and a tip section
- * of `segments/2` over 2.4 mm; `segments` even, default 8.
+ * of `segments/2` over 2.4 mm; `segments` even, default 8.  The segment
+ * geometry is written to seg[0..segments-1], which def then points to.
  * theta0_deg: initial base angle below the horizontal; the base spring's
  * free angle is set equal to it (a passive scale).
  */
-sqStatus sq_scale_def(sqBodyDef *def, int segments, double theta0_deg,
+sqStatus sq_scale_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double theta0_deg,
                       double base_stiffness_Nmm_per_rad, char *err, size_t err_sz);
 
-/** The paper's pillar: 4 mm free length, 24.2 x 0.12 mm, E = 2280 MPa, uniform. */
-sqStatus sq_pillar_def(sqBodyDef *def, int segments, double base_x_mm,
+/** The paper's pillar: 4 mm free length, 24.2 x 0.12 mm, E = 2280 MPa,
+ * uniform; segment geometry into seg[0..segments-1]. */
+sqStatus sq_pillar_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double base_x_mm,
                        char *err, size_t err_sz);
 
 /** Derived properties of one segment (the `squama describe` table). */
@@ -189,8 +265,7 @@ typedef struct {
 
 /** @defgroup world World and model @{ */
 
-#define SQ_MAX_BODIES 1024
-#define SQ_MAX_LOADS 64
+#define SQ_MAX_BODIES 4096
 
 /** A dead point force (fixed direction) on a body, ramped in smoothly. */
 typedef struct {
@@ -201,33 +276,55 @@ typedef struct {
   double ramp_s;         /**< 0: on at t = 0; else raised as smoothstep over ramp_s (s) */
 } sqLoadDef;
 
+/** A material, for the contact parameters of each pair. */
+typedef struct {
+  const char *name;      /**< "scale", "plastic", ... */
+} sqMaterialDef;
+
+/** The paper's materials: the default table of sq_default_world_def(). */
+enum { SQ_MAT_SCALE = 0, SQ_MAT_PLASTIC = 1, SQ_MAT_GLASS = 2, SQ_MAT_WOOD = 3 };
+
 /**
  * Penalty contact between the nodes of one body and the segments of
- * another (paper 3.2), with stick-slip friction.  docs/model.md#contact.
+ * another (paper 3.2), with stick-slip friction (docs/model.md#contact):
+ * the parameters of one pair of materials.
  */
 typedef struct {
-  int enabled;                 /**< 0: bodies pass through each other (default 1) */
+  int material_a, material_b;  /**< material indices; the order does not matter */
+  double mu;                   /**< friction coefficient (static = kinetic), e.g. 0.13 */
   double Kn_N_per_mm;          /**< normal penalty stiffness, paper's "0.93 MPa" read as 930 N/mm */
   double d_ref_mm;             /**< distance at which contact begins (mm), paper 0.009 */
   double Ks_N_per_mm;          /**< tangential (stick) stiffness; not printed: default = Kn */
   double damping_Ns_per_mm;    /**< optional normal dashpot (N*s/mm); default 0, as the paper */
+} sqContactPairDef;
+
+/** World-wide contact settings, and the parameters of every material
+ * pair that the world's pair table does not list. */
+typedef struct {
+  int enabled;                 /**< 0: bodies pass through each other (default 1) */
+  sqContactPairDef other;      /**< for unlisted pairs (its material fields are ignored) */
   double band_mm;              /**< nodes closer than this are tracked (side memory), default 10 d_ref */
   double penetration_limit_mm; /**< overlap d_ref - d beyond which a run fails, default 3 d_ref */
   int end_caps;                /**< 1 (default): a node past a body's end touches the end node
                                     (a rounded end of radius d_ref); 0: the paper's literal rule */
-  double mu[SQ_MAT_COUNT][SQ_MAT_COUNT]; /**< friction coefficient of each material pair */
 } sqContactDef;
 
-/** Defaults: the paper's K_n, d_ref and mu (scale-plastic 0.13, scale-glass
- * 0.29), glass-plastic 0.3 (not printed), scale-wood 0.13 (not printed). */
+/** Defaults: the paper's K_n, d_ref, K_s = K_n; mu 0.3 for unlisted pairs. */
 sqContactDef sq_default_contact_def(void);
+/** A pair of materials with the paper's contact parameters and friction mu. */
+sqContactPairDef sq_default_contact_pair(int material_a, int material_b, double mu);
 
 typedef struct {
   int body_count;
   const sqBodyDef *bodies;     /**< body_count definitions; copied by sq_model_build */
   int load_count;
-  sqLoadDef loads[SQ_MAX_LOADS];
-  double gravity_mm_s2;        /**< acceleration of gravity in -y (mm/s^2); 0 = off (default) */
+  const sqLoadDef *loads;      /**< load_count dead loads; copied */
+  double gravity_mm_s2[2];     /**< gravity vector (mm/s^2), e.g. {0, -9806.65}; default {0, 0} */
+  int material_count;
+  const sqMaterialDef *materials; /**< default: the paper's four (scale, plastic, glass, wood) */
+  int pair_count;
+  const sqContactPairDef *pairs;  /**< default: the paper's pairs (scale-plastic 0.13,
+                                       scale-glass 0.29, scale-wood 0.13, scale-scale 0.13) */
   sqContactDef contact;
 } sqWorldDef;
 
@@ -243,7 +340,13 @@ int sq_model_body_count(const sqModel *m);
 int sq_model_segment_count(const sqModel *m, int body);
 /** Total number of angular degrees of freedom. */
 int sq_model_dof(const sqModel *m);
+/** Length of the state vector: the angles (dof), then the rates (dof). */
+int sq_model_state_size(const sqModel *m);
 const char *sq_model_body_name(const sqModel *m, int body);
+/** Index of the body named `name`, or -1. */
+int sq_model_find_body(const sqModel *m, const char *name);
+/** Whether a body is kinematic (moved only by its path). */
+int sq_model_body_kinematic(const sqModel *m, int body);
 /** Total length of a body (mm). */
 double sq_model_body_length_mm(const sqModel *m, int body);
 /** Derived properties of segment `seg` (1..n) of `body`. */
@@ -276,8 +379,18 @@ sqStatus sq_state_new(const sqModel *m, sqState **out);
 void sq_state_free(sqState *s);
 /** Back to t = 0: straight bodies at their initial directions, at rest. */
 void sq_state_reset(const sqModel *m, sqState *s);
+/** Copy everything (time, angles, rates, contact history, counters) from
+ * src to dst; both made for the same model. */
+sqStatus sq_state_copy(const sqModel *m, sqState *dst, const sqState *src);
 double sq_state_time_s(const sqState *s);
-/** Set a body's segment directions (rad, CCW from +x), n values. */
+/** The state vector (sq_model_state_size values: angles in rad, then rates
+ * in rad/s) into y. */
+void sq_state_get(const sqModel *m, const sqState *s, double *y);
+/** Set time and state vector; the contact history is cleared and rebuilt
+ * before the next step. */
+sqStatus sq_state_set(const sqModel *m, sqState *s, double t_s, const double *y);
+/** Set a body's segment directions (rad, CCW from +x), n values; clears
+ * the contact history. */
 sqStatus sq_state_set_angles(const sqModel *m, sqState *s, int body, const double *angles_rad);
 /** Segment direction (rad, CCW from +x), seg 1..n. */
 double sq_state_angle_rad(const sqModel *m, const sqState *s, int body, int seg);
@@ -290,7 +403,7 @@ void sq_state_node(const sqModel *m, const sqState *s, int body, int node,
 typedef struct {
   double kinetic_mJ;   /**< kinetic energy (N*mm = mJ) */
   double spring_mJ;    /**< torsional spring energy */
-  double gravity_mJ;   /**< gravitational potential (0 at y = 0) */
+  double gravity_mJ;   /**< gravitational potential (0 at the origin) */
   double load_mJ;      /**< potential of the dead loads, -F.x at full load */
   double contact_mJ;   /**< penalty energy: 1/2 Kn overlap^2 + 1/2 Ks (stick stretch)^2 */
 } sqEnergy;
@@ -313,11 +426,13 @@ typedef struct {
 int sq_state_contact_count(const sqState *s);
 /** Contact i, 0 <= i < count, in a fixed order (node body, opposing body, node). */
 sqStatus sq_state_contact(const sqState *s, int i, sqContactInfo *out);
-/** Recompute the contact set from the state's configuration (call after
- * sq_state_set_angles; sq_step does it itself when needed). */
+/** Recompute the contact set from the state's configuration (sq_step does
+ * it itself after sq_state_set or sq_state_set_angles). */
 sqStatus sq_state_refresh_contacts(const sqModel *m, sqState *s);
 
 sqEnergy sq_state_energy(const sqModel *m, const sqState *s);
+/** The largest contact overlap d_ref - d at the last contact update (mm). */
+double sq_state_max_overlap_mm(const sqState *s);
 
 /** Counters of the work done on a state. */
 typedef struct {
@@ -360,14 +475,15 @@ const char *sq_integrator_kind_name(sqIntegratorKind k);
 
 typedef struct sqIntegrator sqIntegrator;
 
+/** An integrator for states of model m (or of any model of the same size). */
 sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def,
                            sqIntegrator **out, char *err, size_t err_sz);
 void sq_integrator_free(sqIntegrator *in);
 
 /**
  * Advance the state by one step (RK4: dt; adaptive: one accepted step of
- * at most t_max - t).  On failure the state is left at the last good step
- * and *fail_t_s (if non-NULL) holds the time of the failure.
+ * at most t_max - t), then update the contact history at the accepted
+ * state.  On failure the state is left at the last good step.
  */
 sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max_s);
 
@@ -377,8 +493,141 @@ sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end
 /** The largest stable RK4 step at the last check (s); Inf before any. */
 double sq_integrator_stable_dt_s(const sqIntegrator *in);
 
-/** Evaluate the right-hand side once at the state's time (for benchmarks). */
-sqStatus sq_eval_rhs(const sqModel *m, sqState *s, sqIntegrator *in);
+/**
+ * The right-hand side at the state's time and configuration: dydt gets
+ * sq_model_state_size values (the rates, then the angular accelerations in
+ * rad/s^2).  Counts as one evaluation in the state's statistics.
+ */
+sqStatus sq_eval_rhs(const sqModel *m, sqState *s, sqIntegrator *in, double *dydt);
+
+/** @} */
+
+/** @defgroup drive Driving a world: observers, engagements, the run loop @{ */
+
+/** What an observer reads off the state; one observer is one column. */
+typedef enum {
+  SQ_OBSERVE_EMPTY = 0,       /**< always empty (a column that does not apply) */
+  SQ_OBSERVE_TIME,            /**< simulated time (s) */
+  SQ_OBSERVE_NODE_X,          /**< x of node `index` of `body` (mm) */
+  SQ_OBSERVE_NODE_Y,          /**< y of node `index` of `body` (mm) */
+  SQ_OBSERVE_SEGMENT_ANGLE,   /**< direction of segment `index` (1..n) of `body` (deg, CCW) */
+  SQ_OBSERVE_PAIR_FX,         /**< x force that `body` exerts on `other` over their contacts (N) */
+  SQ_OBSERVE_PAIR_FY,         /**< y force, as above (N) */
+  SQ_OBSERVE_PAIR_ARC,        /**< arc length along `other` of their strongest contact (mm) */
+  SQ_OBSERVE_PAIR_STATE,      /**< their strongest contact: "none", "stick" or "slip" (a label) */
+  SQ_OBSERVE_ACTIVE_CONTACTS, /**< active contacts in the whole world (a count) */
+  SQ_OBSERVE_ENGAGED          /**< engagement monitors engaged now (a count) */
+} sqObserveKind;
+
+/**
+ * One column of a time series: value = scale * raw + offset, minus the
+ * value of observer `minus` (>= 0) of the same row, and, with
+ * since_engagement >= 0, minus its own value at that monitor's first
+ * contact (empty before it).
+ */
+typedef struct {
+  const char *name;     /**< the column's name, ending in its unit: "scale_tip_x_mm" */
+  sqObserveKind kind;
+  int body, index;      /**< the body, and the node or segment (see the kind) */
+  int other;            /**< PAIR_*: the opposing body */
+  double scale;         /**< default 1 */
+  double offset;        /**< default 0 */
+  int minus;            /**< index of an earlier observer to subtract, or -1 */
+  int since_engagement; /**< engagement monitor index, or -1 */
+} sqObserverDef;
+
+sqObserverDef sq_default_observer_def(void);
+
+/** How a value of a row or a result is typed. */
+typedef enum {
+  SQ_VALUE_NUMBER = 0, /**< a real number; NaN = empty (does not apply) */
+  SQ_VALUE_COUNT = 1,  /**< a whole number */
+  SQ_VALUE_BOOL = 2,   /**< true or false */
+  SQ_VALUE_TEXT = 3    /**< a word ("lost_contact", "stick") */
+} sqValueKind;
+
+/** One row of a time series, handed to the sample callback. */
+typedef struct {
+  int count;                    /**< columns */
+  const char *const *names;     /**< their names */
+  const sqValueKind *kinds;     /**< NUMBER, COUNT or TEXT */
+  const double *values;         /**< NUMBER and COUNT values (NaN: empty) */
+  const char *const *texts;     /**< TEXT values (NULL for other columns) */
+} sqRow;
+
+/**
+ * An engagement: `driver` touching `target` (any of their contacts), and,
+ * if both tip nodes are >= 0, the driver's tip not yet past the target's
+ * tip in x.  It starts at the first such moment and is over once it has
+ * not been so for hold_s.  Its displacement is the x travel of node 0 of
+ * `driver` since it started.
+ */
+typedef struct {
+  int driver, target;           /**< bodies */
+  int driver_tip, target_tip;   /**< nodes for the pass test, or -1 */
+  double hold_s;                /**< contact must stay lost this long to end it (s), e.g. 2e-3 */
+  int stop_when_over;           /**< 1: the run ends when every such monitor is over */
+} sqEngagementDef;
+
+/** What one engagement monitor saw. */
+typedef struct {
+  int engaged;                  /**< it started */
+  int over;                     /**< it ended */
+  double first_contact_t_s, lost_contact_t_s; /**< NaN where not reached */
+  double max_horizontal_disp_mm;/**< largest displacement while engaged */
+  double peak_F_N;              /**< largest x force on the target while engaged */
+  double min_contact_s_mm;      /**< lowest arc of the contact along the target */
+  double final_F_N;             /**< x force on the target at the end */
+  double final_contact_s_mm;    /**< arc of the strongest contact at the end */
+} sqEngagementResult;
+
+typedef struct {
+  double t_end_s;               /**< simulated time limit (s) */
+  double output_interval_s;     /**< time series row interval (s) */
+  double frame_interval_s;      /**< frame callback interval (s) */
+  double max_wall_s;            /**< wall-time budget (s); 0 = none */
+  double max_steps;             /**< step budget; 0 = none */
+  sqIntegratorDef integrator;
+  int observer_count;
+  const sqObserverDef *observers;
+  int engagement_count;
+  const sqEngagementDef *engagements;
+} sqDriveDef;
+
+sqDriveDef sq_default_drive_def(void);
+
+typedef struct {
+  /** every output interval (and at the end); return non-zero to stop */
+  int (*sample)(void *user, const sqRow *row);
+  /** every frame interval (and at the end); return non-zero to stop */
+  int (*frame)(void *user, const sqModel *m, const sqState *s);
+  /** now and then: simulated time reached, and the end time */
+  void (*progress)(void *user, double t_s, double t_end_s);
+  void *user;
+  /** if non-NULL and set non-zero (e.g. by a signal handler), the run stops */
+  volatile int *interrupt;
+} sqDriveCallbacks;
+
+typedef struct {
+  sqStatus status;              /**< SQ_OK, or why the run stopped early */
+  char end_reason[64];          /**< t_end, lost_contact, or the status name */
+  double t_end_s;               /**< the time reached */
+  double fail_t_s;              /**< when a failure happened (NaN if none) */
+  double stable_dt_s;           /**< the integrator's largest stable step at its last check */
+  sqStats stats;                /**< steps and right-hand sides */
+  double wall_s;                /**< wall time of the integration (s) */
+  sqEngagementResult *engagements; /**< the caller's array, engagement_count of them */
+} sqDriveResult;
+
+/**
+ * Run the state of model m to the drive's end: integrate, sample the
+ * observers every output interval, call the frame callback, watch the
+ * engagements, stop on budgets, interrupts and the engagements' end.
+ * Returns SQ_ERR_INPUT before integrating if the definition is wrong;
+ * otherwise the run's status (also in res->status).
+ */
+sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *def,
+                  const sqDriveCallbacks *cb, sqDriveResult *res, char *err, size_t err_sz);
 
 /** @} */
 
@@ -441,24 +690,25 @@ typedef struct {
 
 sqCantileverDef sq_default_cantilever_def(void);
 
+/** One model's answer: the tip, and profiles (x along the load, y height). */
 typedef struct {
-  double tip_dx_mm[SQ_CANT_MODEL_COUNT];
-  double tip_dy_mm[SQ_CANT_MODEL_COUNT];
-  /* profiles: for each model, x at the heights of the discrete-static nodes
-   * (node 0..n), and a dense curve of SQ_CANT_DENSE_POINTS points */
-  int nodes;                                   /**< n + 1 */
-  double node_y_mm[SQ_CANT_MODEL_COUNT][SQ_MAX_SEGMENTS + 1];
-  double node_x_mm[SQ_CANT_MODEL_COUNT][SQ_MAX_SEGMENTS + 1];
-  double dense_y_mm[SQ_CANT_MODEL_COUNT][SQ_CANT_DENSE_POINTS];
-  double dense_x_mm[SQ_CANT_MODEL_COUNT][SQ_CANT_DENSE_POINTS];
+  double tip_dx_mm, tip_dy_mm;
+  double *node_x_mm, *node_y_mm;   /**< at the discrete-static nodes' heights, `nodes` values */
+  double *dense_x_mm, *dense_y_mm; /**< a dense curve, SQ_CANT_DENSE_POINTS values (continuous models) */
+} sqCantileverCurve;
+
+typedef struct {
+  int nodes;                   /**< n + 1 */
+  sqCantileverCurve model[SQ_CANT_MODEL_COUNT];
   double base_fd_slope;        /**< 2nd-order one-sided slope dx/dy at the base (discrete static) */
   double dt_s;                 /**< step used by the dynamic run */
   double t_relaxed_s;          /**< simulated time to reach rest */
   sqStats stats;               /**< work of the dynamic run */
 } sqCantileverResult;
 
-/** Run all four models of Fig. 3a for one load. */
-sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult *res,
+/** Run all four models of Fig. 3a for one load; *out is one block
+ * (release it with sq_free). */
+sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult **out,
                            char *err, size_t err_sz);
 
 /** @} */
@@ -466,158 +716,113 @@ sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult *res,
 
 /** @defgroup run Runs: the paper's experiments from a run file @{ */
 
-typedef enum {
-  SQ_RUN_ENGAGEMENT = 0, /**< scale on a pillar from the first-frame start (Figs. 4, 5) */
-  SQ_RUN_GLASS_ARM = 1,  /**< a rigid glass arm pushing a pillar (Fig. 3b) */
-  SQ_RUN_LOAD_CELL = 2   /**< a passive scale on the load-cell arm (paper 3.8, Table 3) */
-} sqRunKind;
-
-typedef enum { SQ_RUNPATH_CONSTANT_VELOCITY = 0, SQ_RUNPATH_TABLE = 1 } sqRunPathKind;
+/**
+ * A run: a kind (engagement, glass_arm, load_cell, ...) and the value of
+ * every key that kind has, addressed as "section.key" (docs/run-files.md).
+ */
+typedef struct sqRun sqRun;
 
 /**
- * Everything a run needs, one field per run-file key (`section.key`);
- * docs/run-files.md lists them with units, defaults and ranges.
+ * Read a run file (INI, parsed with libinih).  run.kind comes first and
+ * selects the kind's keys and defaults.  Unknown, duplicate and missing
+ * keys, keys of another kind, bad numbers and out-of-range values are
+ * errors: err gets "FILE:LINE: section.key: what is wrong and what is
+ * allowed".  Relative file names in it are resolved from its folder.
  */
-typedef struct {
-  sqRunKind kind;
-  /* [run] */
-  double t_end_s;             /**< simulated time limit (s) */
-  double output_interval_s;   /**< timeseries.csv row interval (s) */
-  double frame_interval_s;    /**< frames.csv interval (s) */
-  int stop_on_lost_contact;   /**< end when the engagement is over */
-  double lost_contact_hold_s; /**< contact must stay lost this long to end (s) */
-  double max_wall_s;          /**< wall-time budget (s); 0 = none */
-  double max_steps;           /**< step budget; 0 = none */
-  int replicas;               /**< engagement: identical scale-pillar pairs side by side (1) */
-  double replica_spacing_mm;  /**< their spacing along x (mm) */
-  /* [integrator] */
-  int method;                 /**< sqIntegratorKind */
-  double dt_s, abs_tol, rel_tol;
-  int check_every;            /**< see sqIntegratorDef.check_every */
-  /* [contact] */
-  double Kn_N_per_mm, d_ref_mm, Ks_N_per_mm, damping_Ns_per_mm, band_mm, penetration_limit_mm;
-  double mu_scale_plastic, mu_scale_glass, mu_glass_plastic, mu_scale_wood;
-  int floor;                  /**< the wooden block the pillars stand in, at y = 0 */
-  int end_caps;               /**< rounded body ends (see sqContactDef) */
-  /* [scale] */
-  int scale_segments;
-  double k_base_Nmm_per_rad;
-  double theta0_deg;          /**< initial base angle below the horizontal (engagement) */
-  double theta_free_deg;      /**< free opening angle of the base spring, from the belly line */
-  int theta_free_initial;     /**< 1: theta_free = the initial opening (a passive scale) */
-  double belly_angle_deg;     /**< theta_b: belly line, + when the head side is lower */
-  double scale_E_MPa, scale_density_kg_m3, scale_damping_ratio;
-  /* [pillar] */
-  int pillar_segments;
-  double pillar_E_MPa, pillar_density_kg_m3, pillar_damping_ratio;
-  /* [start] (engagement) */
-  double F0_N;                /**< first-frame contact force on the pillar (N) */
-  double overlap_mm;          /**< first-frame depth of the contact below the pillar top (mm) */
-  /* [path] (the driven base) */
-  int path_kind;              /**< sqRunPathKind */
-  double vx_mm_s, vy_mm_s;
-  char path_file[1024];       /**< relative to the run file's folder */
-  double path_time_unit_s;    /**< seconds per time unit of the file (1 or 1e-3) */
-  double path_length_unit_mm; /**< mm per length unit of the file */
-  /* [glass_arm] */
-  double arm_contact_height_mm, arm_speed_mm_s, arm_gap_mm, arm_length_mm;
-  /* [load_cell] */
-  double lc_k_Nmm_per_rad, lc_length_mm, lc_width_mm, lc_thickness_mm, lc_density_kg_m3;
-  double lc_scale_base_x_mm, lc_scale_base_y_mm; /**< final scale base, from the arm's base (mm) */
-  double lc_initial_opening_deg; /**< opening theta_o at which the tip first touches the arm */
-  double lc_approach_speed_mm_s; /**< base speed toward the arm (+x) until the final x */
-  /* where relative file names are resolved (set by the loader) */
-  char base_dir[1024];
-} sqRunDef;
-
-/** The defaults of a kind (the paper's values, docs/run-files.md). */
-sqRunDef sq_default_run_def(sqRunKind kind);
-
-/**
- * Read a run file (INI, parsed with libinih).  Unknown, duplicate and
- * missing keys, bad numbers and out-of-range values are errors: err gets
- * "FILE:LINE: section.key: what is wrong and what is allowed".
- */
-sqStatus sq_run_load(const char *path, sqRunDef *def, char *err, size_t err_sz);
+sqStatus sq_run_load(const char *path, sqRun **out, char *err, size_t err_sz);
 /** A handler for the keys of one extra section of a run file ([sweep],
- * [fit]): return SQ_OK or fill err (without file and line: the loader adds
+ * [fit]), given the run as read so far (its kind is known: run.kind comes
+ * first): return SQ_OK or fill err (without file and line: the loader adds
  * them) and return SQ_ERR_INPUT. */
-typedef sqStatus (*sqExtraKeyFn)(void *user, const char *key, const char *value, char *err,
-                                 size_t err_sz);
-
+typedef sqStatus (*sqExtraKeyFn)(void *user, const sqRun *run, const char *key, const char *value,
+                                 char *err, size_t err_sz);
 /** sq_run_load, with the keys of section `extra` given to fn. */
-sqStatus sq_run_load_with(const char *path, sqRunDef *def, const char *extra, sqExtraKeyFn fn,
+sqStatus sq_run_load_with(const char *path, sqRun **out, const char *extra, sqExtraKeyFn fn,
                           void *user, char *err, size_t err_sz);
+/** A run of a kind with its defaults ("engagement"); base_dir resolves
+ * relative file names ("." if NULL). */
+sqStatus sq_run_new(const char *kind, const char *base_dir, sqRun **out, char *err,
+                    size_t err_sz);
+sqRun *sq_run_copy(const sqRun *r);
+void sq_run_free(sqRun *r);
+/** The run's kind ("engagement"). */
+const char *sq_run_kind(const sqRun *r);
 
-/** Set one key ("scale.k_base_Nmm_per_rad") from text, with validation. */
-sqStatus sq_run_set(sqRunDef *def, const char *key, const char *value, char *err, size_t err_sz);
-/** Read a key's value as a number (for sweeps and fits). */
-sqStatus sq_run_get(const sqRunDef *def, const char *key, double *value);
+/** Set one key ("scale.k_base_Nmm_per_rad") from text, with validation;
+ * run.kind cannot be set (it selects the keys). */
+sqStatus sq_run_set(sqRun *r, const char *key, const char *value, char *err, size_t err_sz);
+/** Read a numeric key (numbers, whole numbers, booleans as 0/1, choices as
+ * their index).  SQ_ERR_INPUT if the kind has no such numeric key. */
+sqStatus sq_run_get(const sqRun *r, const char *key, double *value);
+/** 1 if the key is continuous (a real number), 0 otherwise (whole numbers,
+ * booleans, choices, text) or unknown. */
+int sq_run_key_is_real(const sqRun *r, const char *key);
 /** Cross-key checks (after all keys are set). */
-sqStatus sq_run_validate(const sqRunDef *def, char *err, size_t err_sz);
-/** Write every key with its resolved value, as a run file. */
-void sq_run_write_ini(const sqRunDef *def, void *file /* FILE* */);
-/** Key i of the table ("section.key" into name), for help and docs;
- * returns 0 past the last key. */
-int sq_run_key(int i, char *name, size_t name_sz, const char **unit, const char **doc);
+sqStatus sq_run_validate(const sqRun *r, char *err, size_t err_sz);
+/** Every key of the run's kind with its resolved value, as the text of a
+ * run file (free with sq_free); numbers in the shortest form that reads
+ * back to the same double. */
+char *sq_run_to_ini(const sqRun *r);
+/** Key i of the table ("section.key" into name) with unit and meaning;
+ * returns 0 past the last key.  kind NULL: every kind's keys. */
+int sq_run_key(const char *kind, int i, char *name, size_t name_sz, const char **unit,
+               const char **doc);
 
-/** One timeseries row; NaN where a column does not apply. */
-typedef struct {
-  double t_s, base_x_mm, base_y_mm, base_disp_mm, base_angle_deg;
-  double scale_tip_x_mm, scale_tip_y_mm, pillar_tip_dx_mm, overlap_mm;
-  double F_N, W_N, contact_s_mm;
-  int n_contacts;
-  int state;                  /**< 0 none, 1 stick, 2 slip */
-} sqSample;
-
-const char *sq_contact_state_name(int state);
+/** The result of a run: its status and named values (docs/formats.md). */
+#define SQ_RESULT_MAX_VALUES 32
 
 typedef struct {
-  int engaged;
-  double first_contact_t_s, lost_contact_t_s, max_horizontal_disp_mm, peak_F_N, min_contact_s_mm;
-  char end_reason[64];        /**< t_end, lost_contact, or a status name */
-  sqStatus status;
-  uint64_t steps, rhs_evals;
-  double wall_s;
-  double dt_s;                /**< the step used (RK4) */
-  double final_opening_deg;   /**< theta_o = theta + theta_b at the end (scale runs) */
-  double final_F_N, final_contact_s_mm;
-  double fail_t_s;            /**< when a numerical failure happened */
-  char message[512];          /**< what happened and what to change, for failures */
-} sqRunSummary;
+  char name[48];       /**< with its unit: "max_horizontal_disp_mm" */
+  sqValueKind kind;
+  double number;       /**< NUMBER (NaN: does not apply), COUNT, BOOL (0 or 1) */
+  char text[64];       /**< TEXT */
+} sqValue;
 
 typedef struct {
-  /** every output interval; return non-zero to stop the run */
-  int (*sample)(void *user, const sqSample *row);
-  /** every frame interval: all bodies' nodes */
-  int (*frame)(void *user, const sqModel *m, const sqState *s);
-  /** now and then: simulated time reached, and the end time */
-  void (*progress)(void *user, double t_s, double t_end_s);
-  void *user;
-  /** if non-NULL and set non-zero (e.g. by a signal handler), the run stops */
-  volatile int *interrupt;
-} sqRunCallbacks;
+  sqStatus status;     /**< SQ_OK, or the numerical failure that ended the run */
+  char end_reason[64]; /**< t_end, lost_contact, or the status name */
+  char message[512];   /**< what happened and what to change, for failures */
+  double fail_t_s;     /**< when a failure happened (NaN if none) */
+  double wall_s;       /**< wall time of the run (s) */
+  int count;
+  sqValue values[SQ_RESULT_MAX_VALUES];
+} sqRunResult;
+
+/** The value named `name`, or NULL. */
+const sqValue *sq_result_find(const sqRunResult *r, const char *name);
+
+enum { SQ_SHOW_SUMMARY = 1, SQ_SHOW_SWEEP = 2 };
+/** The result values a run's kind shows in summary.csv (SQ_SHOW_SUMMARY)
+ * or in the metric columns of sweep.csv (SQ_SHOW_SWEEP), in order; returns
+ * their count and points *names at them. */
+int sq_run_columns(const sqRun *r, unsigned which, const char *const **names);
+/** A value as a number (COUNT and BOOL too); NaN if absent or text. */
+double sq_result_number(const sqRunResult *r, const char *name);
+
+/** A run's callbacks are the driver's. */
+typedef sqDriveCallbacks sqRunCallbacks;
 
 /** Everything sq_run_execute checks before it integrates (the path file,
  * the start geometry, the model), without integrating: for callers that
  * must refuse bad input before they write anything. */
-sqStatus sq_run_check(const sqRunDef *def, char *err, size_t err_sz);
+sqStatus sq_run_check(const sqRun *r, char *err, size_t err_sz);
 
 /**
  * Build the run's world and initial state, integrate, and report.  Input
  * errors return SQ_ERR_INPUT before anything is simulated; a numerical
- * failure ends the run with its status in the summary (the callbacks have
+ * failure ends the run with its status in the result (the callbacks have
  * seen every row up to it) and is returned.
  */
-sqStatus sq_run_execute(const sqRunDef *def, const sqRunCallbacks *cb, sqRunSummary *sum,
-                        char *err, size_t err_sz);
+sqStatus sq_run_execute(const sqRun *r, const sqRunCallbacks *cb, sqRunResult *res, char *err,
+                        size_t err_sz);
 
 /**
  * Read a base path: squama's own `t x y` table or a Tracker export
  * (tab, comma or semicolon separated, optional track-name line, `t x y`
  * header, comma decimals).  Times are scaled by time_unit_s and lengths by
- * length_unit_mm; the table is made relative to its first point.  The
- * arrays are malloc'd into *t, *x, *y (free them).  err: "FILE:LINE: ...".
+ * length_unit_mm; the table is made relative to its first point.  *t, *x
+ * and *y share one block: release it with sq_free(*t_s).
+ * err: "FILE:LINE: ...".
  */
 sqStatus sq_path_read(const char *path, double time_unit_s, double length_unit_mm, int *count,
                       double **t_s, double **x_mm, double **y_mm, char *err, size_t err_sz);
@@ -653,7 +858,7 @@ sqStatus sq_estimate_k(const sqLoadCellRow *rows, int n, double mu, sqStiffnessE
 
 /** Read a measurement table: CSV with the header
  * scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm (any order).  *rows is
- * malloc'd.  err: "FILE:LINE: column: what is wrong". */
+ * allocated (sq_free).  err: "FILE:LINE: column: what is wrong". */
 sqStatus sq_read_load_cell_table(const char *path, sqLoadCellRow **rows, int *n, char *err,
                                  size_t err_sz);
 
@@ -670,38 +875,40 @@ sqStatus sq_scales_needed(double force_N, double mass_kg, double incline_deg, do
 
 /** @} */
 
-/** @defgroup sweep Parameter sweeps (Fig. 7) @{ */
+/** @defgroup sweep Parameter sweeps (Fig. 7) over any run @{ */
 
 #define SQ_SWEEP_MAX_DIMS 3
 #define SQ_SWEEP_MAX_VALUES 4096
 
-/** A grid over one, two or three run keys; the last dimension varies fastest. */
-typedef struct {
-  int dims;
-  char param[SQ_SWEEP_MAX_DIMS][96];            /**< run keys, "scale.k_base_Nmm_per_rad" */
-  int count[SQ_SWEEP_MAX_DIMS];
-  double values[SQ_SWEEP_MAX_DIMS][SQ_SWEEP_MAX_VALUES];
-} sqSweepDef;
+typedef struct sqSweep sqSweep;
 
 /**
- * Read a sweep file: a run file with a [sweep] section holding, for d = 1..3,
- * `paramD = section.key` and either `fromD`, `toD`, `countD` (evenly spaced,
- * both ends included) or `valuesD = v1, v2, ...`.  Every grid value is
- * checked against its key's range.  err: "FILE:LINE: key: what is wrong".
+ * Read a sweep file: a run file of any kind with a [sweep] section holding,
+ * for d = 1..3, `paramD = section.key` (a numeric key of that kind) and
+ * either `fromD`, `toD`, `countD` (evenly spaced, both ends included) or
+ * `valuesD = v1, v2, ...`.  Every grid value is checked against its key's
+ * range and the run's cross-key rules.  err: "FILE:LINE: key: what is wrong".
  */
-sqStatus sq_sweep_load(const char *path, sqRunDef *base, sqSweepDef *sw, char *err, size_t err_sz);
-/** Number of grid points. */
-long sq_sweep_points(const sqSweepDef *sw);
-/** The run of point `index`: base with the point's values set. */
-sqStatus sq_sweep_point_def(const sqSweepDef *sw, const sqRunDef *base, long index, sqRunDef *out,
-                            char *err, size_t err_sz);
-/** The sweep.csv header: index, the parameters, status, then the metrics. */
-void sq_sweep_header(const sqSweepDef *sw, char *buf, size_t n);
-/** One sweep.csv row (with its newline) for a point's outcome. */
-void sq_sweep_row(const sqSweepDef *sw, long index, sqStatus st, const sqRunSummary *sum,
-                  char *buf, size_t n);
-/** Write the [sweep] section that sq_sweep_load reads. */
-void sq_sweep_write_ini(const sqSweepDef *sw, void *file /* FILE* */);
+sqStatus sq_sweep_load(const char *path, sqRun **base, sqSweep **out, char *err, size_t err_sz);
+void sq_sweep_free(sqSweep *sw);
+int sq_sweep_dims(const sqSweep *sw);
+const char *sq_sweep_param(const sqSweep *sw, int d);
+int sq_sweep_count(const sqSweep *sw, int d);
+double sq_sweep_value(const sqSweep *sw, int d, int i);
+/** Number of grid points; the last dimension varies fastest. */
+long sq_sweep_points(const sqSweep *sw);
+/** The run of point `index`: a copy of base with the point's values set. */
+sqStatus sq_sweep_point(const sqSweep *sw, const sqRun *base, long index, sqRun **out,
+                        char *err, size_t err_sz);
+/** The sweep.csv header: index, the parameters, status, then the run's
+ * values marked SQ_SHOW_SWEEP (of base's kind). */
+void sq_sweep_header(const sqSweep *sw, const sqRun *base, char *buf, size_t n);
+/** One sweep.csv row (with its newline) for a point's outcome; res may be
+ * NULL when st is SQ_ERR_INPUT (nothing was simulated). */
+void sq_sweep_row(const sqSweep *sw, const sqRun *base, long index, sqStatus st,
+                  const sqRunResult *res, char *buf, size_t n);
+/** The [sweep] section that sq_sweep_load reads (sq_free). */
+char *sq_sweep_to_ini(const sqSweep *sw);
 
 /** @} */
 
@@ -709,28 +916,14 @@ void sq_sweep_write_ini(const sqSweepDef *sw, void *file /* FILE* */);
 
 #define SQ_FIT_MAX 8
 
-/** What a fit can match: numbers read off a run's summary. */
-typedef enum {
-  SQ_TARGET_OPENING_DEG = 0,       /**< final opening theta_o (deg) */
-  SQ_TARGET_F_N = 1,               /**< final horizontal force on the target (N) */
-  SQ_TARGET_CONTACT_HEIGHT_MM = 2, /**< final contact point, arc length up the target (mm) */
-  SQ_TARGET_MAX_DISP_MM = 3,       /**< base travel while engaged (mm) */
-  SQ_TARGET_PEAK_F_N = 4,          /**< peak horizontal force while engaged (N) */
-  SQ_TARGET_COUNT = 5
-} sqFitTarget;
-
-const char *sq_fit_target_name(int target);
-const char *sq_fit_target_unit(int target);
-double sq_fit_target_value(int target, const sqRunSummary *s);
-
-/** A fit: run keys to vary within bounds, targets to match. */
+/** A fit: run keys to vary within bounds, targets (result values) to match. */
 typedef struct {
   int nparam;
-  char param[SQ_FIT_MAX][96];
+  char param[SQ_FIT_MAX][96];      /**< real-valued run keys, each once */
   double lower[SQ_FIT_MAX], upper[SQ_FIT_MAX], start[SQ_FIT_MAX];
   int have_start;
   int ntarget;
-  int target[SQ_FIT_MAX];          /**< sqFitTarget */
+  char target[SQ_FIT_MAX][48];     /**< result value names, or opening_deg, F_N, contact_height_mm */
   double measured[SQ_FIT_MAX];
   double tolerance[SQ_FIT_MAX];    /**< residual scale, in the target's unit */
   int algorithm;                   /**< 0 sbplx, 1 neldermead, 2 bobyqa, 3 cobyla (NLopt LN_*) */
@@ -744,21 +937,25 @@ typedef struct {
   double simulated[SQ_FIT_MAX];    /**< the targets there */
   double objective;                /**< sum of ((sim - measured) / tolerance)^2 */
   int evals, failed_evals, starts_done, nlopt_result, interrupted;
-  sqRunSummary best;               /**< the best run's summary */
+  sqRunResult best;                /**< the best run's result */
 } sqFitResult;
 
 typedef void (*sqFitProgress)(void *user, int evals, int budget, double objective, double best,
                               const double *x);
 
+/** The result value a fit target names (opening_deg, F_N and
+ * contact_height_mm are the final state's final_opening_deg, final_F_N and
+ * final_contact_s_mm); NaN if the result has none. */
+double sq_fit_target_value(const char *target, const sqRunResult *r);
 /** Read a fit file: a run file with a [fit] section (docs/run-files.md#fits). */
-sqStatus sq_fit_load(const char *path, sqRunDef *base, sqFitDef *fit, char *err, size_t err_sz);
+sqStatus sq_fit_load(const char *path, sqRun **base, sqFitDef *fit, char *err, size_t err_sz);
 /** The run of parameters x: base with the fit's keys set to x. */
-sqStatus sq_fit_apply(const sqFitDef *fit, const double *x, sqRunDef *def, char *err, size_t err_sz);
+sqStatus sq_fit_apply(const sqFitDef *fit, const double *x, sqRun *run, char *err, size_t err_sz);
 /** One evaluation: run base with parameters x; returns the objective. */
-double sq_fit_objective(const sqFitDef *fit, const sqRunDef *base, const double *x, double *sim,
-                        sqRunSummary *sum, sqStatus *st);
+double sq_fit_objective(const sqFitDef *fit, const sqRun *base, const double *x, double *sim,
+                        sqRunResult *res, sqStatus *st);
 /** Search: NLopt within the bounds, several deterministic starts. */
-sqStatus sq_fit_run(const sqFitDef *fit, const sqRunDef *base, sqFitProgress progress, void *user,
+sqStatus sq_fit_run(const sqFitDef *fit, const sqRun *base, sqFitProgress progress, void *user,
                     volatile int *interrupt, sqFitResult *res, char *err, size_t err_sz);
 
 /** @} */

@@ -1,0 +1,174 @@
+/*
+ * options.c: every command's options from one table (getopt_long), their
+ * help text, strict number parsing, exit statuses, and the reader of
+ * squama's own CSV files for the figures.
+ */
+#include "cli.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+int cli_exit_for(sqStatus st) {
+  switch (st) {
+  case SQ_OK: return EXIT_OK;
+  case SQ_ERR_INPUT: return EXIT_INPUT;
+  case SQ_ERR_IO:
+  case SQ_ERR_NOMEM: return EXIT_RUNTIME;
+  default: return EXIT_NUMERICAL;
+  }
+}
+
+void cli_help(const CliCommand *c, FILE *f) {
+  fprintf(f, "usage: squama %s %s\n", c->cmd, c->usage);
+  if (c->about && *c->about) fprintf(f, "\n%s", c->about);
+  fprintf(f, "\noptions:\n");
+  for (int i = 0; i < c->nopts; i++) {
+    char left[64];
+    snprintf(left, sizeof left, "--%s%s%s", c->opts[i].name, c->opts[i].arg ? " " : "",
+             c->opts[i].arg ? c->opts[i].arg : "");
+    fprintf(f, "  %-26s %s%s\n", left, c->opts[i].help, c->opts[i].repeat ? " (repeatable)" : "");
+  }
+  fprintf(f, "  %-26s %s\n", "--help, -h", "this text");
+  fprintf(f, "\nexit status: 0 success, 1 runtime error (I/O, interrupted), 2 bad input (nothing\n"
+             "written), 3 numerical failure of a run\n");
+}
+
+static int find_opt(const CliCommand *c, const char *name) {
+  for (int i = 0; i < c->nopts; i++)
+    if (!strcmp(c->opts[i].name, name)) return i;
+  return -1;
+}
+
+void cli_args_free(CliArgs *a) {
+  if (a->list)
+    for (int i = 0; i < 64; i++) free(a->list[i]);
+  free(a->value);
+  free(a->list);
+  free(a->count);
+  free(a->pos);
+  memset(a, 0, sizeof *a);
+}
+
+int cli_parse(const CliCommand *c, int argc, char **argv, CliArgs *a) {
+  memset(a, 0, sizeof *a);
+  int n = c->nopts;
+  struct option *lo = calloc((size_t)n + 2, sizeof *lo);
+  a->value = calloc((size_t)n + 1, sizeof *a->value);
+  a->list = calloc(64, sizeof *a->list);
+  a->count = calloc((size_t)n + 1, sizeof *a->count);
+  a->pos = calloc((size_t)argc + 1, sizeof *a->pos);
+  if (!lo || !a->value || !a->list || !a->count || !a->pos || n > 63) {
+    free(lo);
+    cli_args_free(a);
+    fprintf(stderr, "squama %s: out of memory\n", c->cmd);
+    return EXIT_RUNTIME;
+  }
+  for (int i = 0; i < n; i++)
+    lo[i] = (struct option){c->opts[i].name, c->opts[i].arg ? required_argument : no_argument, NULL,
+                            256 + i};
+  lo[n] = (struct option){"help", no_argument, NULL, 'h'};
+  /* getopt_long over the command's own argv (argv[1] is the command) */
+  int sub_argc = argc - 1;
+  char **sub = argv + 1;
+  optind = 0; /* a full reset: commands may parse more than once (reproduce) */
+  opterr = 0;
+  int rc = EXIT_OK, ch;
+  while (rc == EXIT_OK && (ch = getopt_long(sub_argc, sub, "-:h", lo, NULL)) != -1) {
+    if (ch == 'h') {
+      a->help = 1;
+    } else if (ch == 1) { /* a positional argument, in order */
+      if (a->npos >= c->max_positional) {
+        fprintf(stderr, "squama %s: unexpected argument '%s'\n", c->cmd, optarg);
+        rc = EXIT_INPUT;
+      } else {
+        a->pos[a->npos++] = optarg;
+      }
+    } else if (ch == ':') {
+      fprintf(stderr, "squama %s: %s needs a value\n", c->cmd, sub[optind - 1]);
+      rc = EXIT_INPUT;
+    } else if (ch == '?') {
+      fprintf(stderr, "squama %s: unknown option '%s' (squama %s --help lists them)\n", c->cmd,
+              sub[optind - 1], c->cmd);
+      rc = EXIT_INPUT;
+    } else {
+      int i = ch - 256;
+      a->value[i] = optarg ? optarg : "";
+      if (c->opts[i].repeat) {
+        const char **l = realloc(a->list[i], sizeof *l * (size_t)(a->count[i] + 1));
+        if (!l) {
+          rc = EXIT_RUNTIME;
+          break;
+        }
+        l[a->count[i]] = optarg;
+        a->list[i] = l;
+      } else if (a->count[i] > 0) {
+        fprintf(stderr, "squama %s: --%s given twice\n", c->cmd, c->opts[i].name);
+        rc = EXIT_INPUT;
+      }
+      a->count[i]++;
+    }
+  }
+  free(lo);
+  for (; rc == EXIT_OK && optind < sub_argc; optind++) { /* after "--" */
+    if (a->npos >= c->max_positional) {
+      fprintf(stderr, "squama %s: unexpected argument '%s'\n", c->cmd, sub[optind]);
+      rc = EXIT_INPUT;
+    } else {
+      a->pos[a->npos++] = sub[optind];
+    }
+  }
+  if (rc == EXIT_OK && a->help) cli_help(c, stdout);
+  if (rc != EXIT_OK) cli_args_free(a);
+  return rc;
+}
+
+const char *cli_opt(const CliCommand *c, const CliArgs *a, const char *name) {
+  int i = find_opt(c, name);
+  return i >= 0 ? a->value[i] : NULL;
+}
+
+const char **cli_opts(const CliCommand *c, const CliArgs *a, const char *name, int *n) {
+  int i = find_opt(c, name);
+  *n = i >= 0 ? a->count[i] : 0;
+  return i >= 0 ? a->list[i] : NULL;
+}
+
+int cli_number(const CliCommand *c, const char *opt, const char *v, double *out) {
+  if (sq_parse_number(v, out)) return 1;
+  fprintf(stderr, "squama %s: --%s: '%s' is not a number\n", c->cmd, opt, v);
+  return 0;
+}
+
+int cli_int(const CliCommand *c, const char *opt, const char *v, int lo, int hi, int *out) {
+  double x;
+  if (sq_parse_number(v, &x) && x == floor(x) && x >= lo && x <= hi) {
+    *out = (int)x;
+    return 1;
+  }
+  fprintf(stderr, "squama %s: --%s: '%s' must be a whole number from %d to %d\n", c->cmd, opt, v,
+          lo, hi);
+  return 0;
+}
+
+int cli_table_read(const char *path, sqTable **t, char *err, size_t err_sz) {
+  sqTableDef d = sq_default_table_def();
+  d.delimiter = ',';
+  d.max_line_bytes = 1 << 20;
+  d.max_rows = 200000000L;
+  d.max_bytes = 1LL << 36;
+  return sq_table_read(path, &d, t, err, err_sz) == SQ_OK ? 0 : -1;
+}
+
+int cli_table_require(const sqTable *t, const char *const *names, int *cols, int n, char *err,
+                      size_t err_sz) {
+  return sq_table_require(t, names, cols, n, err, err_sz) == SQ_OK ? 0 : -1;
+}
+
+int cli_kind(const sqRun *r) {
+  static const char *const k[3] = {"engagement", "glass_arm", "load_cell"};
+  for (int i = 0; i < 3; i++)
+    if (!strcmp(sq_run_kind(r), k[i])) return i;
+  return CLI_KIND_OTHER;
+}

@@ -1,0 +1,78 @@
+/*
+ * contact.h: node-to-segment penalty contact with stick-slip friction
+ * (paper 3.2, read as docs/model.md#contact), in four parts:
+ *   broadphase.c   bodies' boxes, sorted and swept -> candidate body pairs
+ *   narrowphase.c  the feature of a body under a node (segment, joint,
+ *                  end cap) and the signed distance on the tracked side
+ *   friction.c     the force law: normal penalty, stick spring, slip cap
+ *   contact.c      the tracks (history) and their update after an
+ *                  accepted step; the forces inside the right-hand side
+ * The pipeline's third stage: it reads kinematics (node positions in the
+ * scratch) and the state's tracks, and writes forces into the scratch.
+ */
+#ifndef SQUAMA_CONTACT_H
+#define SQUAMA_CONTACT_H
+
+#include "kinematics.h"
+#include "state.h"
+
+/* The closest feature of a body to a node. */
+typedef struct {
+  int seg;        /* segment of the opposing body (0-based) */
+  int wedge;      /* 1: the node faces the joint at node `seg` (between seg-1 and seg) */
+  int cap;        /* 1: the node is beyond a free end: it touches the end node (seg, s) */
+  double s;       /* local coordinate along seg (mm), in [0, ds] */
+  double arc;     /* arc length from the body's base (mm) */
+  double qx, qy;  /* closest point on the body */
+  double ux, uy;  /* unit normal of the feature, on the node's geometric side or seg's +n */
+  double tx, ty;  /* unit tangent along the body, toward its tip */
+  double d;       /* signed distance along (ux, uy) */
+  double conv;    /* wedge and cap: sign of the node's side w.r.t. seg's normal */
+} sqFeature;
+
+/* The force of one contact on its node. */
+typedef struct {
+  double fn, ft, fx, fy, overlap;
+  int slipping;
+} sqForce;
+
+/* --- narrowphase.c --- */
+
+/* Walk from segment `hint` to the feature of bm under (px, py).  Returns 0
+ * if the foot lies beyond the body's base or free end and caps are off. */
+int sq__find_feature(const sqBodyModel *bm, const sqScratch *w, int hint, double px, double py,
+                     int caps, sqFeature *f);
+/* The segment of bm nearest to (px, py), by a full scan. */
+int sq__nearest_segment(const sqBodyModel *bm, const sqScratch *w, double px, double py);
+/* Signed distance on the tracked side, and the direction of the normal
+ * force on the node. */
+double sq__side_distance(const sqFeature *f, int side, double *nx, double *ny);
+
+/* --- friction.c --- */
+
+/* The contact force on the node of track c at feature f with friction
+ * anchor `anchor`.  Returns 0 if the contact is open. */
+int sq__contact_force(const sqModel *m, const sqScratch *w, const sqContact *c,
+                      const sqFeature *f, double anchor, sqForce *out);
+
+/* --- broadphase.c --- */
+
+/* Bodies' boxes (inflated by the band) into s->aabb, and the pairs whose
+ * boxes overlap into s->pairs, in key order (a, b), both directions. */
+sqStatus sq__broadphase(const sqModel *m, sqState *s, const sqScratch *w);
+
+/* --- contact.c --- */
+
+/* Contact forces from the tracks in `hist` at the configuration whose
+ * nodes are in w, added to w's per-segment accumulators. */
+void sq__contact_forces(const sqModel *m, sqScratch *w, const sqState *hist);
+
+/* After an accepted step (or a reset): update tracks, anchors, stick/slip,
+ * and the reported forces.  Returns SQ_ERR_PENETRATION if an overlap went
+ * past the limit, SQ_ERR_NOMEM if the track buffer cannot grow. */
+sqStatus sq__contact_update(const sqModel *m, sqState *s, sqScratch *w);
+
+/* Update the tracks if the state's configuration was set since. */
+sqStatus sq__contact_ensure(const sqModel *m, sqState *s, sqScratch *w);
+
+#endif

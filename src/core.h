@@ -1,0 +1,40 @@
+/*
+ * core.h: what every module of the library shares: the public header,
+ * internal units and constants, the error-buffer helper and the text
+ * toolkit (util.c).  Nothing here knows about bodies or contacts.
+ *
+ * Internal units: mm, N, s, tonne (t), rad.  1 kg = 1e-3 t, so masses in
+ * kg are multiplied by SQ_KG_TO_T on the way in and divided on the way out;
+ * density kg/m^3 -> t/mm^3 is a factor 1e-12.
+ */
+#ifndef SQUAMA_CORE_H
+#define SQUAMA_CORE_H
+
+#include "squama/squama.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+
+#define SQ_KG_TO_T 1e-3
+#define SQ_KGM3_TO_TMM3 1e-12
+#define SQ_PI 3.14159265358979323846
+#define SQ_DEG (SQ_PI / 180.0)
+
+/* Error-buffer helper: snprintf into err if err is non-NULL. */
+void sq__err(char *err, size_t err_sz, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* s without its leading and trailing white space (trailing cut in place). */
+char *sq__trim(char *s);
+
+/* Split s in place at commas into at most max trimmed items; returns the
+ * count, or -1 if there are more than max. */
+int sq__split_list(char *s, char **items, int max);
+
+/* The shortest decimal text that reads back to exactly v (%.17g at most). */
+void sq__format_exact(char *buf, size_t n, double v);
+
+#endif

@@ -1,0 +1,304 @@
+/*
+ * driver.c: runs any world to its end (sq_drive).
+ *
+ * Each pass of the loop looks at the accepted state: the engagement
+ * monitors are updated, then (when due) a row of observers is sampled, a
+ * frame handed on and progress reported; then the stop conditions are
+ * tested (end time, a failure, every stopping monitor over, an interrupt, a
+ * budget) and otherwise one step is taken.  So the last row always shows
+ * the state the run ended in.  Nothing here knows what the bodies are: the
+ * scenarios say what to watch (observers) and what an engagement is
+ * (monitors).
+ */
+#define _POSIX_C_SOURCE 199309L
+#include "observe.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+sqDriveDef sq_default_drive_def(void) {
+  sqDriveDef d;
+  memset(&d, 0, sizeof d);
+  d.t_end_s = 0.2;
+  d.output_interval_s = 2e-4;
+  d.frame_interval_s = 2e-3;
+  d.integrator = sq_default_integrator_def();
+  return d;
+}
+
+/* A monitor's working state beside its public result. */
+typedef struct {
+  double disp0, last_contact;
+  int on;
+} Monitor;
+
+/* The engagement test of monitor e now; its pair sum into ps. */
+static int engaged_now(const sqModel *m, const sqState *s, const sqEngagementDef *e,
+                       sqPairSum *ps) {
+  sq__pair_sum(m, s, e->driver, e->target, ps);
+  if (!ps->any) return 0;
+  if (e->driver_tip < 0 || e->target_tip < 0) return 1;
+  double dx, dy, px, py;
+  sq_state_node(m, s, e->driver, e->driver_tip, &dx, &dy);
+  sq_state_node(m, s, e->target, e->target_tip, &px, &py);
+  return dx < px;
+}
+
+/* Update every monitor at the accepted state; returns 1 if the run should
+ * stop because every stopping monitor is over. */
+static int watch(const sqModel *m, const sqState *s, const sqDriveDef *d, Monitor *mon,
+                 sqEngagementResult *res) {
+  int stoppers = 0, over = 0;
+  for (int i = 0; i < d->engagement_count; i++) {
+    const sqEngagementDef *e = &d->engagements[i];
+    sqEngagementResult *r = &res[i];
+    sqPairSum ps;
+    int on = engaged_now(m, s, e, &ps);
+    mon[i].on = on;
+    if (on && !r->engaged && !r->over) {
+      r->engaged = 1;
+      r->first_contact_t_s = s->t;
+      double y0;
+      sq_state_node(m, s, e->driver, 0, &mon[i].disp0, &y0);
+    }
+    if (on && r->engaged && !r->over) {
+      mon[i].last_contact = s->t;
+      double bx, by;
+      sq_state_node(m, s, e->driver, 0, &bx, &by);
+      double disp = bx - mon[i].disp0;
+      if (!(disp <= r->max_horizontal_disp_mm)) r->max_horizontal_disp_mm = disp;
+      if (!(ps.fx <= r->peak_F_N)) r->peak_F_N = ps.fx;
+      if (!(ps.arc >= r->min_contact_s_mm)) r->min_contact_s_mm = ps.arc;
+    }
+    if (r->engaged && !r->over && !on && s->t - mon[i].last_contact >= e->hold_s) {
+      r->over = 1;
+      r->lost_contact_t_s = mon[i].last_contact;
+    }
+    if (e->stop_when_over) {
+      stoppers++;
+      over += r->over;
+    }
+  }
+  return stoppers > 0 && over == stoppers;
+}
+
+static sqStatus check_def(const sqModel *m, const sqDriveDef *d, char *err, size_t err_sz) {
+  if (!(d->t_end_s > 0.0) || !isfinite(d->t_end_s) || !(d->output_interval_s > 0.0) ||
+      !(d->frame_interval_s > 0.0) || !(d->max_wall_s >= 0.0) || !(d->max_steps >= 0.0)) {
+    sq__err(err, err_sz,
+            "drive: t_end %g s, output interval %g s and frame interval %g s must be > 0, "
+            "budgets >= 0",
+            d->t_end_s, d->output_interval_s, d->frame_interval_s);
+    return SQ_ERR_INPUT;
+  }
+  if (d->observer_count < 0 || (d->observer_count > 0 && !d->observers) ||
+      d->engagement_count < 0 || (d->engagement_count > 0 && !d->engagements)) {
+    sq__err(err, err_sz, "drive: observer or engagement count without a table");
+    return SQ_ERR_INPUT;
+  }
+  for (int i = 0; i < d->observer_count; i++) {
+    sqStatus st = sq__observer_check(m, &d->observers[i], i, d->engagement_count, err, err_sz);
+    if (st != SQ_OK) return st;
+  }
+  for (int i = 0; i < d->engagement_count; i++) {
+    const sqEngagementDef *e = &d->engagements[i];
+    int nb = m->body_count;
+    if (e->driver < 0 || e->driver >= nb || e->target < 0 || e->target >= nb ||
+        e->driver_tip > (e->driver >= 0 && e->driver < nb ? m->bodies[e->driver].n : 0) ||
+        e->target_tip > (e->target >= 0 && e->target < nb ? m->bodies[e->target].n : 0) ||
+        !(e->hold_s >= 0.0)) {
+      sq__err(err, err_sz, "engagement %d: driver %d, target %d, tips %d, %d, hold %g s: out of "
+                           "range for this world", i, e->driver, e->target, e->driver_tip,
+              e->target_tip, e->hold_s);
+      return SQ_ERR_INPUT;
+    }
+  }
+  return SQ_OK;
+}
+
+typedef struct {
+  int n;
+  const char **names;
+  sqValueKind *kinds;
+  double *values, *raw;
+  const char **texts;
+  double *start;   /* per observer: its raw value when its monitor started */
+  int *have_start;
+} RowBuf;
+
+static int row_alloc(RowBuf *b, const sqDriveDef *d) {
+  int n = d->observer_count > 0 ? d->observer_count : 1;
+  b->n = d->observer_count;
+  b->names = calloc((size_t)n, sizeof(char *));
+  b->texts = calloc((size_t)n, sizeof(char *));
+  b->kinds = calloc((size_t)n, sizeof(sqValueKind));
+  b->values = calloc((size_t)n * 3, sizeof(double));
+  b->have_start = calloc((size_t)n, sizeof(int));
+  if (!b->names || !b->texts || !b->kinds || !b->values || !b->have_start) return -1;
+  b->raw = b->values + n;
+  b->start = b->raw + n;
+  for (int i = 0; i < b->n; i++) {
+    const sqObserverDef *o = &d->observers[i];
+    b->names[i] = o->name;
+    b->kinds[i] = o->kind == SQ_OBSERVE_PAIR_STATE          ? SQ_VALUE_TEXT
+                  : o->kind == SQ_OBSERVE_ACTIVE_CONTACTS ||
+                          o->kind == SQ_OBSERVE_ENGAGED     ? SQ_VALUE_COUNT
+                                                            : SQ_VALUE_NUMBER;
+  }
+  return 0;
+}
+
+static void row_free(RowBuf *b) {
+  free(b->names);
+  free(b->texts);
+  free(b->kinds);
+  free(b->values);
+  free(b->have_start);
+}
+
+/* Take each since_engagement observer's start value when its monitor has
+ * just started. */
+static void take_starts(const sqModel *m, const sqState *s, const sqDriveDef *d, RowBuf *b,
+                        const sqEngagementResult *res, int engaged_count) {
+  for (int i = 0; i < b->n; i++) {
+    const sqObserverDef *o = &d->observers[i];
+    if (o->since_engagement < 0 || b->have_start[i] || !res[o->since_engagement].engaged) continue;
+    const char *label;
+    b->start[i] = sq__observe_raw(m, s, o, engaged_count, &label);
+    b->have_start[i] = 1;
+  }
+}
+
+static void row_fill(const sqModel *m, const sqState *s, const sqDriveDef *d, RowBuf *b,
+                     int engaged_count) {
+  for (int i = 0; i < b->n; i++) {
+    const sqObserverDef *o = &d->observers[i];
+    const char *label;
+    double v = sq__observe_raw(m, s, o, engaged_count, &label);
+    b->raw[i] = v;
+    if (o->scale != 1.0) v = o->scale * v;
+    if (o->offset != 0.0) v += o->offset;
+    if (o->minus >= 0) v -= b->values[o->minus];
+    if (o->since_engagement >= 0) v = b->have_start[i] ? v - b->start[i] : NAN;
+    b->values[i] = v;
+    b->texts[i] = label;
+  }
+}
+
+sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDriveCallbacks *cb,
+                  sqDriveResult *res, char *err, size_t err_sz) {
+  sqEngagementResult *eng = res->engagements;
+  memset(res, 0, sizeof *res);
+  res->engagements = eng;
+  res->fail_t_s = NAN;
+  res->stable_dt_s = INFINITY;
+  snprintf(res->end_reason, sizeof res->end_reason, "t_end");
+  sqStatus st = check_def(m, d, err, err_sz);
+  if (st == SQ_OK && d->engagement_count > 0 && !eng) {
+    sq__err(err, err_sz, "drive: the result needs room for %d engagements", d->engagement_count);
+    st = SQ_ERR_INPUT;
+  }
+  if (st != SQ_OK) return res->status = st;
+  for (int i = 0; i < d->engagement_count; i++) {
+    memset(&eng[i], 0, sizeof eng[i]);
+    eng[i].first_contact_t_s = eng[i].lost_contact_t_s = eng[i].max_horizontal_disp_mm = NAN;
+    eng[i].min_contact_s_mm = eng[i].final_contact_s_mm = eng[i].final_F_N = NAN;
+  }
+  sqIntegrator *in = NULL;
+  if ((st = sq_integrator_new(m, &d->integrator, &in, err, err_sz)) != SQ_OK)
+    return res->status = st;
+  Monitor *mon = calloc((size_t)(d->engagement_count + 1), sizeof *mon);
+  RowBuf row;
+  memset(&row, 0, sizeof row);
+  if (!mon || row_alloc(&row, d) != 0) {
+    st = SQ_ERR_NOMEM;
+    goto out;
+  }
+  for (int i = 0; i < d->engagement_count; i++) mon[i].last_contact = -1.0;
+
+  double t_end = d->t_end_s, wall0 = now_s();
+  double next_out = 0.0, next_frame = 0.0, next_prog = 0.0;
+  long k_out = 0, k_frame = 0;
+  sqStatus run_st = SQ_OK;
+  for (;;) {
+    int stop = watch(m, s, d, mon, eng);
+    int engaged_count = 0;
+    for (int i = 0; i < d->engagement_count; i++) engaged_count += mon[i].on;
+    take_starts(m, s, d, &row, eng, engaged_count);
+    if (stop && strcmp(res->end_reason, "t_end") == 0)
+      snprintf(res->end_reason, sizeof res->end_reason, "lost_contact");
+    int at_end = s->t >= t_end || run_st != SQ_OK || stop;
+    if (cb && cb->sample && (s->t >= next_out - 1e-9 * d->output_interval_s || at_end)) {
+      row_fill(m, s, d, &row, engaged_count);
+      sqRow r = {row.n, row.names, row.kinds, row.values, row.texts};
+      if (cb->sample(cb->user, &r)) {
+        run_st = SQ_ERR_INTERRUPTED;
+        at_end = 1;
+      }
+      next_out = (double)(++k_out) * d->output_interval_s;
+    }
+    if (cb && cb->frame && (s->t >= next_frame - 1e-9 * d->frame_interval_s || at_end)) {
+      if (cb->frame(cb->user, m, s)) {
+        run_st = SQ_ERR_INTERRUPTED;
+        at_end = 1;
+      }
+      next_frame = (double)(++k_frame) * d->frame_interval_s;
+    }
+    if (cb && cb->progress && (s->t >= next_prog || at_end)) {
+      cb->progress(cb->user, s->t, t_end);
+      next_prog = s->t + t_end / 200.0;
+    }
+    if (at_end) break;
+    if (cb && cb->interrupt && *cb->interrupt) {
+      run_st = SQ_ERR_INTERRUPTED;
+      continue;
+    }
+    if (d->max_steps > 0 && (double)s->stats.steps >= d->max_steps) {
+      run_st = SQ_ERR_BUDGET;
+      continue;
+    }
+    if (d->max_wall_s > 0 && (s->stats.steps & 1023) == 0 && now_s() - wall0 > d->max_wall_s) {
+      run_st = SQ_ERR_BUDGET;
+      continue;
+    }
+    double tprev = s->t;
+    sqStatus sst = sq_step(m, s, in, t_end);
+    if (sst != SQ_OK) {
+      run_st = sst;
+      res->fail_t_s = sst == SQ_ERR_PENETRATION ? s->t : tprev;
+    }
+  }
+  if (run_st != SQ_OK) {
+    snprintf(res->end_reason, sizeof res->end_reason, "%s", sq_status_name(run_st));
+    if (!isfinite(res->fail_t_s)) res->fail_t_s = s->t;
+  }
+  for (int i = 0; i < d->engagement_count; i++) {
+    const sqEngagementDef *e = &d->engagements[i];
+    sqEngagementResult *r = &eng[i];
+    sqPairSum ps;
+    int on = engaged_now(m, s, e, &ps);
+    r->final_F_N = ps.any ? ps.fx : 0.0;
+    r->final_contact_s_mm = ps.arc;
+    if (r->engaged && !r->over && !on) r->lost_contact_t_s = mon[i].last_contact;
+    if (!r->engaged) r->peak_F_N = NAN;
+  }
+  res->status = run_st;
+  res->t_end_s = s->t;
+  res->stable_dt_s = sq_integrator_stable_dt_s(in);
+  res->stats = s->stats;
+  res->wall_s = now_s() - wall0;
+  st = run_st;
+out:
+  row_free(&row);
+  free(mon);
+  sq_integrator_free(in);
+  return res->status = st;
+}

@@ -1,0 +1,83 @@
+/*
+ * model.h: the immutable model (model.c, beam.c, modal.c): bodies with
+ * their derived segment properties, the resolved contact parameters of
+ * every material pair, dead loads and gravity.  Arrays of a body are
+ * indexed by segment 0..n-1 (segment j here is the paper's segment j+1).
+ */
+#ifndef SQUAMA_MODEL_H
+#define SQUAMA_MODEL_H
+
+#include "core.h"
+
+#include <gsl/gsl_interp.h>
+
+typedef struct {
+  char name[64];
+  int n;            /* segments */
+  int kinematic;    /* 1: no degrees of freedom */
+  int dof0;         /* index of this body's first angle in the state vector */
+  int seg0;         /* index of this body's first segment in per-segment scratch */
+  int group;
+  int material;
+  int node0;        /* index of this body's node 0 in per-node scratch */
+  double omega_max; /* highest natural frequency of its springs (rad/s), 0 if rigid */
+  sqPathDef path;   /* path.table points into tab_* below */
+  double *tab_t, *tab_x, *tab_y;  /* copied path table (NULL if none) */
+  gsl_interp *interp_x, *interp_y;
+  double rest0;     /* rest direction of segment 0 (rad) */
+  double init_dir;  /* initial direction (rad) */
+  double length;    /* total length (mm) */
+  double *ds;       /* segment length (mm) */
+  double *arc0;     /* arc length of node j from the base (mm), n + 1 values */
+  double *mass;     /* t */
+  double *icm;      /* t*mm^2, about the centre of mass */
+  double *k;        /* joint j spring at node j (N*mm/rad); k[0] = base */
+  double *c;        /* viscous moment coefficient (N*mm*s/rad) */
+  double *mu_off;   /* m_j/2 + sum_{k>j} m_k: off-diagonal mass-matrix weight */
+  double *mu_diag;  /* m_j/4 + sum_{k>j} m_k: diagonal weight */
+  sqSegmentProps *props; /* the describe table, in user units */
+} sqBodyModel;
+
+/* The contact law's parameters of one material pair. */
+typedef struct {
+  double mu, Kn, d_ref, Ks, damping;
+} sqPairParams;
+
+struct sqModel {
+  int body_count;
+  sqBodyModel *bodies;
+  int dof;            /* total angles */
+  int max_n;          /* largest segment count of a flexible body */
+  int total_segments; /* all bodies' segments */
+  int total_nodes;    /* all bodies' nodes */
+  /* contact */
+  int contact_enabled, end_caps;
+  double band, penetration_limit;
+  int material_count;
+  sqPairParams *pair; /* material_count x material_count, symmetric */
+  int load_count;
+  sqLoadDef *loads;
+  double gravity[2];  /* mm/s^2 */
+};
+
+/* The contact parameters between bodies a and b. */
+static inline const sqPairParams *sq__pair(const sqModel *m, int a, int b) {
+  return &m->pair[m->bodies[a].material * m->material_count + m->bodies[b].material];
+}
+
+/* The paper's scale length, 9.4 mm (Table 1): the scenarios place the
+ * scale by it (beam.c). */
+double sq__scale_length_mm(void);
+
+/* Area (mm^2) and centroidal area moment (mm^4) of a section (beam.c). */
+void sq__section(const sqSegmentDef *s, double *area_mm2, double *I_mm4);
+
+/* The mass matrix M of body bm (n x n, row-major, both triangles) for
+ * directions with cosines cs[0..n-1] and sines sn[0..n-1] (modal.c). */
+void sq__mass_matrix(const sqBodyModel *bm, const double *cs, const double *sn, double *M);
+
+/* Lowest and highest natural frequency (rad/s) of one flexible body's
+ * springs, linearised about the straight chain (modal.c). */
+sqStatus sq__body_frequencies(const sqBodyModel *bm, double *wmin, double *wmax);
+
+#endif

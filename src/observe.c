@@ -1,0 +1,207 @@
+/* observe.c: energy, the frequency bound, and contact sums of a state. */
+#include "observe.h"
+
+#include "chain.h"
+#include "passive.h"
+
+#include <math.h>
+#include <string.h>
+
+/* Contact penalty energy of the tracked contacts. */
+static double contact_energy(const sqModel *m, const sqState *s) {
+  double e = 0.0;
+  for (int i = 0; i < s->ncon; i++) {
+    const sqContact *c = &s->con[i];
+    if (!c->active) continue;
+    const sqPairParams *pp = sq__pair(m, c->a, c->b);
+    e += 0.5 * pp->Kn * c->overlap * c->overlap;
+    if (pp->Ks > 0.0) e += 0.5 * c->ft * c->ft / pp->Ks;
+  }
+  return e;
+}
+
+sqEnergy sq_state_energy(const sqModel *m, const sqState *s) {
+  sqEnergy e = {0, 0, 0, 0, 0};
+  e.contact_mJ = contact_energy(m, s);
+  const double *w = s->y + m->dof;
+  for (int b = 0; b < m->body_count; b++) {
+    const sqBodyModel *bm = &m->bodies[b];
+    if (bm->kinematic) continue;
+    double p[2], v[2], a[2];
+    sq__path_eval(bm, s->t, p, v, a);
+    double prev = bm->rest0;
+    for (int j = 0; j < bm->n; j++) {
+      double ang = s->y[bm->dof0 + j], om = w[bm->dof0 + j];
+      double c = cos(ang), sn = sin(ang), h = 0.5 * bm->ds[j];
+      /* centre of mass position and velocity */
+      double cx = p[0] + h * c, cy = p[1] + h * sn;
+      double vx = v[0] - h * om * sn, vy = v[1] + h * om * c;
+      e.kinetic_mJ += 0.5 * bm->mass[j] * (vx * vx + vy * vy) + 0.5 * bm->icm[j] * om * om;
+      e.gravity_mJ -= bm->mass[j] * (m->gravity[0] * cx + m->gravity[1] * cy);
+      double rel = ang - prev;
+      e.spring_mJ += 0.5 * bm->k[j] * rel * rel;
+      prev = ang;
+      p[0] += 2.0 * h * c;
+      p[1] += 2.0 * h * sn;
+      v[0] -= 2.0 * h * om * sn;
+      v[1] += 2.0 * h * om * c;
+    }
+  }
+  for (int l = 0; l < m->load_count; l++) {
+    const sqLoadDef *ld = &m->loads[l];
+    double x0, y0, x1, y1;
+    sq__node(m, s->y, s->t, ld->body, ld->segment - 1, &x0, &y0);
+    sq__node(m, s->y, s->t, ld->body, ld->segment, &x1, &y1);
+    double f = ld->r_mm / m->bodies[ld->body].ds[ld->segment - 1];
+    double px = x0 + f * (x1 - x0), py = y0 + f * (y1 - y0);
+    e.load_mJ -= sq__load_factor(ld, s->t) * (ld->fx_N * px + ld->fy_N * py);
+  }
+  return e;
+}
+
+/* The segment of body bm and the distance along it of arc length r. */
+static int segment_at(const sqBodyModel *bm, double r, double *local) {
+  int j = 0;
+  while (j < bm->n - 1 && r > bm->ds[j]) {
+    r -= bm->ds[j];
+    j++;
+  }
+  *local = r;
+  return j;
+}
+
+double sq__omega_bound(const sqModel *m, const sqState *s, sqScratch *w) {
+  double w2 = 0.0;
+  for (int b = 0; b < m->body_count; b++)
+    if (m->bodies[b].omega_max * m->bodies[b].omega_max > w2)
+      w2 = m->bodies[b].omega_max * m->bodies[b].omega_max;
+  sq__nodes(m, s->t, s->y, w);
+  for (int i = 0; i < s->ncon; i++) {
+    const sqContact *c = &s->con[i];
+    if (!c->active || !(c->fn > 0.0)) continue;
+    double ux = c->fx, uy = c->fy, nrm = sqrt(ux * ux + uy * uy);
+    ux /= nrm;
+    uy /= nrm;
+    const sqBodyModel *ba = &m->bodies[c->a], *bb = &m->bodies[c->b];
+    double inv = 0.0;
+    if (!ba->kinematic && c->node > 0)
+      inv += sq__inverse_mass(ba, c->node - 1, ba->ds[c->node - 1], ux, uy, w);
+    if (!bb->kinematic) {
+      double r;
+      int j = segment_at(bb, c->arc, &r);
+      inv += sq__inverse_mass(bb, j, r, ux, uy, w);
+    }
+    w2 += sq__pair(m, c->a, c->b)->Kn * inv;
+  }
+  return sqrt(w2);
+}
+
+void sq__pair_sum(const sqModel *m, const sqState *s, int by, int on, sqPairSum *e) {
+  memset(e, 0, sizeof *e);
+  e->arc = NAN;
+  const sqBodyModel *tb = &m->bodies[on];
+  for (int i = 0; i < s->ncon; i++) {
+    const sqContact *c = &s->con[i];
+    if (!c->active) continue;
+    double sgn, arc;
+    if (c->a == by && c->b == on) {
+      sgn = -1.0; /* the track holds the force on its node: by's */
+      arc = c->arc;
+    } else if (c->a == on && c->b == by) {
+      sgn = 1.0;
+      arc = tb->arc0[c->node];
+    } else {
+      continue;
+    }
+    e->fx += sgn * c->fx;
+    e->fy += sgn * c->fy;
+    if (!e->any || c->fn > e->fn) {
+      e->fn = c->fn;
+      e->arc = arc;
+      e->state = c->slipping ? 2 : 1;
+    }
+    e->any = 1;
+  }
+}
+
+int sq__active_contacts(const sqState *s) {
+  int n = 0;
+  for (int i = 0; i < s->ncon; i++) n += s->con[i].active;
+  return n;
+}
+
+sqObserverDef sq_default_observer_def(void) {
+  sqObserverDef o;
+  memset(&o, 0, sizeof o);
+  o.kind = SQ_OBSERVE_EMPTY;
+  o.scale = 1.0;
+  o.minus = -1;
+  o.since_engagement = -1;
+  return o;
+}
+
+static const char *const state_labels[3] = {"none", "stick", "slip"};
+
+double sq__observe_raw(const sqModel *m, const sqState *s, const sqObserverDef *o, int engaged_now,
+                       const char **label) {
+  double x, y;
+  sqPairSum e;
+  *label = NULL;
+  switch (o->kind) {
+  case SQ_OBSERVE_EMPTY: return NAN;
+  case SQ_OBSERVE_TIME: return s->t;
+  case SQ_OBSERVE_NODE_X:
+  case SQ_OBSERVE_NODE_Y:
+    sq__node(m, s->y, s->t, o->body, o->index, &x, &y);
+    return o->kind == SQ_OBSERVE_NODE_X ? x : y;
+  case SQ_OBSERVE_SEGMENT_ANGLE: return sq_state_angle_rad(m, s, o->body, o->index) / SQ_DEG;
+  case SQ_OBSERVE_PAIR_FX:
+  case SQ_OBSERVE_PAIR_FY:
+  case SQ_OBSERVE_PAIR_ARC:
+  case SQ_OBSERVE_PAIR_STATE:
+    sq__pair_sum(m, s, o->body, o->other, &e);
+    if (o->kind == SQ_OBSERVE_PAIR_FX) return e.any ? e.fx : 0.0;
+    if (o->kind == SQ_OBSERVE_PAIR_FY) return e.any ? e.fy : 0.0;
+    if (o->kind == SQ_OBSERVE_PAIR_ARC) return e.any ? e.arc : NAN;
+    *label = state_labels[e.any ? e.state : 0];
+    return e.any ? e.state : 0;
+  case SQ_OBSERVE_ACTIVE_CONTACTS: return sq__active_contacts(s);
+  case SQ_OBSERVE_ENGAGED: return engaged_now;
+  }
+  return NAN;
+}
+
+sqStatus sq__observer_check(const sqModel *m, const sqObserverDef *o, int i, int engagements,
+                            char *err, size_t err_sz) {
+  const char *nm = o->name ? o->name : "(unnamed)";
+  int nb = m->body_count;
+  int needs_body = o->kind >= SQ_OBSERVE_NODE_X && o->kind <= SQ_OBSERVE_PAIR_STATE;
+  int pair = o->kind >= SQ_OBSERVE_PAIR_FX && o->kind <= SQ_OBSERVE_PAIR_STATE;
+  if ((int)o->kind < SQ_OBSERVE_EMPTY || o->kind > SQ_OBSERVE_ENGAGED || !o->name) {
+    sq__err(err, err_sz, "observer %d (%s): unknown kind %d or no name", i, nm, (int)o->kind);
+    return SQ_ERR_INPUT;
+  }
+  if (needs_body && (o->body < 0 || o->body >= nb || (pair && (o->other < 0 || o->other >= nb)))) {
+    sq__err(err, err_sz, "observer %d (%s): body %d / other %d: the world has bodies 0 to %d", i,
+            nm, o->body, o->other, nb - 1);
+    return SQ_ERR_INPUT;
+  }
+  int n = needs_body ? m->bodies[o->body].n : 0;
+  if ((o->kind == SQ_OBSERVE_NODE_X || o->kind == SQ_OBSERVE_NODE_Y) && (o->index < 0 || o->index > n)) {
+    sq__err(err, err_sz, "observer %d (%s): node %d: must be from 0 to %d", i, nm, o->index, n);
+    return SQ_ERR_INPUT;
+  }
+  if (o->kind == SQ_OBSERVE_SEGMENT_ANGLE && (o->index < 1 || o->index > n)) {
+    sq__err(err, err_sz, "observer %d (%s): segment %d: must be from 1 to %d", i, nm, o->index, n);
+    return SQ_ERR_INPUT;
+  }
+  if (o->minus >= i || o->minus < -1 || o->since_engagement >= engagements ||
+      o->since_engagement < -1 || !isfinite(o->scale) || !isfinite(o->offset)) {
+    sq__err(err, err_sz,
+            "observer %d (%s): minus %d must name an earlier observer, since_engagement %d a "
+            "monitor, scale and offset be finite",
+            i, nm, o->minus, o->since_engagement);
+    return SQ_ERR_INPUT;
+  }
+  return SQ_OK;
+}

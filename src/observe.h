@@ -1,0 +1,44 @@
+/*
+ * observe.h: quantities read off a state (observe.c, observers.c): energy,
+ * a bound on the highest frequency for the stability check, and the
+ * driver's observers and engagement monitors.  The last stage: it reads
+ * the model, the state and its contact tracks, and writes nothing to them.
+ */
+#ifndef SQUAMA_OBSERVE_H
+#define SQUAMA_OBSERVE_H
+
+#include "kinematics.h"
+#include "state.h"
+
+/* An upper bound (rad/s) on the highest frequency of the linearised
+ * system at the state: the largest body's spring frequency plus, for every
+ * active contact, K_n over the effective mass at its two points (the
+ * Rayleigh quotient of a sum is at most the sum of the maxima). */
+double sq__omega_bound(const sqModel *m, const sqState *s, sqScratch *w);
+
+/* The contacts between bodies `by` and `on` (both directions) as of the
+ * last accepted step: the force `by` exerts on `on`, and their strongest
+ * contact (largest normal force): its arc length along `on` and state. */
+typedef struct {
+  int any;          /* an active contact between them */
+  double fx, fy;    /* force by -> on (N) */
+  double arc;       /* strongest contact's arc along `on` (mm), NaN if none */
+  double fn;        /* its normal force */
+  int state;        /* 0 none, 1 stick, 2 slip */
+} sqPairSum;
+
+void sq__pair_sum(const sqModel *m, const sqState *s, int by, int on, sqPairSum *out);
+
+/* Active contacts in the world. */
+int sq__active_contacts(const sqState *s);
+
+/* The raw value of observer o at the state (before its scale, offset,
+ * minus and since_engagement); its label for a PAIR_STATE observer. */
+double sq__observe_raw(const sqModel *m, const sqState *s, const sqObserverDef *o, int engaged_now,
+                       const char **label);
+
+/* Check an observer against the model: SQ_ERR_INPUT with err naming it. */
+sqStatus sq__observer_check(const sqModel *m, const sqObserverDef *o, int index, int engagements,
+                            char *err, size_t err_sz);
+
+#endif

@@ -1,0 +1,34 @@
+/*
+ * passive.h: the forces that need no contact (passive.c): torsional
+ * springs and viscous moments, dead loads and gravity, as generalised
+ * forces of the chains; and their static form and exact Jacobian for the
+ * direct static solve.  The pipeline's second stage.
+ */
+#ifndef SQUAMA_PASSIVE_H
+#define SQUAMA_PASSIVE_H
+
+#include "kinematics.h"
+
+/* Smooth ramp factor of a dead load at time t. */
+double sq__load_factor(const sqLoadDef *l, double t);
+
+/* Dead loads (times `scale`, or their ramp at t if scale < 0) and gravity
+ * into the per-segment accumulators (cs/sn must be current). */
+void sq__external_forces(const sqModel *m, double t, double scale, sqScratch *w);
+
+/* Q of body bm from its accumulated point forces, springs and (if rates
+ * is non-NULL) damping, into q[0..n-1]. */
+void sq__generalised(const sqBodyModel *bm, const double *ang, const double *rates,
+                     const sqScratch *w, double *q);
+
+/* Generalised forces at rest (springs, dead loads times load_scale,
+ * gravity; no damping, no base-motion inertia), for statics: q has dof
+ * entries. */
+void sq__static_forces(const sqModel *m, const double *angles, double load_scale, double *q,
+                       sqScratch *w);
+/* dQ/dphi of sq__static_forces (dof x dof, row-major, into jac): exact for
+ * dead loads and gravity, which is all that statics carries. */
+void sq__static_jacobian(const sqModel *m, const double *angles, double load_scale, double *jac,
+                         sqScratch *w);
+
+#endif

@@ -1,0 +1,101 @@
+/*
+ * runcfg.h: run files (run_keys.c, run_file.c).  One table describes every
+ * key: its section, name, type, unit, range, the kinds it belongs to and
+ * its field in the parameters; the INI loader (libinih), sq_run_set and
+ * sq_run_get, the resolved run.ini writer, and sweeps and fits (which
+ * address parameters by "section.key") all go through it, so a key exists
+ * in one place only.  The scenarios (scenario_*.c) read the parameters.
+ */
+#ifndef SQUAMA_RUNCFG_H
+#define SQUAMA_RUNCFG_H
+
+#include "core.h"
+
+/* The run kinds, in the order of run.kind's choices. */
+typedef enum { SQ_KIND_ENGAGEMENT = 0, SQ_KIND_GLASS_ARM = 1, SQ_KIND_LOAD_CELL = 2, SQ_KIND_COUNT } sqKindId;
+
+enum { SQ_RUNPATH_CONSTANT_VELOCITY = 0, SQ_RUNPATH_TABLE = 1 };
+
+/* Every parameter of every kind: one field per run-file key. */
+typedef struct {
+  int kind;
+  /* [run] */
+  double t_end_s;             /* simulated time limit (s) */
+  double output_interval_s;   /* timeseries.csv row interval (s) */
+  double frame_interval_s;    /* frames.csv interval (s) */
+  int stop_on_lost_contact;   /* end when the engagement is over */
+  double lost_contact_hold_s; /* contact must stay lost this long to end (s) */
+  double max_wall_s;          /* wall-time budget (s); 0 = none */
+  double max_steps;           /* step budget; 0 = none */
+  int replicas;               /* engagement: identical scale-pillar pairs side by side */
+  double replica_spacing_mm;  /* their spacing along x (mm) */
+  /* [integrator] */
+  int method;                 /* sqIntegratorKind */
+  double dt_s, abs_tol, rel_tol;
+  int check_every;
+  /* [contact] */
+  double Kn_N_per_mm, d_ref_mm, Ks_N_per_mm, damping_Ns_per_mm, band_mm, penetration_limit_mm;
+  double mu_scale_plastic, mu_scale_glass, mu_glass_plastic, mu_scale_wood;
+  int floor;                  /* the wooden block the pillars stand in, at y = 0 */
+  int end_caps;               /* rounded body ends */
+  /* [scale] */
+  int scale_segments;
+  double k_base_Nmm_per_rad;
+  double theta0_deg;          /* initial base angle below the horizontal (engagement) */
+  double theta_free_deg;      /* free opening angle of the base spring, from the belly line */
+  int theta_free_initial;     /* 1: theta_free = the initial opening (a passive scale) */
+  double belly_angle_deg;     /* theta_b: belly line, + when the head side is lower */
+  double scale_E_MPa, scale_density_kg_m3, scale_damping_ratio;
+  /* [pillar] */
+  int pillar_segments;
+  double pillar_E_MPa, pillar_density_kg_m3, pillar_damping_ratio;
+  /* [start] (engagement) */
+  double F0_N;                /* first-frame contact force on the pillar (N) */
+  double overlap_mm;          /* first-frame depth of the contact below the pillar top (mm) */
+  /* [path] (the driven base) */
+  int path_kind;
+  double vx_mm_s, vy_mm_s;
+  char path_file[1024];       /* relative to the run file's folder */
+  double path_time_unit_s;    /* seconds per time unit of the file */
+  double path_length_unit_mm; /* mm per length unit of the file */
+  /* [glass_arm] */
+  double arm_contact_height_mm, arm_speed_mm_s, arm_gap_mm, arm_length_mm;
+  /* [load_cell] */
+  double lc_k_Nmm_per_rad, lc_length_mm, lc_width_mm, lc_thickness_mm, lc_density_kg_m3;
+  double lc_scale_base_x_mm, lc_scale_base_y_mm; /* final scale base, from the arm's base (mm) */
+  double lc_initial_opening_deg; /* opening theta_o at which the tip first touches the arm */
+  double lc_approach_speed_mm_s; /* base speed toward the arm (+x) until the final x */
+} sqRunParams;
+
+struct sqRun {
+  sqRunParams p;
+  char base_dir[1024];        /* where relative file names are resolved */
+};
+
+/* The kind's name ("engagement") and its index by name (-1). */
+const char *sq__kind_name(int kind);
+int sq__kind_index(const char *name);
+
+/* The key a "section.key" name means for a run of `kind` (opaque), or NULL
+ * with err: unknown (with a suggestion), or a key of another kind. */
+const void *sq__run_key_lookup(const char *section, const char *name, int kind, char *err,
+                               size_t err_sz);
+/* Set key k of run r from text, with validation. */
+sqStatus sq__run_key_set(sqRun *r, const void *k, const char *value, char *err, size_t err_sz);
+/* 1 if key k is run.kind. */
+int sq__run_key_is_kind(const void *k);
+/* Index of key k in the table, and the number of keys (the loader's flags). */
+int sq__run_key_index(const void *k);
+int sq__run_key_count(void);
+/* Required key i of a kind ("run.t_end_s"), NULL past the last. */
+const char *sq__run_required(int kind, int i);
+/* A kind's defaults into p (run_defaults.c). */
+void sq__run_defaults(sqRunParams *p, int kind);
+/* Why `key` cannot be set or fitted in run r (unknown, of another kind, or
+ * not a real number), into hint. */
+void sq__run_key_hint(const sqRun *r, const char *key, char *hint, size_t n);
+
+/* A path relative to the run's folder (absolute paths unchanged). */
+void sq__run_path(const sqRun *r, const char *file, char *out, size_t n);
+
+#endif

@@ -1,0 +1,42 @@
+/*
+ * state.h: the mutable state of a run (state.c): time, angles and rates,
+ * the contact tracks (history), the broad phase's order, and counters.
+ * Data only: the stages of the pipeline read and write it.
+ */
+#ifndef SQUAMA_STATE_H
+#define SQUAMA_STATE_H
+
+#include "model.h"
+
+/* One tracked contact: node `node` of body a against the segments of body
+ * b.  History (side, anchor, stick/slip) changes only after an accepted
+ * step (contact.c). */
+typedef struct {
+  int a, node, b;
+  int seg;          /* segment of b (0-based) under the node */
+  int side;         /* +1: the node is on the +normal side of b */
+  int active;
+  int slipping;
+  double anchor;    /* d_so: stick anchor, arc length along b (mm) */
+  double arc;       /* contact point, arc length along b (mm) */
+  double overlap, fn, ft, fx, fy, px, py;
+} sqContact;
+
+struct sqState {
+  double t;
+  int dim;          /* 2 * dof */
+  double *y;        /* angles (dof) then rates (dof) */
+  sqStats stats;
+  int ncon, capcon; /* tracked contacts */
+  sqContact *con, *con_next;
+  int contacts_dirty; /* the configuration was set: rebuild before stepping */
+  double *aabb;     /* 4 per body: xmin, ymin, xmax, ymax */
+  int *order;       /* broad-phase order of bodies by box xmin, body_count */
+  int *pairs, npairs, cappairs; /* broad-phase pairs (a, b) */
+  double max_overlap; /* largest overlap at the last update (mm) */
+};
+
+/* Make room for at least n tracks in con and con_next. */
+sqStatus sq__state_reserve_tracks(sqState *s, int n);
+
+#endif
