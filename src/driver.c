@@ -90,9 +90,18 @@ static int watch(const sqModel *m, const sqState *s, const sqDriveDef *d, Monito
   return stoppers > 0 && over == stoppers;
 }
 
+/* Every flexible segment turning slower than the drive's rest rate. */
+static int at_rest(const sqModel *m, const sqState *s, const sqDriveDef *d) {
+  for (int b = 0; b < m->body_count; b++)
+    for (int j = 1; j <= m->bodies[b].n && !m->bodies[b].kinematic; j++)
+      if (!(fabs(sq_state_rate_rad_s(m, s, b, j)) < d->rest_rate_rad_s)) return 0;
+  return 1;
+}
+
 static sqStatus check_def(const sqModel *m, const sqDriveDef *d, char *err, size_t err_sz) {
   if (!(d->t_end_s > 0.0) || !isfinite(d->t_end_s) || !(d->output_interval_s > 0.0) ||
-      !(d->frame_interval_s > 0.0) || !(d->max_wall_s >= 0.0) || !(d->max_steps >= 0.0)) {
+      !(d->frame_interval_s > 0.0) || !(d->max_wall_s >= 0.0) || !(d->max_steps >= 0.0) ||
+      !(d->rest_rate_rad_s >= 0.0) || !isfinite(d->rest_after_s)) {
     sq__err(err, err_sz,
             "drive: t_end %g s, output interval %g s and frame interval %g s must be > 0, "
             "budgets >= 0",
@@ -235,14 +244,25 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
     take_starts(m, s, d, &row, eng, engaged_count);
     if (stop && strcmp(res->end_reason, "t_end") == 0)
       snprintf(res->end_reason, sizeof res->end_reason, "lost_contact");
+    int due = s->t >= next_out - 1e-9 * d->output_interval_s;
+    if (due && d->rest_rate_rad_s > 0.0 && s->t >= d->rest_after_s && at_rest(m, s, d)) {
+      stop = 1;
+      snprintf(res->end_reason, sizeof res->end_reason, "at_rest");
+    }
     int at_end = s->t >= t_end || run_st != SQ_OK || stop;
-    if (cb && cb->sample && (s->t >= next_out - 1e-9 * d->output_interval_s || at_end)) {
+    int sampled = 0;
+    if (cb && cb->sample && (due || at_end)) {
       row_fill(m, s, d, &row, engaged_count);
       sqRow r = {row.n, row.names, row.kinds, row.values, row.texts};
       if (cb->sample(cb->user, &r)) {
         run_st = SQ_ERR_INTERRUPTED;
         at_end = 1;
       }
+      sampled = 1;
+    }
+    if (d->exact_outputs) {
+      if (due) next_out += d->output_interval_s; /* the times of stepping to each in turn */
+    } else if (sampled) {
       next_out = (double)(++k_out) * d->output_interval_s;
     }
     if (cb && cb->frame && (s->t >= next_frame - 1e-9 * d->frame_interval_s || at_end)) {
@@ -269,8 +289,8 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
       run_st = SQ_ERR_BUDGET;
       continue;
     }
-    double tprev = s->t;
-    sqStatus sst = sq_step(m, s, in, t_end);
+    double tprev = s->t, target = d->exact_outputs && next_out < t_end ? next_out : t_end;
+    sqStatus sst = sq_step(m, s, in, target);
     if (sst != SQ_OK) {
       run_st = sst;
       res->fail_t_s = sst == SQ_ERR_PENETRATION ? s->t : tprev;

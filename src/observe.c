@@ -167,6 +167,17 @@ double sq__observe_raw(const sqModel *m, const sqState *s, const sqObserverDef *
     return e.any ? e.state : 0;
   case SQ_OBSERVE_ACTIVE_CONTACTS: return sq__active_contacts(s);
   case SQ_OBSERVE_ENGAGED: return engaged_now;
+  case SQ_OBSERVE_BODY_FX:
+  case SQ_OBSERVE_BODY_FY: {
+    double f = 0.0;
+    for (int i = 0; i < s->ncon; i++) {
+      const sqContact *c = &s->con[i];
+      if (!c->active || (c->a != o->body && c->b != o->body)) continue;
+      double v = o->kind == SQ_OBSERVE_BODY_FX ? c->fx : c->fy; /* the force on the node */
+      f += c->a == o->body ? v : -v;
+    }
+    return f;
+  }
   }
   return NAN;
 }
@@ -175,9 +186,10 @@ sqStatus sq__observer_check(const sqModel *m, const sqObserverDef *o, int i, int
                             char *err, size_t err_sz) {
   const char *nm = o->name ? o->name : "(unnamed)";
   int nb = m->body_count;
-  int needs_body = o->kind >= SQ_OBSERVE_NODE_X && o->kind <= SQ_OBSERVE_PAIR_STATE;
+  int needs_body = (o->kind >= SQ_OBSERVE_NODE_X && o->kind <= SQ_OBSERVE_PAIR_STATE) ||
+                   o->kind == SQ_OBSERVE_BODY_FX || o->kind == SQ_OBSERVE_BODY_FY;
   int pair = o->kind >= SQ_OBSERVE_PAIR_FX && o->kind <= SQ_OBSERVE_PAIR_STATE;
-  if ((int)o->kind < SQ_OBSERVE_EMPTY || o->kind > SQ_OBSERVE_ENGAGED || !o->name) {
+  if ((int)o->kind < SQ_OBSERVE_EMPTY || o->kind > SQ_OBSERVE_BODY_FY || !o->name) {
     sq__err(err, err_sz, "observer %d (%s): unknown kind %d or no name", i, nm, (int)o->kind);
     return SQ_ERR_INPUT;
   }

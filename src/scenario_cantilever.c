@@ -41,10 +41,12 @@ static void record_nodes(const sqModel *m, const sqState *s, int n, double *nx, 
   for (int i = 0; i <= n; i++) sq_state_node(m, s, 0, i, &nx[i], &ny[i]);
 }
 
-/* Run the dynamic relaxation: returns the simulated time at rest. */
+/* The dynamic relaxation, driven (sq_drive) until the chain is at rest:
+ * when the largest rate would move it by less than relax_tol_rel rad over
+ * one period of its slowest mode, checked once a period after the ramp and
+ * five periods more. */
 static sqStatus relax(const sqModel *m, sqState *s, const sqCantileverDef *def, double *dt_used,
-                      char *err, size_t err_sz) {
-  sqIntegratorDef idef = def->integrator;
+                      sqStats *stats, char *err, size_t err_sz) {
   double wmax, wmin;
   sqStatus st = sq_model_max_frequency(m, &wmax);
   if (st == SQ_OK) st = sq_model_min_frequency(m, &wmin);
@@ -52,41 +54,32 @@ static sqStatus relax(const sqModel *m, sqState *s, const sqCantileverDef *def, 
     sq__err(err, err_sz, "cantilever: eigen-analysis of the pillar failed");
     return st;
   }
+  sqDriveDef dd = sq_default_drive_def();
+  dd.integrator = def->integrator;
   /* RK4 is stable for w*dt < 2.78; 1.0 leaves room for the stiffening of
    * a bent chain and keeps the highest mode well resolved. */
-  if (!(idef.dt_s > 0.0)) idef.dt_s = 1.0 / wmax;
-  *dt_used = idef.dt_s;
-  sqIntegrator *in;
-  if ((st = sq_integrator_new(m, &idef, &in, err, err_sz)) != SQ_OK) return st;
-  /* at rest when the largest rate would move the chain by less than
-   * relax_tol_rel rad over one period of its slowest mode */
-  double rate_tol = def->relax_tol_rel * wmin;
+  if (!(dd.integrator.dt_s > 0.0)) dd.integrator.dt_s = 1.0 / wmax;
+  *dt_used = dd.integrator.dt_s;
   double chunk = 2.0 * SQ_PI / wmin; /* one slowest period */
-  double t_min = def->load_ramp_s + 5.0 * chunk;
-  for (;;) {
-    double t_next = sq_state_time_s(s) + chunk;
-    st = sq_advance(m, s, in, t_next);
-    if (st != SQ_OK) {
-      sq__err(err, err_sz, "cantilever: dynamic run failed at t = %.6g s: %s (try a smaller --dt-s)",
-              sq_state_time_s(s), sq_status_message(st));
-      break;
-    }
-    double rmax = 0.0;
-    for (int j = 1; j <= sq_model_segment_count(m, 0); j++) {
-      double r = fabs(sq_state_rate_rad_s(m, s, 0, j));
-      if (r > rmax) rmax = r;
-    }
-    if (sq_state_time_s(s) >= t_min && rmax < rate_tol) break;
-    if (sq_state_time_s(s) >= def->t_max_s) {
-      sq__err(err, err_sz,
-              "cantilever: not at rest after %.3g s (largest rate %.3g rad/s > %.3g); raise t_max "
-              "or relax_tol_rel",
-              sq_state_time_s(s), rmax, rate_tol);
-      st = SQ_ERR_BUDGET;
-      break;
-    }
+  dd.t_end_s = def->t_max_s;
+  dd.output_interval_s = dd.frame_interval_s = chunk;
+  dd.exact_outputs = 1;
+  dd.rest_rate_rad_s = def->relax_tol_rel * wmin;
+  dd.rest_after_s = def->load_ramp_s + 5.0 * chunk;
+  sqDriveResult dr;
+  dr.engagements = NULL;
+  st = sq_drive(m, s, &dd, NULL, &dr, err, err_sz);
+  *stats = dr.stats;
+  if (st != SQ_OK) {
+    sq__err(err, err_sz, "cantilever: dynamic run failed at t = %.6g s: %s (try a smaller --dt-s)",
+            dr.fail_t_s, sq_status_message(st));
+  } else if (strcmp(dr.end_reason, "at_rest") != 0) {
+    sq__err(err, err_sz,
+            "cantilever: not at rest after %.3g s (a rate above %.3g rad/s); raise t_max or "
+            "relax_tol_rel",
+            sq_state_time_s(s), dd.rest_rate_rad_s);
+    st = SQ_ERR_BUDGET;
   }
-  sq_integrator_free(in);
   return st;
 }
 
@@ -144,9 +137,8 @@ sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult **out,
   if ((st = sq_state_new(m, &s)) != SQ_OK) goto done;
 
   /* dynamic */
-  if ((st = relax(m, s, def, &res->dt_s, err, err_sz)) != SQ_OK) goto done;
+  if ((st = relax(m, s, def, &res->dt_s, &res->stats, err, err_sz)) != SQ_OK) goto done;
   res->t_relaxed_s = sq_state_time_s(s);
-  res->stats = sq_state_stats(s);
   record_nodes(m, s, n, res->model[SQ_CANT_DYNAMIC].node_x_mm, res->model[SQ_CANT_DYNAMIC].node_y_mm);
 
   /* discrete static, from the straight chain */

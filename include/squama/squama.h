@@ -516,7 +516,9 @@ typedef enum {
   SQ_OBSERVE_PAIR_ARC,        /**< arc length along `other` of their strongest contact (mm) */
   SQ_OBSERVE_PAIR_STATE,      /**< their strongest contact: "none", "stick" or "slip" (a label) */
   SQ_OBSERVE_ACTIVE_CONTACTS, /**< active contacts in the whole world (a count) */
-  SQ_OBSERVE_ENGAGED          /**< engagement monitors engaged now (a count) */
+  SQ_OBSERVE_ENGAGED,         /**< engagement monitors engaged now (a count) */
+  SQ_OBSERVE_BODY_FX,         /**< x force of every contact on `body` (N) */
+  SQ_OBSERVE_BODY_FY          /**< y force of every contact on `body` (N) */
 } sqObserveKind;
 
 /**
@@ -592,6 +594,11 @@ typedef struct {
   const sqObserverDef *observers;
   int engagement_count;
   const sqEngagementDef *engagements;
+  int exact_outputs;            /**< 1: steps are shortened to land on every output time (the
+                                     default 0 samples at the first step at or past it) */
+  double rest_rate_rad_s;       /**< > 0: stop ("at_rest") at an output time after rest_after_s
+                                     when every flexible segment turns slower than this (rad/s) */
+  double rest_after_s;          /**< see rest_rate_rad_s (s) */
 } sqDriveDef;
 
 sqDriveDef sq_default_drive_def(void);
