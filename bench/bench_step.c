@@ -1,7 +1,10 @@
 #define _POSIX_C_SOURCE 199309L
 /*
- * bench_step.c: cost of the right-hand side and of RK4 steps for the
- * 8-segment pillar and the 16-segment scale + pillar system.
+ * bench_step.c: cost of the right-hand side and of RK4 steps.
+ *   - the pillar and the scale + pillar system: 200 000 RK4 steps at
+ *     dt = 1/w_max (no contact);
+ *   - one right-hand side of a pillar of 8, 16, 32 and 64 segments (the
+ *     O(n) chain recursion: the cost should double with n).
  * usage: bench_step [OUT.csv] ; writes CSV (stdout if no file):
  *   system,segments,dof,dt_s,steps,wall_s,steps_per_s,rhs_evals,ns_per_rhs
  */
@@ -15,7 +18,7 @@ static double now(void) {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-static int bench(FILE *out, const char *name, const sqBodyDef *bodies, int nb) {
+static int bench(FILE *out, const char *name, const sqBodyDef *bodies, int nb, long steps) {
   sqWorldDef w = sq_default_world_def();
   w.body_count = nb;
   w.bodies = bodies;
@@ -35,13 +38,21 @@ static int bench(FILE *out, const char *name, const sqBodyDef *bodies, int nb) {
   sq_integrator_new(m, &id, &in, err, sizeof err);
   int segs = 0;
   for (int b = 0; b < nb; b++) segs += bodies[b].segment_count;
-  const long steps = 200000;
-  double t0 = now();
-  for (long k = 0; k < steps; k++) sq_step(m, s, in, 1e9);
-  double wall = now() - t0;
+  double t0 = now(), wall;
+  if (steps > 0) {
+    for (long k = 0; k < steps; k++) sq_step(m, s, in, 1e9);
+  } else { /* right-hand sides alone, at a bent state */
+    double y[2 * SQ_MAX_SEGMENTS * 2], dy[2 * SQ_MAX_SEGMENTS * 2];
+    sq_state_get(m, s, y);
+    for (int j = 0; j < sq_model_dof(m); j++) y[j] += 0.01 * j, y[sq_model_dof(m) + j] = 1.0;
+    sq_state_set(m, s, 0.0, y);
+    for (long k = 0; k < 1000000 / segs; k++) sq_eval_rhs(m, s, in, dy);
+  }
+  wall = now() - t0;
   sqStats st = sq_state_stats(s);
-  fprintf(out, "%s,%d,%d,%.3g,%ld,%.4f,%.0f,%llu,%.1f\n", name, segs, sq_model_dof(m), id.dt_s,
-          steps, wall, steps / wall, (unsigned long long)st.rhs_evals, 1e9 * wall / st.rhs_evals);
+  fprintf(out, "%s,%d,%d,%.3g,%llu,%.4f,%.0f,%llu,%.1f\n", name, segs, sq_model_dof(m), id.dt_s,
+          (unsigned long long)st.steps, wall, st.steps / wall, (unsigned long long)st.rhs_evals,
+          1e9 * wall / st.rhs_evals);
   sq_integrator_free(in);
   sq_state_free(s);
   sq_model_free(m);
@@ -56,10 +67,15 @@ int main(int argc, char **argv) {
   sqSegmentDef s0[SQ_MAX_SEGMENTS], s1[SQ_MAX_SEGMENTS];
   char err[256];
   sq_pillar_def(&b[0], s0, 8, 0.0, err, sizeof err);
-  int rc = bench(out, "pillar", b, 1);
+  int rc = bench(out, "pillar", b, 1, 200000);
   sq_scale_def(&b[0], s0, 8, 5.0, 4.0, err, sizeof err);
   sq_pillar_def(&b[1], s1, 8, 9.0, err, sizeof err);
-  rc |= bench(out, "scale+pillar", b, 2);
+  rc |= bench(out, "scale+pillar", b, 2, 200000);
+  int ns[4] = {8, 16, 32, 64};
+  for (int i = 0; i < 4; i++) {
+    sq_pillar_def(&b[0], s0, ns[i], 0.0, err, sizeof err);
+    rc |= bench(out, "rhs_pillar", b, 1, 0);
+  }
   if (out != stdout) fclose(out);
   return rc;
 }

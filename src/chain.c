@@ -1,32 +1,97 @@
-/* chain.c: solves with a chain's mass matrix (dense Cholesky, GSL) at the
- * directions of an evaluation. */
+/*
+ * chain.c: a chain's accelerations in O(n), the articulated-body recursion
+ * of a planar chain with a prescribed base (after Featherstone), in place
+ * of assembling M(phi) and factorising it: 2x2 algebra per segment, no
+ * matrix, no allocation.
+ *
+ * Let P_k be the force that segment k-1 (or the base) exerts on segment k
+ * at node k-1.  It is affine in that node's acceleration a: P_k = A_k a +
+ * B_k, A_k a symmetric 2x2.  For segment k with h = ds/2, e = (cos, sin)
+ * phi, n = (-sin, cos) phi, J = I + m h^2 (inertia about the proximal node),
+ * F the applied force and T the applied moment about the proximal node
+ * (point forces, springs, dampers):
+ *   moment about node k-1:  J alpha + m h n.a = T - ds n.P_{k+1}
+ *   force:                  P_k = m a_c + P_{k+1} - F,  a_c = a + h (alpha n - w^2 e)
+ *   node k:                 a' = a + ds (alpha n - w^2 e)
+ * Backward, tip to base, from A = B = 0:
+ *   D = J + ds^2 n.A n,  v = m h n + ds A n,  g = (T - ds n.B + ds^2 w^2 n.A e) / D
+ *   A <- m I + A - v v^T / D,  B <- B + v g - w^2 (m h e + ds A e) - F
+ * Forward, base to tip, from a = p0'':  alpha = g - v.a / D,  a <- a + ds (alpha n - w^2 e).
+ * These are Lagrange's equations M phi'' = Q of docs/model.md, solved
+ * without M; tests/test_dynamics.c checks them against that dense form.
+ */
 #include "chain.h"
 
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_linalg.h>
+#include <math.h>
 
-int sq__chain_solve(const sqBodyModel *bm, sqScratch *w, const double *q, double *acc) {
-  size_t n = (size_t)bm->n;
-  sq__mass_matrix(bm, w->cs + bm->seg0, w->sn + bm->seg0, w->M);
-  gsl_matrix_view Mv = gsl_matrix_view_array(w->M, n, n);
-  gsl_vector_const_view qv = gsl_vector_const_view_array(q, n);
-  gsl_vector_view av = gsl_vector_view_array(acc, n);
-  if (gsl_linalg_cholesky_decomp1(&Mv.matrix) != GSL_SUCCESS) return -1;
-  if (gsl_linalg_cholesky_solve(&Mv.matrix, &qv.vector, &av.vector) != GSL_SUCCESS) return -1;
+/* The recursion with the moments T[0..n-1] given; work holds 4 n values. */
+static int recursion(const sqBodyModel *bm, const double *om, const double *fx, const double *fy,
+                     const double *T, const double *cs, const double *sn, double a0x, double a0y,
+                     double *work, double *acc) {
+  int n = bm->n;
+  double A00 = 0.0, A01 = 0.0, A11 = 0.0, B0 = 0.0, B1 = 0.0;
+  for (int j = n - 1; j >= 0; j--) {
+    double ex = cs[j], ey = sn[j], nx = -ey, ny = ex;
+    double m = bm->mass[j], ds = bm->ds[j], h = 0.5 * ds, w2 = om ? om[j] * om[j] : 0.0;
+    double Anx = A00 * nx + A01 * ny, Any = A01 * nx + A11 * ny;
+    double Aex = A00 * ex + A01 * ey, Aey = A01 * ex + A11 * ey;
+    double D = bm->icm[j] + m * h * h + ds * ds * (nx * Anx + ny * Any);
+    double vx = m * h * nx + ds * Anx, vy = m * h * ny + ds * Any;
+    double g = (T[j] - ds * (nx * B0 + ny * B1) + ds * ds * w2 * (nx * Aex + ny * Aey)) / D;
+    double *s = work + 4 * j;
+    s[0] = D;
+    s[1] = vx;
+    s[2] = vy;
+    s[3] = g;
+    B0 += vx * g - w2 * (m * h * ex + ds * Aex) - fx[j];
+    B1 += vy * g - w2 * (m * h * ey + ds * Aey) - fy[j];
+    A00 += m - vx * vx / D;
+    A01 -= vx * vy / D;
+    A11 += m - vy * vy / D;
+  }
+  double ax = a0x, ay = a0y;
+  for (int j = 0; j < n; j++) {
+    const double *s = work + 4 * j;
+    double al = s[3] - (s[1] * ax + s[2] * ay) / s[0];
+    if (!isfinite(al)) return 1;
+    acc[j] = al;
+    double w2 = om ? om[j] * om[j] : 0.0;
+    ax += bm->ds[j] * (-al * sn[j] - w2 * cs[j]);
+    ay += bm->ds[j] * (al * cs[j] - w2 * sn[j]);
+  }
   return 0;
+}
+
+int sq__chain_accelerations(const sqBodyModel *bm, double t, const double *ang, const double *om,
+                            sqScratch *w, double *acc) {
+  int n = bm->n, g0 = bm->seg0;
+  double *T = w->q;
+  for (int j = 0; j < n; j++) {
+    /* point forces, the spring of joint j (own), of joint j+1 (reaction), the damper */
+    double mom = w->tau[g0 + j] - bm->k[j] * (ang[j] - (j > 0 ? ang[j - 1] : bm->rest0));
+    if (j + 1 < n) mom += bm->k[j + 1] * (ang[j + 1] - ang[j]);
+    T[j] = mom - bm->c[j] * om[j];
+  }
+  double p[2], v[2], a[2];
+  sq__path_eval(bm, t, p, v, a);
+  return recursion(bm, om, w->fx + g0, w->fy + g0, T, w->cs + g0, w->sn + g0, a[0], a[1], w->M,
+                   acc);
 }
 
 double sq__inverse_mass(const sqBodyModel *bm, int j, double r, double ux, double uy,
                         sqScratch *w) {
-  int n = bm->n;
+  int n = bm->n, g0 = bm->seg0;
+  /* a unit force at r on segment j, at rest, the base still: acc = M^-1 q */
+  double *T = w->q, *fx = w->acc, *fy = w->acc + n, *q = w->acc + 2 * n, *acc = w->acc + 3 * n;
   for (int k = 0; k < n; k++) {
-    int g = bm->seg0 + k;
-    /* only the unit force: Q_k = ds_k n_k.u for k < j, r n_j.u for k = j */
-    w->q[k] = k < j ? bm->ds[k] * (-w->sn[g] * ux + w->cs[g] * uy)
-                    : k == j ? r * (-w->sn[g] * ux + w->cs[g] * uy) : 0.0;
+    double nu = -w->sn[g0 + k] * ux + w->cs[g0 + k] * uy; /* n_k . u */
+    fx[k] = k == j ? ux : 0.0;
+    fy[k] = k == j ? uy : 0.0;
+    T[k] = k == j ? r * nu : 0.0;
+    q[k] = k < j ? bm->ds[k] * nu : k == j ? r * nu : 0.0;
   }
-  if (sq__chain_solve(bm, w, w->q, w->acc) != 0) return 0.0;
+  if (recursion(bm, NULL, fx, fy, T, w->cs + g0, w->sn + g0, 0.0, 0.0, w->M, acc) != 0) return 0.0;
   double v = 0.0;
-  for (int k = 0; k < n; k++) v += w->q[k] * w->acc[k];
+  for (int k = 0; k < n; k++) v += q[k] * acc[k];
   return v;
 }

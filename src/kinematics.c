@@ -12,7 +12,8 @@ sqStatus sq__scratch_init(sqScratch *w, const sqModel *m) {
   w->max_n = n;
   w->total_segments = ns;
   int nn = m->total_nodes > 0 ? m->total_nodes : 1;
-  w->fx = calloc((size_t)(7 * ns + n * n + 3 * n + 4 * nn), sizeof(double));
+  /* M: 4 per segment for the chain recursion; acc: 4 per segment for the inverse mass */
+  w->fx = calloc((size_t)(7 * ns + 4 * n + 5 * n + 4 * nn), sizeof(double));
   if (!w->fx) return SQ_ERR_NOMEM;
   w->fy = w->fx + ns;
   w->tau = w->fy + ns;
@@ -21,9 +22,9 @@ sqStatus sq__scratch_init(sqScratch *w, const sqModel *m) {
   w->cs = w->rfy + ns;
   w->sn = w->cs + ns;
   w->M = w->sn + ns;
-  w->q = w->M + n * n;
+  w->q = w->M + 4 * n;
   w->acc = w->q + n;
-  w->nx = w->acc + n;
+  w->nx = w->acc + 4 * n;
   w->ny = w->nx + nn;
   w->nvx = w->ny + nn;
   w->nvy = w->nvx + nn;

@@ -15,9 +15,9 @@ typedef struct {
   int max_n, total_segments;
   double *fx, *fy, *tau;   /* per-segment (all bodies) force sums and torques */
   double *rfx, *rfy;       /* per-segment sums of r * force (for the static Jacobian) */
-  double *M;               /* max_n x max_n mass matrix */
-  double *q;               /* generalised force */
-  double *acc;             /* solved accelerations */
+  double *M;               /* the chain recursion's work: 4 per segment (max_n) */
+  double *q;               /* moments per segment (max_n) */
+  double *acc;             /* 4 x max_n: the inverse mass's unit load and result */
   double *cs, *sn;         /* cos, sin of segment directions */
   double *nx, *ny;         /* node positions (all bodies) */
   double *nvx, *nvy;       /* node velocities (all bodies) */

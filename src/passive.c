@@ -27,8 +27,9 @@ void sq__external_forces(const sqModel *m, double t, double scale, sqScratch *w)
   }
 }
 
-void sq__generalised(const sqBodyModel *bm, const double *ang, const double *rates,
-                     const sqScratch *w, double *q) {
+/* Q of body bm from its accumulated point forces and its springs, into
+ * q[0..n-1] (the dynamics' solve forms its own; this is the static one). */
+static void generalised(const sqBodyModel *bm, const double *ang, const sqScratch *w, double *q) {
   int n = bm->n, g0 = bm->seg0;
   double sx = 0.0, sy = 0.0; /* sum of forces on segments beyond j */
   for (int j = n - 1; j >= 0; j--) {
@@ -44,8 +45,6 @@ void sq__generalised(const sqBodyModel *bm, const double *ang, const double *rat
     if (j > 0) q[j - 1] += mom;
     prev = ang[j];
   }
-  if (rates)
-    for (int j = 0; j < n; j++) q[j] -= bm->c[j] * rates[j];
 }
 
 /* The dead loads and gravity of the static problem at `angles`. */
@@ -61,7 +60,7 @@ void sq__static_forces(const sqModel *m, const double *angles, double load_scale
   for (int b = 0; b < m->body_count; b++) {
     const sqBodyModel *bm = &m->bodies[b];
     if (bm->kinematic) continue;
-    sq__generalised(bm, angles + bm->dof0, NULL, w, q + bm->dof0);
+    generalised(bm, angles + bm->dof0, w, q + bm->dof0);
   }
 }
 

@@ -16,11 +16,6 @@ double sq__load_factor(const sqLoadDef *l, double t);
  * into the per-segment accumulators (cs/sn must be current). */
 void sq__external_forces(const sqModel *m, double t, double scale, sqScratch *w);
 
-/* Q of body bm from its accumulated point forces, springs and (if rates
- * is non-NULL) damping, into q[0..n-1]. */
-void sq__generalised(const sqBodyModel *bm, const double *ang, const double *rates,
-                     const sqScratch *w, double *q);
-
 /* Generalised forces at rest (springs, dead loads times load_scale,
  * gravity; no damping, no base-motion inertia), for statics: q has dof
  * entries. */

@@ -5,6 +5,8 @@
  * Galilean invariance of a uniformly moving base. */
 #include "check.h"
 
+#include <gsl/gsl_interp.h>
+#include <gsl/gsl_linalg.h>
 #include <squama/squama.h>
 #include <stdlib.h>
 #include <string.h>
@@ -371,7 +373,111 @@ static void test_step_collapse(void) {
   sq_model_free(m);
 }
 
+/* The right-hand side against Lagrange's equations written out densely,
+ * here, from docs/model.md: M_ij = I_i d_ij + ds_i ds_j cos(phi_i - phi_j)
+ * mu_max(i,j) and Q = springs + dampers + the generalised forces of
+ * m_j (g - a_j) at each centre of mass, a_j the base's acceleration plus
+ * the centripetal terms; solved by GSL's LU.  Random bent, moving chains
+ * (a tapered scale and uniform pillars of 8 to 64 segments) under gravity
+ * on an accelerating base. */
+static void test_rhs_vs_lagrange(void) {
+  static const double tt[3] = {0.0, 1e-3, 2e-3}, tx[3] = {0.0, 0.01, 0.05}, ty[3] = {0.0, -0.02, 0.01};
+  const double g[2] = {2000.0, -9806.65}, t = 0.7e-3;
+  int ns[5] = {8, 8, 16, 32, 64};
+  srand(7);
+  for (int c = 0; c < 5; c++) {
+    int n = ns[c];
+    sqBodyDef d;
+    sqSegmentDef seg[SQ_MAX_SEGMENTS];
+    char err[256];
+    if (c == 0)
+      sq_scale_def(&d, seg, n, 5.0, 4.0, err, sizeof err);
+    else
+      sq_pillar_def(&d, seg, n, 0.0, err, sizeof err);
+    d.path.kind = SQ_PATH_TABLE;
+    d.path.table = (sqPathTable){3, tt, tx, ty};
+    sqWorldDef w = sq_default_world_def();
+    w.body_count = 1;
+    w.bodies = &d;
+    w.gravity_mm_s2[0] = g[0];
+    w.gravity_mm_s2[1] = g[1];
+    sqModel *m = build(&w);
+    sqState *s;
+    sq_state_new(m, &s);
+    sqIntegrator *in = integ(m, SQ_INTEGRATOR_RK4, 1e-7);
+    double y[2 * SQ_MAX_SEGMENTS], dy[2 * SQ_MAX_SEGMENTS], phi = d.initial_direction_deg * PI / 180;
+    for (int j = 0; j < n; j++) {
+      phi += 0.3 * (rand() / (double)RAND_MAX - 0.5);
+      y[j] = phi;
+      y[n + j] = 200.0 * (rand() / (double)RAND_MAX - 0.5);
+    }
+    CHECK(sq_state_set(m, s, t, y) == SQ_OK, "set");
+    CHECK(sq_eval_rhs(m, s, in, dy) == SQ_OK, "rhs");
+    /* the dense form, in tonne-mm-s */
+    double mass[SQ_MAX_SEGMENTS], I[SQ_MAX_SEGMENTS], ds[SQ_MAX_SEGMENTS], k[SQ_MAX_SEGMENTS + 1];
+    double cdamp[SQ_MAX_SEGMENTS];
+    for (int j = 0; j < n; j++) {
+      sqSegmentProps p;
+      sq_model_segment(m, 0, j + 1, &p);
+      mass[j] = 1e-3 * p.mass_kg;
+      I[j] = 1e-3 * p.inertia_kg_mm2;
+      ds[j] = p.length_mm;
+      k[j] = p.k_joint_Nmm_per_rad;
+      cdamp[j] = p.damping_Nmms_per_rad;
+    }
+    k[n] = 0.0;
+    gsl_interp *ix = gsl_interp_alloc(gsl_interp_steffen, 3), *iy = gsl_interp_alloc(gsl_interp_steffen, 3);
+    gsl_interp_init(ix, tt, tx, 3);
+    gsl_interp_init(iy, tt, ty, 3);
+    double a0[2] = {gsl_interp_eval_deriv2(ix, tt, tx, t, NULL), gsl_interp_eval_deriv2(iy, tt, ty, t, NULL)};
+    gsl_interp_free(ix);
+    gsl_interp_free(iy);
+    gsl_matrix *M = gsl_matrix_alloc((size_t)n, (size_t)n);
+    gsl_vector *Q = gsl_vector_alloc((size_t)n), *acc = gsl_vector_alloc((size_t)n);
+    gsl_permutation *perm = gsl_permutation_alloc((size_t)n);
+    double rest = d.rest_direction_deg * PI / 180;
+    for (int i = 0; i < n; i++) {
+      for (int j = 0; j < n; j++) {
+        int hi = i > j ? i : j;
+        double mu = (i == j ? 0.25 : 0.5) * mass[hi];
+        for (int q = hi + 1; q < n; q++) mu += mass[q];
+        gsl_matrix_set(M, (size_t)i, (size_t)j, (i == j ? I[i] : 0.0) + ds[i] * ds[j] * cos(y[i] - y[j]) * mu);
+      }
+      double Qi = -k[i] * (y[i] - (i ? y[i - 1] : rest)) + k[i + 1] * (i + 1 < n ? y[i + 1] - y[i] : 0.0);
+      Qi -= cdamp[i] * y[n + i];
+      /* every segment j >= i: its force m_j (g - a_j) at its centre, through segment i */
+      double ax = a0[0], ay = a0[1];
+      for (int j = 0; j < n; j++) {
+        double om2 = y[n + j] * y[n + j], hx = -0.5 * ds[j] * om2 * cos(y[j]), hy = -0.5 * ds[j] * om2 * sin(y[j]);
+        double Fx = mass[j] * (g[0] - (ax + hx)), Fy = mass[j] * (g[1] - (ay + hy));
+        double lever = j > i ? ds[i] : j == i ? 0.5 * ds[i] : 0.0;
+        Qi += lever * (-sin(y[i]) * Fx + cos(y[i]) * Fy);
+        ax -= ds[j] * om2 * cos(y[j]);
+        ay -= ds[j] * om2 * sin(y[j]);
+      }
+      gsl_vector_set(Q, (size_t)i, Qi);
+    }
+    int sign;
+    gsl_linalg_LU_decomp(M, perm, &sign);
+    gsl_linalg_LU_solve(M, perm, Q, acc);
+    double worst = 0.0, scale = 0.0;
+    for (int j = 0; j < n; j++) scale = fmax(scale, fabs(gsl_vector_get(acc, (size_t)j)));
+    for (int j = 0; j < n; j++) worst = fmax(worst, fabs(dy[n + j] - gsl_vector_get(acc, (size_t)j)));
+    CHECK(worst <= 1e-9 * scale, "%s of %d segments: accelerations %.3g off Lagrange's (of %.3g)",
+          c == 0 ? "scale" : "pillar", n, worst, scale);
+    for (int j = 0; j < n; j++) CHECK(dy[j] == y[n + j], "the rates are the angles' derivatives");
+    gsl_permutation_free(perm);
+    gsl_vector_free(acc);
+    gsl_vector_free(Q);
+    gsl_matrix_free(M);
+    sq_integrator_free(in);
+    sq_state_free(s);
+    sq_model_free(m);
+  }
+}
+
 int main(void) {
+  test_rhs_vs_lagrange();
   test_torsion_pendulum();
   test_compound_pendulum();
   test_first_frequency();
