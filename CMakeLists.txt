@@ -83,6 +83,7 @@ add_library(squama
   src/contact.c
   src/dynamics.c
   src/observe.c
+  src/stability.c
   src/integrate.c
   src/driver.c
   src/statics.c

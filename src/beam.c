@@ -65,6 +65,7 @@ sqBodyDef sq_default_body_def(void) {
   d.initial_direction_deg = 90.0;
   d.path.kind = SQ_PATH_FIXED;
   d.material = SQ_MAT_PLASTIC;
+  d.carrier = -1;
   return d;
 }
 

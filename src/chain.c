@@ -24,10 +24,13 @@
 
 #include <math.h>
 
-/* The recursion with the moments T[0..n-1] given; work holds 4 n values. */
-static int recursion(const sqBodyModel *bm, const double *om, const double *fx, const double *fy,
-                     const double *T, const double *cs, const double *sn, double a0x, double a0y,
-                     double *work, double *acc) {
+/* The backward pass, tip to base, with the moments T[0..n-1] given: the
+ * per-segment terms into work (4 n values) and the base's articulated
+ * inertia A (A00, A01, A11) and bias B: the base exerts A a + B on segment 0
+ * when node 0 accelerates at a. */
+static void backward(const sqBodyModel *bm, const double *om, const double *fx, const double *fy,
+                     const double *T, const double *cs, const double *sn, double *work,
+                     double A[3], double B[2]) {
   int n = bm->n;
   double A00 = 0.0, A01 = 0.0, A11 = 0.0, B0 = 0.0, B1 = 0.0;
   for (int j = n - 1; j >= 0; j--) {
@@ -49,8 +52,18 @@ static int recursion(const sqBodyModel *bm, const double *om, const double *fx, 
     A01 -= vx * vy / D;
     A11 += m - vy * vy / D;
   }
+  A[0] = A00;
+  A[1] = A01;
+  A[2] = A11;
+  B[0] = B0;
+  B[1] = B1;
+}
+
+/* The forward pass, base to tip, from node 0's acceleration (a0x, a0y). */
+static int forward(const sqBodyModel *bm, const double *om, const double *cs, const double *sn,
+                   double a0x, double a0y, const double *work, double *acc) {
   double ax = a0x, ay = a0y;
-  for (int j = 0; j < n; j++) {
+  for (int j = 0; j < bm->n; j++) {
     const double *s = work + 4 * j;
     double al = s[3] - (s[1] * ax + s[2] * ay) / s[0];
     if (!isfinite(al)) return 1;
@@ -62,20 +75,37 @@ static int recursion(const sqBodyModel *bm, const double *om, const double *fx, 
   return 0;
 }
 
-int sq__chain_accelerations(const sqBodyModel *bm, double t, const double *ang, const double *om,
-                            sqScratch *w, double *acc) {
+/* The moments about each segment's proximal node: point forces, the spring
+ * of joint j (own), of joint j+1 (reaction), the damper; into T. */
+static void moments(const sqBodyModel *bm, const double *ang, const double *om, const sqScratch *w,
+                    double *T) {
   int n = bm->n, g0 = bm->seg0;
-  double *T = w->q;
   for (int j = 0; j < n; j++) {
-    /* point forces, the spring of joint j (own), of joint j+1 (reaction), the damper */
     double mom = w->tau[g0 + j] - bm->k[j] * (ang[j] - (j > 0 ? ang[j - 1] : bm->rest0));
     if (j + 1 < n) mom += bm->k[j + 1] * (ang[j + 1] - ang[j]);
     T[j] = mom - bm->c[j] * om[j];
   }
-  double p[2], v[2], a[2];
-  sq__path_eval(bm, t, p, v, a);
-  return recursion(bm, om, w->fx + g0, w->fy + g0, T, w->cs + g0, w->sn + g0, a[0], a[1], w->M,
-                   acc);
+}
+
+void sq__chain_backward(const sqBodyModel *bm, const double *ang, const double *om, sqScratch *w,
+                        double A[3], double B[2]) {
+  int g0 = bm->seg0;
+  moments(bm, ang, om, w, w->q);
+  backward(bm, om, w->fx + g0, w->fy + g0, w->q, w->cs + g0, w->sn + g0, w->M + 4 * g0, A, B);
+}
+
+int sq__chain_forward(const sqBodyModel *bm, const double *om, const sqScratch *w, double a0x,
+                      double a0y, double *acc) {
+  int g0 = bm->seg0;
+  return forward(bm, om, w->cs + g0, w->sn + g0, a0x, a0y, w->M + 4 * g0, acc);
+}
+
+int sq__chain_accelerations(const sqBodyModel *bm, double t, const double *ang, const double *om,
+                            sqScratch *w, double *acc) {
+  double A[3], B[2], p[2], v[2], a[2];
+  sq__chain_backward(bm, ang, om, w, A, B);
+  sq__path_eval(&bm->path, t, p, v, a);
+  return sq__chain_forward(bm, om, w, a[0], a[1], acc);
 }
 
 double sq__inverse_mass(const sqBodyModel *bm, int j, double r, double ux, double uy,
@@ -90,8 +120,23 @@ double sq__inverse_mass(const sqBodyModel *bm, int j, double r, double ux, doubl
     T[k] = k == j ? r * nu : 0.0;
     q[k] = k < j ? bm->ds[k] * nu : k == j ? r * nu : 0.0;
   }
-  if (recursion(bm, NULL, fx, fy, T, w->cs + g0, w->sn + g0, 0.0, 0.0, w->M, acc) != 0) return 0.0;
+  double A[3], B[2], *work = w->M + 4 * g0;
+  backward(bm, NULL, fx, fy, T, w->cs + g0, w->sn + g0, work, A, B);
+  if (forward(bm, NULL, w->cs + g0, w->sn + g0, 0.0, 0.0, work, acc) != 0) return 0.0;
   double v = 0.0;
   for (int k = 0; k < n; k++) v += q[k] * acc[k];
   return v;
+}
+
+void sq__chain_response_backward(const sqBodyModel *bm, const double *fx, const double *fy,
+                                 const double *T, const sqScratch *w, double *work, double A[3],
+                                 double B[2]) {
+  int g0 = bm->seg0;
+  backward(bm, NULL, fx, fy, T, w->cs + g0, w->sn + g0, work, A, B);
+}
+
+int sq__chain_response_forward(const sqBodyModel *bm, const sqScratch *w, const double *work,
+                               double a0x, double a0y, double *alpha) {
+  int g0 = bm->seg0;
+  return forward(bm, NULL, w->cs + g0, w->sn + g0, a0x, a0y, work, alpha);
 }

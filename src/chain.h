@@ -20,6 +20,44 @@
 int sq__chain_accelerations(const sqBodyModel *bm, double t, const double *ang, const double *om,
                             sqScratch *w, double *acc);
 
+/* The two passes of that recursion, for a chain whose base acceleration is
+ * not known beforehand (a chain riding a free carrier): the backward pass
+ * stores its per-segment terms in w (at the body's segments) and returns
+ * the base's articulated inertia A (A00, A01, A11, t) and bias force B (N):
+ * the base exerts A a + B on the chain when node 0 accelerates at a.  The
+ * forward pass then gives the angular accelerations for a.  Returns 0, or
+ * 1 if a result is not finite. */
+void sq__chain_backward(const sqBodyModel *bm, const double *ang, const double *om, sqScratch *w,
+                        double A[3], double B[2]);
+int sq__chain_forward(const sqBodyModel *bm, const double *om, const sqScratch *w, double a0x,
+                      double a0y, double *acc);
+
+/* The same passes for the response of a chain at rest, without springs
+ * and dampers, to point forces fx, fy on each segment and moments T about
+ * each segment's proximal node (n values each; the stability bound's unit
+ * loads), with the work in `work` (4 n values). */
+void sq__chain_response_backward(const sqBodyModel *bm, const double *fx, const double *fy,
+                                 const double *T, const sqScratch *w, double *work, double A[3],
+                                 double B[2]);
+int sq__chain_response_forward(const sqBodyModel *bm, const sqScratch *w, const double *work,
+                               double a0x, double a0y, double *alpha);
+
+/* The free coordinates of a carrier's acceleration a from (M I + sum A_i) a
+ * = R, S = (S00, S01, S11) the left side; a prescribed coordinate keeps the
+ * value a already holds. */
+static inline void sq__carrier_solve(int free_x, int free_y, const double S[3], const double R[2],
+                                     double a[2]) {
+  if (free_x && free_y) {
+    double det = S[0] * S[2] - S[1] * S[1];
+    a[0] = (S[2] * R[0] - S[1] * R[1]) / det;
+    a[1] = (S[0] * R[1] - S[1] * R[0]) / det;
+  } else if (free_x) {
+    a[0] = (R[0] - S[1] * a[1]) / S[0];
+  } else if (free_y) {
+    a[1] = (R[1] - S[1] * a[0]) / S[2];
+  }
+}
+
 /* Inverse effective mass of body bm along unit direction (ux, uy) at the
  * point r along segment j: q^T M^-1 q with q the generalised force of a
  * unit force there (cs/sn must be current in w). */

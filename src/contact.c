@@ -49,14 +49,19 @@ static const sqContact *find_track(const sqContact *v, int n, int a, int b, int 
 static void apply(const sqModel *m, sqScratch *w, const sqContact *c, const sqFeature *f,
                   const sqForce *F) {
   const sqBodyModel *ba = &m->bodies[c->a], *bb = &m->bodies[c->b];
-  /* a force on a base node is carried by the prescribed path */
+  /* a force on a base node, or on a kinematic body, is carried by its path,
+   * or by the carrier it rides */
   if (!ba->kinematic && c->node > 0)
     sq__add_force(ba, w, c->node - 1, ba->ds[c->node - 1], F->fx, F->fy);
+  else if (ba->carrier >= 0)
+    sq__add_carrier_force(w, ba->carrier, F->fx, F->fy);
   if (!bb->kinematic) {
     if (f->wedge)
       sq__add_force(bb, w, f->seg, 0.0, -F->fx, -F->fy);
     else
       sq__add_force(bb, w, f->seg, f->s, -F->fx, -F->fy);
+  } else if (bb->carrier >= 0) {
+    sq__add_carrier_force(w, bb->carrier, -F->fx, -F->fy);
   }
 }
 

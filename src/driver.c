@@ -11,6 +11,7 @@
  * (monitors).
  */
 #define _POSIX_C_SOURCE 199309L
+#include "dynamics.h"
 #include "observe.h"
 
 #include <math.h>
@@ -141,10 +142,19 @@ typedef struct {
   const char **texts;
   double *start;   /* per observer: its raw value when its monitor started */
   int *have_start;
+  int needs_rhs;   /* some observer reads forces a right-hand side computes */
+  sqScratch w;     /* for that right-hand side */
+  double *dydt;
 } RowBuf;
 
-static int row_alloc(RowBuf *b, const sqDriveDef *d) {
+static int row_alloc(RowBuf *b, const sqModel *m, const sqDriveDef *d) {
   int n = d->observer_count > 0 ? d->observer_count : 1;
+  for (int i = 0; i < d->observer_count; i++) b->needs_rhs |= sq__observer_needs_rhs(&d->observers[i]);
+  if (b->needs_rhs) {
+    if (sq__scratch_init(&b->w, m) != SQ_OK) return -1;
+    b->dydt = calloc((size_t)(2 * m->dof + 1), sizeof(double));
+    if (!b->dydt) return -1;
+  }
   b->n = d->observer_count;
   b->names = calloc((size_t)n, sizeof(char *));
   b->texts = calloc((size_t)n, sizeof(char *));
@@ -166,6 +176,8 @@ static int row_alloc(RowBuf *b, const sqDriveDef *d) {
 }
 
 static void row_free(RowBuf *b) {
+  if (b->needs_rhs) sq__scratch_free(&b->w);
+  free(b->dydt);
   free(b->names);
   free(b->texts);
   free(b->kinds);
@@ -173,25 +185,40 @@ static void row_free(RowBuf *b) {
   free(b->have_start);
 }
 
+/* The carriers' forces at the state, if an observer reads them: one
+ * right-hand side (not counted in the state's statistics). */
+static const double *row_forces(const sqModel *m, sqState *s, RowBuf *b) {
+  if (!b->needs_rhs) return NULL;
+  if (sq__contact_ensure(m, s, &b->w) != SQ_OK) return NULL;
+  return sq__rhs(m, s->t, s->y, b->dydt, &b->w, s) == 0 ? b->w.cf : NULL;
+}
+
 /* Take each since_engagement observer's start value when its monitor has
  * just started. */
-static void take_starts(const sqModel *m, const sqState *s, const sqDriveDef *d, RowBuf *b,
+static void take_starts(const sqModel *m, sqState *s, const sqDriveDef *d, RowBuf *b,
                         const sqEngagementResult *res, int engaged_count) {
+  const double *cf = NULL;
+  int have_cf = 0;
   for (int i = 0; i < b->n; i++) {
     const sqObserverDef *o = &d->observers[i];
     if (o->since_engagement < 0 || b->have_start[i] || !res[o->since_engagement].engaged) continue;
     const char *label;
-    b->start[i] = sq__observe_raw(m, s, o, engaged_count, &label);
+    if (!have_cf && sq__observer_needs_rhs(o)) {
+      cf = row_forces(m, s, b);
+      have_cf = 1;
+    }
+    b->start[i] = sq__observe_raw(m, s, o, engaged_count, cf, &label);
     b->have_start[i] = 1;
   }
 }
 
-static void row_fill(const sqModel *m, const sqState *s, const sqDriveDef *d, RowBuf *b,
+static void row_fill(const sqModel *m, sqState *s, const sqDriveDef *d, RowBuf *b,
                      int engaged_count) {
+  const double *cf = row_forces(m, s, b);
   for (int i = 0; i < b->n; i++) {
     const sqObserverDef *o = &d->observers[i];
     const char *label;
-    double v = sq__observe_raw(m, s, o, engaged_count, &label);
+    double v = sq__observe_raw(m, s, o, engaged_count, cf, &label);
     b->raw[i] = v;
     if (o->scale != 1.0) v = o->scale * v;
     if (o->offset != 0.0) v += o->offset;
@@ -208,7 +235,7 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
   memset(res, 0, sizeof *res);
   res->engagements = eng;
   res->fail_t_s = NAN;
-  res->stable_dt_s = INFINITY;
+  res->stable_dt_s = res->min_stable_dt_s = INFINITY;
   snprintf(res->end_reason, sizeof res->end_reason, "t_end");
   sqStatus st = check_def(m, d, err, err_sz);
   if (st == SQ_OK && d->engagement_count > 0 && !eng) {
@@ -227,7 +254,7 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
   Monitor *mon = calloc((size_t)(d->engagement_count + 1), sizeof *mon);
   RowBuf row;
   memset(&row, 0, sizeof row);
-  if (!mon || row_alloc(&row, d) != 0) {
+  if (!mon || row_alloc(&row, m, d) != 0) {
     st = SQ_ERR_NOMEM;
     goto out;
   }
@@ -313,6 +340,7 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
   res->status = run_st;
   res->t_end_s = s->t;
   res->stable_dt_s = sq_integrator_stable_dt_s(in);
+  res->min_stable_dt_s = sq_integrator_min_stable_dt_s(in);
   res->stats = s->stats;
   res->wall_s = now_s() - wall0;
   st = run_st;

@@ -15,6 +15,16 @@
  * accumulated per segment (force and moment about its proximal node), and
  * each chain's accelerations follow from them, its springs and dampers and
  * its base's motion by an O(n) recursion (chain.c) that never forms M.
+ *
+ * A chain riding a carrier (docs/model.md#carriers) has its base on the
+ * carrier's reference point.  The backward pass of every rider gives the
+ * force its base exerts on it as A_i a + B_i for a carrier acceleration a;
+ * the carrier's own equation M a = F + M g + C - sum_i (A_i a + B_i), C
+ * the contact forces on its kinematic riders and on its riders' base nodes,
+ * is then one 2 x 2 solve for its
+ * free coordinates (the others follow its path, or are held still until
+ * release), and the forward passes finish every rider.  So the whole is
+ * still O(n): an articulated body whose root is the carrier.
  */
 #include "dynamics.h"
 
@@ -22,6 +32,50 @@
 #include "passive.h"
 
 #include <math.h>
+
+/* Carrier c's acceleration and its riders' accelerations. */
+static int carrier_step(const sqModel *m, int c, double t, const double *y, double *dydt,
+                        sqScratch *w) {
+  const sqCarrierModel *cm = &m->carriers[c];
+  const double *rates = y + m->dof;
+  double S[3] = {cm->mass, 0.0, cm->mass}, R[2], F[2], p[2], v[2], a[2];
+  sq__carrier_force(cm, t, F);
+  /* the contacts on its kinematic riders and its riders' base nodes act on it directly */
+  R[0] = F[0] + cm->mass * m->gravity[0] + w->cext[2 * c];
+  R[1] = F[1] + cm->mass * m->gravity[1] + w->cext[2 * c + 1];
+  for (int i = 0; i < cm->nriders; i++) {
+    const sqBodyModel *bm = &m->bodies[cm->riders[i]];
+    if (bm->kinematic) continue;
+    double A[3], B[2];
+    sq__chain_backward(bm, y + bm->dof0, rates + bm->dof0, w, A, B);
+    S[0] += A[0];
+    S[1] += A[1];
+    S[2] += A[2];
+    R[0] -= B[0];
+    R[1] -= B[1];
+  }
+  /* prescribed coordinates follow the path; free ones are solved for
+   * (held still before release) */
+  sq__carrier_eval(m, c, t, y, p, v, a);
+  sq__carrier_solve(cm->free[0] && t >= cm->release, cm->free[1] && t >= cm->release, S, R, a);
+  if (!isfinite(a[0]) || !isfinite(a[1])) return 1;
+  /* what the riders exert on it: R - (applied + weight) - (S - M I) a */
+  w->cf[2 * c] = R[0] - F[0] - cm->mass * m->gravity[0] - ((S[0] - cm->mass) * a[0] + S[1] * a[1]);
+  w->cf[2 * c + 1] = R[1] - F[1] - cm->mass * m->gravity[1] - (S[1] * a[0] + (S[2] - cm->mass) * a[1]);
+  for (int k = 0, i = cm->dof0; k < 2; k++) {
+    if (!cm->free[k]) continue;
+    dydt[i] = rates[i];
+    dydt[m->dof + i] = a[k];
+    i++;
+  }
+  for (int i = 0; i < cm->nriders; i++) {
+    const sqBodyModel *bm = &m->bodies[cm->riders[i]];
+    if (bm->kinematic) continue;
+    if (sq__chain_forward(bm, rates + bm->dof0, w, a[0], a[1], dydt + m->dof + bm->dof0) != 0)
+      return 1;
+  }
+  return 0;
+}
 
 int sq__rhs(const sqModel *m, double t, const double *y, double *dydt, sqScratch *w,
             const sqState *hist) {
@@ -34,11 +88,15 @@ int sq__rhs(const sqModel *m, double t, const double *y, double *dydt, sqScratch
     const sqBodyModel *bm = &m->bodies[b];
     if (bm->kinematic) continue;
     const double *om = rates + bm->dof0;
-    if (sq__chain_accelerations(bm, t, y + bm->dof0, om, w, dydt + m->dof + bm->dof0) != 0) return 1;
+    if (bm->carrier < 0 &&
+        sq__chain_accelerations(bm, t, y + bm->dof0, om, w, dydt + m->dof + bm->dof0) != 0)
+      return 1;
     for (int j = 0; j < bm->n; j++) {
       if (!isfinite(om[j])) return 1;
       dydt[bm->dof0 + j] = om[j];
     }
   }
+  for (int c = 0; c < m->carrier_count; c++)
+    if (carrier_step(m, c, t, y, dydt, w) != 0) return 1;
   return 0;
 }

@@ -39,6 +39,7 @@ struct sqIntegrator {
   double t_quiet;        /* after this time (the load ramps) */
   double e_min, e_max;   /* energy extremes seen by the check */
   double stable_dt;      /* the largest stable RK4 step at the last check (s) */
+  double min_stable_dt;  /* its smallest value over the checks (s) */
   int e_seen;
 };
 
@@ -122,7 +123,7 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
   in->yhalf = in->ynew + d;
   in->ytwo = in->yhalf + d;
   in->h = def->dt_s;
-  in->stable_dt = INFINITY;
+  in->stable_dt = in->min_stable_dt = INFINITY;
   if (def->check_every < 0) {
     sq__err(err, err_sz, "integrator: check_every = %d must be >= 0", def->check_every);
     sq_integrator_free(in);
@@ -130,7 +131,14 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
   }
   in->no_input = 1;
   for (int b = 0; b < m->body_count; b++)
-    if (m->bodies[b].path.kind != SQ_PATH_FIXED) in->no_input = 0;
+    if (m->bodies[b].carrier < 0 && m->bodies[b].path.def.kind != SQ_PATH_FIXED) in->no_input = 0;
+  for (int c = 0; c < m->carrier_count; c++) {
+    const sqCarrierModel *cm = &m->carriers[c];
+    /* a moving path, or an applied force (whose work the energy leaves out) */
+    if ((cm->path.def.kind != SQ_PATH_FIXED && (!cm->free[0] || !cm->free[1])) ||
+        cm->force[0] != 0.0 || cm->force[1] != 0.0)
+      in->no_input = 0;
+  }
   in->t_quiet = 0.0;
   for (int l = 0; l < m->load_count; l++)
     if (m->loads[l].ramp_s > in->t_quiet) in->t_quiet = m->loads[l].ramp_s;
@@ -192,6 +200,7 @@ static sqStatus rk4_core(const sqModel *m, sqState *s, sqIntegrator *in, double 
 static sqStatus check_stable(const sqModel *m, sqState *s, sqIntegrator *in, double h) {
   double w = sq__omega_bound(m, s, &in->w);
   in->stable_dt = w > 0.0 ? SQ_RK4_STABILITY / w : INFINITY;
+  if (in->stable_dt < in->min_stable_dt) in->min_stable_dt = in->stable_dt;
   return h > in->stable_dt ? SQ_ERR_UNSTABLE : SQ_OK;
 }
 
@@ -282,6 +291,7 @@ sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end
 }
 
 double sq_integrator_stable_dt_s(const sqIntegrator *in) { return in->stable_dt; }
+double sq_integrator_min_stable_dt_s(const sqIntegrator *in) { return in->min_stable_dt; }
 
 sqStatus sq_eval_rhs(const sqModel *m, sqState *s, sqIntegrator *in, double *dydt) {
   sqStatus st = bind(m, s, in);

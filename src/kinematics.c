@@ -11,9 +11,9 @@ sqStatus sq__scratch_init(sqScratch *w, const sqModel *m) {
   int n = m->max_n > 0 ? m->max_n : 1, ns = m->total_segments > 0 ? m->total_segments : 1;
   w->max_n = n;
   w->total_segments = ns;
-  int nn = m->total_nodes > 0 ? m->total_nodes : 1;
+  int nn = m->total_nodes > 0 ? m->total_nodes : 1, nc = m->carrier_count;
   /* M: 4 per segment for the chain recursion; acc: 4 per segment for the inverse mass */
-  w->fx = calloc((size_t)(7 * ns + 4 * n + 5 * n + 4 * nn), sizeof(double));
+  w->fx = calloc((size_t)(7 * ns + 4 * ns + 5 * n + 4 * nn + 4 * nc), sizeof(double));
   if (!w->fx) return SQ_ERR_NOMEM;
   w->fy = w->fx + ns;
   w->tau = w->fy + ns;
@@ -22,12 +22,15 @@ sqStatus sq__scratch_init(sqScratch *w, const sqModel *m) {
   w->cs = w->rfy + ns;
   w->sn = w->cs + ns;
   w->M = w->sn + ns;
-  w->q = w->M + 4 * n;
+  w->q = w->M + 4 * ns;
   w->acc = w->q + n;
   w->nx = w->acc + 4 * n;
   w->ny = w->nx + nn;
   w->nvx = w->ny + nn;
   w->nvy = w->nvx + nn;
+  w->cf = w->nvy + nn;
+  w->cext = w->cf + 2 * nc;
+  w->ncarriers = nc;
   return SQ_OK;
 }
 
@@ -38,39 +41,32 @@ void sq__scratch_free(sqScratch *w) {
 
 void sq__clear_forces(const sqModel *m, sqScratch *w) {
   memset(w->fx, 0, 5 * (size_t)m->total_segments * sizeof(double));
+  if (m->carrier_count > 0) memset(w->cext, 0, 2 * (size_t)m->carrier_count * sizeof(double));
 }
 
-void sq__path_eval(const sqBodyModel *bm, double t, double pos[2], double vel[2], double acc[2]) {
-  const sqPathDef *p = &bm->path;
-  pos[0] = p->x0_mm;
-  pos[1] = p->y0_mm;
-  vel[0] = vel[1] = acc[0] = acc[1] = 0.0;
-  if (p->kind == SQ_PATH_CONSTANT_VELOCITY) {
-    pos[0] += p->vx_mm_s * t;
-    pos[1] += p->vy_mm_s * t;
-    vel[0] = p->vx_mm_s;
-    vel[1] = p->vy_mm_s;
-  } else if (p->kind == SQ_PATH_TABLE) {
-    int n = p->table.count;
-    const double *tt = bm->tab_t;
-    if (t <= tt[0]) {
-      pos[0] += bm->tab_x[0];
-      pos[1] += bm->tab_y[0];
-    } else if (t >= tt[n - 1]) {
-      pos[0] += bm->tab_x[n - 1];
-      pos[1] += bm->tab_y[n - 1];
-    } else {
-      /* a NULL accelerator makes GSL bisect: no mutable cache in the model */
-      pos[0] += gsl_interp_eval(bm->interp_x, tt, bm->tab_x, t, NULL);
-      pos[1] += gsl_interp_eval(bm->interp_y, tt, bm->tab_y, t, NULL);
-      vel[0] = gsl_interp_eval_deriv(bm->interp_x, tt, bm->tab_x, t, NULL);
-      vel[1] = gsl_interp_eval_deriv(bm->interp_y, tt, bm->tab_y, t, NULL);
-      if (n > 2) {
-        acc[0] = gsl_interp_eval_deriv2(bm->interp_x, tt, bm->tab_x, t, NULL);
-        acc[1] = gsl_interp_eval_deriv2(bm->interp_y, tt, bm->tab_y, t, NULL);
-      }
-    }
+void sq__carrier_eval(const sqModel *m, int c, double t, const double *y, double pos[2],
+                      double vel[2], double acc[2]) {
+  const sqCarrierModel *cm = &m->carriers[c];
+  sq__path_eval(&cm->path, t, pos, vel, acc);
+  for (int k = 0, i = cm->dof0; k < 2; k++) {
+    if (!cm->free[k]) continue;
+    pos[k] = y[i];
+    vel[k] = y[m->dof + i];
+    acc[k] = 0.0; /* the dynamics solves for it */
+    i++;
   }
+}
+
+void sq__base_eval(const sqModel *m, int b, double t, const double *y, double pos[2],
+                   double vel[2], double acc[2]) {
+  const sqBodyModel *bm = &m->bodies[b];
+  if (bm->carrier < 0) {
+    sq__path_eval(&bm->path, t, pos, vel, acc);
+    return;
+  }
+  sq__carrier_eval(m, bm->carrier, t, y, pos, vel, acc);
+  pos[0] += bm->path.def.x0_mm;
+  pos[1] += bm->path.def.y0_mm;
 }
 
 double sq__angle(const sqModel *m, const double *y, int b, int j) {
@@ -115,7 +111,7 @@ void sq__nodes(const sqModel *m, double t, const double *y, sqScratch *w) {
   for (int b = 0; b < m->body_count; b++) {
     const sqBodyModel *bm = &m->bodies[b];
     double p[2], v[2], a[2];
-    sq__path_eval(bm, t, p, v, a);
+    sq__base_eval(m, b, t, y, p, v, a);
     int k = bm->node0, g = bm->seg0;
     body_nodes(bm, bm->n, p, v, bm->kinematic ? NULL : y + m->dof + bm->dof0, w->cs + g, w->sn + g,
                w->nx + k, w->ny + k, w->nvx + k, w->nvy + k);
@@ -127,7 +123,7 @@ void sq__node(const sqModel *m, const double *y, double t, int b, int node, doub
   const sqBodyModel *bm = &m->bodies[b];
   double p[2], v[2], a[2], cs[SQ_MAX_SEGMENTS], sn[SQ_MAX_SEGMENTS];
   double nx[SQ_MAX_SEGMENTS + 1], ny[SQ_MAX_SEGMENTS + 1];
-  sq__path_eval(bm, t, p, v, a);
+  sq__base_eval(m, b, t, y, p, v, a);
   if (node < 0) node = 0;
   if (node > bm->n) node = bm->n;
   for (int j = 0; j < node; j++) {
@@ -142,4 +138,14 @@ void sq__node(const sqModel *m, const double *y, double t, int b, int node, doub
 
 void sq_state_node(const sqModel *m, const sqState *s, int body, int node, double *x, double *y) {
   sq__node(m, s->y, s->t, body, node, x, y);
+}
+
+void sq_state_carrier(const sqModel *m, const sqState *s, int c, double *x, double *y, double *vx,
+                      double *vy) {
+  double p[2] = {NAN, NAN}, v[2] = {NAN, NAN}, a[2];
+  if (c >= 0 && c < m->carrier_count) sq__carrier_eval(m, c, s->t, s->y, p, v, a);
+  if (x) *x = p[0];
+  if (y) *y = p[1];
+  if (vx) *vx = v[0];
+  if (vy) *vy = v[1];
 }

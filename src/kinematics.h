@@ -12,10 +12,13 @@
 /* Scratch of one right-hand-side evaluation (owned by its caller: an
  * integrator, a static solve, an observer pass). */
 typedef struct {
-  int max_n, total_segments;
+  int max_n, total_segments, ncarriers;
   double *fx, *fy, *tau;   /* per-segment (all bodies) force sums and torques */
   double *rfx, *rfy;       /* per-segment sums of r * force (for the static Jacobian) */
-  double *M;               /* the chain recursion's work: 4 per segment (max_n) */
+  double *M;               /* the chain recursion's work: 4 per segment (all bodies) */
+  double *cf;              /* per carrier: the force its riders exert on it (N), 2 values */
+  double *cext;            /* per carrier: contact forces on its kinematic riders and on its
+                              riders' base nodes, which act on it directly (N), 2 values */
   double *q;               /* moments per segment (max_n) */
   double *acc;             /* 4 x max_n: the inverse mass's unit load and result */
   double *cs, *sn;         /* cos, sin of segment directions */
@@ -26,8 +29,16 @@ typedef struct {
 sqStatus sq__scratch_init(sqScratch *w, const sqModel *m);
 void sq__scratch_free(sqScratch *w);
 
-/* Base kinematics of a body at time t: position, velocity, acceleration. */
-void sq__path_eval(const sqBodyModel *bm, double t, double pos[2], double vel[2], double acc[2]);
+/* Carrier c's reference point from state vector y at time t: position,
+ * velocity, and the acceleration of its prescribed coordinates (0 for the
+ * free ones, which the dynamics solves for). */
+void sq__carrier_eval(const sqModel *m, int c, double t, const double *y, double pos[2],
+                      double vel[2], double acc[2]);
+
+/* Body b's base node from state vector y at time t: on its own path or on
+ * its carrier (acceleration as sq__carrier_eval). */
+void sq__base_eval(const sqModel *m, int b, double t, const double *y, double pos[2],
+                   double vel[2], double acc[2]);
 
 /* Angle of segment j (0-based) of body b in a state vector. */
 double sq__angle(const sqModel *m, const double *y, int b, int j);
@@ -53,6 +64,12 @@ static inline void sq__add_force(const sqBodyModel *bm, sqScratch *w, int j, dou
   w->tau[g] += r * (-w->sn[g] * fx + w->cs[g] * fy);
   w->rfx[g] += r * fx;
   w->rfy[g] += r * fy;
+}
+
+/* A force (N) that acts on carrier c directly. */
+static inline void sq__add_carrier_force(sqScratch *w, int c, double fx, double fy) {
+  w->cext[2 * c] += fx;
+  w->cext[2 * c + 1] += fy;
 }
 
 /* Clear the per-segment force accumulators. */

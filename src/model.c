@@ -123,7 +123,58 @@ static sqStatus validate_contact(const sqWorldDef *w, char *err, size_t err_sz) 
   return st;
 }
 
-static sqStatus validate_body(const sqBodyDef *d, int b, int nmat, char *err, size_t err_sz) {
+static sqStatus validate_path(const sqPathDef *p, const char *what, char *err, size_t err_sz) {
+  if (!isfinite(p->x0_mm) || !isfinite(p->y0_mm) || !isfinite(p->vx_mm_s) ||
+      !isfinite(p->vy_mm_s)) {
+    sq__err(err, err_sz, "%s: path values must be finite", what);
+    return SQ_ERR_INPUT;
+  }
+  if (p->kind != SQ_PATH_FIXED && p->kind != SQ_PATH_CONSTANT_VELOCITY &&
+      p->kind != SQ_PATH_TABLE) {
+    sq__err(err, err_sz, "%s: unknown path kind %d", what, (int)p->kind);
+    return SQ_ERR_INPUT;
+  }
+  if (p->kind == SQ_PATH_TABLE) {
+    const sqPathTable *tb = &p->table;
+    if (tb->count < 2 || !tb->t_s || !tb->dx_mm || !tb->dy_mm) {
+      sq__err(err, err_sz, "%s: a path table needs at least 2 points", what);
+      return SQ_ERR_INPUT;
+    }
+    for (int i = 0; i < tb->count; i++) {
+      if (!isfinite(tb->t_s[i]) || !isfinite(tb->dx_mm[i]) || !isfinite(tb->dy_mm[i])) {
+        sq__err(err, err_sz, "%s: path point %d is not finite", what, i + 1);
+        return SQ_ERR_INPUT;
+      }
+      if (i > 0 && !(tb->t_s[i] > tb->t_s[i - 1])) {
+        sq__err(err, err_sz,
+                "%s: path times must increase strictly: point %d has t = %g s after %g s", what,
+                i + 1, tb->t_s[i], tb->t_s[i - 1]);
+        return SQ_ERR_INPUT;
+      }
+    }
+  }
+  return SQ_OK;
+}
+
+static sqStatus validate_carrier(const sqCarrierDef *c, int i, char *err, size_t err_sz) {
+  const char *nm = c->name ? c->name : "carrier";
+  if (!positive_finite(c->mass_kg) || (c->free_x != 0 && c->free_x != 1) ||
+      (c->free_y != 0 && c->free_y != 1) || !(isfinite(c->release_s) && c->release_s >= 0.0) ||
+      !isfinite(c->fx_N) || !isfinite(c->fy_N) ||
+      !(isfinite(c->force_ramp_s) && c->force_ramp_s >= 0.0)) {
+    sq__err(err, err_sz,
+            "carrier %d (%s): mass %g kg must be > 0, free_x/free_y 0 or 1, release %g s and "
+            "force ramp %g s >= 0, forces finite",
+            i, nm, c->mass_kg, c->release_s, c->force_ramp_s);
+    return SQ_ERR_INPUT;
+  }
+  char what[96];
+  snprintf(what, sizeof what, "carrier %d (%s)", i, nm);
+  return validate_path(&c->path, what, err, err_sz);
+}
+
+static sqStatus validate_body(const sqBodyDef *d, int b, int nmat, int ncar, char *err,
+                              size_t err_sz) {
   const char *nm = d->name ? d->name : "body";
   if (d->segment_count < 1 || d->segment_count > SQ_MAX_SEGMENTS || !d->segments) {
     sq__err(err, err_sz, "body %d (%s): segment_count = %d: must be from 1 to %d, with segments",
@@ -181,35 +232,25 @@ static sqStatus validate_body(const sqBodyDef *d, int b, int nmat, char *err, si
       return SQ_ERR_INPUT;
     }
   }
-  if (!isfinite(d->rest_direction_deg) || !isfinite(d->initial_direction_deg) ||
-      !isfinite(d->path.x0_mm) || !isfinite(d->path.y0_mm) || !isfinite(d->path.vx_mm_s) ||
-      !isfinite(d->path.vy_mm_s)) {
-    sq__err(err, err_sz, "body %d (%s): angles and path values must be finite", b, nm);
+  if (!isfinite(d->rest_direction_deg) || !isfinite(d->initial_direction_deg)) {
+    sq__err(err, err_sz, "body %d (%s): angles must be finite", b, nm);
     return SQ_ERR_INPUT;
   }
-  if (d->path.kind != SQ_PATH_FIXED && d->path.kind != SQ_PATH_CONSTANT_VELOCITY &&
-      d->path.kind != SQ_PATH_TABLE) {
-    sq__err(err, err_sz, "body %d (%s): unknown path kind %d", b, nm, (int)d->path.kind);
+  char what[96];
+  snprintf(what, sizeof what, "body %d (%s)", b, nm);
+  sqStatus st = validate_path(&d->path, what, err, err_sz);
+  if (st != SQ_OK) return st;
+  if (d->carrier < -1 || d->carrier >= ncar) {
+    sq__err(err, err_sz, "body %d (%s): carrier %d: the world has %s", b, nm, d->carrier,
+            ncar ? "carriers 0 to the count - 1, or -1 for none" : "no carriers (use -1)");
     return SQ_ERR_INPUT;
   }
-  if (d->path.kind == SQ_PATH_TABLE) {
-    const sqPathTable *tb = &d->path.table;
-    if (tb->count < 2 || !tb->t_s || !tb->dx_mm || !tb->dy_mm) {
-      sq__err(err, err_sz, "body %d (%s): a path table needs at least 2 points", b, nm);
-      return SQ_ERR_INPUT;
-    }
-    for (int i = 0; i < tb->count; i++) {
-      if (!isfinite(tb->t_s[i]) || !isfinite(tb->dx_mm[i]) || !isfinite(tb->dy_mm[i])) {
-        sq__err(err, err_sz, "body %d (%s): path point %d is not finite", b, nm, i + 1);
-        return SQ_ERR_INPUT;
-      }
-      if (i > 0 && !(tb->t_s[i] > tb->t_s[i - 1])) {
-        sq__err(err, err_sz,
-                "body %d (%s): path times must increase strictly: point %d has t = %g s after %g s",
-                b, nm, i + 1, tb->t_s[i], tb->t_s[i - 1]);
-        return SQ_ERR_INPUT;
-      }
-    }
+  if (d->carrier >= 0 && d->path.kind != SQ_PATH_FIXED) {
+    sq__err(err, err_sz,
+            "body %d (%s): rides carrier %d, so its path is an offset: its kind must be "
+            "SQ_PATH_FIXED",
+            b, nm, d->carrier);
+    return SQ_ERR_INPUT;
   }
   if (d->material < 0 || d->material >= nmat) {
     sq__err(err, err_sz, "body %d (%s): material %d: the world has materials 0 to %d", b, nm,
@@ -219,18 +260,52 @@ static sqStatus validate_body(const sqBodyDef *d, int b, int nmat, char *err, si
   return SQ_OK;
 }
 
+static void free_path(sqPath *p) {
+  free(p->tab_t); /* one block holds the path table */
+  if (p->interp_x) gsl_interp_free(p->interp_x);
+  if (p->interp_y) gsl_interp_free(p->interp_y);
+}
+
+/* The path's definition and its own copy of the table, interpolated. */
+static sqStatus build_path(sqPath *pm, const sqPathDef *d) {
+  pm->def = *d;
+  if (d->kind != SQ_PATH_TABLE) return SQ_OK;
+  int c = d->table.count;
+  pm->tab_t = malloc(sizeof(double) * 3 * (size_t)c);
+  const gsl_interp_type *T = c > 2 ? gsl_interp_steffen : gsl_interp_linear;
+  pm->interp_x = gsl_interp_alloc(T, (size_t)c);
+  pm->interp_y = gsl_interp_alloc(T, (size_t)c);
+  if (!pm->tab_t || !pm->interp_x || !pm->interp_y) return SQ_ERR_NOMEM;
+  pm->tab_x = pm->tab_t + c;
+  pm->tab_y = pm->tab_x + c;
+  memcpy(pm->tab_t, d->table.t_s, sizeof(double) * (size_t)c);
+  memcpy(pm->tab_x, d->table.dx_mm, sizeof(double) * (size_t)c);
+  memcpy(pm->tab_y, d->table.dy_mm, sizeof(double) * (size_t)c);
+  if (gsl_interp_init(pm->interp_x, pm->tab_t, pm->tab_x, (size_t)c) != GSL_SUCCESS ||
+      gsl_interp_init(pm->interp_y, pm->tab_t, pm->tab_y, (size_t)c) != GSL_SUCCESS)
+    return SQ_ERR_INPUT;
+  pm->def.table.t_s = pm->tab_t;
+  pm->def.table.dx_mm = pm->tab_x;
+  pm->def.table.dy_mm = pm->tab_y;
+  return SQ_OK;
+}
+
 static void free_body(sqBodyModel *bm) {
   free(bm->ds); /* one block holds all arrays */
   free(bm->props);
-  free(bm->tab_t); /* one block holds the path table */
-  if (bm->interp_x) gsl_interp_free(bm->interp_x);
-  if (bm->interp_y) gsl_interp_free(bm->interp_y);
+  free_path(&bm->path);
 }
 
 void sq_model_free(sqModel *m) {
   if (!m) return;
   if (m->bodies)
     for (int b = 0; b < m->body_count; b++) free_body(&m->bodies[b]);
+  if (m->carriers)
+    for (int c = 0; c < m->carrier_count; c++) {
+      free_path(&m->carriers[c].path);
+      free(m->carriers[c].riders);
+    }
+  free(m->carriers);
   free(m->bodies);
   free(m->pair);
   free(m->loads);
@@ -258,26 +333,9 @@ static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm) {
   bm->kinematic = d->kinematic;
   bm->group = d->group;
   bm->material = d->material;
-  bm->path = d->path;
-  if (d->path.kind == SQ_PATH_TABLE) {
-    int c = d->path.table.count;
-    bm->tab_t = malloc(sizeof(double) * 3 * (size_t)c);
-    const gsl_interp_type *T = c > 2 ? gsl_interp_steffen : gsl_interp_linear;
-    bm->interp_x = gsl_interp_alloc(T, (size_t)c);
-    bm->interp_y = gsl_interp_alloc(T, (size_t)c);
-    if (!bm->tab_t || !bm->interp_x || !bm->interp_y) return SQ_ERR_NOMEM;
-    bm->tab_x = bm->tab_t + c;
-    bm->tab_y = bm->tab_x + c;
-    memcpy(bm->tab_t, d->path.table.t_s, sizeof(double) * (size_t)c);
-    memcpy(bm->tab_x, d->path.table.dx_mm, sizeof(double) * (size_t)c);
-    memcpy(bm->tab_y, d->path.table.dy_mm, sizeof(double) * (size_t)c);
-    if (gsl_interp_init(bm->interp_x, bm->tab_t, bm->tab_x, (size_t)c) != GSL_SUCCESS ||
-        gsl_interp_init(bm->interp_y, bm->tab_t, bm->tab_y, (size_t)c) != GSL_SUCCESS)
-      return SQ_ERR_INPUT;
-    bm->path.table.t_s = bm->tab_t;
-    bm->path.table.dx_mm = bm->tab_x;
-    bm->path.table.dy_mm = bm->tab_y;
-  }
+  bm->carrier = d->carrier;
+  sqStatus st = build_path(&bm->path, &d->path);
+  if (st != SQ_OK) return st;
   bm->rest0 = d->rest_direction_deg * SQ_DEG;
   bm->init_dir = d->initial_direction_deg * SQ_DEG;
   double rho = d->density_kg_m3 * SQ_KGM3_TO_TMM3, E = d->youngs_modulus_MPa;
@@ -347,9 +405,17 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
     sq__err(err, err_sz, "world: gravity must be finite");
     return SQ_ERR_INPUT;
   }
+  if (def->carrier_count < 0 || def->carrier_count > SQ_MAX_CARRIERS ||
+      (def->carrier_count > 0 && !def->carriers)) {
+    sq__err(err, err_sz, "world: carrier_count = %d: must be from 0 to %d, with a table",
+            def->carrier_count, SQ_MAX_CARRIERS);
+    return SQ_ERR_INPUT;
+  }
   sqStatus st = validate_contact(def, err, err_sz);
+  for (int c = 0; c < def->carrier_count && st == SQ_OK; c++)
+    st = validate_carrier(&def->carriers[c], c, err, err_sz);
   for (int b = 0; b < def->body_count && st == SQ_OK; b++)
-    st = validate_body(&def->bodies[b], b, def->material_count, err, err_sz);
+    st = validate_body(&def->bodies[b], b, def->material_count, def->carrier_count, err, err_sz);
   if (st != SQ_OK) return st;
   for (int l = 0; l < def->load_count; l++) {
     const sqLoadDef *ld = &def->loads[l];
@@ -375,9 +441,11 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
   if (!m) return SQ_ERR_NOMEM;
   int nmat = def->material_count;
   m->bodies = calloc((size_t)def->body_count, sizeof(sqBodyModel));
+  m->carriers = calloc((size_t)(def->carrier_count > 0 ? def->carrier_count : 1),
+                       sizeof(sqCarrierModel));
   m->pair = calloc((size_t)nmat * (size_t)nmat, sizeof(sqPairParams));
   m->loads = calloc((size_t)(def->load_count > 0 ? def->load_count : 1), sizeof(sqLoadDef));
-  if (!m->bodies || !m->pair || !m->loads) {
+  if (!m->bodies || !m->carriers || !m->pair || !m->loads) {
     sq_model_free(m);
     return SQ_ERR_NOMEM;
   }
@@ -417,6 +485,32 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
       if (m->bodies[b].n > m->max_n) m->max_n = m->bodies[b].n;
     }
   }
+  m->angle_dof = dof;
+  /* the carriers' free coordinates follow the angles */
+  for (int c = 0; c < def->carrier_count; c++) {
+    const sqCarrierDef *cd = &def->carriers[c];
+    sqCarrierModel *cm = &m->carriers[c];
+    m->carrier_count = c + 1;
+    snprintf(cm->name, sizeof cm->name, "%s", cd->name ? cd->name : "carrier");
+    cm->mass = cd->mass_kg * SQ_KG_TO_T;
+    cm->free[0] = cd->free_x;
+    cm->free[1] = cd->free_y;
+    cm->release = cd->release_s;
+    cm->force[0] = cd->fx_N;
+    cm->force[1] = cd->fy_N;
+    cm->ramp = cd->force_ramp_s;
+    cm->dof0 = dof;
+    dof += cd->free_x + cd->free_y;
+    for (int b = 0; b < def->body_count; b++) cm->nriders += def->bodies[b].carrier == c;
+    cm->riders = calloc((size_t)(cm->nriders > 0 ? cm->nriders : 1), sizeof(int));
+    if (!cm->riders || build_path(&cm->path, &cd->path) != SQ_OK) {
+      sq_model_free(m);
+      sq__err(err, err_sz, "out of memory building carrier %d", c);
+      return SQ_ERR_NOMEM;
+    }
+    for (int b = 0, k = 0; b < def->body_count; b++)
+      if (def->bodies[b].carrier == c) cm->riders[k++] = b;
+  }
   m->dof = dof;
   for (int b = 0; b < m->body_count; b++) {
     double lo, hi;
@@ -430,6 +524,58 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
   m->gravity[1] = def->gravity_mm_s2[1];
   *out = m;
   return SQ_OK;
+}
+
+void sq__path_eval(const sqPath *pm, double t, double pos[2], double vel[2], double acc[2]) {
+  const sqPathDef *p = &pm->def;
+  pos[0] = p->x0_mm;
+  pos[1] = p->y0_mm;
+  vel[0] = vel[1] = acc[0] = acc[1] = 0.0;
+  if (p->kind == SQ_PATH_CONSTANT_VELOCITY) {
+    pos[0] += p->vx_mm_s * t;
+    pos[1] += p->vy_mm_s * t;
+    vel[0] = p->vx_mm_s;
+    vel[1] = p->vy_mm_s;
+  } else if (p->kind == SQ_PATH_TABLE) {
+    int n = p->table.count;
+    const double *tt = pm->tab_t;
+    if (t <= tt[0]) {
+      pos[0] += pm->tab_x[0];
+      pos[1] += pm->tab_y[0];
+    } else if (t >= tt[n - 1]) {
+      pos[0] += pm->tab_x[n - 1];
+      pos[1] += pm->tab_y[n - 1];
+    } else {
+      /* a NULL accelerator makes GSL bisect: no mutable cache in the model */
+      pos[0] += gsl_interp_eval(pm->interp_x, tt, pm->tab_x, t, NULL);
+      pos[1] += gsl_interp_eval(pm->interp_y, tt, pm->tab_y, t, NULL);
+      vel[0] = gsl_interp_eval_deriv(pm->interp_x, tt, pm->tab_x, t, NULL);
+      vel[1] = gsl_interp_eval_deriv(pm->interp_y, tt, pm->tab_y, t, NULL);
+      if (n > 2) {
+        acc[0] = gsl_interp_eval_deriv2(pm->interp_x, tt, pm->tab_x, t, NULL);
+        acc[1] = gsl_interp_eval_deriv2(pm->interp_y, tt, pm->tab_y, t, NULL);
+      }
+    }
+  }
+}
+
+sqCarrierDef sq_default_carrier_def(void) {
+  sqCarrierDef c;
+  memset(&c, 0, sizeof c);
+  c.name = "carrier";
+  c.mass_kg = 1.0;
+  c.path.kind = SQ_PATH_FIXED;
+  return c;
+}
+
+int sq_model_carrier_count(const sqModel *m) { return m->carrier_count; }
+
+const char *sq_model_carrier_name(const sqModel *m, int c) {
+  return c >= 0 && c < m->carrier_count ? m->carriers[c].name : "";
+}
+
+int sq_model_body_carrier(const sqModel *m, int body) {
+  return body >= 0 && body < m->body_count ? m->bodies[body].carrier : -1;
 }
 
 int sq_model_body_count(const sqModel *m) { return m->body_count; }

@@ -11,6 +11,26 @@
 
 #include <gsl/gsl_interp.h>
 
+/* A prescribed motion: the definition and its copied, interpolated table. */
+typedef struct {
+  sqPathDef def;    /* def.table points into tab_* below */
+  double *tab_t, *tab_x, *tab_y;  /* copied path table (NULL if none) */
+  gsl_interp *interp_x, *interp_y;
+} sqPath;
+
+/* A carrier (docs/model.md#carriers): a translating rigid body. */
+typedef struct {
+  char name[64];
+  double mass;        /* t */
+  int free[2];        /* x, y: 1 if free */
+  int dof0;           /* state index of its first free coordinate */
+  double release;     /* free coordinates held still until then (s) */
+  double force[2];    /* applied force (N) */
+  double ramp;        /* its smoothstep ramp after release (s) */
+  sqPath path;
+  int nriders, *riders; /* the bodies on it, in body order */
+} sqCarrierModel;
+
 typedef struct {
   char name[64];
   int n;            /* segments */
@@ -21,9 +41,8 @@ typedef struct {
   int material;
   int node0;        /* index of this body's node 0 in per-node scratch */
   double omega_max; /* highest natural frequency of its springs (rad/s), 0 if rigid */
-  sqPathDef path;   /* path.table points into tab_* below */
-  double *tab_t, *tab_x, *tab_y;  /* copied path table (NULL if none) */
-  gsl_interp *interp_x, *interp_y;
+  int carrier;      /* the carrier its base rides (offset path.def.x0/y0), or -1 */
+  sqPath path;
   double rest0;     /* rest direction of segment 0 (rad) */
   double init_dir;  /* initial direction (rad) */
   double length;    /* total length (mm) */
@@ -46,7 +65,10 @@ typedef struct {
 struct sqModel {
   int body_count;
   sqBodyModel *bodies;
-  int dof;            /* total angles */
+  int carrier_count;
+  sqCarrierModel *carriers;
+  int dof;            /* coordinates: the angles, then the carriers' free coordinates */
+  int angle_dof;      /* the angles alone (the first angle_dof coordinates) */
   int max_n;          /* largest segment count of a flexible body */
   int total_segments; /* all bodies' segments */
   int total_nodes;    /* all bodies' nodes */
@@ -64,6 +86,9 @@ struct sqModel {
 static inline const sqPairParams *sq__pair(const sqModel *m, int a, int b) {
   return &m->pair[m->bodies[a].material * m->material_count + m->bodies[b].material];
 }
+
+/* A prescribed motion at time t: position, velocity, acceleration (model.c). */
+void sq__path_eval(const sqPath *p, double t, double pos[2], double vel[2], double acc[2]);
 
 /* The paper's scale length, 9.4 mm (Table 1): the scenarios place the
  * scale by it (beam.c). */

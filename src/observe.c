@@ -28,7 +28,7 @@ sqEnergy sq_state_energy(const sqModel *m, const sqState *s) {
     const sqBodyModel *bm = &m->bodies[b];
     if (bm->kinematic) continue;
     double p[2], v[2], a[2];
-    sq__path_eval(bm, s->t, p, v, a);
+    sq__base_eval(m, b, s->t, s->y, p, v, a);
     double prev = bm->rest0;
     for (int j = 0; j < bm->n; j++) {
       double ang = s->y[bm->dof0 + j], om = w[bm->dof0 + j];
@@ -47,6 +47,13 @@ sqEnergy sq_state_energy(const sqModel *m, const sqState *s) {
       v[1] += 2.0 * h * om * c;
     }
   }
+  for (int c = 0; c < m->carrier_count; c++) {
+    const sqCarrierModel *cm = &m->carriers[c];
+    double p[2], v[2], a[2];
+    sq__carrier_eval(m, c, s->t, s->y, p, v, a);
+    e.kinetic_mJ += 0.5 * cm->mass * (v[0] * v[0] + v[1] * v[1]);
+    e.gravity_mJ -= cm->mass * (m->gravity[0] * p[0] + m->gravity[1] * p[1]);
+  }
   for (int l = 0; l < m->load_count; l++) {
     const sqLoadDef *ld = &m->loads[l];
     double x0, y0, x1, y1;
@@ -57,43 +64,6 @@ sqEnergy sq_state_energy(const sqModel *m, const sqState *s) {
     e.load_mJ -= sq__load_factor(ld, s->t) * (ld->fx_N * px + ld->fy_N * py);
   }
   return e;
-}
-
-/* The segment of body bm and the distance along it of arc length r. */
-static int segment_at(const sqBodyModel *bm, double r, double *local) {
-  int j = 0;
-  while (j < bm->n - 1 && r > bm->ds[j]) {
-    r -= bm->ds[j];
-    j++;
-  }
-  *local = r;
-  return j;
-}
-
-double sq__omega_bound(const sqModel *m, const sqState *s, sqScratch *w) {
-  double w2 = 0.0;
-  for (int b = 0; b < m->body_count; b++)
-    if (m->bodies[b].omega_max * m->bodies[b].omega_max > w2)
-      w2 = m->bodies[b].omega_max * m->bodies[b].omega_max;
-  sq__nodes(m, s->t, s->y, w);
-  for (int i = 0; i < s->ncon; i++) {
-    const sqContact *c = &s->con[i];
-    if (!c->active || !(c->fn > 0.0)) continue;
-    double ux = c->fx, uy = c->fy, nrm = sqrt(ux * ux + uy * uy);
-    ux /= nrm;
-    uy /= nrm;
-    const sqBodyModel *ba = &m->bodies[c->a], *bb = &m->bodies[c->b];
-    double inv = 0.0;
-    if (!ba->kinematic && c->node > 0)
-      inv += sq__inverse_mass(ba, c->node - 1, ba->ds[c->node - 1], ux, uy, w);
-    if (!bb->kinematic) {
-      double r;
-      int j = segment_at(bb, c->arc, &r);
-      inv += sq__inverse_mass(bb, j, r, ux, uy, w);
-    }
-    w2 += sq__pair(m, c->a, c->b)->Kn * inv;
-  }
-  return sqrt(w2);
 }
 
 void sq__pair_sum(const sqModel *m, const sqState *s, int by, int on, sqPairSum *e) {
@@ -143,8 +113,8 @@ sqObserverDef sq_default_observer_def(void) {
 static const char *const state_labels[3] = {"none", "stick", "slip"};
 
 double sq__observe_raw(const sqModel *m, const sqState *s, const sqObserverDef *o, int engaged_now,
-                       const char **label) {
-  double x, y;
+                       const double *carrier_f, const char **label) {
+  double x, y, v[2];
   sqPairSum e;
   *label = NULL;
   switch (o->kind) {
@@ -178,8 +148,24 @@ double sq__observe_raw(const sqModel *m, const sqState *s, const sqObserverDef *
     }
     return f;
   }
+  case SQ_OBSERVE_CARRIER_X:
+  case SQ_OBSERVE_CARRIER_Y:
+  case SQ_OBSERVE_CARRIER_VX:
+  case SQ_OBSERVE_CARRIER_VY:
+    sq_state_carrier(m, s, o->body, &x, &y, &v[0], &v[1]);
+    return o->kind == SQ_OBSERVE_CARRIER_X   ? x
+           : o->kind == SQ_OBSERVE_CARRIER_Y ? y
+           : o->kind == SQ_OBSERVE_CARRIER_VX ? v[0]
+                                              : v[1];
+  case SQ_OBSERVE_CARRIER_FX:
+  case SQ_OBSERVE_CARRIER_FY:
+    return carrier_f ? carrier_f[2 * o->body + (o->kind == SQ_OBSERVE_CARRIER_FY)] : NAN;
   }
   return NAN;
+}
+
+int sq__observer_needs_rhs(const sqObserverDef *o) {
+  return o->kind == SQ_OBSERVE_CARRIER_FX || o->kind == SQ_OBSERVE_CARRIER_FY;
 }
 
 sqStatus sq__observer_check(const sqModel *m, const sqObserverDef *o, int i, int engagements,
@@ -189,8 +175,13 @@ sqStatus sq__observer_check(const sqModel *m, const sqObserverDef *o, int i, int
   int needs_body = (o->kind >= SQ_OBSERVE_NODE_X && o->kind <= SQ_OBSERVE_PAIR_STATE) ||
                    o->kind == SQ_OBSERVE_BODY_FX || o->kind == SQ_OBSERVE_BODY_FY;
   int pair = o->kind >= SQ_OBSERVE_PAIR_FX && o->kind <= SQ_OBSERVE_PAIR_STATE;
-  if ((int)o->kind < SQ_OBSERVE_EMPTY || o->kind > SQ_OBSERVE_BODY_FY || !o->name) {
+  if ((int)o->kind < SQ_OBSERVE_EMPTY || o->kind > SQ_OBSERVE_CARRIER_FY || !o->name) {
     sq__err(err, err_sz, "observer %d (%s): unknown kind %d or no name", i, nm, (int)o->kind);
+    return SQ_ERR_INPUT;
+  }
+  if (o->kind >= SQ_OBSERVE_CARRIER_X && (o->body < 0 || o->body >= m->carrier_count)) {
+    sq__err(err, err_sz, "observer %d (%s): carrier %d: the world has %d carriers", i, nm,
+            o->body, m->carrier_count);
     return SQ_ERR_INPUT;
   }
   if (needs_body && (o->body < 0 || o->body >= nb || (pair && (o->other < 0 || o->other >= nb)))) {

@@ -11,9 +11,10 @@
 #include "state.h"
 
 /* An upper bound (rad/s) on the highest frequency of the linearised
- * system at the state: the largest body's spring frequency plus, for every
- * active contact, K_n over the effective mass at its two points (the
- * Rayleigh quotient of a sum is at most the sum of the maxima). */
+ * system at the state (stability.c): per group of coupled bodies, its
+ * springs' highest frequency and a Gershgorin bound on its contacts'
+ * stiffness over its mass; the largest over the groups.  INFINITY if its
+ * work space cannot be allocated. */
 double sq__omega_bound(const sqModel *m, const sqState *s, sqScratch *w);
 
 /* The contacts between bodies `by` and `on` (both directions) as of the
@@ -33,9 +34,14 @@ void sq__pair_sum(const sqModel *m, const sqState *s, int by, int on, sqPairSum 
 int sq__active_contacts(const sqState *s);
 
 /* The raw value of observer o at the state (before its scale, offset,
- * minus and since_engagement); its label for a PAIR_STATE observer. */
+ * minus and since_engagement); its label for a PAIR_STATE observer.
+ * carrier_f: the scratch's cf after a right-hand side at the state (for
+ * the CARRIER_F* observers; NULL if none was evaluated). */
 double sq__observe_raw(const sqModel *m, const sqState *s, const sqObserverDef *o, int engaged_now,
-                       const char **label);
+                       const double *carrier_f, const char **label);
+
+/* 1 if observer o reads forces that only a right-hand side computes. */
+int sq__observer_needs_rhs(const sqObserverDef *o);
 
 /* Check an observer against the model: SQ_ERR_INPUT with err naming it. */
 sqStatus sq__observer_check(const sqModel *m, const sqObserverDef *o, int index, int engagements,

@@ -3,11 +3,19 @@
 
 #include <string.h>
 
-double sq__load_factor(const sqLoadDef *l, double t) {
-  if (l->ramp_s <= 0.0 || t >= l->ramp_s) return 1.0;
+double sq__ramp(double t, double ramp_s) {
+  if (ramp_s <= 0.0 || t >= ramp_s) return t >= 0.0 || ramp_s <= 0.0 ? 1.0 : 0.0;
   if (t <= 0.0) return 0.0;
-  double u = t / l->ramp_s;
+  double u = t / ramp_s;
   return u * u * (3.0 - 2.0 * u); /* smoothstep: no jerk at either end of the ramp */
+}
+
+double sq__load_factor(const sqLoadDef *l, double t) { return sq__ramp(t, l->ramp_s); }
+
+void sq__carrier_force(const sqCarrierModel *c, double t, double f[2]) {
+  double u = t < c->release ? 0.0 : sq__ramp(t - c->release, c->ramp);
+  f[0] = u * c->force[0];
+  f[1] = u * c->force[1];
 }
 
 void sq__external_forces(const sqModel *m, double t, double scale, sqScratch *w) {
@@ -66,7 +74,7 @@ void sq__static_forces(const sqModel *m, const double *angles, double load_scale
 
 void sq__static_jacobian(const sqModel *m, const double *angles, double load_scale, double *jac,
                          sqScratch *w) {
-  int dof = m->dof;
+  int dof = m->angle_dof;
   memset(jac, 0, sizeof(double) * (size_t)dof * (size_t)dof);
   static_loads(m, angles, load_scale, w);
   for (int b = 0; b < m->body_count; b++) {

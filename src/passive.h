@@ -12,6 +12,14 @@
 /* Smooth ramp factor of a dead load at time t. */
 double sq__load_factor(const sqLoadDef *l, double t);
 
+/* Smoothstep from 0 at t = 0 to 1 at t = ramp_s (1 throughout if ramp_s <= 0
+ * and t >= 0). */
+double sq__ramp(double t, double ramp_s);
+
+/* The applied force on carrier c at time t (N): off before its release,
+ * then raised over its ramp. */
+void sq__carrier_force(const sqCarrierModel *c, double t, double f[2]);
+
 /* Dead loads (times `scale`, or their ramp at t if scale < 0) and gravity
  * into the per-segment accumulators (cs/sn must be current). */
 void sq__external_forces(const sqModel *m, double t, double scale, sqScratch *w);

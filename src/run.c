@@ -222,6 +222,7 @@ sqStatus sq_run_execute(const sqRun *r, const sqRunCallbacks *cb, sqRunResult *r
   add_value(res, "steps", SQ_VALUE_COUNT, (double)dr.stats.steps);
   add_value(res, "rhs_evals", SQ_VALUE_COUNT, (double)dr.stats.rhs_evals);
   add_value(res, "dt_s", SQ_VALUE_NUMBER, r->p.dt_s);
+  add_value(res, "min_stable_dt_s", SQ_VALUE_NUMBER, dr.min_stable_dt_s);
   st = dr.status;
 out:
   sq__scene_free(&sc);

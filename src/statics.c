@@ -44,7 +44,7 @@ static int static_fdf(const gsl_vector *x, void *params, gsl_vector *f, gsl_matr
 }
 
 sqStatus sq_static_solve(const sqModel *m, sqState *s, double tol, int max_iter) {
-  int n = m->dof;
+  int n = m->angle_dof; /* the carriers stay where the state has them */
   if (n == 0) return SQ_OK;
   if (!(tol > 0.0) || max_iter < 1) return SQ_ERR_INPUT;
   sqScratch w;
@@ -85,7 +85,7 @@ sqStatus sq_static_solve(const sqModel *m, sqState *s, double tol, int max_iter)
   }
   if (st == SQ_OK) {
     memcpy(s->y, x->data, sizeof(double) * (size_t)n);
-    memset(s->y + n, 0, sizeof(double) * (size_t)n);
+    memset(s->y + m->dof, 0, sizeof(double) * (size_t)m->dof);
   }
 done:
   gsl_vector_free(x);

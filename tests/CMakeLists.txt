@@ -1,5 +1,5 @@
 # One test executable per concern; all register with ctest.
-set(SQ_TESTS test_beam test_dynamics test_cantilever test_status test_contact test_engagement test_run_config test_fit)
+set(SQ_TESTS test_beam test_dynamics test_carrier test_cantilever test_status test_contact test_engagement test_run_config test_fit)
 foreach(t ${SQ_TESTS})
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE squama)
@@ -7,6 +7,11 @@ foreach(t ${SQ_TESTS})
   target_compile_definitions(${t} PRIVATE SQUAMA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" _POSIX_C_SOURCE=200809L)
   add_test(NAME ${t} COMMAND ${t})
 endforeach()
+# white-box: the stability bound against the linearised system's eigenvalues
+add_executable(test_stability test_stability.c)
+target_link_libraries(test_stability PRIVATE squama)
+target_include_directories(test_stability PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/src)
+add_test(NAME test_stability COMMAND test_stability)
 add_executable(compare_csv compare_csv.c)
 target_link_libraries(compare_csv PRIVATE squama)
 add_test(NAME examples COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_examples.sh $<TARGET_FILE:squama_cli> $<TARGET_FILE:compare_csv>)

@@ -20,7 +20,7 @@ module_of() {
     passive) echo passive ;;
     broadphase|narrowphase|friction|contact) echo contact ;;
     dynamics|statics|elastica) echo dynamics ;;
-    observe) echo observe ;;
+    observe|stability) echo observe ;;
     integrate) echo integrate ;;
     driver) echo drive ;;
     run_keys|run_defaults|run_file) echo runcfg ;;

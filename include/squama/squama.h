@@ -225,10 +225,14 @@ typedef struct {
   int kinematic;               /**< 1: rigid, moved only by its path (a glass arm, the floor) */
   int group;                   /**< bodies of one group do not touch each other */
   int material;                /**< index into the world's materials (default 1, plastic) */
+  int carrier;                 /**< -1 (default): the base follows `path`; k >= 0: the base rides
+                                    carrier k, at (path.x0_mm, path.y0_mm) from its reference
+                                    point (path.kind must be SQ_PATH_FIXED) */
   sqPathDef path;
 } sqBodyDef;
 
-/** Defaults: an empty flexible body at the origin pointing up, clamped. */
+/** Defaults: an empty flexible body at the origin pointing up, clamped,
+ * on its own (fixed) path. */
 sqBodyDef sq_default_body_def(void);
 
 /**
@@ -266,6 +270,31 @@ typedef struct {
 /** @defgroup world World and model @{ */
 
 #define SQ_MAX_BODIES 4096
+#define SQ_MAX_CARRIERS 64
+
+/**
+ * A carrier: a rigid body that translates without turning (a snake's
+ * trunk, a sled), on which the bases of chains ride.  Each of its two
+ * coordinates either follows `path` (prescribed, like a chain's base) or is
+ * free: it then moves under gravity, the applied force and the forces its
+ * chains exert on it at their bases (docs/model.md#carriers).  A free
+ * coordinate is held still at its start until release_s; the force that
+ * holds a prescribed or not-yet-released coordinate is measured, never
+ * applied to anything else.
+ */
+typedef struct {
+  const char *name;            /**< for messages ("belly"); copied */
+  double mass_kg;              /**< its own mass, without the chains it carries (kg), > 0 */
+  int free_x, free_y;          /**< 1: the coordinate is free; 0: it follows path */
+  double release_s;            /**< free coordinates are held still until this time (s), >= 0 */
+  double fx_N, fy_N;           /**< an applied force (a pull) from release_s on (N) */
+  double force_ramp_s;         /**< the force rises as a smoothstep over this time after release (s) */
+  sqPathDef path;              /**< the reference point at t = 0 (x0, y0) and, for the coordinates
+                                    that are not free, their motion */
+} sqCarrierDef;
+
+/** Defaults: a 1 kg carrier at the origin, both coordinates on a fixed path. */
+sqCarrierDef sq_default_carrier_def(void);
 
 /** A dead point force (fixed direction) on a body, ramped in smoothly. */
 typedef struct {
@@ -326,6 +355,8 @@ typedef struct {
   const sqContactPairDef *pairs;  /**< default: the paper's pairs (scale-plastic 0.13,
                                        scale-glass 0.29, scale-wood 0.13, scale-scale 0.13) */
   sqContactDef contact;
+  int carrier_count;
+  const sqCarrierDef *carriers;   /**< carrier_count carriers (default none); copied */
 } sqWorldDef;
 
 sqWorldDef sq_default_world_def(void);
@@ -338,10 +369,16 @@ void sq_model_free(sqModel *m);
 
 int sq_model_body_count(const sqModel *m);
 int sq_model_segment_count(const sqModel *m, int body);
-/** Total number of angular degrees of freedom. */
+/** Total number of degrees of freedom: every flexible body's segment
+ * angles, then every carrier's free coordinates. */
 int sq_model_dof(const sqModel *m);
-/** Length of the state vector: the angles (dof), then the rates (dof). */
+/** Length of the state vector: the coordinates (dof: angles in rad, then
+ * carrier coordinates in mm), then their rates (rad/s, mm/s). */
 int sq_model_state_size(const sqModel *m);
+int sq_model_carrier_count(const sqModel *m);
+const char *sq_model_carrier_name(const sqModel *m, int carrier);
+/** The carrier body `body` rides, or -1. */
+int sq_model_body_carrier(const sqModel *m, int body);
 const char *sq_model_body_name(const sqModel *m, int body);
 /** Index of the body named `name`, or -1. */
 int sq_model_find_body(const sqModel *m, const char *name);
@@ -399,6 +436,9 @@ double sq_state_rate_rad_s(const sqModel *m, const sqState *s, int body, int seg
 /** Position of node 0..n of a body (mm) at the state's time. */
 void sq_state_node(const sqModel *m, const sqState *s, int body, int node,
                    double *x_mm, double *y_mm);
+/** Position (mm) and velocity (mm/s) of a carrier's reference point. */
+void sq_state_carrier(const sqModel *m, const sqState *s, int carrier, double *x_mm,
+                      double *y_mm, double *vx_mm_s, double *vy_mm_s);
 
 typedef struct {
   double kinetic_mJ;   /**< kinetic energy (N*mm = mJ) */
@@ -492,6 +532,9 @@ sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end
 
 /** The largest stable RK4 step at the last check (s); Inf before any. */
 double sq_integrator_stable_dt_s(const sqIntegrator *in);
+/** The smallest of those over every check so far (s): how close the run's
+ * step came to RK4's limit. */
+double sq_integrator_min_stable_dt_s(const sqIntegrator *in);
 
 /**
  * The right-hand side at the state's time and configuration: dydt gets
@@ -518,7 +561,14 @@ typedef enum {
   SQ_OBSERVE_ACTIVE_CONTACTS, /**< active contacts in the whole world (a count) */
   SQ_OBSERVE_ENGAGED,         /**< engagement monitors engaged now (a count) */
   SQ_OBSERVE_BODY_FX,         /**< x force of every contact on `body` (N) */
-  SQ_OBSERVE_BODY_FY          /**< y force of every contact on `body` (N) */
+  SQ_OBSERVE_BODY_FY,         /**< y force of every contact on `body` (N) */
+  SQ_OBSERVE_CARRIER_X,       /**< x of carrier `body`'s reference point (mm) */
+  SQ_OBSERVE_CARRIER_Y,       /**< y of carrier `body` (mm) */
+  SQ_OBSERVE_CARRIER_VX,      /**< x velocity of carrier `body` (mm/s) */
+  SQ_OBSERVE_CARRIER_VY,      /**< y velocity of carrier `body` (mm/s) */
+  SQ_OBSERVE_CARRIER_FX,      /**< x force the chains riding carrier `body` exert on it at their
+                                   bases, and the contacts on its kinematic riders (N) */
+  SQ_OBSERVE_CARRIER_FY       /**< y force, as above (N) */
 } sqObserveKind;
 
 /**
@@ -621,6 +671,7 @@ typedef struct {
   double t_end_s;               /**< the time reached */
   double fail_t_s;              /**< when a failure happened (NaN if none) */
   double stable_dt_s;           /**< the integrator's largest stable step at its last check */
+  double min_stable_dt_s;       /**< the smallest such step over the run's checks (s) */
   sqStats stats;                /**< steps and right-hand sides */
   double wall_s;                /**< wall time of the integration (s) */
   sqEngagementResult *engagements; /**< the caller's array, engagement_count of them */

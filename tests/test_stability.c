@@ -1,0 +1,147 @@
+/* test_stability.c: the stability check's frequency bound (stability.c)
+ * against the true highest frequency of the linearised system, found here
+ * by finite differences of the right-hand side and GSL's eigensolver; and
+ * its independence of the number of uncoupled pairs.  White-box: it calls
+ * the library's internal right-hand side with the contact history held. */
+#include "check.h"
+
+#include "dynamics.h"
+#include "observe.h"
+
+#include <gsl/gsl_eigen.h>
+#include <gsl/gsl_matrix.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+/* A world of `pairs` scale-pillar pairs, 30 mm apart, each scale's tip
+ * pressed 2 um into its pillar's face 0.3 mm below the top; on a carrier
+ * of mass carrier_kg (free in x and y) if > 0, else each scale on its own
+ * fixed base. */
+static sqModel *pairs_world(int pairs, double carrier_kg) {
+  static sqSegmentDef seg[96][SQ_MAX_SEGMENTS];
+  static sqBodyDef b[96];
+  char err[256];
+  double th = 5.0 * PI / 180, L = 9.4, dref = 0.009, press = 0.002;
+  for (int k = 0; k < pairs; k++) {
+    CHECK(sq_pillar_def(&b[2 * k], seg[2 * k], 8, 30.0 * k, err, sizeof err) == SQ_OK, "%s", err);
+    CHECK(sq_scale_def(&b[2 * k + 1], seg[2 * k + 1], 8, 5.0, 4.0, err, sizeof err) == SQ_OK, "%s",
+          err);
+    /* the tip at x = -(d_ref - press) from the pillar's line, 3.7 mm up */
+    double tipx = 30.0 * k - (dref - press), tipy = 3.7;
+    b[2 * k + 1].rest_direction_deg = -5.0 - 3.0; /* pressing down a little */
+    b[2 * k + 1].path.x0_mm = tipx - L * cos(th);
+    b[2 * k + 1].path.y0_mm = tipy + L * sin(th);
+    if (carrier_kg > 0) {
+      b[2 * k + 1].carrier = 0;
+      b[2 * k + 1].path.x0_mm -= 0.0;
+    }
+  }
+  sqCarrierDef c = sq_default_carrier_def();
+  c.mass_kg = carrier_kg;
+  c.free_x = c.free_y = 1;
+  sqWorldDef w = sq_default_world_def();
+  w.body_count = 2 * pairs;
+  w.bodies = b;
+  w.carrier_count = carrier_kg > 0 ? 1 : 0;
+  w.carriers = &c;
+  sqModel *m = NULL;
+  CHECK(sq_model_build(&w, &m, err, sizeof err) == SQ_OK, "%s", err);
+  return m;
+}
+
+/* sqrt of the largest |eigenvalue| of -d(acc)/d(q) at the state, the
+ * rates zero and the contact history held. */
+static double true_omega(const sqModel *m, sqState *s) {
+  int n = m->dof, dim = 2 * n;
+  sqScratch w;
+  sq__scratch_init(&w, m);
+  double *y = malloc(sizeof(double) * (size_t)dim), *f1 = malloc(sizeof(double) * (size_t)dim),
+         *f2 = malloc(sizeof(double) * (size_t)dim);
+  gsl_matrix *J = gsl_matrix_alloc((size_t)n, (size_t)n);
+  for (int j = 0; j < n; j++) {
+    memcpy(y, s->y, sizeof(double) * (size_t)dim);
+    for (int i = n; i < dim; i++) y[i] = 0.0;
+    double h = 1e-7;
+    y[j] += h;
+    sq__rhs(m, s->t, y, f1, &w, s);
+    y[j] -= 2 * h;
+    sq__rhs(m, s->t, y, f2, &w, s);
+    for (int i = 0; i < n; i++) gsl_matrix_set(J, (size_t)i, (size_t)j, -(f1[n + i] - f2[n + i]) / (2 * h));
+  }
+  gsl_vector_complex *ev = gsl_vector_complex_alloc((size_t)n);
+  gsl_eigen_nonsymm_workspace *ws = gsl_eigen_nonsymm_alloc((size_t)n);
+  gsl_eigen_nonsymm(J, ev, ws);
+  double best = 0.0;
+  for (int i = 0; i < n; i++) {
+    gsl_complex z = gsl_vector_complex_get(ev, (size_t)i);
+    double mag = hypot(GSL_REAL(z), GSL_IMAG(z));
+    if (mag > best) best = mag;
+  }
+  gsl_eigen_nonsymm_free(ws);
+  gsl_vector_complex_free(ev);
+  gsl_matrix_free(J);
+  free(y);
+  free(f1);
+  free(f2);
+  sq__scratch_free(&w);
+  return sqrt(best);
+}
+
+static int active(const sqState *s) {
+  int n = 0;
+  for (int i = 0; i < s->ncon; i++) n += s->con[i].active;
+  return n;
+}
+
+static void test_bound_is_a_bound(void) {
+  const double carriers[3] = {0.0, 1e-4, 0.05};
+  const int npairs[3] = {1, 3, 3};
+  for (int c = 0; c < 3; c++) {
+    sqModel *m = pairs_world(npairs[c], carriers[c]);
+    sqState *s;
+    sq_state_new(m, &s);
+    CHECK(sq_state_refresh_contacts(m, s) == SQ_OK, "contacts");
+    CHECK(active(s) >= npairs[c], "%d active contacts", active(s));
+    sqScratch w;
+    sq__scratch_init(&w, m);
+    double bound = sq__omega_bound(m, s, &w), truth = true_omega(m, s);
+    printf("pairs %d, carrier %g kg: bound %.6g rad/s, true %.6g rad/s (ratio %.3f)\n", npairs[c],
+           carriers[c], bound, truth, bound / truth);
+    CHECK(bound >= truth, "the bound %.6g is below the true highest frequency %.6g", bound, truth);
+    CHECK(bound <= 1.6 * truth, "the bound %.6g is loose: %.3f x the truth %.6g", bound,
+          bound / truth, truth);
+    sq__scratch_free(&w);
+    sq_state_free(s);
+    sq_model_free(m);
+  }
+}
+
+/* N uncoupled pairs bound like one; on a heavy carrier almost like one. */
+static void test_independent_pairs(void) {
+  double one = 0.0;
+  for (int carrier = 0; carrier < 2; carrier++)
+    for (int n = 1; n <= 40; n *= 40) {
+      sqModel *m = pairs_world(n, carrier ? 0.5 : 0.0);
+      sqState *s;
+      sq_state_new(m, &s);
+      sq_state_refresh_contacts(m, s);
+      sqScratch w;
+      sq__scratch_init(&w, m);
+      double b = sq__omega_bound(m, s, &w);
+      if (n == 1) one = b;
+      if (carrier == 0 && n > 1) CHECK(b == one, "%d fixed pairs: %.17g vs one pair %.17g", n, b, one);
+      if (carrier == 1 && n > 1)
+        CHECK(b <= one * 1.001, "%d pairs on a 0.5 kg carrier: %.6g vs one pair %.6g", n, b, one);
+      sq__scratch_free(&w);
+      sq_state_free(s);
+      sq_model_free(m);
+    }
+}
+
+int main(void) {
+  test_bound_is_a_bound();
+  test_independent_pairs();
+  return check_done("test_stability");
+}
