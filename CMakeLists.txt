@@ -93,6 +93,7 @@ add_library(squama
   src/scenario_engagement.c
   src/scenario_glass_arm.c
   src/scenario_load_cell.c
+  src/scenario_belly.c
   src/run_keys.c
   src/run_defaults.c
   src/run_file.c

@@ -27,19 +27,23 @@ static const CliCommand run_cmd = {
     "A numerical failure still writes the files, ending where it happened.\n",
     run_opts, (int)(sizeof run_opts / sizeof run_opts[0]), 1};
 
+#define RUN_MAX_TABLES 4
+
 typedef struct {
   FILE *ts, *fr;
   int tty, quiet, header;
   double last_print;
+  const char *dir;
+  int ntables;                      /* a kind's extra tables (the belly's scales.csv) */
+  char table_name[RUN_MAX_TABLES][32];
+  OutFile tables[RUN_MAX_TABLES];
 } RunOut;
 
-static int on_sample(void *user, const sqRow *r) {
-  RunOut *o = user;
-  FILE *f = o->ts;
-  if (!o->header) {
+/* One CSV row of a row of values (and its header first if asked). */
+static void write_row(FILE *f, const sqRow *r, int header) {
+  if (header) {
     for (int i = 0; i < r->count; i++) fprintf(f, "%s%s", i ? "," : "", r->names[i]);
     fputc('\n', f);
-    o->header = 1;
   }
   for (int i = 0; i < r->count; i++) {
     if (i) fputc(',', f);
@@ -47,11 +51,38 @@ static int on_sample(void *user, const sqRow *r) {
       fputs(r->texts[i] ? r->texts[i] : "", f);
     else if (r->kinds[i] == SQ_VALUE_COUNT)
       fprintf(f, "%d", (int)r->values[i]);
+    else if (r->kinds[i] == SQ_VALUE_BOOL)
+      fputs(r->values[i] != 0.0 ? "true" : "false", f);
     else
       csv_num(f, r->values[i]);
   }
   fputc('\n', f);
-  return ferror(f) ? 1 : 0;
+}
+
+static int on_sample(void *user, const sqRow *r) {
+  RunOut *o = user;
+  write_row(o->ts, r, !o->header);
+  o->header = 1;
+  return ferror(o->ts) ? 1 : 0;
+}
+
+/* Rows of DIR/NAME.csv, the file opened at its first row. */
+static int on_table(void *user, const char *name, const sqRow *r) {
+  RunOut *o = user;
+  int k = 0;
+  while (k < o->ntables && strcmp(o->table_name[k], name) != 0) k++;
+  if (k == o->ntables) {
+    char file[64];
+    if (k == RUN_MAX_TABLES || strlen(name) >= sizeof o->table_name[k]) return 1;
+    snprintf(file, sizeof file, "%s.csv", name);
+    if (out_open(&o->tables[k], o->dir, file) != 0) return 1;
+    snprintf(o->table_name[k], sizeof o->table_name[k], "%s", name);
+    o->ntables++;
+    write_row(o->tables[k].f, r, 1);
+  } else {
+    write_row(o->tables[k].f, r, 0);
+  }
+  return ferror(o->tables[k].f) ? 1 : 0;
 }
 
 static int on_frame(void *user, const sqModel *m, const sqState *s) {
@@ -152,8 +183,15 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
     return EXIT_RUNTIME;
   }
   fprintf(fr.f, "t_s,body,node,x_mm,y_mm\n");
-  RunOut o = {ts.f, fr.f, isatty(2), flags & RUN_QUIET, 0, -1.0};
-  sqRunCallbacks cb = {on_sample, on_frame, on_progress, &o, &cli_interrupted};
+  RunOut o;
+  memset(&o, 0, sizeof o);
+  o.ts = ts.f;
+  o.fr = fr.f;
+  o.tty = isatty(2);
+  o.quiet = flags & RUN_QUIET;
+  o.last_print = -1.0;
+  o.dir = dir;
+  sqRunCallbacks cb = {on_sample, on_frame, on_progress, &o, &cli_interrupted, on_table};
   cli_signals_catch();
   sqRunResult res;
   char err[1024] = "";
@@ -162,6 +200,7 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
   if (st == SQ_ERR_INPUT || st == SQ_ERR_IO || st == SQ_ERR_NOMEM) {
     out_abort(&ts);
     out_abort(&fr);
+    for (int k = 0; k < o.ntables; k++) out_abort(&o.tables[k]);
     fprintf(stderr, "squama run: %s\n", err);
     return cli_exit_for(st);
   }
@@ -169,6 +208,7 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
       out_open(&ini, dir, "run.ini") != 0) {
     out_abort(&ts);
     out_abort(&fr);
+    for (int k = 0; k < o.ntables; k++) out_abort(&o.tables[k]);
     return EXIT_RUNTIME;
   }
   write_summary(sm.f, run, &res);
@@ -179,9 +219,10 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
   char *text = sq_run_to_ini(run);
   if (text) fputs(text, ini.f);
   sq_free(text);
-  if (!text || out_commit(&ts) || out_commit(&fr) || out_commit(&sm) || out_commit(&tm) ||
-      out_commit(&ini))
-    return EXIT_RUNTIME;
+  int bad = !text || out_commit(&ts) || out_commit(&fr) || out_commit(&sm) || out_commit(&tm) ||
+            out_commit(&ini);
+  for (int k = 0; k < o.ntables; k++) bad |= out_commit(&o.tables[k]) != 0;
+  if (bad) return EXIT_RUNTIME;
   if (res_out) *res_out = res;
   if (st != SQ_ERR_INTERRUPTED && !(flags & RUN_NO_FIGURES)) figures_for(dir, 1, flags & RUN_QUIET);
   if (st != SQ_OK) {

@@ -14,7 +14,6 @@
 #include <string.h>
 
 /* Paper 3.4 and Table 1. */
-#define SCALE_LENGTH_MM 9.4
 #define SCALE_WALLED_MM 7.0
 #define SCALE_TIP_MM 2.4
 #define SCALE_WIDTH_MM 25.0
@@ -54,7 +53,6 @@ double sq_zero_slope_factor(int n) {
   return 2.0 * (double)n / (double)(n - 1);
 }
 
-double sq__scale_length_mm(void) { return SCALE_LENGTH_MM; }
 
 sqBodyDef sq_default_body_def(void) {
   sqBodyDef d;
@@ -69,8 +67,22 @@ sqBodyDef sq_default_body_def(void) {
   return d;
 }
 
-sqStatus sq_scale_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double theta0_deg,
-                      double base_stiffness_Nmm_per_rad, char *err, size_t err_sz) {
+sqScaleShape sq_paper_scale_shape(void) {
+  sqScaleShape h = {SCALE_WALLED_MM, SCALE_TIP_MM, SCALE_WIDTH_MM, SCALE_WALL_H1_MM,
+                    SCALE_T_BASE_MM, SCALE_T_TIP_MM};
+  return h;
+}
+
+sqPillarShape sq_paper_pillar_shape(void) {
+  sqPillarShape h = {PILLAR_LENGTH_MM, PILLAR_WIDTH_MM, PILLAR_T_MM};
+  return h;
+}
+
+static int pos(double x) { return isfinite(x) && x > 0.0; }
+
+sqStatus sq_scale_shape_def(sqBodyDef *def, sqSegmentDef *seg, int segments,
+                            const sqScaleShape *h, double theta0_deg,
+                            double base_stiffness_Nmm_per_rad, char *err, size_t err_sz) {
   if (segments < 2 || segments % 2 != 0 || segments > SQ_MAX_SEGMENTS) {
     sq__err(err, err_sz, "scale segments = %d: must be even, from 2 to %d (half walled, half tip)",
             segments, SQ_MAX_SEGMENTS);
@@ -82,6 +94,17 @@ sqStatus sq_scale_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double th
   }
   if (!isfinite(theta0_deg) || fabs(theta0_deg) >= 90.0) {
     sq__err(err, err_sz, "scale initial angle = %g deg: must be in (-90, 90)", theta0_deg);
+    return SQ_ERR_INPUT;
+  }
+  if (!pos(h->walled_length_mm) || !pos(h->tip_length_mm) || !pos(h->width_mm) ||
+      !pos(h->wall_height_mm) || !pos(h->base_thickness_mm) || !pos(h->tip_thickness_mm) ||
+      h->wall_height_mm < h->base_thickness_mm || h->width_mm <= 2.0 * h->base_thickness_mm) {
+    sq__err(err, err_sz,
+            "scale shape: lengths %g + %g mm, width %g mm, wall height %g mm, thickness %g to "
+            "%g mm: all must be > 0, the wall at least the base thickness, the width more than "
+            "twice it",
+            h->walled_length_mm, h->tip_length_mm, h->width_mm, h->wall_height_mm,
+            h->base_thickness_mm, h->tip_thickness_mm);
     return SQ_ERR_INPUT;
   }
   *def = sq_default_body_def();
@@ -98,7 +121,8 @@ sqStatus sq_scale_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double th
   def->material = SQ_MAT_SCALE;
   def->segments = seg;
   int nw = segments / 2, nt = nw; /* as many tip segments as walled ones */
-  double dsw = SCALE_WALLED_MM / nw, dst = SCALE_TIP_MM / nt;
+  double L = h->walled_length_mm + h->tip_length_mm;
+  double dsw = h->walled_length_mm / nw, dst = h->tip_length_mm / nt;
   for (int j = 0; j < segments; j++) {
     sqSegmentDef *s = &seg[j];
     double s_mid;
@@ -106,28 +130,41 @@ sqStatus sq_scale_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double th
       double f = (double)j / nw; /* paper: (i-1)/4 at segment i */
       s->kind = SQ_SECTION_U;
       s->length_mm = dsw;
-      s->width_mm = SCALE_WIDTH_MM;
-      s->wall_height_mm = SCALE_WALL_H1_MM * sqrt(1.0 - f * f);
+      s->width_mm = h->width_mm;
+      s->wall_height_mm = h->wall_height_mm * sqrt(1.0 - f * f);
       s_mid = (j + 0.5) * dsw;
     } else {
       int i = j - nw;
       s->kind = SQ_SECTION_RECT;
       s->length_mm = dst;
-      s->width_mm = (1.0 - (double)i / nt) * SCALE_WIDTH_MM; /* paper: [1 - (i-5)/4] b */
+      s->width_mm = (1.0 - (double)i / nt) * h->width_mm; /* paper: [1 - (i-5)/4] b */
       s->wall_height_mm = 0.0;
-      s_mid = SCALE_WALLED_MM + (i + 0.5) * dst;
+      s_mid = h->walled_length_mm + (i + 0.5) * dst;
     }
-    s->thickness_mm = SCALE_T_BASE_MM + (SCALE_T_TIP_MM - SCALE_T_BASE_MM) * s_mid / SCALE_LENGTH_MM;
+    s->thickness_mm =
+        h->base_thickness_mm + (h->tip_thickness_mm - h->base_thickness_mm) * s_mid / L;
   }
   return SQ_OK;
 }
 
-sqStatus sq_pillar_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double base_x_mm,
-                       char *err, size_t err_sz) {
+sqStatus sq_scale_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double theta0_deg,
+                      double base_stiffness_Nmm_per_rad, char *err, size_t err_sz) {
+  sqScaleShape h = sq_paper_scale_shape();
+  return sq_scale_shape_def(def, seg, segments, &h, theta0_deg, base_stiffness_Nmm_per_rad, err,
+                            err_sz);
+}
+
+sqStatus sq_pillar_shape_def(sqBodyDef *def, sqSegmentDef *seg, int segments,
+                             const sqPillarShape *h, double base_x_mm, char *err, size_t err_sz) {
   if (segments < 2 || segments > SQ_MAX_SEGMENTS) {
     sq__err(err, err_sz,
             "pillar segments = %d: must be from 2 to %d (the zero-slope base rule needs 3 nodes)",
             segments, SQ_MAX_SEGMENTS);
+    return SQ_ERR_INPUT;
+  }
+  if (!pos(h->length_mm) || !pos(h->width_mm) || !pos(h->thickness_mm)) {
+    sq__err(err, err_sz, "pillar shape: length %g, width %g, thickness %g mm: all must be > 0",
+            h->length_mm, h->width_mm, h->thickness_mm);
     return SQ_ERR_INPUT;
   }
   *def = sq_default_body_def();
@@ -145,9 +182,15 @@ sqStatus sq_pillar_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double b
   for (int j = 0; j < segments; j++) {
     sqSegmentDef *s = &seg[j];
     s->kind = SQ_SECTION_RECT;
-    s->length_mm = PILLAR_LENGTH_MM / segments;
-    s->width_mm = PILLAR_WIDTH_MM;
-    s->thickness_mm = PILLAR_T_MM;
+    s->length_mm = h->length_mm / segments;
+    s->width_mm = h->width_mm;
+    s->thickness_mm = h->thickness_mm;
   }
   return SQ_OK;
+}
+
+sqStatus sq_pillar_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double base_x_mm,
+                       char *err, size_t err_sz) {
+  sqPillarShape h = sq_paper_pillar_shape();
+  return sq_pillar_shape_def(def, seg, segments, &h, base_x_mm, err, err_sz);
 }

@@ -37,51 +37,99 @@ sqDriveDef sq_default_drive_def(void) {
 
 /* A monitor's working state beside its public result. */
 typedef struct {
-  double disp0, last_contact;
-  int on;
+  double disp0, last_contact, start;
+  int on, in;  /* touching now; inside an engagement (not yet over) */
 } Monitor;
 
-/* The engagement test of monitor e now; its pair sum into ps. */
+/* The monitors' pair sums at the state: each monitor against its target,
+ * the target_any ones against their target's group in one pass. */
+typedef struct {
+  int n_any;
+  int *driver_of;  /* per body: index of its target_any monitor, -1 */
+  int *group;      /* per monitor: the target group */
+  sqPairSum *ps;   /* per monitor */
+} Sums;
+
+static int sums_alloc(Sums *u, const sqModel *m, const sqDriveDef *d) {
+  memset(u, 0, sizeof *u);
+  int n = d->engagement_count > 0 ? d->engagement_count : 1;
+  u->driver_of = malloc(sizeof(int) * (size_t)(m->body_count + n));
+  u->ps = calloc((size_t)n, sizeof(sqPairSum));
+  if (!u->driver_of || !u->ps) return -1;
+  u->group = u->driver_of + m->body_count;
+  for (int b = 0; b < m->body_count; b++) u->driver_of[b] = -1;
+  for (int i = 0; i < d->engagement_count; i++) {
+    const sqEngagementDef *e = &d->engagements[i];
+    u->group[i] = m->bodies[e->target].group;
+    if (e->target_any) {
+      u->driver_of[e->driver] = i;
+      u->n_any++;
+    }
+  }
+  return 0;
+}
+
+static void sums_free(Sums *u) {
+  free(u->driver_of);
+  free(u->ps);
+}
+
+static void sums_update(const sqModel *m, const sqState *s, const sqDriveDef *d, Sums *u) {
+  if (u->n_any > 0) sq__group_sums(m, s, u->driver_of, u->group, d->engagement_count, u->ps);
+  for (int i = 0; i < d->engagement_count; i++) {
+    const sqEngagementDef *e = &d->engagements[i];
+    if (!e->target_any) sq__pair_sum(m, s, e->driver, e->target, &u->ps[i]);
+  }
+}
+
+/* The engagement test of monitor e now, from its pair sum. */
 static int engaged_now(const sqModel *m, const sqState *s, const sqEngagementDef *e,
-                       sqPairSum *ps) {
-  sq__pair_sum(m, s, e->driver, e->target, ps);
+                       const sqPairSum *ps) {
   if (!ps->any) return 0;
   if (e->driver_tip < 0 || e->target_tip < 0) return 1;
+  int target = e->target_any ? ps->other : e->target;
   double dx, dy, px, py;
   sq_state_node(m, s, e->driver, e->driver_tip, &dx, &dy);
-  sq_state_node(m, s, e->target, e->target_tip, &px, &py);
+  sq_state_node(m, s, target, e->target_tip, &px, &py);
   return dx < px;
 }
 
 /* Update every monitor at the accepted state; returns 1 if the run should
  * stop because every stopping monitor is over. */
 static int watch(const sqModel *m, const sqState *s, const sqDriveDef *d, Monitor *mon,
-                 sqEngagementResult *res) {
+                 sqEngagementResult *res, Sums *u) {
   int stoppers = 0, over = 0;
+  sums_update(m, s, d, u);
   for (int i = 0; i < d->engagement_count; i++) {
     const sqEngagementDef *e = &d->engagements[i];
     sqEngagementResult *r = &res[i];
-    sqPairSum ps;
-    int on = engaged_now(m, s, e, &ps);
+    const sqPairSum *ps = &u->ps[i];
+    int on = engaged_now(m, s, e, ps);
     mon[i].on = on;
-    if (on && !r->engaged && !r->over) {
+    if (on && !mon[i].in && (!r->over || e->repeat)) { /* an engagement starts */
+      if (!r->engaged) r->first_contact_t_s = s->t;
       r->engaged = 1;
-      r->first_contact_t_s = s->t;
+      r->over = 0;
+      r->engagements++;
+      mon[i].in = 1;
+      mon[i].start = s->t;
       double y0;
       sq_state_node(m, s, e->driver, 0, &mon[i].disp0, &y0);
     }
-    if (on && r->engaged && !r->over) {
+    if (on && mon[i].in) {
       mon[i].last_contact = s->t;
       double bx, by;
       sq_state_node(m, s, e->driver, 0, &bx, &by);
-      double disp = bx - mon[i].disp0;
+      double sgn = e->reverse ? -1.0 : 1.0, disp = sgn * (bx - mon[i].disp0), F = sgn * ps->fx;
       if (!(disp <= r->max_horizontal_disp_mm)) r->max_horizontal_disp_mm = disp;
-      if (!(ps.fx <= r->peak_F_N)) r->peak_F_N = ps.fx;
-      if (!(ps.arc >= r->min_contact_s_mm)) r->min_contact_s_mm = ps.arc;
+      if (!(F <= r->peak_F_N)) r->peak_F_N = F;
+      if (!(ps->arc >= r->min_contact_s_mm)) r->min_contact_s_mm = ps->arc;
     }
-    if (r->engaged && !r->over && !on && s->t - mon[i].last_contact >= e->hold_s) {
+    if (mon[i].in && !on && s->t - mon[i].last_contact >= e->hold_s) { /* it is over */
+      mon[i].in = 0;
       r->over = 1;
       r->lost_contact_t_s = mon[i].last_contact;
+      r->engaged_time_s += mon[i].last_contact - mon[i].start;
     }
     if (e->stop_when_over) {
       stoppers++;
@@ -196,7 +244,7 @@ static const double *row_forces(const sqModel *m, sqState *s, RowBuf *b) {
 /* Take each since_engagement observer's start value when its monitor has
  * just started. */
 static void take_starts(const sqModel *m, sqState *s, const sqDriveDef *d, RowBuf *b,
-                        const sqEngagementResult *res, int engaged_count) {
+                        const sqEngagementResult *res, int engaged_count, int anchored_count) {
   const double *cf = NULL;
   int have_cf = 0;
   for (int i = 0; i < b->n; i++) {
@@ -207,18 +255,18 @@ static void take_starts(const sqModel *m, sqState *s, const sqDriveDef *d, RowBu
       cf = row_forces(m, s, b);
       have_cf = 1;
     }
-    b->start[i] = sq__observe_raw(m, s, o, engaged_count, cf, &label);
+    b->start[i] = sq__observe_raw(m, s, o, engaged_count, anchored_count, cf, &label);
     b->have_start[i] = 1;
   }
 }
 
 static void row_fill(const sqModel *m, sqState *s, const sqDriveDef *d, RowBuf *b,
-                     int engaged_count) {
+                     int engaged_count, int anchored_count) {
   const double *cf = row_forces(m, s, b);
   for (int i = 0; i < b->n; i++) {
     const sqObserverDef *o = &d->observers[i];
     const char *label;
-    double v = sq__observe_raw(m, s, o, engaged_count, cf, &label);
+    double v = sq__observe_raw(m, s, o, engaged_count, anchored_count, cf, &label);
     b->raw[i] = v;
     if (o->scale != 1.0) v = o->scale * v;
     if (o->offset != 0.0) v += o->offset;
@@ -254,7 +302,8 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
   Monitor *mon = calloc((size_t)(d->engagement_count + 1), sizeof *mon);
   RowBuf row;
   memset(&row, 0, sizeof row);
-  if (!mon || row_alloc(&row, m, d) != 0) {
+  Sums sums;
+  if (sums_alloc(&sums, m, d) != 0 || !mon || row_alloc(&row, m, d) != 0) {
     st = SQ_ERR_NOMEM;
     goto out;
   }
@@ -265,10 +314,13 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
   long k_out = 0, k_frame = 0;
   sqStatus run_st = SQ_OK;
   for (;;) {
-    int stop = watch(m, s, d, mon, eng);
-    int engaged_count = 0;
-    for (int i = 0; i < d->engagement_count; i++) engaged_count += mon[i].on;
-    take_starts(m, s, d, &row, eng, engaged_count);
+    int stop = watch(m, s, d, mon, eng, &sums);
+    int engaged_count = 0, anchored_count = 0;
+    for (int i = 0; i < d->engagement_count; i++) {
+      engaged_count += mon[i].on;
+      anchored_count += eng[i].anchored;
+    }
+    take_starts(m, s, d, &row, eng, engaged_count, anchored_count);
     if (stop && strcmp(res->end_reason, "t_end") == 0)
       snprintf(res->end_reason, sizeof res->end_reason, "lost_contact");
     int due = s->t >= next_out - 1e-9 * d->output_interval_s;
@@ -279,7 +331,7 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
     int at_end = s->t >= t_end || run_st != SQ_OK || stop;
     int sampled = 0;
     if (cb && cb->sample && (due || at_end)) {
-      row_fill(m, s, d, &row, engaged_count);
+      row_fill(m, s, d, &row, engaged_count, anchored_count);
       sqRow r = {row.n, row.names, row.kinds, row.values, row.texts};
       if (cb->sample(cb->user, &r)) {
         run_st = SQ_ERR_INTERRUPTED;
@@ -327,14 +379,18 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
     snprintf(res->end_reason, sizeof res->end_reason, "%s", sq_status_name(run_st));
     if (!isfinite(res->fail_t_s)) res->fail_t_s = s->t;
   }
+  sums_update(m, s, d, &sums);
   for (int i = 0; i < d->engagement_count; i++) {
     const sqEngagementDef *e = &d->engagements[i];
     sqEngagementResult *r = &eng[i];
-    sqPairSum ps;
-    int on = engaged_now(m, s, e, &ps);
-    r->final_F_N = ps.any ? ps.fx : 0.0;
-    r->final_contact_s_mm = ps.arc;
-    if (r->engaged && !r->over && !on) r->lost_contact_t_s = mon[i].last_contact;
+    const sqPairSum *ps = &sums.ps[i];
+    int on = engaged_now(m, s, e, ps);
+    r->final_F_N = ps->any ? (e->reverse ? -ps->fx : ps->fx) : 0.0;
+    r->final_contact_s_mm = ps->arc;
+    if (mon[i].in) { /* still inside one: it counts to its last contact */
+      if (!on) r->lost_contact_t_s = mon[i].last_contact;
+      r->engaged_time_s += mon[i].last_contact - mon[i].start;
+    }
     if (!r->engaged) r->peak_F_N = NAN;
   }
   res->status = run_st;
@@ -345,6 +401,7 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
   res->wall_s = now_s() - wall0;
   st = run_st;
 out:
+  sums_free(&sums);
   row_free(&row);
   free(mon);
   sq_integrator_free(in);

@@ -135,7 +135,7 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
   for (int c = 0; c < m->carrier_count; c++) {
     const sqCarrierModel *cm = &m->carriers[c];
     /* a moving path, or an applied force (whose work the energy leaves out) */
-    if ((cm->path.def.kind != SQ_PATH_FIXED && (!cm->free[0] || !cm->free[1])) ||
+    if (cm->path.def.kind != SQ_PATH_FIXED ||
         cm->force[0] != 0.0 || cm->force[1] != 0.0)
       in->no_input = 0;
   }

@@ -52,7 +52,7 @@ void sq__carrier_eval(const sqModel *m, int c, double t, const double *y, double
     if (!cm->free[k]) continue;
     pos[k] = y[i];
     vel[k] = y[m->dof + i];
-    acc[k] = 0.0; /* the dynamics solves for it */
+    if (t >= cm->release) acc[k] = 0.0; /* the dynamics solves for it; before, it follows the path */
     i++;
   }
 }

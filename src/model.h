@@ -90,10 +90,6 @@ static inline const sqPairParams *sq__pair(const sqModel *m, int a, int b) {
 /* A prescribed motion at time t: position, velocity, acceleration (model.c). */
 void sq__path_eval(const sqPath *p, double t, double pos[2], double vel[2], double acc[2]);
 
-/* The paper's scale length, 9.4 mm (Table 1): the scenarios place the
- * scale by it (beam.c). */
-double sq__scale_length_mm(void);
-
 /* Area (mm^2) and centroidal area moment (mm^4) of a section (beam.c). */
 void sq__section(const sqSegmentDef *s, double *area_mm2, double *I_mm4);
 

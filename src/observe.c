@@ -66,9 +66,42 @@ sqEnergy sq_state_energy(const sqModel *m, const sqState *s) {
   return e;
 }
 
-void sq__pair_sum(const sqModel *m, const sqState *s, int by, int on, sqPairSum *e) {
+/* Add contact c to e: sgn -1 if its node is on the driver, +1 if on the target. */
+static void pair_add(sqPairSum *e, const sqContact *c, double sgn, double arc, int on) {
+  e->fx += sgn * c->fx;
+  e->fy += sgn * c->fy;
+  if (!e->any || c->fn > e->fn) {
+    e->fn = c->fn;
+    e->arc = arc;
+    e->state = c->slipping ? 2 : 1;
+    e->other = on;
+  }
+  e->any = 1;
+}
+
+static void pair_clear(sqPairSum *e) {
   memset(e, 0, sizeof *e);
   e->arc = NAN;
+  e->other = -1;
+}
+
+void sq__group_sums(const sqModel *m, const sqState *s, const int *driver_of, const int *group,
+                    int n, sqPairSum *out) {
+  for (int i = 0; i < n; i++) pair_clear(&out[i]);
+  for (int i = 0; i < s->ncon; i++) {
+    const sqContact *c = &s->con[i];
+    if (!c->active) continue;
+    int ia = driver_of[c->a], ib = driver_of[c->b];
+    const sqBodyModel *ba = &m->bodies[c->a], *bb = &m->bodies[c->b];
+    if (ia >= 0 && bb->group == group[ia] && !bb->kinematic) /* the node is on the driver */
+      pair_add(&out[ia], c, -1.0, c->arc, c->b);
+    if (ib >= 0 && ba->group == group[ib] && !ba->kinematic)
+      pair_add(&out[ib], c, 1.0, ba->arc0[c->node], c->a);
+  }
+}
+
+void sq__pair_sum(const sqModel *m, const sqState *s, int by, int on, sqPairSum *e) {
+  pair_clear(e);
   const sqBodyModel *tb = &m->bodies[on];
   for (int i = 0; i < s->ncon; i++) {
     const sqContact *c = &s->con[i];
@@ -83,14 +116,7 @@ void sq__pair_sum(const sqModel *m, const sqState *s, int by, int on, sqPairSum 
     } else {
       continue;
     }
-    e->fx += sgn * c->fx;
-    e->fy += sgn * c->fy;
-    if (!e->any || c->fn > e->fn) {
-      e->fn = c->fn;
-      e->arc = arc;
-      e->state = c->slipping ? 2 : 1;
-    }
-    e->any = 1;
+    pair_add(e, c, sgn, arc, on);
   }
 }
 
@@ -113,7 +139,7 @@ sqObserverDef sq_default_observer_def(void) {
 static const char *const state_labels[3] = {"none", "stick", "slip"};
 
 double sq__observe_raw(const sqModel *m, const sqState *s, const sqObserverDef *o, int engaged_now,
-                       const double *carrier_f, const char **label) {
+                       int anchored, const double *carrier_f, const char **label) {
   double x, y, v[2];
   sqPairSum e;
   *label = NULL;
@@ -137,6 +163,7 @@ double sq__observe_raw(const sqModel *m, const sqState *s, const sqObserverDef *
     return e.any ? e.state : 0;
   case SQ_OBSERVE_ACTIVE_CONTACTS: return sq__active_contacts(s);
   case SQ_OBSERVE_ENGAGED: return engaged_now;
+  case SQ_OBSERVE_ANCHORED: return anchored;
   case SQ_OBSERVE_BODY_FX:
   case SQ_OBSERVE_BODY_FY: {
     double f = 0.0;
@@ -157,6 +184,19 @@ double sq__observe_raw(const sqModel *m, const sqState *s, const sqObserverDef *
            : o->kind == SQ_OBSERVE_CARRIER_Y ? y
            : o->kind == SQ_OBSERVE_CARRIER_VX ? v[0]
                                               : v[1];
+  case SQ_OBSERVE_GROUP_FX:
+  case SQ_OBSERVE_GROUP_FY: {
+    double f = 0.0;
+    for (int i = 0; i < s->ncon; i++) {
+      const sqContact *c = &s->con[i];
+      if (!c->active) continue;
+      int ga = m->bodies[c->a].group, gb = m->bodies[c->b].group;
+      double v = o->kind == SQ_OBSERVE_GROUP_FX ? c->fx : c->fy; /* the force on the node */
+      if (ga == o->body && gb == o->other) f += v;
+      if (gb == o->body && ga == o->other) f -= v;
+    }
+    return f;
+  }
   case SQ_OBSERVE_CARRIER_FX:
   case SQ_OBSERVE_CARRIER_FY:
     return carrier_f ? carrier_f[2 * o->body + (o->kind == SQ_OBSERVE_CARRIER_FY)] : NAN;
@@ -175,11 +215,12 @@ sqStatus sq__observer_check(const sqModel *m, const sqObserverDef *o, int i, int
   int needs_body = (o->kind >= SQ_OBSERVE_NODE_X && o->kind <= SQ_OBSERVE_PAIR_STATE) ||
                    o->kind == SQ_OBSERVE_BODY_FX || o->kind == SQ_OBSERVE_BODY_FY;
   int pair = o->kind >= SQ_OBSERVE_PAIR_FX && o->kind <= SQ_OBSERVE_PAIR_STATE;
-  if ((int)o->kind < SQ_OBSERVE_EMPTY || o->kind > SQ_OBSERVE_CARRIER_FY || !o->name) {
+  if ((int)o->kind < SQ_OBSERVE_EMPTY || o->kind > SQ_OBSERVE_GROUP_FY || !o->name) {
     sq__err(err, err_sz, "observer %d (%s): unknown kind %d or no name", i, nm, (int)o->kind);
     return SQ_ERR_INPUT;
   }
-  if (o->kind >= SQ_OBSERVE_CARRIER_X && (o->body < 0 || o->body >= m->carrier_count)) {
+  if (o->kind >= SQ_OBSERVE_CARRIER_X && o->kind <= SQ_OBSERVE_CARRIER_FY &&
+      (o->body < 0 || o->body >= m->carrier_count)) {
     sq__err(err, err_sz, "observer %d (%s): carrier %d: the world has %d carriers", i, nm,
             o->body, m->carrier_count);
     return SQ_ERR_INPUT;

@@ -26,9 +26,17 @@ typedef struct {
   double arc;       /* strongest contact's arc along `on` (mm), NaN if none */
   double fn;        /* its normal force */
   int state;        /* 0 none, 1 stick, 2 slip */
+  int other;        /* the `on` body of the strongest contact, -1 if none */
 } sqPairSum;
 
 void sq__pair_sum(const sqModel *m, const sqState *s, int by, int on, sqPairSum *out);
+
+/* The same for many drivers at once, each against every body of one group:
+ * driver_of[b] = the index into out of body b as a driver (or -1), and
+ * group[i] the target group of out[i] (n of them); one pass over the
+ * contacts. */
+void sq__group_sums(const sqModel *m, const sqState *s, const int *driver_of, const int *group,
+                    int n, sqPairSum *out);
 
 /* Active contacts in the world. */
 int sq__active_contacts(const sqState *s);
@@ -38,7 +46,7 @@ int sq__active_contacts(const sqState *s);
  * carrier_f: the scratch's cf after a right-hand side at the state (for
  * the CARRIER_F* observers; NULL if none was evaluated). */
 double sq__observe_raw(const sqModel *m, const sqState *s, const sqObserverDef *o, int engaged_now,
-                       const double *carrier_f, const char **label);
+                       int anchored, const double *carrier_f, const char **label);
 
 /* 1 if observer o reads forces that only a right-hand side computes. */
 int sq__observer_needs_rhs(const sqObserverDef *o);

@@ -7,12 +7,10 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 typedef sqStatus (*SceneFn)(const sqRun *, sqScene *, char *, size_t);
-
-static const SceneFn scenes[SQ_KIND_COUNT] = {sq__scene_engagement, sq__scene_glass_arm,
-                                              sq__scene_load_cell};
 
 /* The result values of the paper's kinds, and the columns of summary.csv
  * and sweep.csv that show them (docs/formats.md). */
@@ -24,10 +22,30 @@ static const char *const sweep_cols[] = {"engaged", "max_horizontal_disp_mm", "p
                                          "min_contact_s_mm", "first_contact_t_s",
                                          "lost_contact_t_s", "final_opening_deg", "final_F_N",
                                          "end_reason", "steps", NULL};
+/* The belly's (docs/formats.md#belly). */
+static const char *const belly_summary_cols[] = {"held", "mu_eff", "peak_resisting_F_N",
+                                                 "max_engaged_scales", "slide_mm", "end_reason",
+                                                 "steps", "rhs_evals", NULL};
+static const char *const belly_sweep_cols[] = {"held", "mu_eff", "peak_resisting_F_N",
+                                               "mean_resisting_F_N", "mean_normal_W_N",
+                                               "max_engaged_scales", "anchored_scales",
+                                               "slide_mm", "end_reason", "steps", NULL};
+
+typedef struct {
+  SceneFn scene;
+  const char *const *summary, *const *sweep;
+} KindDef;
+
+static const KindDef kinds[SQ_KIND_COUNT] = {
+    {sq__scene_engagement, summary_cols, sweep_cols},
+    {sq__scene_glass_arm, summary_cols, sweep_cols},
+    {sq__scene_load_cell, summary_cols, sweep_cols},
+    {sq__scene_belly, belly_summary_cols, belly_sweep_cols},
+};
 
 int sq_run_columns(const sqRun *r, unsigned which, const char *const **names) {
-  (void)r;
-  const char *const *c = which == SQ_SHOW_SWEEP ? sweep_cols : summary_cols;
+  const KindDef *k = &kinds[r->p.kind];
+  const char *const *c = which == SQ_SHOW_SWEEP ? k->sweep : k->summary;
   int n = 0;
   while (c[n]) n++;
   *names = c;
@@ -43,16 +61,6 @@ const sqValue *sq_result_find(const sqRunResult *r, const char *name) {
 double sq_result_number(const sqRunResult *r, const char *name) {
   const sqValue *v = sq_result_find(r, name);
   return v && v->kind != SQ_VALUE_TEXT ? v->number : NAN;
-}
-
-static sqValue *add_value(sqRunResult *r, const char *name, sqValueKind kind, double x) {
-  if (r->count >= SQ_RESULT_MAX_VALUES) return NULL;
-  sqValue *v = &r->values[r->count++];
-  memset(v, 0, sizeof *v);
-  snprintf(v->name, sizeof v->name, "%s", name);
-  v->kind = kind;
-  v->number = x;
-  return v;
 }
 
 /* What went wrong and which key to change. */
@@ -111,7 +119,7 @@ static sqStatus setup(const sqRun *r, sqScene *sc, sqModel **mp, sqState **sp, c
                       size_t err_sz) {
   *mp = NULL;
   *sp = NULL;
-  sqStatus st = scenes[r->p.kind](r, sc, err, err_sz);
+  sqStatus st = kinds[r->p.kind].scene(r, sc, err, err_sz);
   if (st != SQ_OK) {
     sq__scene_free(sc);
     return st == SQ_ERR_IO ? SQ_ERR_INPUT : st; /* an unreadable input file is bad input */
@@ -122,6 +130,10 @@ static sqStatus setup(const sqRun *r, sqScene *sc, sqModel **mp, sqState **sp, c
   w.pair_count = sc->npairs;
   w.pairs = sc->pairs;
   w.contact = sc->contact;
+  w.carrier_count = sc->ncarriers;
+  w.carriers = sc->carriers;
+  w.gravity_mm_s2[0] = sc->gravity[0];
+  w.gravity_mm_s2[1] = sc->gravity[1];
   sqModel *m = NULL;
   sqState *s = NULL;
   if ((st = sq_model_build(&w, &m, err, err_sz)) != SQ_OK) goto fail;
@@ -183,6 +195,49 @@ sqStatus sq_run_check(const sqRun *r, char *err, size_t err_sz) {
   return st;
 }
 
+/* The rows a run's result is computed from pass through here on their
+ * way to the caller's sample callback. */
+typedef struct {
+  const sqRunCallbacks *user;
+  sqBellyRows *rows;
+} RunCtx;
+
+static int run_sample(void *u, const sqRow *row) {
+  RunCtx *c = u;
+  if (c->rows && sq__belly_rows_add(c->rows, row) != 0) return 1;
+  return c->user && c->user->sample ? c->user->sample(c->user->user, row) : 0;
+}
+static int run_frame(void *u, const sqModel *m, const sqState *s) {
+  RunCtx *c = u;
+  return c->user->frame(c->user->user, m, s);
+}
+static void run_progress(void *u, double t, double t_end) {
+  RunCtx *c = u;
+  c->user->progress(c->user->user, t, t_end);
+}
+static int run_table(void *u, const char *table, const sqRow *row) {
+  const sqRunCallbacks *cb = u;
+  return cb && cb->table ? cb->table(cb->user, table, row) : 0;
+}
+
+/* The values of the kinds that watch one engagement (the paper's). */
+static void engagement_result(const sqRun *r, const sqScene *sc, const sqModel *m,
+                              const sqState *s, const sqDriveResult *dr, sqRunResult *res) {
+  const sqEngagementResult *e = &dr->engagements[0];
+  sq__result_add(res, "engaged", SQ_VALUE_BOOL, e->engaged);
+  sq__result_add(res, "first_contact_t_s", SQ_VALUE_NUMBER, e->first_contact_t_s);
+  sq__result_add(res, "lost_contact_t_s", SQ_VALUE_NUMBER, e->lost_contact_t_s);
+  sq__result_add(res, "max_horizontal_disp_mm", SQ_VALUE_NUMBER, e->max_horizontal_disp_mm);
+  sq__result_add(res, "peak_F_N", SQ_VALUE_NUMBER, e->peak_F_N);
+  sq__result_add(res, "min_contact_s_mm", SQ_VALUE_NUMBER, e->min_contact_s_mm);
+  double opening = NAN;
+  if (sc->scale >= 0)
+    opening = -sq_state_angle_rad(m, s, sc->scale, 1) / SQ_DEG + r->p.belly_angle_deg;
+  sq__result_add(res, "final_opening_deg", SQ_VALUE_NUMBER, opening);
+  sq__result_add(res, "final_F_N", SQ_VALUE_NUMBER, e->final_F_N);
+  sq__result_add(res, "final_contact_s_mm", SQ_VALUE_NUMBER, e->final_contact_s_mm);
+}
+
 sqStatus sq_run_execute(const sqRun *r, const sqRunCallbacks *cb, sqRunResult *res, char *err,
                         size_t err_sz) {
   memset(res, 0, sizeof *res);
@@ -195,36 +250,48 @@ sqStatus sq_run_execute(const sqRun *r, const sqRunCallbacks *cb, sqRunResult *r
   if ((st = setup(r, &sc, &m, &s, err, err_sz)) != SQ_OK) return res->status = st;
   sqDriveDef dd;
   drive_def_of(r, &sc, &dd);
-  sqEngagementResult eng[SQ_SCENE_MAX_ENGAGEMENTS];
+  int belly = r->p.kind == SQ_KIND_BELLY;
+  sqBellyRows rows;
+  memset(&rows, 0, sizeof rows);
+  RunCtx ctx = {cb, belly ? &rows : NULL};
+  sqRunCallbacks own;
+  memset(&own, 0, sizeof own);
+  if (cb) own = *cb;
+  if (belly) { /* its result needs the rows */
+    own.sample = run_sample;
+    own.frame = cb && cb->frame ? run_frame : NULL;
+    own.progress = cb && cb->progress ? run_progress : NULL;
+    own.user = &ctx;
+  }
+  sqEngagementResult *eng = calloc((size_t)(sc.neng > 0 ? sc.neng : 1), sizeof *eng);
   sqDriveResult dr;
   dr.engagements = eng;
-  st = sq_drive(m, s, &dd, cb, &dr, err, err_sz);
+  if (!eng) {
+    st = SQ_ERR_NOMEM;
+    goto out;
+  }
+  st = sq_drive(m, s, &dd, cb || belly ? &own : NULL, &dr, err, err_sz);
   if (st == SQ_ERR_INPUT || st == SQ_ERR_NOMEM) goto out;
   res->status = dr.status;
   snprintf(res->end_reason, sizeof res->end_reason, "%s", dr.end_reason);
   res->fail_t_s = dr.fail_t_s;
   res->wall_s = dr.wall_s;
   if (dr.status != SQ_OK) advise(res, dr.status, dr.fail_t_s, &r->p, dr.stable_dt_s);
-  const sqEngagementResult *e = &eng[0];
-  add_value(res, "engaged", SQ_VALUE_BOOL, e->engaged);
-  add_value(res, "first_contact_t_s", SQ_VALUE_NUMBER, e->first_contact_t_s);
-  add_value(res, "lost_contact_t_s", SQ_VALUE_NUMBER, e->lost_contact_t_s);
-  add_value(res, "max_horizontal_disp_mm", SQ_VALUE_NUMBER, e->max_horizontal_disp_mm);
-  add_value(res, "peak_F_N", SQ_VALUE_NUMBER, e->peak_F_N);
-  add_value(res, "min_contact_s_mm", SQ_VALUE_NUMBER, e->min_contact_s_mm);
-  double opening = NAN;
-  if (sc.scale >= 0)
-    opening = -sq_state_angle_rad(m, s, sc.scale, 1) / SQ_DEG + r->p.belly_angle_deg;
-  add_value(res, "final_opening_deg", SQ_VALUE_NUMBER, opening);
-  add_value(res, "final_F_N", SQ_VALUE_NUMBER, e->final_F_N);
-  add_value(res, "final_contact_s_mm", SQ_VALUE_NUMBER, e->final_contact_s_mm);
-  snprintf(add_value(res, "end_reason", SQ_VALUE_TEXT, NAN)->text, 64, "%s", dr.end_reason);
-  add_value(res, "steps", SQ_VALUE_COUNT, (double)dr.stats.steps);
-  add_value(res, "rhs_evals", SQ_VALUE_COUNT, (double)dr.stats.rhs_evals);
-  add_value(res, "dt_s", SQ_VALUE_NUMBER, r->p.dt_s);
-  add_value(res, "min_stable_dt_s", SQ_VALUE_NUMBER, dr.min_stable_dt_s);
+  if (belly) {
+    if (sq__belly_result(r, &sc, &rows, &dr, res, run_table, (void *)cb) != 0 && dr.status == SQ_OK)
+      res->status = dr.status = SQ_ERR_INTERRUPTED;
+  } else {
+    engagement_result(r, &sc, m, s, &dr, res);
+  }
+  sq__result_add_text(res, "end_reason", dr.end_reason);
+  sq__result_add(res, "steps", SQ_VALUE_COUNT, (double)dr.stats.steps);
+  sq__result_add(res, "rhs_evals", SQ_VALUE_COUNT, (double)dr.stats.rhs_evals);
+  sq__result_add(res, "dt_s", SQ_VALUE_NUMBER, r->p.dt_s);
+  sq__result_add(res, "min_stable_dt_s", SQ_VALUE_NUMBER, dr.min_stable_dt_s);
   st = dr.status;
 out:
+  free(eng);
+  sq__belly_rows_free(&rows);
   sq__scene_free(&sc);
   sq_state_free(s);
   sq_model_free(m);

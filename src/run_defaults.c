@@ -30,7 +30,7 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->mu_scale_glass = 0.29;
   d->mu_glass_plastic = 0.3;
   d->mu_scale_wood = 0.13;
-  d->floor = kind == SQ_KIND_ENGAGEMENT;
+  d->floor = kind == SQ_KIND_ENGAGEMENT || kind == SQ_KIND_BELLY;
   d->end_caps = 1;
   d->scale_segments = 8;
   d->k_base_Nmm_per_rad = 4.0;
@@ -44,6 +44,31 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->pillar_E_MPa = 2280.0;
   d->pillar_density_kg_m3 = 1390.0;
   d->pillar_damping_ratio = 0.1;
+  d->scale_shape = sq_paper_scale_shape();
+  d->pillar_shape = sq_paper_pillar_shape();
+  d->belly_mass_kg = 0.73; /* the lighter of the paper's two corn snakes */
+  d->belly_length_mm = 1000.0;
+  d->belly_scales = 16;
+  d->belly_pitch_mm = 10.0;
+  d->belly_x0_mm = -3.0;
+  d->belly_height_mm = 4.6; /* a scale at 5 deg reaches 0.22 mm below a 4 mm pillar's top */
+  d->belly_lift_mm = 1.0;
+  d->belly_lower_s = 0.02;
+  d->belly_normal = SQ_BELLY_NORMAL_HELD;
+  d->surface_pillars = 16;
+  d->surface_pitch_mm = 10.0;
+  d->surface_x0_mm = 0.0;
+  d->surface_height_mm = 4.0;
+  d->surface_height_spread_mm = 0.0;
+  d->surface_position_spread_mm = 0.0;
+  d->surface_seed = 1;
+  d->surface_incline_deg = 0.0;
+  d->drive_kind = SQ_DRIVE_VELOCITY;
+  d->drive_direction = SQ_DRIVE_BACKWARD;
+  d->drive_speed_mm_s = 26.2;
+  d->drive_pull_N = 0.0;
+  d->drive_ramp_s = 0.01;
+  d->drive_sliding_speed_mm_s = 1.0;
   d->F0_N = 0.16;
   d->overlap_mm = 0.2;
   d->path_kind = SQ_RUNPATH_CONSTANT_VELOCITY;
@@ -75,6 +100,9 @@ void sq__run_defaults(sqRunParams *d, int kind) {
     d->k_base_Nmm_per_rad = 8.0;
     d->theta_free_deg = 0.0; /* passive: rest flush with the belly */
     d->vx_mm_s = 0.0;
+  } else if (kind == SQ_KIND_BELLY) {
+    d->t_end_s = 0.3;
+    d->frame_interval_s = 1e-2;
   }
 }
 
@@ -82,7 +110,7 @@ sqStatus sq_run_new(const char *kind, const char *base_dir, sqRun **out, char *e
   *out = NULL;
   int k = kind ? sq__kind_index(kind) : -1;
   if (k < 0) {
-    sq__err(err, err_sz, "run.kind: '%s' is not one of engagement, glass_arm, load_cell",
+    sq__err(err, err_sz, "run.kind: '%s' is not one of engagement, glass_arm, load_cell, belly",
             kind ? kind : "");
     return SQ_ERR_INPUT;
   }

@@ -93,7 +93,7 @@ static int handler(void *user, const char *section, const char *name, const char
   if (is_kind) {
     int kind = sq__kind_index(value);
     if (kind < 0) {
-      snprintf(msg, sizeof msg, "run.kind: '%.80s' is not one of engagement, glass_arm, load_cell",
+      snprintf(msg, sizeof msg, "run.kind: '%.80s' is not one of engagement, glass_arm, load_cell, belly",
                value);
       return fail(c, msg);
     }

@@ -13,7 +13,7 @@
 typedef enum { K_DOUBLE, K_INT, K_BOOL, K_ENUM, K_STRING, K_ANGLE_OR_INITIAL } KeyType;
 
 enum { KE = 1 << SQ_KIND_ENGAGEMENT, KG = 1 << SQ_KIND_GLASS_ARM, KL = 1 << SQ_KIND_LOAD_CELL,
-       KALL = KE | KG | KL };
+       KB = 1 << SQ_KIND_BELLY, KALL = KE | KG | KL | KB };
 
 typedef struct {
   const char *section, *name;
@@ -26,17 +26,20 @@ typedef struct {
   unsigned kinds;     /* the kinds that have this key */
 } Key;
 
-static const char *const kinds[] = {"engagement", "glass_arm", "load_cell", NULL};
+static const char *const kinds[] = {"engagement", "glass_arm", "load_cell", "belly", NULL};
 static const char *const methods[] = {"rk4", "rkf45", "rk8pd", NULL};
 static const char *const path_kinds[] = {"constant_velocity", "table", NULL};
+static const char *const normals[] = {"held", "free", NULL};
+static const char *const drive_kinds[] = {"velocity", "force", NULL};
+static const char *const directions[] = {"backward", "forward", NULL};
 
 #define F(field) offsetof(sqRunParams, field)
 static const Key keys[] = {
-    {"run", "kind", K_ENUM, F(kind), 0, 0, "", "engagement, glass_arm or load_cell", kinds, KALL},
+    {"run", "kind", K_ENUM, F(kind), 0, 0, "", "engagement, glass_arm, load_cell or belly", kinds, KALL},
     {"run", "t_end_s", K_DOUBLE, F(t_end_s), 1e-9, 100, "s", "simulated time limit", NULL, KALL},
     {"run", "output_interval_s", K_DOUBLE, F(output_interval_s), 1e-9, 100, "s", "timeseries row interval", NULL, KALL},
     {"run", "frame_interval_s", K_DOUBLE, F(frame_interval_s), 1e-9, 100, "s", "frames.csv interval", NULL, KALL},
-    {"run", "stop_on_lost_contact", K_BOOL, F(stop_on_lost_contact), 0, 1, "", "end when the engagement is over", NULL, KALL},
+    {"run", "stop_on_lost_contact", K_BOOL, F(stop_on_lost_contact), 0, 1, "", "end when the engagement is over", NULL, KE | KG | KL},
     {"run", "lost_contact_hold_s", K_DOUBLE, F(lost_contact_hold_s), 0, 10, "s", "contact must stay lost this long", NULL, KALL},
     {"run", "max_wall_s", K_DOUBLE, F(max_wall_s), 0, 1e7, "s", "wall-time budget, 0 = none", NULL, KALL},
     {"run", "max_steps", K_DOUBLE, F(max_steps), 0, 1e15, "", "step budget, 0 = none", NULL, KALL},
@@ -53,24 +56,33 @@ static const Key keys[] = {
     {"contact", "damping_Ns_per_mm", K_DOUBLE, F(damping_Ns_per_mm), 0, 1e3, "N*s/mm", "optional normal dashpot", NULL, KALL},
     {"contact", "band_mm", K_DOUBLE, F(band_mm), 1e-9, 10, "mm", "tracking band (side memory)", NULL, KALL},
     {"contact", "penetration_limit_mm", K_DOUBLE, F(penetration_limit_mm), 1e-9, 10, "mm", "overlap that fails a run", NULL, KALL},
-    {"contact", "mu_scale_plastic", K_DOUBLE, F(mu_scale_plastic), 0, 10, "", "friction, scale on pillar", NULL, KE},
+    {"contact", "mu_scale_plastic", K_DOUBLE, F(mu_scale_plastic), 0, 10, "", "friction, scale on pillar", NULL, KE | KB},
     {"contact", "mu_scale_glass", K_DOUBLE, F(mu_scale_glass), 0, 10, "", "friction, scale on glass", NULL, KL},
     {"contact", "mu_glass_plastic", K_DOUBLE, F(mu_glass_plastic), 0, 10, "", "friction, glass on pillar", NULL, KG},
-    {"contact", "mu_scale_wood", K_DOUBLE, F(mu_scale_wood), 0, 10, "", "friction, scale on the floor", NULL, KE},
-    {"contact", "floor", K_BOOL, F(floor), 0, 1, "", "the block the pillars stand in, at y = 0", NULL, KE},
+    {"contact", "mu_scale_wood", K_DOUBLE, F(mu_scale_wood), 0, 10, "", "friction, scale on the floor", NULL, KE | KB},
+    {"contact", "floor", K_BOOL, F(floor), 0, 1, "", "the block the pillars stand in, at y = 0", NULL, KE | KB},
     {"contact", "end_caps", K_BOOL, F(end_caps), 0, 1, "", "rounded body ends of radius d_ref", NULL, KALL},
-    {"scale", "segments", K_INT, F(scale_segments), 2, 256, "", "even: half walled, half tip", NULL, KE | KL},
-    {"scale", "k_base_Nmm_per_rad", K_DOUBLE, F(k_base_Nmm_per_rad), 1e-6, 1e6, "N*mm/rad", "base spring", NULL, KE | KL},
-    {"scale", "theta0_deg", K_DOUBLE, F(theta0_deg), -60, 85, "deg", "initial base angle below the horizontal", NULL, KE},
-    {"scale", "theta_free_deg", K_ANGLE_OR_INITIAL, F(theta_free_deg), -60, 89, "deg", "free opening angle from the belly, or 'initial'", NULL, KE | KL},
+    {"scale", "segments", K_INT, F(scale_segments), 2, 256, "", "even: half walled, half tip", NULL, KE | KL | KB},
+    {"scale", "k_base_Nmm_per_rad", K_DOUBLE, F(k_base_Nmm_per_rad), 1e-6, 1e6, "N*mm/rad", "base spring", NULL, KE | KL | KB},
+    {"scale", "theta0_deg", K_DOUBLE, F(theta0_deg), -60, 85, "deg", "initial base angle below the horizontal", NULL, KE | KB},
+    {"scale", "theta_free_deg", K_ANGLE_OR_INITIAL, F(theta_free_deg), -60, 89, "deg", "free opening angle from the belly, or 'initial'", NULL, KE | KL | KB},
     {"scale", "belly_angle_deg", K_DOUBLE, F(belly_angle_deg), -45, 45, "deg", "belly line, + head side lower", NULL, KE | KL},
-    {"scale", "youngs_modulus_MPa", K_DOUBLE, F(scale_E_MPa), 1e-3, 1e6, "MPa", "scale modulus", NULL, KE | KL},
-    {"scale", "density_kg_m3", K_DOUBLE, F(scale_density_kg_m3), 1, 1e5, "kg/m^3", "scale density", NULL, KE | KL},
-    {"scale", "damping_ratio", K_DOUBLE, F(scale_damping_ratio), 0, 10, "", "scale joints' damping ratio", NULL, KE | KL},
-    {"pillar", "segments", K_INT, F(pillar_segments), 2, 256, "", "pillar segments", NULL, KE | KG},
-    {"pillar", "youngs_modulus_MPa", K_DOUBLE, F(pillar_E_MPa), 1e-3, 1e6, "MPa", "pillar modulus", NULL, KE | KG},
-    {"pillar", "density_kg_m3", K_DOUBLE, F(pillar_density_kg_m3), 1, 1e5, "kg/m^3", "pillar density", NULL, KE | KG},
-    {"pillar", "damping_ratio", K_DOUBLE, F(pillar_damping_ratio), 0, 10, "", "pillar joints' damping ratio", NULL, KE | KG},
+    {"scale", "youngs_modulus_MPa", K_DOUBLE, F(scale_E_MPa), 1e-3, 1e6, "MPa", "scale modulus", NULL, KE | KL | KB},
+    {"scale", "density_kg_m3", K_DOUBLE, F(scale_density_kg_m3), 1, 1e5, "kg/m^3", "scale density", NULL, KE | KL | KB},
+    {"scale", "damping_ratio", K_DOUBLE, F(scale_damping_ratio), 0, 10, "", "scale joints' damping ratio", NULL, KE | KL | KB},
+    {"scale", "walled_length_mm", K_DOUBLE, F(scale_shape.walled_length_mm), 0.01, 1000, "mm", "length of the walled (U-section) part", NULL, KE | KL | KB},
+    {"scale", "tip_length_mm", K_DOUBLE, F(scale_shape.tip_length_mm), 0.01, 1000, "mm", "length of the flat tip part", NULL, KE | KL | KB},
+    {"scale", "width_mm", K_DOUBLE, F(scale_shape.width_mm), 0.01, 1000, "mm", "scale width", NULL, KE | KL | KB},
+    {"scale", "wall_height_mm", K_DOUBLE, F(scale_shape.wall_height_mm), 0.001, 100, "mm", "wall height at the base", NULL, KE | KL | KB},
+    {"scale", "base_thickness_mm", K_DOUBLE, F(scale_shape.base_thickness_mm), 0.001, 100, "mm", "thickness at the base", NULL, KE | KL | KB},
+    {"scale", "tip_thickness_mm", K_DOUBLE, F(scale_shape.tip_thickness_mm), 0.001, 100, "mm", "thickness at the tip", NULL, KE | KL | KB},
+    {"pillar", "segments", K_INT, F(pillar_segments), 2, 256, "", "pillar segments", NULL, KE | KG | KB},
+    {"pillar", "youngs_modulus_MPa", K_DOUBLE, F(pillar_E_MPa), 1e-3, 1e6, "MPa", "pillar modulus", NULL, KE | KG | KB},
+    {"pillar", "density_kg_m3", K_DOUBLE, F(pillar_density_kg_m3), 1, 1e5, "kg/m^3", "pillar density", NULL, KE | KG | KB},
+    {"pillar", "damping_ratio", K_DOUBLE, F(pillar_damping_ratio), 0, 10, "", "pillar joints' damping ratio", NULL, KE | KG | KB},
+    {"pillar", "length_mm", K_DOUBLE, F(pillar_shape.length_mm), 0.5, 1000, "mm", "free length (height)", NULL, KE | KG},
+    {"pillar", "width_mm", K_DOUBLE, F(pillar_shape.width_mm), 0.01, 1000, "mm", "pillar width", NULL, KE | KG | KB},
+    {"pillar", "thickness_mm", K_DOUBLE, F(pillar_shape.thickness_mm), 0.001, 100, "mm", "pillar thickness", NULL, KE | KG | KB},
     {"start", "F0_N", K_DOUBLE, F(F0_N), 0, 10, "N", "first-frame contact force", NULL, KE},
     {"start", "overlap_mm", K_DOUBLE, F(overlap_mm), 0, 3.9, "mm", "first-frame contact depth below the pillar top", NULL, KE},
     {"path", "kind", K_ENUM, F(path_kind), 0, 0, "", "constant_velocity or table", path_kinds, KE},
@@ -92,6 +104,29 @@ static const Key keys[] = {
     {"load_cell", "scale_base_y_mm", K_DOUBLE, F(lc_scale_base_y_mm), 0, 1000, "mm", "scale base y from the arm's base", NULL, KL},
     {"load_cell", "initial_opening_deg", K_DOUBLE, F(lc_initial_opening_deg), 0, 80, "deg", "opening when the tip first touches the arm", NULL, KL},
     {"load_cell", "approach_speed_mm_s", K_DOUBLE, F(lc_approach_speed_mm_s), 1e-3, 1e4, "mm/s", "base speed toward the arm", NULL, KL},
+    {"belly", "mass_kg", K_DOUBLE, F(belly_mass_kg), 1e-6, 1000, "kg", "the rigid body the scales ride", NULL, KB},
+    {"belly", "length_mm", K_DOUBLE, F(belly_length_mm), 1, 1e5, "mm", "its length: the scales must fit", NULL, KB},
+    {"belly", "scales", K_INT, F(belly_scales), 1, 2000, "", "how many scales, head to tail", NULL, KB},
+    {"belly", "pitch_mm", K_DOUBLE, F(belly_pitch_mm), 0.1, 1000, "mm", "their spacing along the body", NULL, KB},
+    {"belly", "x0_mm", K_DOUBLE, F(belly_x0_mm), -1e5, 1e5, "mm", "head-most scale's tip x at the start (straight, at theta0)", NULL, KB},
+    {"belly", "height_mm", K_DOUBLE, F(belly_height_mm), 0.01, 1000, "mm", "the belly line's height above the surface", NULL, KB},
+    {"belly", "lift_mm", K_DOUBLE, F(belly_lift_mm), 0, 1000, "mm", "it starts this much higher and is lowered", NULL, KB},
+    {"belly", "lower_s", K_DOUBLE, F(belly_lower_s), 1e-6, 100, "s", "the lowering's time, before the drive", NULL, KB},
+    {"belly", "normal", K_ENUM, F(belly_normal), 0, 0, "", "held at its height, or free under its weight", normals, KB},
+    {"surface", "pillars", K_INT, F(surface_pillars), 0, 20000, "", "how many pillars", NULL, KB},
+    {"surface", "pitch_mm", K_DOUBLE, F(surface_pitch_mm), 0.1, 1000, "mm", "their spacing", NULL, KB},
+    {"surface", "x0_mm", K_DOUBLE, F(surface_x0_mm), -1e5, 1e5, "mm", "the first pillar's x", NULL, KB},
+    {"surface", "height_mm", K_DOUBLE, F(surface_height_mm), 0.5, 1000, "mm", "the pillars' free length", NULL, KB},
+    {"surface", "height_spread_mm", K_DOUBLE, F(surface_height_spread_mm), 0, 1000, "mm", "heights uniform in height +- this", NULL, KB},
+    {"surface", "position_spread_mm", K_DOUBLE, F(surface_position_spread_mm), 0, 1000, "mm", "positions uniform in x +- this", NULL, KB},
+    {"surface", "seed", K_INT, F(surface_seed), 0, 2147483647, "", "seed of the spreads' random numbers", NULL, KB},
+    {"surface", "incline_deg", K_DOUBLE, F(surface_incline_deg), -90, 90, "deg", "surface angle: 0 level, 90 a vertical wall (tail down)", NULL, KB},
+    {"drive", "kind", K_ENUM, F(drive_kind), 0, 0, "", "velocity (dragged) or force (free under gravity and pull)", drive_kinds, KB},
+    {"drive", "direction", K_ENUM, F(drive_direction), 0, 0, "", "velocity: backward (tail first, +x) or forward", directions, KB},
+    {"drive", "speed_mm_s", K_DOUBLE, F(drive_speed_mm_s), 1e-6, 1e4, "mm/s", "velocity: the body's speed", NULL, KB},
+    {"drive", "pull_N", K_DOUBLE, F(drive_pull_N), -1e4, 1e4, "N", "force: a pull on the body along +x (tail-ward)", NULL, KB},
+    {"drive", "ramp_s", K_DOUBLE, F(drive_ramp_s), 0, 100, "s", "the speed or the pull rises over this time", NULL, KB},
+    {"drive", "sliding_speed_mm_s", K_DOUBLE, F(drive_sliding_speed_mm_s), 1e-9, 1e4, "mm/s", "force: the body slides when faster than this", NULL, KB},
 };
 #undef F
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
@@ -102,7 +137,8 @@ static const char *const required_kind[SQ_KIND_COUNT][5] = {
     {"scale.k_base_Nmm_per_rad", "scale.theta0_deg", "scale.theta_free_deg", NULL},
     {"glass_arm.contact_height_mm", "glass_arm.speed_mm_s", NULL},
     {"scale.k_base_Nmm_per_rad", "scale.belly_angle_deg", "load_cell.scale_base_x_mm",
-     "load_cell.scale_base_y_mm", NULL}};
+     "load_cell.scale_base_y_mm", NULL},
+    {"belly.scales", "surface.pillars", "drive.kind", NULL}};
 
 const char *sq__kind_name(int kind) {
   return kind >= 0 && kind < SQ_KIND_COUNT ? kinds[kind] : "unknown";
@@ -414,6 +450,46 @@ sqStatus sq_run_validate(const sqRun *r, char *err, size_t err_sz) {
             "F0 or raise Kn or d_ref",
             d->F0_N, d->Kn_N_per_mm * d->d_ref_mm);
     return SQ_ERR_INPUT;
+  }
+  const sqScaleShape *sh = &d->scale_shape;
+  if (sh->wall_height_mm < sh->base_thickness_mm || sh->width_mm <= 2.0 * sh->base_thickness_mm) {
+    sq__err(err, err_sz,
+            "scale.wall_height_mm = %g must be at least scale.base_thickness_mm = %g, and "
+            "scale.width_mm = %g more than twice it",
+            sh->wall_height_mm, sh->base_thickness_mm, sh->width_mm);
+    return SQ_ERR_INPUT;
+  }
+  if (d->kind == SQ_KIND_BELLY) {
+    double L = sh->walled_length_mm + sh->tip_length_mm;
+    if ((d->belly_scales - 1) * d->belly_pitch_mm + L > d->belly_length_mm) {
+      sq__err(err, err_sz,
+              "belly.length_mm = %g mm: %d scales at belly.pitch_mm = %g mm and %g mm long need "
+              "%g mm",
+              d->belly_length_mm, d->belly_scales, d->belly_pitch_mm, L,
+              (d->belly_scales - 1) * d->belly_pitch_mm + L);
+      return SQ_ERR_INPUT;
+    }
+    if (d->surface_height_mm - d->surface_height_spread_mm < 0.5) {
+      sq__err(err, err_sz,
+              "surface.height_spread_mm = %g mm: the lowest pillar, surface.height_mm - spread = "
+              "%g mm, must be at least 0.5 mm",
+              d->surface_height_spread_mm, d->surface_height_mm - d->surface_height_spread_mm);
+      return SQ_ERR_INPUT;
+    }
+    if (d->surface_pillars > 1 && 2.0 * d->surface_position_spread_mm >= d->surface_pitch_mm - 0.1) {
+      sq__err(err, err_sz,
+              "surface.position_spread_mm = %g mm: pillars %g mm apart would touch; it must be "
+              "below half the pitch minus 0.05 mm",
+              d->surface_position_spread_mm, d->surface_pitch_mm);
+      return SQ_ERR_INPUT;
+    }
+    if (d->belly_lower_s + (d->drive_kind == SQ_DRIVE_VELOCITY ? d->drive_ramp_s : 0.0) >= d->t_end_s) {
+      sq__err(err, err_sz,
+              "run.t_end_s = %g s ends before the drive is under way: belly.lower_s = %g s%s",
+              d->t_end_s, d->belly_lower_s,
+              d->drive_kind == SQ_DRIVE_VELOCITY ? " plus drive.ramp_s" : "");
+      return SQ_ERR_INPUT;
+    }
   }
   if (d->kind == SQ_KIND_ENGAGEMENT && d->path_kind == SQ_RUNPATH_TABLE && !d->path_file[0]) {
     sq__err(err, err_sz, "path.file: missing; path.kind = table needs it");

@@ -12,9 +12,18 @@
 #include "core.h"
 
 /* The run kinds, in the order of run.kind's choices. */
-typedef enum { SQ_KIND_ENGAGEMENT = 0, SQ_KIND_GLASS_ARM = 1, SQ_KIND_LOAD_CELL = 2, SQ_KIND_COUNT } sqKindId;
+typedef enum {
+  SQ_KIND_ENGAGEMENT = 0,
+  SQ_KIND_GLASS_ARM = 1,
+  SQ_KIND_LOAD_CELL = 2,
+  SQ_KIND_BELLY = 3,
+  SQ_KIND_COUNT
+} sqKindId;
 
 enum { SQ_RUNPATH_CONSTANT_VELOCITY = 0, SQ_RUNPATH_TABLE = 1 };
+enum { SQ_BELLY_NORMAL_HELD = 0, SQ_BELLY_NORMAL_FREE = 1 };
+enum { SQ_DRIVE_VELOCITY = 0, SQ_DRIVE_FORCE = 1 };
+enum { SQ_DRIVE_BACKWARD = 0, SQ_DRIVE_FORWARD = 1 };
 
 /* Every parameter of every kind: one field per run-file key. */
 typedef struct {
@@ -46,9 +55,37 @@ typedef struct {
   int theta_free_initial;     /* 1: theta_free = the initial opening (a passive scale) */
   double belly_angle_deg;     /* theta_b: belly line, + when the head side is lower */
   double scale_E_MPa, scale_density_kg_m3, scale_damping_ratio;
+  sqScaleShape scale_shape;   /* walled and tip lengths, width, wall height, thicknesses (mm) */
   /* [pillar] */
   int pillar_segments;
   double pillar_E_MPa, pillar_density_kg_m3, pillar_damping_ratio;
+  sqPillarShape pillar_shape; /* length (engagement, glass arm), width, thickness (mm) */
+  /* [belly] */
+  double belly_mass_kg;       /* the rigid body the scales ride (kg) */
+  double belly_length_mm;     /* its length; the scales must fit (mm) */
+  int belly_scales;           /* how many scales */
+  double belly_pitch_mm;      /* their spacing along the body (mm) */
+  double belly_x0_mm;         /* the first (head-most) scale's base x at the start (mm) */
+  double belly_height_mm;     /* the belly line's height above the surface (mm) */
+  double belly_lift_mm;       /* it starts this much higher and is lowered (mm) */
+  double belly_lower_s;       /* over this time, before the drive starts (s) */
+  int belly_normal;           /* SQ_BELLY_NORMAL_*: height held, or free under its weight */
+  /* [surface] */
+  int surface_pillars;        /* how many pillars */
+  double surface_pitch_mm;    /* their spacing (mm) */
+  double surface_x0_mm;       /* the first pillar's x (mm) */
+  double surface_height_mm;   /* their free length (mm) */
+  double surface_height_spread_mm;   /* heights uniform in height +- this (mm) */
+  double surface_position_spread_mm; /* positions uniform in x +- this (mm) */
+  int surface_seed;           /* of the spreads' random numbers */
+  double surface_incline_deg; /* the surface's angle: 0 level, 90 a vertical wall */
+  /* [drive] */
+  int drive_kind;             /* SQ_DRIVE_VELOCITY or SQ_DRIVE_FORCE */
+  int drive_direction;        /* velocity: SQ_DRIVE_BACKWARD (tail first, +x) or FORWARD */
+  double drive_speed_mm_s;    /* velocity: the body's speed (mm/s) */
+  double drive_pull_N;        /* force: a pull along +x (tail-ward) on the body (N) */
+  double drive_ramp_s;        /* the speed or the pull rises over this time (s) */
+  double drive_sliding_speed_mm_s; /* force: faster than this the body slides (mm/s) */
   /* [start] (engagement) */
   double F0_N;                /* first-frame contact force on the pillar (N) */
   double overlap_mm;          /* first-frame depth of the contact below the pillar top (mm) */

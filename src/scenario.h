@@ -12,7 +12,6 @@
 #include "runcfg.h"
 
 #define SQ_SCENE_MAX_OBSERVERS 32
-#define SQ_SCENE_MAX_ENGAGEMENTS 4
 
 typedef struct {
   int nb, cap;
@@ -24,16 +23,24 @@ typedef struct {
   /* bodies that start bent: all at the same angles (first-frame pillars) */
   int nbent, *bent;
   double bent_angles[SQ_MAX_SEGMENTS];
+  /* carriers (the belly's trunk) */
+  int ncarriers;
+  sqCarrierDef carriers[1];
   /* what the driver watches */
   int nobs, neng;
   sqObserverDef obs[SQ_SCENE_MAX_OBSERVERS];
-  sqEngagementDef eng[SQ_SCENE_MAX_ENGAGEMENTS];
+  sqEngagementDef *eng;          /* one per body at most */
+  double gravity[2];             /* mm/s^2 */
   double t_end_s;
   /* storage that must outlive the world definition */
   double *path_block;            /* a table path's t, x, y (one block) */
   double lc_path[3][2];          /* the load cell's two-point approach */
   /* for the result */
   int scale;                     /* the scale's body, or -1 */
+  int first_scale, nscales;      /* belly: the scales' bodies, consecutive */
+  double direction;              /* belly: +1 the drive or load points +x (tail-ward), -1 -x */
+  double release_s;              /* belly: the drive starts */
+  double sliding_from_s;         /* belly: rows from here on may count as sliding */
 } sqScene;
 
 sqStatus sq__scene_init(sqScene *sc, int max_bodies);
@@ -59,7 +66,34 @@ sqStatus sq__scene_scale(const sqRunParams *p, sqScene *sc, double theta_deg, do
 void sq__scene_watch(const sqRunParams *p, sqScene *sc, int driver, int target, int driver_node,
                      int scale, int pillar);
 
+/* The scale's length from the run's shape keys (mm). */
+double sq__scene_scale_length(const sqRunParams *p);
+/* A pillar of free length `length_mm` (the shape's if <= 0) at base x. */
+sqStatus sq__scene_pillar_length(const sqRunParams *p, sqScene *sc, double base_x_mm,
+                                 double length_mm, int *index, char *err, size_t err_sz);
+
 sqStatus sq__scene_engagement(const sqRun *r, sqScene *sc, char *err, size_t err_sz);
+sqStatus sq__scene_belly(const sqRun *r, sqScene *sc, char *err, size_t err_sz);
+
+/* A named value appended to a run's result (NULL if it is full). */
+sqValue *sq__result_add(sqRunResult *r, const char *name, sqValueKind kind, double x);
+void sq__result_add_text(sqRunResult *r, const char *name, const char *text);
+
+/* The belly's time series as it is sampled: t, x, v, resisting, normal,
+ * engaged, anchored per row (the observers' order in sq__scene_belly). */
+typedef struct {
+  int n, cap;
+  double *v; /* 7 per row */
+} sqBellyRows;
+
+/* Keep a row; -1 if out of memory. */
+int sq__belly_rows_add(sqBellyRows *b, const sqRow *row);
+void sq__belly_rows_free(sqBellyRows *b);
+/* The belly's result values from its rows and monitors, and its scales
+ * table through table() (user passed on); non-zero if table() stopped it. */
+int sq__belly_result(const sqRun *r, const sqScene *sc, const sqBellyRows *rows,
+                     const sqDriveResult *dr, sqRunResult *res,
+                     int (*table)(void *user, const char *name, const sqRow *row), void *user);
 sqStatus sq__scene_glass_arm(const sqRun *r, sqScene *sc, char *err, size_t err_sz);
 sqStatus sq__scene_load_cell(const sqRun *r, sqScene *sc, char *err, size_t err_sz);
 

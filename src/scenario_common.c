@@ -15,7 +15,9 @@ sqStatus sq__scene_init(sqScene *sc, int max_bodies) {
   sc->bodies = calloc((size_t)max_bodies, sizeof(sqBodyDef));
   sc->segs = calloc((size_t)max_bodies * SQ_MAX_SEGMENTS, sizeof(sqSegmentDef));
   sc->bent = calloc((size_t)max_bodies, sizeof(int));
-  if (!sc->bodies || !sc->segs || !sc->bent) {
+  sc->eng = calloc((size_t)max_bodies, sizeof(sqEngagementDef));
+  sc->direction = 1.0;
+  if (!sc->bodies || !sc->segs || !sc->bent || !sc->eng) {
     sq__scene_free(sc);
     return SQ_ERR_NOMEM;
   }
@@ -27,6 +29,7 @@ void sq__scene_free(sqScene *sc) {
   free(sc->bodies);
   free(sc->segs);
   free(sc->bent);
+  free(sc->eng);
   free(sc->path_block);
   memset(sc, 0, sizeof *sc);
 }
@@ -84,12 +87,23 @@ void sq__scene_contact(const sqRunParams *p, sqScene *sc) {
   }
 }
 
+double sq__scene_scale_length(const sqRunParams *p) {
+  return p->scale_shape.walled_length_mm + p->scale_shape.tip_length_mm;
+}
+
 sqStatus sq__scene_pillar(const sqRunParams *p, sqScene *sc, double base_x_mm, int *index,
                           char *err, size_t err_sz) {
+  return sq__scene_pillar_length(p, sc, base_x_mm, 0.0, index, err, err_sz);
+}
+
+sqStatus sq__scene_pillar_length(const sqRunParams *p, sqScene *sc, double base_x_mm,
+                                 double length_mm, int *index, char *err, size_t err_sz) {
   sqBodyDef *b = sq__scene_add(sc, index);
   if (!b) return SQ_ERR_NOMEM;
-  sqStatus st = sq_pillar_def(b, (sqSegmentDef *)b->segments, p->pillar_segments, base_x_mm, err,
-                              err_sz);
+  sqPillarShape h = p->pillar_shape;
+  if (length_mm > 0.0) h.length_mm = length_mm;
+  sqStatus st = sq_pillar_shape_def(b, (sqSegmentDef *)b->segments, p->pillar_segments, &h,
+                                    base_x_mm, err, err_sz);
   b->youngs_modulus_MPa = p->pillar_E_MPa;
   b->density_kg_m3 = p->pillar_density_kg_m3;
   b->damping_ratio = p->pillar_damping_ratio;
@@ -100,8 +114,8 @@ sqStatus sq__scene_scale(const sqRunParams *p, sqScene *sc, double theta_deg, do
                          double by, int *index, char *err, size_t err_sz) {
   sqBodyDef *b = sq__scene_add(sc, index);
   if (!b) return SQ_ERR_NOMEM;
-  sqStatus st = sq_scale_def(b, (sqSegmentDef *)b->segments, p->scale_segments, theta_deg,
-                             p->k_base_Nmm_per_rad, err, err_sz);
+  sqStatus st = sq_scale_shape_def(b, (sqSegmentDef *)b->segments, p->scale_segments,
+                                  &p->scale_shape, theta_deg, p->k_base_Nmm_per_rad, err, err_sz);
   if (st != SQ_OK) return st;
   b->youngs_modulus_MPa = p->scale_E_MPa;
   b->density_kg_m3 = p->scale_density_kg_m3;
@@ -161,4 +175,19 @@ void sq__scene_watch(const sqRunParams *p, sqScene *sc, int driver, int target, 
   e->target_tip = target == pillar ? np : -1;
   e->hold_s = p->lost_contact_hold_s;
   e->stop_when_over = p->stop_on_lost_contact;
+}
+
+sqValue *sq__result_add(sqRunResult *r, const char *name, sqValueKind kind, double x) {
+  if (r->count >= SQ_RESULT_MAX_VALUES) return NULL;
+  sqValue *v = &r->values[r->count++];
+  memset(v, 0, sizeof *v);
+  snprintf(v->name, sizeof v->name, "%s", name);
+  v->kind = kind;
+  v->number = x;
+  return v;
+}
+
+void sq__result_add_text(sqRunResult *r, const char *name, const char *text) {
+  sqValue *v = sq__result_add(r, name, SQ_VALUE_TEXT, NAN);
+  if (v) snprintf(v->text, sizeof v->text, "%s", text);
 }

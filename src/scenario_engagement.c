@@ -153,7 +153,7 @@ sqStatus sq__scene_engagement(const sqRun *r, sqScene *sc, char *err, size_t err
     return st;
   double d0 = d->d_ref_mm - d->F0_N / d->Kn_N_per_mm;
   double tipx = qx + d0 * ux, tipy = qy + d0 * uy, th = d->theta0_deg * SQ_DEG;
-  double L = sq__scale_length_mm();
+  double L = sq__scene_scale_length(d);
   st = sq__scene_scale(d, sc, d->theta0_deg, tipx - L * cos(th), tipy + L * sin(th), &scale, err,
                        err_sz);
   if (st != SQ_OK) return st;

@@ -29,7 +29,7 @@ sqStatus sq__scene_load_cell(const sqRun *r, sqScene *sc, char *err, size_t err_
   a->kinematic = 0;
   a->damping_ratio = 0.1;
   a->base_stiffness_Nmm_per_rad = d->lc_k_Nmm_per_rad;
-  double L = sq__scale_length_mm(), th0 = d->lc_initial_opening_deg - d->belly_angle_deg;
+  double L = sq__scene_scale_length(d), th0 = d->lc_initial_opening_deg - d->belly_angle_deg;
   double x0 = -d->d_ref_mm - L * cos(th0 * SQ_DEG), x1 = d->lc_scale_base_x_mm;
   if (!(x1 > x0 + 1e-6)) {
     sq__err(err, err_sz,

@@ -44,12 +44,16 @@ void sq_state_reset(const sqModel *m, sqState *s) {
     if (bm->kinematic) continue;
     for (int j = 0; j < bm->n; j++) s->y[bm->dof0 + j] = bm->init_dir;
   }
-  for (int c = 0; c < m->carrier_count; c++) { /* free coordinates: at the start, at rest */
+  for (int c = 0; c < m->carrier_count; c++) { /* free coordinates: on the path at t = 0 */
     const sqCarrierModel *cm = &m->carriers[c];
     double p[2], v[2], a[2];
     sq__path_eval(&cm->path, 0.0, p, v, a);
     for (int k = 0, i = cm->dof0; k < 2; k++)
-      if (cm->free[k]) s->y[i++] = p[k];
+      if (cm->free[k]) {
+        s->y[i] = p[k];
+        s->y[m->dof + i] = v[k];
+        i++;
+      }
   }
   memset(&s->stats, 0, sizeof s->stats);
   s->ncon = 0;

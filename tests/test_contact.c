@@ -325,7 +325,7 @@ static void test_propped_cantilever(void) {
   dd.observers = obs;
   static Push push;
   push.n = 0;
-  sqDriveCallbacks cb = {keep_push, NULL, NULL, &push, NULL};
+  sqDriveCallbacks cb = {.sample = keep_push, .user = &push};
   sqDriveResult res;
   res.engagements = NULL;
   sqStatus st = sq_drive(m, s, &dd, &cb, &res, err, sizeof err);

@@ -251,6 +251,41 @@ sqStatus sq_scale_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double th
 sqStatus sq_pillar_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double base_x_mm,
                        char *err, size_t err_sz);
 
+/** A scale's shape: a walled U-section part from the base, then a flat tip
+ * part whose width falls to zero; the thickness falls linearly from base
+ * to tip, the wall height as sqrt(1 - f^2) over the walled part. */
+typedef struct {
+  double walled_length_mm;   /**< walled part, e.g. 7 */
+  double tip_length_mm;      /**< tip part, e.g. 2.4 */
+  double width_mm;           /**< overall width b, e.g. 25 */
+  double wall_height_mm;     /**< wall height at the base, e.g. 3.6 */
+  double base_thickness_mm;  /**< thickness at the base, e.g. 0.7 */
+  double tip_thickness_mm;   /**< thickness at the tip, e.g. 0.07 */
+} sqScaleShape;
+
+/** The paper's scale shape (Table 1 as read in docs/model.md#the-scale). */
+sqScaleShape sq_paper_scale_shape(void);
+
+/** sq_scale_def with a shape of one's own. */
+sqStatus sq_scale_shape_def(sqBodyDef *def, sqSegmentDef *seg, int segments,
+                            const sqScaleShape *shape, double theta0_deg,
+                            double base_stiffness_Nmm_per_rad, char *err, size_t err_sz);
+
+/** A pillar's shape: a uniform strip. */
+typedef struct {
+  double length_mm;          /**< free length (height), e.g. 4 */
+  double width_mm;           /**< e.g. 24.2 */
+  double thickness_mm;       /**< e.g. 0.12 */
+} sqPillarShape;
+
+/** The paper's pillar shape. */
+sqPillarShape sq_paper_pillar_shape(void);
+
+/** sq_pillar_def with a shape of one's own. */
+sqStatus sq_pillar_shape_def(sqBodyDef *def, sqSegmentDef *seg, int segments,
+                             const sqPillarShape *shape, double base_x_mm, char *err,
+                             size_t err_sz);
+
 /** Derived properties of one segment (the `squama describe` table). */
 typedef struct {
   double length_mm;
@@ -278,15 +313,14 @@ typedef struct {
  * coordinates either follows `path` (prescribed, like a chain's base) or is
  * free: it then moves under gravity, the applied force and the forces its
  * chains exert on it at their bases (docs/model.md#carriers).  A free
- * coordinate is held still at its start until release_s; the force that
- * holds a prescribed or not-yet-released coordinate is measured, never
- * applied to anything else.
+ * coordinate follows the path too until release_s (from the path's position
+ * and velocity at t = 0), then moves freely on from where it is.
  */
 typedef struct {
   const char *name;            /**< for messages ("belly"); copied */
   double mass_kg;              /**< its own mass, without the chains it carries (kg), > 0 */
-  int free_x, free_y;          /**< 1: the coordinate is free; 0: it follows path */
-  double release_s;            /**< free coordinates are held still until this time (s), >= 0 */
+  int free_x, free_y;          /**< 1: the coordinate is free (after release_s); 0: it follows path */
+  double release_s;            /**< free coordinates follow the path until this time (s), >= 0 */
   double fx_N, fy_N;           /**< an applied force (a pull) from release_s on (N) */
   double force_ramp_s;         /**< the force rises as a smoothstep over this time after release (s) */
   sqPathDef path;              /**< the reference point at t = 0 (x0, y0) and, for the coordinates
@@ -568,7 +602,11 @@ typedef enum {
   SQ_OBSERVE_CARRIER_VY,      /**< y velocity of carrier `body` (mm/s) */
   SQ_OBSERVE_CARRIER_FX,      /**< x force the chains riding carrier `body` exert on it at their
                                    bases, and the contacts on its kinematic riders (N) */
-  SQ_OBSERVE_CARRIER_FY       /**< y force, as above (N) */
+  SQ_OBSERVE_CARRIER_FY,      /**< y force, as above (N) */
+  SQ_OBSERVE_ANCHORED,        /**< engagement monitors that have anchored (a count) */
+  SQ_OBSERVE_GROUP_FX,        /**< x force on the bodies of group `body` from those of group
+                                   `other`, over their contacts (N) */
+  SQ_OBSERVE_GROUP_FY         /**< y force, as above (N) */
 } sqObserveKind;
 
 /**
@@ -619,12 +657,23 @@ typedef struct {
   int driver_tip, target_tip;   /**< nodes for the pass test, or -1 */
   double hold_s;                /**< contact must stay lost this long to end it (s), e.g. 2e-3 */
   int stop_when_over;           /**< 1: the run ends when every such monitor is over */
+  int target_any;               /**< 1: any flexible body of `target`'s group is a target (a
+                                     scale on a field of pillars; the floor they stand in is
+                                     not); the pass test then uses the tip of the one its
+                                     strongest contact is with */
+  int repeat;                   /**< 1: after an engagement is over another may start; the
+                                     result then sums and maximises over all of them */
+  int reverse;                  /**< 1: displacement and force count along -x (a drive that
+                                     moves the driver toward -x) */
 } sqEngagementDef;
 
 /** What one engagement monitor saw. */
 typedef struct {
   int engaged;                  /**< it started */
-  int over;                     /**< it ended */
+  int over;                     /**< it ended (with repeat: the last one ended) */
+  int anchored;                 /**< it ended by anchoring */
+  int engagements;              /**< how many engagements started (1 at most without repeat) */
+  double engaged_time_s;        /**< total time from first to last contact of each engagement (s) */
   double first_contact_t_s, lost_contact_t_s; /**< NaN where not reached */
   double max_horizontal_disp_mm;/**< largest displacement while engaged */
   double peak_F_N;              /**< largest x force on the target while engaged */
@@ -663,6 +712,10 @@ typedef struct {
   void *user;
   /** if non-NULL and set non-zero (e.g. by a signal handler), the run stops */
   volatile int *interrupt;
+  /** runs only: at the end, every row of the kind's extra tables in order
+   * (the belly's "scales": one row a scale); row->names is the header.
+   * Return non-zero to stop. */
+  int (*table)(void *user, const char *table, const sqRow *row);
 } sqDriveCallbacks;
 
 typedef struct {
