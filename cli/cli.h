@@ -117,7 +117,13 @@ int cli_table_require(const sqTable *t, const char *const *names, int *cols, int
                       size_t err_sz);
 
 /* The kind of a run (its run.ini), for the figures. */
-enum { CLI_KIND_ENGAGEMENT = 0, CLI_KIND_GLASS_ARM = 1, CLI_KIND_LOAD_CELL = 2, CLI_KIND_OTHER = 3 };
+enum {
+  CLI_KIND_ENGAGEMENT = 0,
+  CLI_KIND_GLASS_ARM = 1,
+  CLI_KIND_LOAD_CELL = 2,
+  CLI_KIND_BELLY = 3,
+  CLI_KIND_OTHER = 4
+};
 int cli_kind(const sqRun *r);
 
 /* ---- figures over PLplot (fig.c) ---- */

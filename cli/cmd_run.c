@@ -1,6 +1,7 @@
 /* cmd_run.c: `squama run FILE --out DIR [--set section.key=value ...]`. */
 #include "cli.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <signal.h>
 #include <stdlib.h>
@@ -240,22 +241,25 @@ int cmd_run(int argc, char **argv) {
     return rc;
   }
   if (cli_opt(&run_cmd, &a, "keys")) {
-    static const char *const kinds[3] = {"engagement", "glass_arm", "load_cell"};
-    static const char *const short_name[3] = {"E", "G", "L"};
+    /* each kind by the upper-case first letter of its name */
     char name[128], other[128];
     const char *unit, *doc;
     printf("%-34s %-10s %-6s %s\n", "key", "unit", "kinds", "meaning");
     for (int i = 0; sq_run_key(NULL, i, name, sizeof name, &unit, &doc); i++) {
-      char in[8] = "";
-      for (int k = 0; k < 3; k++)
-        for (int j = 0; sq_run_key(kinds[k], j, other, sizeof other, NULL, NULL); j++)
+      char in[16] = "";
+      for (int k = 0; sq_run_kind_name(k) && k < 15; k++)
+        for (int j = 0; sq_run_key(sq_run_kind_name(k), j, other, sizeof other, NULL, NULL); j++)
           if (!strcmp(name, other)) {
-            strcat(in, short_name[k]);
+            in[strlen(in)] = (char)toupper((unsigned char)sq_run_kind_name(k)[0]);
             break;
           }
       printf("%-34s %-10s %-6s %s\n", name, *unit ? unit : "-", in, doc);
     }
-    printf("kinds: E engagement, G glass_arm, L load_cell\n");
+    printf("kinds:");
+    for (int k = 0; sq_run_kind_name(k); k++)
+      printf("%s %c %s", k ? "," : "", toupper((unsigned char)sq_run_kind_name(k)[0]),
+             sq_run_kind_name(k));
+    printf("\n");
     cli_args_free(&a);
     return EXIT_OK;
   }

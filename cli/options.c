@@ -167,8 +167,8 @@ int cli_table_require(const sqTable *t, const char *const *names, int *cols, int
 }
 
 int cli_kind(const sqRun *r) {
-  static const char *const k[3] = {"engagement", "glass_arm", "load_cell"};
-  for (int i = 0; i < 3; i++)
+  static const char *const k[4] = {"engagement", "glass_arm", "load_cell", "belly"};
+  for (int i = 0; i < 4; i++)
     if (!strcmp(sq_run_kind(r), k[i])) return i;
   return CLI_KIND_OTHER;
 }

@@ -50,7 +50,7 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->belly_length_mm = 1000.0;
   d->belly_scales = 16;
   d->belly_pitch_mm = 10.0;
-  d->belly_x0_mm = -3.0;
+  d->belly_x0_mm = -0.5;
   d->belly_height_mm = 4.6; /* a scale at 5 deg reaches 0.22 mm below a 4 mm pillar's top */
   d->belly_lift_mm = 1.0;
   d->belly_lower_s = 0.02;
@@ -69,6 +69,7 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->drive_pull_N = 0.0;
   d->drive_ramp_s = 0.01;
   d->drive_sliding_speed_mm_s = 1.0;
+  d->drive_hold_tolerance_mm = 0.5;
   d->F0_N = 0.16;
   d->overlap_mm = 0.2;
   d->path_kind = SQ_RUNPATH_CONSTANT_VELOCITY;
@@ -131,6 +132,7 @@ sqRun *sq_run_copy(const sqRun *r) {
 void sq_run_free(sqRun *r) { free(r); }
 
 const char *sq_run_kind(const sqRun *r) { return sq__kind_name(r->p.kind); }
+const char *sq_run_kind_name(int i) { return i >= 0 && i < SQ_KIND_COUNT ? sq__kind_name(i) : NULL; }
 
 void sq__run_path(const sqRun *r, const char *file, char *out, size_t n) {
   if (file[0] == '/' || !r->base_dir[0])

@@ -86,6 +86,7 @@ typedef struct {
   double drive_pull_N;        /* force: a pull along +x (tail-ward) on the body (N) */
   double drive_ramp_s;        /* the speed or the pull rises over this time (s) */
   double drive_sliding_speed_mm_s; /* force: faster than this the body slides (mm/s) */
+  double drive_hold_tolerance_mm;  /* force: held if its reach grows less than this (mm) */
   /* [start] (engagement) */
   double F0_N;                /* first-frame contact force on the pillar (N) */
   double overlap_mm;          /* first-frame depth of the contact below the pillar top (mm) */

@@ -241,13 +241,22 @@ int sq__belly_result(const sqRun *r, const sqScene *sc, const sqBellyRows *rows,
     }
   }
   int anchored = last ? (int)last[R_ANC] : 0, held;
-  if (force) { /* held: slower than the sliding speed over the last quarter since release */
-    held = last && last[R_T] > sc->release_s;
-    double t0 = last ? last[R_T] - 0.25 * (last[R_T] - sc->release_s) : 0.0;
-    for (int i = 0; i < rows->n && held; i++) {
+  if (force) {
+    /* held: in the second half of the time since release the body reaches
+     * no farther along the load than in the first half, give or take the
+     * tolerance: a body caught by its scales may bounce on them, a sliding
+     * one keeps going */
+    double tm = last ? 0.5 * (sc->release_s + last[R_T]) : 0.0, reach1 = -INFINITY,
+           reach2 = -INFINITY;
+    for (int i = 0; i < rows->n; i++) {
       const double *v = rows->v + R_N * i;
-      if (v[R_T] >= t0 && !(fabs(v[R_V]) < vslide)) held = 0;
+      if (v[R_T] < sc->release_s) continue;
+      double p = dir * v[R_X];
+      if (v[R_T] < tm && p > reach1) reach1 = p;
+      if (v[R_T] >= tm && p > reach2) reach2 = p;
     }
+    held = last && isfinite(reach1) && isfinite(reach2) &&
+           reach2 <= reach1 + d->drive_hold_tolerance_mm;
   } else {
     held = anchored > 0; /* the drag could not go on */
   }

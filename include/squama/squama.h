@@ -858,6 +858,9 @@ sqRun *sq_run_copy(const sqRun *r);
 void sq_run_free(sqRun *r);
 /** The run's kind ("engagement"). */
 const char *sq_run_kind(const sqRun *r);
+/** The name of kind i (0, 1, ...: "engagement", "glass_arm", "load_cell",
+ * "belly"); NULL past the last. */
+const char *sq_run_kind_name(int i);
 
 /** Set one key ("scale.k_base_Nmm_per_rad") from text, with validation;
  * run.kind cannot be set (it selects the keys). */
