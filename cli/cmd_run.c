@@ -141,6 +141,10 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
     fprintf(stderr, "squama run: %s\n", cerr);
     return cli_exit_for(cst);
   }
+  char notes[4096]; /* header units applied, frames skipped or dropped: said, not refused */
+  if (sq_run_notes(run, notes, sizeof notes) > 0)
+    for (char *l = strtok(notes, "\n"); l; l = strtok(NULL, "\n"))
+      fprintf(stderr, "squama run: note: %s\n", l);
   if (out_mkdir_p(dir) != 0) {
     fprintf(stderr, "squama run: cannot create folder %s: %s\n", dir, out_reason());
     return EXIT_RUNTIME;

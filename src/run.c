@@ -6,6 +6,7 @@
 #include "scenario.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -181,6 +182,71 @@ sqStatus sq_run_check(const sqRun *r, char *err, size_t err_sz) {
   sq_model_free(m);
   sq__scene_free(&sc);
   return st;
+}
+
+/* Append one line to buf (n bytes, k used); returns the new length. */
+static size_t note(char *buf, size_t n, size_t k, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+static size_t note(char *buf, size_t n, size_t k, const char *fmt, ...) {
+  if (k + 1 >= n) return k;
+  va_list ap;
+  va_start(ap, fmt);
+  int w = vsnprintf(buf + k, n - k, fmt, ap);
+  va_end(ap);
+  if (w < 0) return k;
+  k = k + (size_t)w < n ? k + (size_t)w : n - 1;
+  if (k + 1 < n) buf[k++] = '\n', buf[k] = '\0';
+  return k;
+}
+
+int sq_run_notes(const sqRun *r, char *buf, size_t n) {
+  if (n == 0) return 0;
+  buf[0] = '\0';
+  double kind;
+  const sqRunParams *d = &r->p;
+  if (sq_run_get(r, "path.kind", &kind) != SQ_OK || (int)kind != SQ_RUNPATH_TABLE) return 0;
+  char path[2200], err[1024];
+  sq__run_path(r, d->path_file, path, sizeof path);
+  int count, lines = 0;
+  double *t, *x, *y;
+  sqPathInfo in;
+  if (sq_path_read_info(path, d->path_time_unit_s, d->path_length_unit_mm, &count, &t, &x, &y, &in,
+                        err, sizeof err) != SQ_OK)
+    return 0;
+  sq_free(t);
+  size_t k = 0;
+  if (in.time_unit_from_header || in.length_unit_from_header) {
+    char tu[96] = "", lu[96] = "";
+    if (in.time_unit_from_header)
+      snprintf(tu, sizeof tu, "t in %s (path.time_unit_s = %g)", in.time_unit, in.time_unit_s);
+    if (in.length_unit_from_header)
+      snprintf(lu, sizeof lu, "x and y in %s (path.length_unit_mm = %g)", in.length_unit,
+               in.length_unit_mm);
+    k = note(buf, n, k, "%s: units from its header: %s%s%s", path, tu, *tu && *lu ? ", " : "", lu);
+    lines++;
+  }
+  if (in.skipped_rows) {
+    k = note(buf, n, k, "%s:%d: %d row%s with an empty t, x or y cell (unmarked frames) skipped",
+             path, in.first_skipped_line, in.skipped_rows, in.skipped_rows == 1 ? "" : "s");
+    lines++;
+  }
+  if (in.duplicate_rows) {
+    k = note(buf, n, k, "%s:%d: %d duplicated frame%s (a row repeating the row before) dropped",
+             path, in.first_duplicate_line, in.duplicate_rows, in.duplicate_rows == 1 ? "" : "s");
+    lines++;
+  }
+  if (in.missing_frames) {
+    k = note(buf, n, k,
+             "%s:%d: %d frame%s missing: the rows are %g s apart, this one comes %g s after the "
+             "one before (the path is interpolated across)",
+             path, in.first_gap_line, in.missing_frames, in.missing_frames == 1 ? "" : "s",
+             in.frame_interval_s, in.first_gap_s);
+    lines++;
+  }
+  return lines;
 }
 
 sqStatus sq_run_execute(const sqRun *r, const sqRunCallbacks *cb, sqRunResult *res, char *err,

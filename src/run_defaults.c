@@ -48,8 +48,8 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->overlap_mm = 0.2;
   d->path_kind = SQ_RUNPATH_CONSTANT_VELOCITY;
   d->vx_mm_s = 26.2; /* paper section 4: 3.4 mm in 0.13 s */
-  d->path_time_unit_s = 1.0;
-  d->path_length_unit_mm = 1.0;
+  d->path_time_unit_s = 0.0;   /* the file's header says, else s */
+  d->path_length_unit_mm = 0.0; /* the file's header says, else mm */
   d->arm_contact_height_mm = 3.0;
   d->arm_speed_mm_s = 20.0;
   d->arm_gap_mm = 0.02;

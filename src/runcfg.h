@@ -56,8 +56,8 @@ typedef struct {
   int path_kind;
   double vx_mm_s, vy_mm_s;
   char path_file[1024];       /* relative to the run file's folder */
-  double path_time_unit_s;    /* seconds per time unit of the file */
-  double path_length_unit_mm; /* mm per length unit of the file */
+  double path_time_unit_s;    /* seconds per time unit of the file; 0: its header's */
+  double path_length_unit_mm; /* mm per length unit of the file; 0: its header's */
   /* [glass_arm] */
   double arm_contact_height_mm, arm_speed_mm_s, arm_gap_mm, arm_length_mm;
   /* [load_cell] */

@@ -168,10 +168,144 @@ static void test_paths(void) {
         "missing file");
 }
 
+
+/* Units in a path file's header, and what video exports get wrong. */
+static void test_path_units(void) {
+  int n;
+  double *t, *x, *y;
+  char err[1024] = "";
+  sqPathInfo in;
+  const char *trk = "mass A\nt (s)\tx (m)\ty (m)\n0,000\t0,0100\t0,0050\n0,033\t0,0110\t0,0050\n"
+                    "0,067\t0,0125\t0,0040\n";
+  const char *p = write_file("u1.txt", trk, 0);
+  /* no unit given: the header's, m -> 1000 mm per unit */
+  CHECK(sq_path_read_info(p, 0, 0, &n, &t, &x, &y, &in, err, sizeof err) == SQ_OK, "header units: %s", err);
+  CHECK(n == 3 && fabs(x[1] - 1.0) < 1e-9 && fabs(x[2] - 2.5) < 1e-9 && fabs(y[2] + 1.0) < 1e-9,
+        "x (m) read as metres: x = %g, %g mm", n > 1 ? x[1] : NAN, n > 2 ? x[2] : NAN);
+  CHECK(in.length_unit_mm == 1000 && in.length_unit_from_header && !strcmp(in.length_unit, "m") &&
+            in.time_unit_s == 1 && in.time_unit_from_header,
+        "the units applied are reported: %g %d '%s'", in.length_unit_mm, in.length_unit_from_header,
+        in.length_unit);
+  sq_free(t);
+  /* the same unit given agrees; another contradicts, naming both */
+  CHECK(sq_path_read_info(p, 1, 1000, &n, &t, &x, &y, &in, err, sizeof err) == SQ_OK &&
+            !in.length_unit_from_header, "agreeing unit: %s", err);
+  sq_free(t);
+  CHECK(sq_path_read_info(p, 0, 1, &n, &t, &x, &y, &in, err, sizeof err) == SQ_ERR_INPUT &&
+            strstr(err, "u1.txt:2") && strstr(err, "'x (m)'") && strstr(err, "length_unit_mm = 1"),
+        "contradicting length unit: %s", err);
+  CHECK(sq_path_read_info(p, 1e-3, 0, &n, &t, &x, &y, &in, err, sizeof err) == SQ_ERR_INPUT &&
+            strstr(err, "'t (s)'") && strstr(err, "time_unit_s = 0.001"),
+        "contradicting time unit: %s", err);
+  /* suffix forms, ms */
+  p = write_file("u2.txt", "t_ms x_mm y_mm\n0 0 0\n10 1 2\n", 0);
+  CHECK(sq_path_read_info(p, 0, 0, &n, &t, &x, &y, &in, err, sizeof err) == SQ_OK &&
+            fabs(t[1] - 0.01) < 1e-15 && x[1] == 1.0 && in.time_unit_s == 1e-3,
+        "t_ms: %s", err);
+  sq_free(t);
+  p = write_file("u3.txt", "t [ms]\tx (cm)\ty\n0\t0\t0\n10\t1\t2\n", 0);
+  CHECK(sq_path_read_info(p, 0, 0, &n, &t, &x, &y, &in, err, sizeof err) == SQ_OK && x[1] == 10.0 &&
+            y[1] == 20.0,
+        "cm for x applies to y: %s", err);
+  sq_free(t);
+  p = write_file("u4.txt", "t x (m) y (mm)\n0 0 0\n1 1 1\n", 0);
+  CHECK(sq_path_read_info(p, 0, 0, &n, &t, &x, &y, &in, err, sizeof err) == SQ_ERR_INPUT &&
+            strstr(err, "x in m but y in mm"),
+        "x and y in different units: %s", err);
+  p = write_file("u5.txt", "t\tx (px)\ty (px)\n0\t0\t0\n1\t10\t0\n", 0);
+  CHECK(sq_path_read_info(p, 0, 0, &n, &t, &x, &y, &in, err, sizeof err) == SQ_ERR_INPUT &&
+            strstr(err, "unknown length unit 'px'") && strstr(err, "length_unit_mm"),
+        "pixels without a scale: %s", err);
+  CHECK(sq_path_read_info(p, 0, 0.05, &n, &t, &x, &y, &in, err, sizeof err) == SQ_OK && x[1] == 0.5,
+        "pixels with a given scale: %s", err);
+  sq_free(t);
+  /* decimal commas in a comma-separated file: said so, not "does not increase" */
+  p = write_file("c1.csv", "t,x,y\n0,000,0,10,5,00\n0,033,0,11,5,00\n", 0);
+  CHECK(sq_path_read_info(p, 0, 0, &n, &t, &x, &y, &in, err, sizeof err) == SQ_ERR_INPUT &&
+            strstr(err, "c1.csv:2") && strstr(err, "decimal commas"),
+        "decimal commas in a CSV: %s", err);
+  /* a separator mix-up: tab in the header, semicolons in the rows */
+  p = write_file("c2.txt", "t\tx\ty\n0;0,1;5\n1;0,2;5\n", 0);
+  CHECK(sq_path_read_info(p, 0, 0, &n, &t, &x, &y, &in, err, sizeof err) == SQ_ERR_INPUT &&
+            strstr(err, "c2.txt:2") && strstr(err, "separator mix-up") && strstr(err, "tab") &&
+            strstr(err, "semicolon"),
+        "separator mix-up: %s", err);
+  /* empty trailing cells are not extra fields */
+  p = write_file("c3.txt", "t\tx\ty\n0\t0\t0\t\n1\t1\t1\t\n", 0);
+  CHECK(sq_path_read_info(p, 0, 0, &n, &t, &x, &y, &in, err, sizeof err) == SQ_OK && n == 2,
+        "trailing tabs: %s", err);
+  sq_free(t);
+  /* a duplicated frame is dropped and counted; the same time elsewhere is refused */
+  p = write_file("d1.txt", "t x y\n0 0 0\n0.1 1 0\n0.1 1 0\n0.2 2 0\n", 0);
+  CHECK(sq_path_read_info(p, 0, 0, &n, &t, &x, &y, &in, err, sizeof err) == SQ_OK && n == 3 &&
+            in.duplicate_rows == 1 && in.first_duplicate_line == 4,
+        "duplicated frame: %s (n %d, dup %d at %d)", err, n, in.duplicate_rows, in.first_duplicate_line);
+  sq_free(t);
+  p = write_file("d2.txt", "t x y\n0 0 0\n0.1 1 0\n0.1 1.5 0\n", 0);
+  CHECK(sq_path_read_info(p, 0, 0, &n, &t, &x, &y, &in, err, sizeof err) == SQ_ERR_INPUT &&
+            strstr(err, "d2.txt:4") && strstr(err, "line 3") && strstr(err, "duplicated frame"),
+        "same time, another position: %s", err);
+  /* 30 frames per second, times printed to the ms: frame 5 unmarked (a
+   * skipped row), frames 9 and 10 missing from the file */
+  char buf[2048];
+  size_t k = (size_t)snprintf(buf, sizeof buf, "t\tx\ty\n");
+  for (int f = 0; f <= 20; f++) {
+    if (f == 9 || f == 10) continue;
+    if (f == 5)
+      k += (size_t)snprintf(buf + k, sizeof buf - k, "%.3f\t\t\n", f / 30.0);
+    else
+      k += (size_t)snprintf(buf + k, sizeof buf - k, "%.3f\t%.3f\t0\n", f / 30.0, 0.1 * f);
+  }
+  p = write_file("g1.txt", buf, 0);
+  CHECK(sq_path_read_info(p, 0, 0, &n, &t, &x, &y, &in, err, sizeof err) == SQ_OK && n == 18 &&
+            in.skipped_rows == 1 && in.first_skipped_line == 7 && in.missing_frames == 2 &&
+            in.first_gap_line == 11 && fabs(in.frame_interval_s - 1 / 30.0) < 1.5e-3,
+        "gaps: %s n %d skipped %d@%d missing %d@%d (%g s)", err, n, in.skipped_rows,
+        in.first_skipped_line, in.missing_frames, in.first_gap_line, in.frame_interval_s);
+  sq_free(t);
+  /* a table that is not evenly sampled has no "missing frames" */
+  p = write_file("g2.txt", "t x y\n0 0 0\n0.01 1 0\n0.1 2 0\n0.2 3 0\n0.5 4 0\n0.6 5 0\n", 0);
+  CHECK(sq_path_read_info(p, 0, 0, &n, &t, &x, &y, &in, err, sizeof err) == SQ_OK &&
+            in.missing_frames == 0 && in.frame_interval_s == 0,
+        "uneven table: missing %d", in.missing_frames);
+  sq_free(t);
+
+  /* the run layer: header units apply when the run file gives none, are
+   * checked against one it gives, and are reported as notes */
+  write_file("track.txt", trk, 0);
+  char ini[1024];
+  snprintf(ini, sizeof ini, "%s[path]\nkind = table\nfile = track.txt\n", good);
+  p = write_file("trk.ini", ini, 0);
+  sqRun *r;
+  CHECK(sq_run_load(p, &r, err, sizeof err) == SQ_OK, "%s", err);
+  char notes[2048];
+  int nn = sq_run_notes(r, notes, sizeof notes);
+  CHECK(nn == 1 && strstr(notes, "track.txt: units from its header") &&
+            strstr(notes, "path.length_unit_mm = 1000"),
+        "notes (%d): %s", nn, notes);
+  CHECK(sq_run_check(r, err, sizeof err) == SQ_OK, "header units run: %s", err);
+  CHECK(sq_run_set(r, "path.length_unit_mm", "1", err, sizeof err) == SQ_OK, "%s", err);
+  CHECK(sq_run_check(r, err, sizeof err) == SQ_ERR_INPUT && strstr(err, "track.txt:2") &&
+            strstr(err, "path.length_unit_mm = 1"),
+        "a run file contradicting the header: %s", err);
+  CHECK(sq_run_notes(r, notes, sizeof notes) == 0 && notes[0] == '\0', "no notes for a refused path");
+  sq_run_free(r);
+  write_file("track2.txt", buf, 0);
+  snprintf(ini, sizeof ini, "%s[path]\nkind = table\nfile = track2.txt\n", good);
+  p = write_file("trk2.ini", ini, 0);
+  CHECK(sq_run_load(p, &r, err, sizeof err) == SQ_OK, "%s", err);
+  nn = sq_run_notes(r, notes, sizeof notes);
+  CHECK(nn == 2 && strstr(notes, "track2.txt:7: 1 row with an empty") &&
+            strstr(notes, "track2.txt:11: 2 frames missing"),
+        "notes (%d): %s", nn, notes);
+  sq_run_free(r);
+}
+
 int main(void) {
   if (!mkdtemp(dir)) return 1;
   test_run_files();
   test_paths();
+  test_path_units();
   char cmd[600];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   if (system(cmd) != 0) return 1;

@@ -41,6 +41,15 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* SQ_API marks the library's interface.  libsquama is compiled with
+ * -fvisibility=hidden, so the shared library exports these functions and
+ * nothing else (its internal sq__* functions stay private). */
+#if defined(__GNUC__) || defined(__clang__)
+#define SQ_API __attribute__((visibility("default")))
+#else
+#define SQ_API
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -72,16 +81,16 @@ typedef enum {
 } sqStatus;
 
 /** Name of a status ("SQ_ERR_INPUT"). */
-const char *sq_status_name(sqStatus s);
+SQ_API const char *sq_status_name(sqStatus s);
 /** A sentence describing a status. */
-const char *sq_status_message(sqStatus s);
+SQ_API const char *sq_status_message(sqStatus s);
 
 /** squama's version ("0.2.0") and the git revision it was built from. */
-const char *sq_version(void);
-const char *sq_git_revision(void);
+SQ_API const char *sq_version(void);
+SQ_API const char *sq_git_revision(void);
 
 /** Release memory the library allocated for the caller. */
-void sq_free(void *p);
+SQ_API void sq_free(void *p);
 
 /** @} */
 
@@ -91,10 +100,10 @@ void sq_free(void *p);
  * The whole of `text` as one finite number (blanks around it allowed).
  * Returns 1 and sets *out, or 0 (empty, trailing junk, out of range, NaN).
  */
-int sq_parse_number(const char *text, double *out);
+SQ_API int sq_parse_number(const char *text, double *out);
 /** A comma-separated list of at most `max` numbers; returns the count, or
  * -1 if an item is not a number, is empty, or there are more than `max`. */
-int sq_parse_number_list(const char *text, double *out, int max);
+SQ_API int sq_parse_number_list(const char *text, double *out, int max);
 
 /**
  * A delimited text table (CSV, or Tracker's tab- or semicolon-separated
@@ -111,7 +120,7 @@ typedef struct {
   long long max_bytes;     /**< most bytes read (default 1 GiB) */
 } sqTableDef;
 
-sqTableDef sq_default_table_def(void);
+SQ_API sqTableDef sq_default_table_def(void);
 
 /** One line of a table as the reader hands it on. */
 typedef struct {
@@ -127,33 +136,34 @@ typedef struct {
  * after filling err (the reader adds nothing).  Returns SQ_OK, SQ_ERR_IO if
  * the file cannot be opened, or SQ_ERR_INPUT with err "FILE:LINE: ...".
  */
-sqStatus sq_table_scan(const char *path, const sqTableDef *def,
-                       int (*row)(void *user, const sqTableLine *line, char *err, size_t err_sz),
-                       void *user, char *err, size_t err_sz);
+SQ_API sqStatus sq_table_scan(const char *path, const sqTableDef *def,
+                              int (*row)(void *user, const sqTableLine *line, char *err,
+                                         size_t err_sz),
+                              void *user, char *err, size_t err_sz);
 
 /** A whole table in memory: the first line read is the header. */
 typedef struct sqTable sqTable;
 
 /** Read a table whose first non-comment line names its columns; every row
  * must have as many fields as the header. */
-sqStatus sq_table_read(const char *path, const sqTableDef *def, sqTable **out, char *err,
-                       size_t err_sz);
-void sq_table_free(sqTable *t);
-int sq_table_rows(const sqTable *t);
-int sq_table_columns(const sqTable *t);
+SQ_API sqStatus sq_table_read(const char *path, const sqTableDef *def, sqTable **out, char *err,
+                              size_t err_sz);
+SQ_API void sq_table_free(sqTable *t);
+SQ_API int sq_table_rows(const sqTable *t);
+SQ_API int sq_table_columns(const sqTable *t);
 /** Column index by exact name, or -1. */
-int sq_table_column(const sqTable *t, const char *name);
-const char *sq_table_name(const sqTable *t, int col);
+SQ_API int sq_table_column(const sqTable *t, const char *name);
+SQ_API const char *sq_table_name(const sqTable *t, int col);
 /** Field text ("" outside the table). */
-const char *sq_table_text(const sqTable *t, int row, int col);
+SQ_API const char *sq_table_text(const sqTable *t, int row, int col);
 /** Field as a number: NaN if empty or not a number. */
-double sq_table_value(const sqTable *t, int row, int col);
+SQ_API double sq_table_value(const sqTable *t, int row, int col);
 /** The file line of row `row`, for messages. */
-int sq_table_line(const sqTable *t, int row);
+SQ_API int sq_table_line(const sqTable *t, int row);
 /** The columns `names` (n of them) into cols, or SQ_ERR_INPUT with err
  * "FILE: no column 'NAME'". */
-sqStatus sq_table_require(const sqTable *t, const char *const *names, int *cols, int n, char *err,
-                          size_t err_sz);
+SQ_API sqStatus sq_table_require(const sqTable *t, const char *const *names, int *cols, int n,
+                                 char *err, size_t err_sz);
 
 /** @} */
 
@@ -229,7 +239,7 @@ typedef struct {
 } sqBodyDef;
 
 /** Defaults: an empty flexible body at the origin pointing up, clamped. */
-sqBodyDef sq_default_body_def(void);
+SQ_API sqBodyDef sq_default_body_def(void);
 
 /**
  * The paper's scale (paper 3.4 as read in docs/model.md): 9.4 mm long,
@@ -239,13 +249,13 @@ sqBodyDef sq_default_body_def(void);
  * theta0_deg: initial base angle below the horizontal; the base spring's
  * free angle is set equal to it (a passive scale).
  */
-sqStatus sq_scale_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double theta0_deg,
-                      double base_stiffness_Nmm_per_rad, char *err, size_t err_sz);
+SQ_API sqStatus sq_scale_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double theta0_deg,
+                             double base_stiffness_Nmm_per_rad, char *err, size_t err_sz);
 
 /** The paper's pillar: 4 mm free length, 24.2 x 0.12 mm, E = 2280 MPa,
  * uniform; segment geometry into seg[0..segments-1]. */
-sqStatus sq_pillar_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double base_x_mm,
-                       char *err, size_t err_sz);
+SQ_API sqStatus sq_pillar_def(sqBodyDef *def, sqSegmentDef *seg, int segments, double base_x_mm,
+                              char *err, size_t err_sz);
 
 /** Derived properties of one segment (the `squama describe` table). */
 typedef struct {
@@ -310,9 +320,9 @@ typedef struct {
 } sqContactDef;
 
 /** Defaults: the paper's K_n, d_ref, K_s = K_n; mu 0.3 for unlisted pairs. */
-sqContactDef sq_default_contact_def(void);
+SQ_API sqContactDef sq_default_contact_def(void);
 /** A pair of materials with the paper's contact parameters and friction mu. */
-sqContactPairDef sq_default_contact_pair(int material_a, int material_b, double mu);
+SQ_API sqContactPairDef sq_default_contact_pair(int material_a, int material_b, double mu);
 
 typedef struct {
   int body_count;
@@ -328,29 +338,29 @@ typedef struct {
   sqContactDef contact;
 } sqWorldDef;
 
-sqWorldDef sq_default_world_def(void);
+SQ_API sqWorldDef sq_default_world_def(void);
 
 typedef struct sqModel sqModel;
 
 /** Validate definitions and derive the immutable model. */
-sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t err_sz);
-void sq_model_free(sqModel *m);
+SQ_API sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t err_sz);
+SQ_API void sq_model_free(sqModel *m);
 
-int sq_model_body_count(const sqModel *m);
-int sq_model_segment_count(const sqModel *m, int body);
+SQ_API int sq_model_body_count(const sqModel *m);
+SQ_API int sq_model_segment_count(const sqModel *m, int body);
 /** Total number of angular degrees of freedom. */
-int sq_model_dof(const sqModel *m);
+SQ_API int sq_model_dof(const sqModel *m);
 /** Length of the state vector: the angles (dof), then the rates (dof). */
-int sq_model_state_size(const sqModel *m);
-const char *sq_model_body_name(const sqModel *m, int body);
+SQ_API int sq_model_state_size(const sqModel *m);
+SQ_API const char *sq_model_body_name(const sqModel *m, int body);
 /** Index of the body named `name`, or -1. */
-int sq_model_find_body(const sqModel *m, const char *name);
+SQ_API int sq_model_find_body(const sqModel *m, const char *name);
 /** Whether a body is kinematic (moved only by its path). */
-int sq_model_body_kinematic(const sqModel *m, int body);
+SQ_API int sq_model_body_kinematic(const sqModel *m, int body);
 /** Total length of a body (mm). */
-double sq_model_body_length_mm(const sqModel *m, int body);
+SQ_API double sq_model_body_length_mm(const sqModel *m, int body);
 /** Derived properties of segment `seg` (1..n) of `body`. */
-sqStatus sq_model_segment(const sqModel *m, int body, int seg, sqSegmentProps *out);
+SQ_API sqStatus sq_model_segment(const sqModel *m, int body, int seg, sqSegmentProps *out);
 
 /**
  * Zero-slope base-spring factor of paper 3.6 for n segments: k_base/k_1 =
@@ -358,16 +368,16 @@ sqStatus sq_model_segment(const sqModel *m, int body, int seg, sqSegmentProps *o
  * node vanishes under a small tip load (derivation in docs/model.md).
  * Returns 0 for n < 2, where the 3-node stencil does not exist.
  */
-double sq_zero_slope_factor(int n);
+SQ_API double sq_zero_slope_factor(int n);
 
 /**
  * Highest natural angular frequency (rad/s) of the model linearised about
  * its initial configuration (springs only), from the generalised symmetric
  * eigenproblem K v = w^2 M v.  Used to choose a stable fixed step.
  */
-sqStatus sq_model_max_frequency(const sqModel *m, double *omega_max_rad_s);
+SQ_API sqStatus sq_model_max_frequency(const sqModel *m, double *omega_max_rad_s);
 /** Lowest natural angular frequency (rad/s), as above. */
-sqStatus sq_model_min_frequency(const sqModel *m, double *omega_min_rad_s);
+SQ_API sqStatus sq_model_min_frequency(const sqModel *m, double *omega_min_rad_s);
 
 /** @} */
 
@@ -375,30 +385,31 @@ sqStatus sq_model_min_frequency(const sqModel *m, double *omega_min_rad_s);
 
 typedef struct sqState sqState;
 
-sqStatus sq_state_new(const sqModel *m, sqState **out);
-void sq_state_free(sqState *s);
+SQ_API sqStatus sq_state_new(const sqModel *m, sqState **out);
+SQ_API void sq_state_free(sqState *s);
 /** Back to t = 0: straight bodies at their initial directions, at rest. */
-void sq_state_reset(const sqModel *m, sqState *s);
+SQ_API void sq_state_reset(const sqModel *m, sqState *s);
 /** Copy everything (time, angles, rates, contact history, counters) from
  * src to dst; both made for the same model. */
-sqStatus sq_state_copy(const sqModel *m, sqState *dst, const sqState *src);
-double sq_state_time_s(const sqState *s);
+SQ_API sqStatus sq_state_copy(const sqModel *m, sqState *dst, const sqState *src);
+SQ_API double sq_state_time_s(const sqState *s);
 /** The state vector (sq_model_state_size values: angles in rad, then rates
  * in rad/s) into y. */
-void sq_state_get(const sqModel *m, const sqState *s, double *y);
+SQ_API void sq_state_get(const sqModel *m, const sqState *s, double *y);
 /** Set time and state vector; the contact history is cleared and rebuilt
  * before the next step. */
-sqStatus sq_state_set(const sqModel *m, sqState *s, double t_s, const double *y);
+SQ_API sqStatus sq_state_set(const sqModel *m, sqState *s, double t_s, const double *y);
 /** Set a body's segment directions (rad, CCW from +x), n values; clears
  * the contact history. */
-sqStatus sq_state_set_angles(const sqModel *m, sqState *s, int body, const double *angles_rad);
+SQ_API sqStatus sq_state_set_angles(const sqModel *m, sqState *s, int body,
+                                    const double *angles_rad);
 /** Segment direction (rad, CCW from +x), seg 1..n. */
-double sq_state_angle_rad(const sqModel *m, const sqState *s, int body, int seg);
+SQ_API double sq_state_angle_rad(const sqModel *m, const sqState *s, int body, int seg);
 /** Segment angular velocity (rad/s), seg 1..n. */
-double sq_state_rate_rad_s(const sqModel *m, const sqState *s, int body, int seg);
+SQ_API double sq_state_rate_rad_s(const sqModel *m, const sqState *s, int body, int seg);
 /** Position of node 0..n of a body (mm) at the state's time. */
-void sq_state_node(const sqModel *m, const sqState *s, int body, int node,
-                   double *x_mm, double *y_mm);
+SQ_API void sq_state_node(const sqModel *m, const sqState *s, int body, int node, double *x_mm,
+                          double *y_mm);
 
 typedef struct {
   double kinetic_mJ;   /**< kinetic energy (N*mm = mJ) */
@@ -423,16 +434,16 @@ typedef struct {
 } sqContactInfo;
 
 /** Number of tracked contacts (active or within the tracking band). */
-int sq_state_contact_count(const sqState *s);
+SQ_API int sq_state_contact_count(const sqState *s);
 /** Contact i, 0 <= i < count, in a fixed order (node body, opposing body, node). */
-sqStatus sq_state_contact(const sqState *s, int i, sqContactInfo *out);
+SQ_API sqStatus sq_state_contact(const sqState *s, int i, sqContactInfo *out);
 /** Recompute the contact set from the state's configuration (sq_step does
  * it itself after sq_state_set or sq_state_set_angles). */
-sqStatus sq_state_refresh_contacts(const sqModel *m, sqState *s);
+SQ_API sqStatus sq_state_refresh_contacts(const sqModel *m, sqState *s);
 
-sqEnergy sq_state_energy(const sqModel *m, const sqState *s);
+SQ_API sqEnergy sq_state_energy(const sqModel *m, const sqState *s);
 /** The largest contact overlap d_ref - d at the last contact update (mm). */
-double sq_state_max_overlap_mm(const sqState *s);
+SQ_API double sq_state_max_overlap_mm(const sqState *s);
 
 /** Counters of the work done on a state. */
 typedef struct {
@@ -441,7 +452,7 @@ typedef struct {
   uint64_t rhs_evals;  /**< right-hand-side evaluations */
 } sqStats;
 
-sqStats sq_state_stats(const sqState *s);
+SQ_API sqStats sq_state_stats(const sqState *s);
 
 /** @} */
 
@@ -468,37 +479,37 @@ typedef struct {
   int check_stability;   /**< 1 (default): the stability-limit check; 0: energy check only */
 } sqIntegratorDef;
 
-sqIntegratorDef sq_default_integrator_def(void);
+SQ_API sqIntegratorDef sq_default_integrator_def(void);
 /** Parse "rk4", "rkf45", "rk8pd". Returns -1 if unknown. */
-int sq_integrator_kind_from_name(const char *name);
-const char *sq_integrator_kind_name(sqIntegratorKind k);
+SQ_API int sq_integrator_kind_from_name(const char *name);
+SQ_API const char *sq_integrator_kind_name(sqIntegratorKind k);
 
 typedef struct sqIntegrator sqIntegrator;
 
 /** An integrator for states of model m (or of any model of the same size). */
-sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def,
-                           sqIntegrator **out, char *err, size_t err_sz);
-void sq_integrator_free(sqIntegrator *in);
+SQ_API sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqIntegrator **out,
+                                  char *err, size_t err_sz);
+SQ_API void sq_integrator_free(sqIntegrator *in);
 
 /**
  * Advance the state by one step (RK4: dt; adaptive: one accepted step of
  * at most t_max - t), then update the contact history at the accepted
  * state.  On failure the state is left at the last good step.
  */
-sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max_s);
+SQ_API sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max_s);
 
 /** Advance to t_end_s exactly (the last fixed step is shortened). */
-sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end_s);
+SQ_API sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end_s);
 
 /** The largest stable RK4 step at the last check (s); Inf before any. */
-double sq_integrator_stable_dt_s(const sqIntegrator *in);
+SQ_API double sq_integrator_stable_dt_s(const sqIntegrator *in);
 
 /**
  * The right-hand side at the state's time and configuration: dydt gets
  * sq_model_state_size values (the rates, then the angular accelerations in
  * rad/s^2).  Counts as one evaluation in the state's statistics.
  */
-sqStatus sq_eval_rhs(const sqModel *m, sqState *s, sqIntegrator *in, double *dydt);
+SQ_API sqStatus sq_eval_rhs(const sqModel *m, sqState *s, sqIntegrator *in, double *dydt);
 
 /** @} */
 
@@ -538,7 +549,7 @@ typedef struct {
   int since_engagement; /**< engagement monitor index, or -1 */
 } sqObserverDef;
 
-sqObserverDef sq_default_observer_def(void);
+SQ_API sqObserverDef sq_default_observer_def(void);
 
 /** How a value of a row or a result is typed. */
 typedef enum {
@@ -601,7 +612,7 @@ typedef struct {
   double rest_after_s;          /**< see rest_rate_rad_s (s) */
 } sqDriveDef;
 
-sqDriveDef sq_default_drive_def(void);
+SQ_API sqDriveDef sq_default_drive_def(void);
 
 typedef struct {
   /** every output interval (and at the end); return non-zero to stop */
@@ -633,8 +644,8 @@ typedef struct {
  * Returns SQ_ERR_INPUT before integrating if the definition is wrong;
  * otherwise the run's status (also in res->status).
  */
-sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *def,
-                  const sqDriveCallbacks *cb, sqDriveResult *res, char *err, size_t err_sz);
+SQ_API sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *def,
+                         const sqDriveCallbacks *cb, sqDriveResult *res, char *err, size_t err_sz);
 
 /** @} */
 
@@ -646,7 +657,7 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *def,
  * state's angles; the state's angles are replaced by the solution and its
  * rates set to zero.  tol: residual on the generalised forces (N*mm).
  */
-sqStatus sq_static_solve(const sqModel *m, sqState *s, double tol_Nmm, int max_iter);
+SQ_API sqStatus sq_static_solve(const sqModel *m, sqState *s, double tol_Nmm, int max_iter);
 
 /**
  * The exact large-deflection elastica of a uniform clamped cantilever of
@@ -660,15 +671,15 @@ typedef struct {
   double tip_angle_rad; /**< tip slope from the undeformed axis */
 } sqElasticaTip;
 
-sqStatus sq_elastica(double length_mm, double EI_Nmm2, double load_N,
-                     int n_points, double *x_mm, double *y_mm, sqElasticaTip *tip);
+SQ_API sqStatus sq_elastica(double length_mm, double EI_Nmm2, double load_N, int n_points,
+                            double *x_mm, double *y_mm, sqElasticaTip *tip);
 
 /** Position (mm) along the load of the elastica at height y (mm, 0..tip). */
-sqStatus sq_elastica_x_at_height(double length_mm, double EI_Nmm2, double load_N,
-                                 double y_mm, double *x_mm);
+SQ_API sqStatus sq_elastica_x_at_height(double length_mm, double EI_Nmm2, double load_N,
+                                        double y_mm, double *x_mm);
 
 /** Linear Euler-Bernoulli deflection x(y) of that cantilever (mm). */
-double sq_euler_bernoulli_x(double length_mm, double EI_Nmm2, double load_N, double y_mm);
+SQ_API double sq_euler_bernoulli_x(double length_mm, double EI_Nmm2, double load_N, double y_mm);
 
 /** @} */
 
@@ -682,7 +693,7 @@ typedef enum {
   SQ_CANT_MODEL_COUNT = 4
 } sqCantileverModel;
 
-const char *sq_cantilever_model_name(sqCantileverModel k);
+SQ_API const char *sq_cantilever_model_name(sqCantileverModel k);
 
 #define SQ_CANT_DENSE_POINTS 41
 
@@ -695,7 +706,7 @@ typedef struct {
   double load_ramp_s;         /**< load raised smoothly over this (s), default 2e-3 */
 } sqCantileverDef;
 
-sqCantileverDef sq_default_cantilever_def(void);
+SQ_API sqCantileverDef sq_default_cantilever_def(void);
 
 /** One model's answer: the tip, and profiles (x along the load, y height). */
 typedef struct {
@@ -715,8 +726,8 @@ typedef struct {
 
 /** Run all four models of Fig. 3a for one load; *out is one block
  * (release it with sq_free). */
-sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult **out,
-                           char *err, size_t err_sz);
+SQ_API sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult **out, char *err,
+                                  size_t err_sz);
 
 /** @} */
 
@@ -736,7 +747,7 @@ typedef struct sqRun sqRun;
  * errors: err gets "FILE:LINE: section.key: what is wrong and what is
  * allowed".  Relative file names in it are resolved from its folder.
  */
-sqStatus sq_run_load(const char *path, sqRun **out, char *err, size_t err_sz);
+SQ_API sqStatus sq_run_load(const char *path, sqRun **out, char *err, size_t err_sz);
 /** A handler for the keys of one extra section of a run file ([sweep],
  * [fit]), given the run as read so far (its kind is known: run.kind comes
  * first): return SQ_OK or fill err (without file and line: the loader adds
@@ -744,36 +755,36 @@ sqStatus sq_run_load(const char *path, sqRun **out, char *err, size_t err_sz);
 typedef sqStatus (*sqExtraKeyFn)(void *user, const sqRun *run, const char *key, const char *value,
                                  char *err, size_t err_sz);
 /** sq_run_load, with the keys of section `extra` given to fn. */
-sqStatus sq_run_load_with(const char *path, sqRun **out, const char *extra, sqExtraKeyFn fn,
-                          void *user, char *err, size_t err_sz);
+SQ_API sqStatus sq_run_load_with(const char *path, sqRun **out, const char *extra, sqExtraKeyFn fn,
+                                 void *user, char *err, size_t err_sz);
 /** A run of a kind with its defaults ("engagement"); base_dir resolves
  * relative file names ("." if NULL). */
-sqStatus sq_run_new(const char *kind, const char *base_dir, sqRun **out, char *err,
-                    size_t err_sz);
-sqRun *sq_run_copy(const sqRun *r);
-void sq_run_free(sqRun *r);
+SQ_API sqStatus sq_run_new(const char *kind, const char *base_dir, sqRun **out, char *err,
+                           size_t err_sz);
+SQ_API sqRun *sq_run_copy(const sqRun *r);
+SQ_API void sq_run_free(sqRun *r);
 /** The run's kind ("engagement"). */
-const char *sq_run_kind(const sqRun *r);
+SQ_API const char *sq_run_kind(const sqRun *r);
 
 /** Set one key ("scale.k_base_Nmm_per_rad") from text, with validation;
  * run.kind cannot be set (it selects the keys). */
-sqStatus sq_run_set(sqRun *r, const char *key, const char *value, char *err, size_t err_sz);
+SQ_API sqStatus sq_run_set(sqRun *r, const char *key, const char *value, char *err, size_t err_sz);
 /** Read a numeric key (numbers, whole numbers, booleans as 0/1, choices as
  * their index).  SQ_ERR_INPUT if the kind has no such numeric key. */
-sqStatus sq_run_get(const sqRun *r, const char *key, double *value);
+SQ_API sqStatus sq_run_get(const sqRun *r, const char *key, double *value);
 /** 1 if the key is continuous (a real number), 0 otherwise (whole numbers,
  * booleans, choices, text) or unknown. */
-int sq_run_key_is_real(const sqRun *r, const char *key);
+SQ_API int sq_run_key_is_real(const sqRun *r, const char *key);
 /** Cross-key checks (after all keys are set). */
-sqStatus sq_run_validate(const sqRun *r, char *err, size_t err_sz);
+SQ_API sqStatus sq_run_validate(const sqRun *r, char *err, size_t err_sz);
 /** Every key of the run's kind with its resolved value, as the text of a
  * run file (free with sq_free); numbers in the shortest form that reads
  * back to the same double. */
-char *sq_run_to_ini(const sqRun *r);
+SQ_API char *sq_run_to_ini(const sqRun *r);
 /** Key i of the table ("section.key" into name) with unit and meaning;
  * returns 0 past the last key.  kind NULL: every kind's keys. */
-int sq_run_key(const char *kind, int i, char *name, size_t name_sz, const char **unit,
-               const char **doc);
+SQ_API int sq_run_key(const char *kind, int i, char *name, size_t name_sz, const char **unit,
+                      const char **doc);
 
 /** The result of a run: its status and named values (docs/formats.md). */
 #define SQ_RESULT_MAX_VALUES 32
@@ -796,15 +807,15 @@ typedef struct {
 } sqRunResult;
 
 /** The value named `name`, or NULL. */
-const sqValue *sq_result_find(const sqRunResult *r, const char *name);
+SQ_API const sqValue *sq_result_find(const sqRunResult *r, const char *name);
 
 enum { SQ_SHOW_SUMMARY = 1, SQ_SHOW_SWEEP = 2 };
 /** The result values a run's kind shows in summary.csv (SQ_SHOW_SUMMARY)
  * or in the metric columns of sweep.csv (SQ_SHOW_SWEEP), in order; returns
  * their count and points *names at them. */
-int sq_run_columns(const sqRun *r, unsigned which, const char *const **names);
+SQ_API int sq_run_columns(const sqRun *r, unsigned which, const char *const **names);
 /** A value as a number (COUNT and BOOL too); NaN if absent or text. */
-double sq_result_number(const sqRunResult *r, const char *name);
+SQ_API double sq_result_number(const sqRunResult *r, const char *name);
 
 /** A run's callbacks are the driver's. */
 typedef sqDriveCallbacks sqRunCallbacks;
@@ -812,7 +823,17 @@ typedef sqDriveCallbacks sqRunCallbacks;
 /** Everything sq_run_execute checks before it integrates (the path file,
  * the start geometry, the model), without integrating: for callers that
  * must refuse bad input before they write anything. */
-sqStatus sq_run_check(const sqRun *r, char *err, size_t err_sz);
+SQ_API sqStatus sq_run_check(const sqRun *r, char *err, size_t err_sz);
+
+/**
+ * Remarks on a run's inputs that are not errors, for the caller to show
+ * before it runs, one line each ("FILE:LINE: ..."): units taken from a
+ * path file's header, rows with empty cells skipped, duplicated frames
+ * dropped, frames missing from a video's track.  buf gets "" if there are
+ * none (or the inputs are wrong: sq_run_check says why).  Returns the
+ * number of lines.
+ */
+SQ_API int sq_run_notes(const sqRun *r, char *buf, size_t n);
 
 /**
  * Build the run's world and initial state, integrate, and report.  Input
@@ -820,19 +841,48 @@ sqStatus sq_run_check(const sqRun *r, char *err, size_t err_sz);
  * failure ends the run with its status in the result (the callbacks have
  * seen every row up to it) and is returned.
  */
-sqStatus sq_run_execute(const sqRun *r, const sqRunCallbacks *cb, sqRunResult *res, char *err,
-                        size_t err_sz);
+SQ_API sqStatus sq_run_execute(const sqRun *r, const sqRunCallbacks *cb, sqRunResult *res,
+                               char *err, size_t err_sz);
 
 /**
  * Read a base path: squama's own `t x y` table or a Tracker export
  * (tab, comma or semicolon separated, optional track-name line, `t x y`
  * header, comma decimals).  Times are scaled by time_unit_s and lengths by
- * length_unit_mm; the table is made relative to its first point.  *t, *x
- * and *y share one block: release it with sq_free(*t_s).
- * err: "FILE:LINE: ...".
+ * length_unit_mm; 0 takes the unit from the header's column names
+ * ("t (ms)", "x (m)", "x_mm"; s and mm if it names none), and a header
+ * unit that contradicts a given one is an error naming both.  The table is
+ * made relative to its first point.  *t, *x and *y share one block:
+ * release it with sq_free(*t_s).  err: "FILE:LINE: ...", which names
+ * decimal commas in a comma-separated file and separator mix-ups as such.
  */
-sqStatus sq_path_read(const char *path, double time_unit_s, double length_unit_mm, int *count,
-                      double **t_s, double **x_mm, double **y_mm, char *err, size_t err_sz);
+SQ_API sqStatus sq_path_read(const char *path, double time_unit_s, double length_unit_mm,
+                             int *count, double **t_s, double **x_mm, double **y_mm, char *err,
+                             size_t err_sz);
+
+/** What reading a path found besides its rows (sq_path_read_info). */
+typedef struct {
+  double time_unit_s;         /**< the time unit applied (s per unit of the file) */
+  double length_unit_mm;      /**< the length unit applied (mm per unit of the file) */
+  char time_unit[16];         /**< the time unit the header names ("ms"), or "" */
+  char length_unit[16];       /**< the length unit the header names ("m"), or "" */
+  int time_unit_from_header;  /**< 1: time_unit_s was taken from the header */
+  int length_unit_from_header;/**< 1: length_unit_mm was taken from the header */
+  int skipped_rows;           /**< rows with an empty t, x or y cell (unmarked frames), left out */
+  int first_skipped_line;     /**< file line of the first of them (0: none) */
+  int duplicate_rows;         /**< rows repeating the row before exactly (duplicated
+                                   frames), dropped */
+  int first_duplicate_line;   /**< file line of the first of them (0: none) */
+  int missing_frames;         /**< frames missing from a uniformly sampled table (steps of 1.5
+                                   frame intervals or more), 0 otherwise */
+  int first_gap_line;         /**< file line of the row after the first gap (0: none) */
+  double first_gap_s;         /**< the time step there (s) */
+  double frame_interval_s;    /**< the table's frame interval, if uniformly sampled (else 0) */
+} sqPathInfo;
+
+/** sq_path_read, and what it found: info may be NULL. */
+SQ_API sqStatus sq_path_read_info(const char *path, double time_unit_s, double length_unit_mm,
+                                  int *count, double **t_s, double **x_mm, double **y_mm,
+                                  sqPathInfo *info, char *err, size_t err_sz);
 
 /** @} */
 
@@ -860,14 +910,15 @@ typedef struct {
  * The angle is theta_o (from the belly), in radians: the paper's printed
  * numbers are reproduced with it (docs/model.md#table-2).
  */
-sqStatus sq_estimate_k(const sqLoadCellRow *rows, int n, double mu, sqStiffnessEstimate *out,
-                       double *k_min, double *k_max, int *consistent, char *err, size_t err_sz);
+SQ_API sqStatus sq_estimate_k(const sqLoadCellRow *rows, int n, double mu, sqStiffnessEstimate *out,
+                              double *k_min, double *k_max, int *consistent, char *err,
+                              size_t err_sz);
 
 /** Read a measurement table: CSV with the header
  * scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm (any order).  *rows is
  * allocated (sq_free).  err: "FILE:LINE: column: what is wrong". */
-sqStatus sq_read_load_cell_table(const char *path, sqLoadCellRow **rows, int *n, char *err,
-                                 size_t err_sz);
+SQ_API sqStatus sq_read_load_cell_table(const char *path, sqLoadCellRow **rows, int *n, char *err,
+                                        size_t err_sz);
 
 /** Section 4: how many engaged scales hold a snake of mass m on an incline. */
 typedef struct {
@@ -877,8 +928,8 @@ typedef struct {
   int scales_needed;      /**< ceil(load / F); 0 if no load */
 } sqScalesNeeded;
 
-sqStatus sq_scales_needed(double force_N, double mass_kg, double incline_deg, double mu_body,
-                          sqScalesNeeded *out);
+SQ_API sqStatus sq_scales_needed(double force_N, double mass_kg, double incline_deg, double mu_body,
+                                 sqScalesNeeded *out);
 
 /** @} */
 
@@ -896,26 +947,27 @@ typedef struct sqSweep sqSweep;
  * `valuesD = v1, v2, ...`.  Every grid value is checked against its key's
  * range and the run's cross-key rules.  err: "FILE:LINE: key: what is wrong".
  */
-sqStatus sq_sweep_load(const char *path, sqRun **base, sqSweep **out, char *err, size_t err_sz);
-void sq_sweep_free(sqSweep *sw);
-int sq_sweep_dims(const sqSweep *sw);
-const char *sq_sweep_param(const sqSweep *sw, int d);
-int sq_sweep_count(const sqSweep *sw, int d);
-double sq_sweep_value(const sqSweep *sw, int d, int i);
+SQ_API sqStatus sq_sweep_load(const char *path, sqRun **base, sqSweep **out, char *err,
+                              size_t err_sz);
+SQ_API void sq_sweep_free(sqSweep *sw);
+SQ_API int sq_sweep_dims(const sqSweep *sw);
+SQ_API const char *sq_sweep_param(const sqSweep *sw, int d);
+SQ_API int sq_sweep_count(const sqSweep *sw, int d);
+SQ_API double sq_sweep_value(const sqSweep *sw, int d, int i);
 /** Number of grid points; the last dimension varies fastest. */
-long sq_sweep_points(const sqSweep *sw);
+SQ_API long sq_sweep_points(const sqSweep *sw);
 /** The run of point `index`: a copy of base with the point's values set. */
-sqStatus sq_sweep_point(const sqSweep *sw, const sqRun *base, long index, sqRun **out,
-                        char *err, size_t err_sz);
+SQ_API sqStatus sq_sweep_point(const sqSweep *sw, const sqRun *base, long index, sqRun **out,
+                               char *err, size_t err_sz);
 /** The sweep.csv header: index, the parameters, status, then the run's
  * values marked SQ_SHOW_SWEEP (of base's kind). */
-void sq_sweep_header(const sqSweep *sw, const sqRun *base, char *buf, size_t n);
+SQ_API void sq_sweep_header(const sqSweep *sw, const sqRun *base, char *buf, size_t n);
 /** One sweep.csv row (with its newline) for a point's outcome; res may be
  * NULL when st is SQ_ERR_INPUT (nothing was simulated). */
-void sq_sweep_row(const sqSweep *sw, const sqRun *base, long index, sqStatus st,
-                  const sqRunResult *res, char *buf, size_t n);
+SQ_API void sq_sweep_row(const sqSweep *sw, const sqRun *base, long index, sqStatus st,
+                         const sqRunResult *res, char *buf, size_t n);
 /** The [sweep] section that sq_sweep_load reads (sq_free). */
-char *sq_sweep_to_ini(const sqSweep *sw);
+SQ_API char *sq_sweep_to_ini(const sqSweep *sw);
 
 /** @} */
 
@@ -953,17 +1005,20 @@ typedef void (*sqFitProgress)(void *user, int evals, int budget, double objectiv
 /** The result value a fit target names (opening_deg, F_N and
  * contact_height_mm are the final state's final_opening_deg, final_F_N and
  * final_contact_s_mm); NaN if the result has none. */
-double sq_fit_target_value(const char *target, const sqRunResult *r);
+SQ_API double sq_fit_target_value(const char *target, const sqRunResult *r);
 /** Read a fit file: a run file with a [fit] section (docs/run-files.md#fits). */
-sqStatus sq_fit_load(const char *path, sqRun **base, sqFitDef *fit, char *err, size_t err_sz);
+SQ_API sqStatus sq_fit_load(const char *path, sqRun **base, sqFitDef *fit, char *err,
+                            size_t err_sz);
 /** The run of parameters x: base with the fit's keys set to x. */
-sqStatus sq_fit_apply(const sqFitDef *fit, const double *x, sqRun *run, char *err, size_t err_sz);
+SQ_API sqStatus sq_fit_apply(const sqFitDef *fit, const double *x, sqRun *run, char *err,
+                             size_t err_sz);
 /** One evaluation: run base with parameters x; returns the objective. */
-double sq_fit_objective(const sqFitDef *fit, const sqRun *base, const double *x, double *sim,
-                        sqRunResult *res, sqStatus *st);
+SQ_API double sq_fit_objective(const sqFitDef *fit, const sqRun *base, const double *x, double *sim,
+                               sqRunResult *res, sqStatus *st);
 /** Search: NLopt within the bounds, several deterministic starts. */
-sqStatus sq_fit_run(const sqFitDef *fit, const sqRun *base, sqFitProgress progress, void *user,
-                    volatile int *interrupt, sqFitResult *res, char *err, size_t err_sz);
+SQ_API sqStatus sq_fit_run(const sqFitDef *fit, const sqRun *base, sqFitProgress progress,
+                           void *user, volatile int *interrupt, sqFitResult *res, char *err,
+                           size_t err_sz);
 
 /** @} */
 
