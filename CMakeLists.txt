@@ -36,6 +36,7 @@ if(SQUAMA_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
@@ -63,9 +64,15 @@ else()
     set(SQUAMA_GIT_REV "${SQUAMA_GIT_REV}-dirty")
   endif()
 endif()
+# the last commit's time dates the man pages (reproducible builds)
+execute_process(COMMAND git log -1 --format=%ct WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE SQUAMA_SOURCE_EPOCH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 configure_file(src/version.h.in ${CMAKE_BINARY_DIR}/generated/squama_version.h @ONLY)
 
-add_library(squama
+# The library's objects, compiled once for both libraries: position
+# independent, and with hidden visibility so that only the functions
+# squama.h marks SQ_API leave the shared library.
+set(SQUAMA_SOURCES
   src/status.c
   src/util.c
   src/io_table.c
@@ -100,10 +107,46 @@ add_library(squama
   src/sweep.c
   src/fit.c
 )
-target_include_directories(squama
-  PUBLIC  ${CMAKE_SOURCE_DIR}/include
+add_library(squama_objects OBJECT ${SQUAMA_SOURCES})
+set_target_properties(squama_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
+  C_VISIBILITY_PRESET hidden)
+target_include_directories(squama_objects
+  PUBLIC  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(squama_objects PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT m)
+
+# libsquama.a: what the CLI, the tests and the benchmarks link (and what
+# tests/test_layers.sh reads per object file).
+add_library(squama STATIC $<TARGET_OBJECTS:squama_objects>)
+target_include_directories(squama PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(squama PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT m)
+
+# libsquama.so.SOVERSION: for programs and the Python package.  The
+# SONAME's number is the ABI's: it goes up whenever a program built against
+# the previous release would break (a public struct's layout, a function's
+# signature or meaning changes), whatever the project's version says.  It
+# starts at 0 with squama 0.2.0, the first release that installs a shared
+# library; from 1.0 on it follows the project's major version.
+set(SQUAMA_SOVERSION 0)
+if(NOT SQUAMA_FUZZ)
+  add_library(squama_shared SHARED $<TARGET_OBJECTS:squama_objects>)
+  set_target_properties(squama_shared PROPERTIES OUTPUT_NAME squama
+    VERSION ${PROJECT_VERSION} SOVERSION ${SQUAMA_SOVERSION} EXPORT_NAME squama)
+  target_include_directories(squama_shared INTERFACE
+    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(squama_shared PRIVATE PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT m)
+  # every symbol resolved at link time: a missing dependency fails the build
+  target_link_options(squama_shared PRIVATE -Wl,--no-undefined)
+  add_library(squama::squama ALIAS squama_shared)
+  # the header's declarations for the Python package (cffi), beside the library
+  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/squama_cdef.h
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tools/gen-cdef.sh ${CMAKE_C_COMPILER}
+            ${CMAKE_SOURCE_DIR}/include/squama/squama.h ${CMAKE_BINARY_DIR}/python/squama_cdef.h
+    DEPENDS ${CMAKE_SOURCE_DIR}/include/squama/squama.h ${CMAKE_SOURCE_DIR}/tools/gen-cdef.sh
+    COMMENT "squama_cdef.h for the Python package")
+  add_custom_target(python_cdef ALL DEPENDS ${CMAKE_BINARY_DIR}/python/squama_cdef.h)
+endif()
 
 add_executable(squama_cli
   cli/main.c
@@ -137,6 +180,96 @@ if(SQUAMA_MPI AND MPI_C_FOUND)
 else()
   message(STATUS "squama: built without MPI (sweeps use threads only)")
 endif()
+
+# ---- install: cmake --install BUILD --prefix P ----------------------------
+# P/include/squama/squama.h, P/lib/libsquama.a and libsquama.so.0, the
+# pkg-config file and CMake package, P/bin/squama, its man pages and bash
+# completion, and the Python package beside the library.
+install(FILES include/squama/squama.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/squama)
+install(TARGETS squama ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS squama_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET squama_shared)
+  install(TARGETS squama_shared EXPORT squamaTargets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT squamaTargets NAMESPACE squama:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/squama)
+  include(CMakePackageConfigHelpers)
+  configure_package_config_file(cmake/squamaConfig.cmake.in
+    ${CMAKE_BINARY_DIR}/cmake/squamaConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/squama
+    PATH_VARS CMAKE_INSTALL_INCLUDEDIR)
+  # 0.x: a new minor version may change the interface
+  write_basic_package_version_file(${CMAKE_BINARY_DIR}/cmake/squamaConfigVersion.cmake
+    VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_BINARY_DIR}/cmake/squamaConfig.cmake
+                ${CMAKE_BINARY_DIR}/cmake/squamaConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/squama)
+endif()
+
+# The Python package goes to the prefix's site folder (the layout
+# `python3 -m site` uses for a prefix: lib/python3.X/site-packages), with a
+# note of where the library is relative to it.
+find_program(SQUAMA_PYTHON_PROBE NAMES python3)
+set(_py_candidates /usr/bin/python3 ${SQUAMA_PYTHON_PROBE})
+if(NOT SQUAMA_PYTHON)
+  foreach(py ${_py_candidates})
+    if(EXISTS "${py}")
+      execute_process(COMMAND "${py}" -c "import numpy, cffi" RESULT_VARIABLE _py_rc
+                      OUTPUT_QUIET ERROR_QUIET)
+      if(_py_rc EQUAL 0)
+        set(SQUAMA_PYTHON "${py}" CACHE FILEPATH "Python 3 with numpy and cffi (the package's tests)")
+        break()
+      endif()
+    endif()
+  endforeach()
+endif()
+set(_pyver "3")
+if(SQUAMA_PYTHON)
+  execute_process(COMMAND "${SQUAMA_PYTHON}" -c
+                  "import sys; print('%d.%d' % sys.version_info[:2])"
+                  OUTPUT_VARIABLE _pyver OUTPUT_STRIP_TRAILING_WHITESPACE)
+  message(STATUS "squama: Python package tests with ${SQUAMA_PYTHON} (${_pyver})")
+else()
+  message(STATUS "squama: no python3 with numpy and cffi: the Python package is not tested")
+endif()
+set(SQUAMA_INSTALL_PYTHONDIR "lib/python${_pyver}/site-packages" CACHE STRING
+    "where the Python package goes, relative to the prefix")
+file(RELATIVE_PATH _py_to_lib "/p/${SQUAMA_INSTALL_PYTHONDIR}/squama" "/p/${CMAKE_INSTALL_LIBDIR}")
+string(REGEX REPLACE "/$" "" _py_to_lib "${_py_to_lib}")
+file(WRITE ${CMAKE_BINARY_DIR}/python/_install.py
+  "# written by cmake --install: where libsquama is, from this package's folder\n"
+  "LIBDIR = \"${_py_to_lib}\"\n"
+  "SONAME = \"libsquama.so.${SQUAMA_SOVERSION}\"\n")
+if(TARGET squama_shared)
+  install(DIRECTORY python/squama/ DESTINATION ${SQUAMA_INSTALL_PYTHONDIR}/squama
+          FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
+  install(FILES ${CMAKE_BINARY_DIR}/python/_install.py ${CMAKE_BINARY_DIR}/python/squama_cdef.h
+          DESTINATION ${SQUAMA_INSTALL_PYTHONDIR}/squama)
+endif()
+
+# pkg-config: relocatable (the prefix from the file's own folder)
+file(RELATIVE_PATH SQUAMA_PC_PREFIX_FROM_PCDIR "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
+string(REGEX REPLACE "/$" "" SQUAMA_PC_PREFIX_FROM_PCDIR "${SQUAMA_PC_PREFIX_FROM_PCDIR}")
+configure_file(cmake/squama.pc.in ${CMAKE_BINARY_DIR}/squama.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/squama.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# man pages from the CLI's own help (help2man): squama(1) and one page per
+# command, squama-run(1) ...
+find_program(HELP2MAN help2man)
+if(HELP2MAN)
+  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/man/squama.1
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tools/make-man.sh $<TARGET_FILE:squama_cli> ${CMAKE_BINARY_DIR}/man
+            ${SQUAMA_SOURCE_EPOCH}
+    DEPENDS squama_cli ${CMAKE_SOURCE_DIR}/tools/make-man.sh
+    COMMENT "man pages (help2man)")
+  add_custom_target(man ALL DEPENDS ${CMAKE_BINARY_DIR}/man/squama.1)
+  install(DIRECTORY ${CMAKE_BINARY_DIR}/man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1
+          FILES_MATCHING PATTERN "*.1")
+else()
+  message(STATUS "squama: help2man not found: no man pages (tools/install-deps.sh installs it)")
+endif()
+install(FILES cli/squama.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+        RENAME squama)
 
 if(SQUAMA_TESTS)
   enable_testing()

@@ -26,3 +26,19 @@ add_test(NAME bad_inputs COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_bad_inputs.
 add_executable(example_pillar ${CMAKE_SOURCE_DIR}/examples/c/pillar.c)
 target_link_libraries(example_pillar PRIVATE squama)
 add_test(NAME example_c COMMAND example_pillar)
+
+# cmake --install into a scratch prefix; programs built against it through
+# pkg-config and find_package (not under the sanitizers: an uninstrumented
+# program cannot load an instrumented libsquama.so)
+if(NOT SQUAMA_SANITIZE AND TARGET squama_shared)
+  add_test(NAME install COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_install.sh ${CMAKE_BINARY_DIR}
+           ${CMAKE_C_COMPILER} $<TARGET_FILE:example_pillar>)
+endif()
+
+# the Python package (python/squama over libsquama.so) against the CLI;
+# python/examples/fig5.py draws Fig. 5 with matplotlib
+if(SQUAMA_PYTHON AND TARGET squama_shared AND NOT SQUAMA_SANITIZE)
+  add_test(NAME python COMMAND ${SQUAMA_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_python.py)
+  set_tests_properties(python PROPERTIES ENVIRONMENT
+    "SQUAMA_LIBRARY=$<TARGET_FILE:squama_shared>;SQUAMA_CLI=$<TARGET_FILE:squama_cli>;SQUAMA_EXAMPLE_C=$<TARGET_FILE:example_pillar>;PYTHONDONTWRITEBYTECODE=1")
+endif()

@@ -1,0 +1,510 @@
+"""Runs and sweeps from run files: the library's sq_run_* and sq_sweep_*.
+
+The numbers are the library's own, computed in this process by the same
+code the squama command runs, so they are the command's numbers: r.summary
+and r.timeseries hold what summary.csv and timeseries.csv hold (at full
+precision; the CSV files print 10 significant digits), and a sweep's csv
+is sweep.csv byte for byte.
+"""
+import math
+import os
+import threading
+import warnings
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from ._lib import ffi, lib
+
+_ERR = 2048
+VALUE_NUMBER, VALUE_COUNT, VALUE_BOOL, VALUE_TEXT = 0, 1, 2, 3
+
+
+class Error(Exception):
+    """A failure of squama; .status is the library's status name."""
+
+    def __init__(self, message, status="SQ_ERR_INPUT"):
+        super().__init__(message)
+        self.status = status
+
+
+class InputError(Error, ValueError):
+    """Bad input: a run file, key or value is wrong (the CLI's exit 2).
+    The message names FILE:LINE, the key and the value at fault."""
+
+
+class NumericalError(Error):
+    """A run failed numerically (the CLI's exit 3); .result holds what it
+    computed up to the failure, .message what to change."""
+
+    def __init__(self, result):
+        super().__init__("%s: %s" % (result.status, result.message), result.status)
+        self.result = result
+
+
+def _s(cdata):
+    return ffi.string(cdata).decode("utf-8", "replace") if cdata != ffi.NULL else ""
+
+
+def status_name(st):
+    return _s(lib.sq_status_name(st))
+
+
+def _raise(st, err, what=""):
+    msg = _s(err) or status_name(st)
+    if what:
+        msg = "%s: %s" % (what, msg)
+    if st in (lib.SQ_ERR_INPUT, lib.SQ_ERR_IO):
+        raise InputError(msg, status_name(st))
+    if st == lib.SQ_ERR_NOMEM:
+        raise MemoryError(msg)
+    raise Error(msg, status_name(st))
+
+
+def value_text(v):
+    """A Python value as run-file text: True -> "true", 12 -> "12",
+    0.1 -> "0.1" (the shortest text that reads back to the same double)."""
+    if isinstance(v, (bool, np.bool_)):
+        return "true" if v else "false"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        return float.__repr__(float(v))
+    return str(v)
+
+
+def csv_number(x):
+    """A number as squama's CSV files print it: %.10g, empty for NaN."""
+    return "" if x is None or (isinstance(x, float) and math.isnan(x)) else "%.10g" % x
+
+
+def _typed(v):
+    """An sqValue as a Python value: bool, int, float (NaN: does not apply), str."""
+    if v.kind == VALUE_BOOL:
+        return v.number != 0.0
+    if v.kind == VALUE_COUNT:
+        return int(v.number)
+    if v.kind == VALUE_TEXT:
+        return _s(v.text)
+    return float(v.number)
+
+
+def _cell(v, kind):
+    """A typed value as summary.csv prints it."""
+    if kind == VALUE_BOOL:
+        return "true" if v else "false"
+    if kind == VALUE_COUNT:
+        return "%d" % v
+    if kind == VALUE_TEXT:
+        return v
+    return csv_number(v)
+
+
+class Run:
+    """A run: a kind and every key of it ("section.key"), from a run file
+    (Run(path)) or a kind's defaults (Run.new("engagement")).  Keys are set
+    with the run file's checks: run["scale.theta_free_deg"] = 12."""
+
+    def __init__(self, path, set=None):
+        err = ffi.new("char[]", _ERR)
+        out = ffi.new("sqRun **")
+        st = lib.sq_run_load(os.fsencode(path), out, err, _ERR)
+        if st != lib.SQ_OK:
+            _raise(st, err)
+        self._ptr = ffi.gc(out[0], lib.sq_run_free)
+        self.path = path
+        if set:
+            self.update(set)
+
+    @classmethod
+    def new(cls, kind, base_dir="."):
+        """A run of `kind` with its defaults; relative file names are
+        resolved from base_dir."""
+        self = cls.__new__(cls)
+        err = ffi.new("char[]", _ERR)
+        out = ffi.new("sqRun **")
+        st = lib.sq_run_new(kind.encode(), os.fsencode(base_dir), out, err, _ERR)
+        if st != lib.SQ_OK:
+            _raise(st, err)
+        self._ptr = ffi.gc(out[0], lib.sq_run_free)
+        self.path = None
+        return self
+
+    @classmethod
+    def _wrap(cls, ptr):
+        self = cls.__new__(cls)
+        self._ptr = ffi.gc(ptr, lib.sq_run_free)
+        self.path = None
+        return self
+
+    def copy(self):
+        return Run._wrap(lib.sq_run_copy(self._ptr))
+
+    @property
+    def kind(self):
+        return _s(lib.sq_run_kind(self._ptr))
+
+    def __setitem__(self, key, value):
+        err = ffi.new("char[]", _ERR)
+        st = lib.sq_run_set(self._ptr, key.encode(), value_text(value).encode(), err, _ERR)
+        if st != lib.SQ_OK:
+            _raise(st, err)
+
+    def __getitem__(self, key):
+        v = ffi.new("double *")
+        if lib.sq_run_get(self._ptr, key.encode(), v) != lib.SQ_OK:
+            raise KeyError("%s: not a numeric key of kind %s" % (key, self.kind))
+        return v[0]
+
+    def update(self, values):
+        """Set several keys ({"scale.k_base_Nmm_per_rad": 5.12, ...}), then
+        check the keys against each other, as `squama run --set` does."""
+        for k, v in values.items():
+            self[k] = v
+        self.validate()
+
+    def validate(self):
+        err = ffi.new("char[]", _ERR)
+        st = lib.sq_run_validate(self._ptr, err, _ERR)
+        if st != lib.SQ_OK:
+            _raise(st, err)
+
+    def keys(self):
+        """The kind's keys, in the order of the key table."""
+        return [k for k, _, _ in keys(self.kind)]
+
+    def to_ini(self):
+        """Every key with its resolved value, as the text of a run file."""
+        p = lib.sq_run_to_ini(self._ptr)
+        try:
+            return _s(p)
+        finally:
+            lib.sq_free(p)
+
+    def notes(self):
+        """Remarks on the inputs that are not errors (units taken from a
+        path file's header, frames skipped or dropped), one per line."""
+        buf = ffi.new("char[]", 4096)
+        lib.sq_run_notes(self._ptr, buf, 4096)
+        return [x for x in _s(buf).split("\n") if x]
+
+    def check(self):
+        """Everything run() checks before it integrates, without integrating."""
+        err = ffi.new("char[]", _ERR)
+        st = lib.sq_run_check(self._ptr, err, _ERR)
+        if st != lib.SQ_OK:
+            _raise(st, err)
+
+    def execute(self, frames=False, progress=None, check=True):
+        """Run it: a Result.  frames=True also keeps every body's nodes at
+        each frame time (frames.csv); progress(t_s, t_end_s) is called now
+        and then.  A numerical failure raises NumericalError (check=False:
+        the Result says so instead)."""
+        return _execute(self, frames, progress, check)
+
+
+def keys(kind=None):
+    """(name, unit, meaning) of every run-file key of `kind` (None: all)."""
+    out = []
+    name = ffi.new("char[]", 128)
+    unit = ffi.new("char **")
+    doc = ffi.new("char **")
+    k = kind.encode() if kind else ffi.NULL
+    i = 0
+    while lib.sq_run_key(k, i, name, 128, unit, doc):
+        out.append((_s(name), _s(unit[0]), _s(doc[0])))
+        i += 1
+    return out
+
+
+class Result:
+    """What a run gave.
+
+    status, ok, end_reason, message (what went wrong and what to change)
+    summary     the values of summary.csv, in its order: bool, int, float
+                (NaN where the CSV is empty) or str
+    values      every named result value (summary's and more)
+    timeseries  column name -> numpy array (float64; int64 for counts;
+                str for labels), the columns of timeseries.csv
+    frames      with frames=True: t_s, body, node, x_mm, y_mm arrays
+    run_ini     the resolved run file
+    """
+
+    def __init__(self):
+        self.timeseries = {}
+        self.frames = None
+
+    def frame(self):
+        """The time series as a pandas DataFrame (pandas must be installed)."""
+        import pandas as pd
+        return pd.DataFrame(self.timeseries)
+
+    def summary_csv(self):
+        """summary.csv's text, as `squama run` writes it."""
+        names = list(self.summary)
+        cells = [_cell(self.summary[n], self._kinds[n]) for n in names]
+        return ",".join(names) + "\n" + ",".join(cells) + "\n"
+
+    def timeseries_csv(self):
+        """timeseries.csv's text, as `squama run` writes it."""
+        names = list(self.timeseries)
+        cols = []
+        for n in names:
+            a = self.timeseries[n]
+            if a.dtype.kind in "US":
+                cols.append([str(x) for x in a])
+            elif a.dtype.kind == "i":
+                cols.append(["%d" % x for x in a])
+            else:
+                cols.append([csv_number(x) for x in a.tolist()])
+        lines = [",".join(names)] + [",".join(r) for r in zip(*cols)]
+        return "\n".join(lines) + "\n"
+
+    def __repr__(self):
+        return "<squama.Result %s %s>" % (self.status, self.summary)
+
+
+class _Collect:
+    def __init__(self, progress):
+        self.names = None
+        self.kinds = None
+        self.cols = None
+        self.frames = None
+        self.progress = progress
+        self.error = None
+
+
+def _execute(run, want_frames, progress, check):
+    c = _Collect(progress)
+
+    def on_error(exc, val, tb):
+        if c.error is None:
+            c.error = val if val is not None else exc()
+        return 1  # stop the run
+
+    def sample(user, row):
+        n = row.count
+        if c.names is None:
+            c.names = [_s(row.names[i]) for i in range(n)]
+            c.kinds = [row.kinds[i] for i in range(n)]
+            c.cols = [[] for _ in range(n)]
+        vals = ffi.unpack(row.values, n)
+        for i in range(n):
+            if c.kinds[i] == VALUE_TEXT:
+                c.cols[i].append(_s(row.texts[i]))
+            else:
+                c.cols[i].append(vals[i])
+        return 0
+
+    def frame(user, m, s):
+        if c.frames is None:
+            c.frames = ([], [], [], [], [])
+        t = lib.sq_state_time_s(s)
+        x = ffi.new("double *")
+        y = ffi.new("double *")
+        for b in range(lib.sq_model_body_count(m)):
+            name = _s(lib.sq_model_body_name(m, b))
+            for k in range(lib.sq_model_segment_count(m, b) + 1):
+                lib.sq_state_node(m, s, b, k, x, y)
+                for lst, v in zip(c.frames, (t, name, k, x[0], y[0])):
+                    lst.append(v)
+        return 0
+
+    def prog(user, t, t_end):
+        c.progress(t, t_end)
+
+    cb_sample = ffi.callback("int(void *, const sqRow *)", sample, onerror=on_error)
+    cb_frame = ffi.callback("int(void *, const sqModel *, const sqState *)", frame,
+                            onerror=on_error)
+    cb_prog = ffi.callback("void(void *, double, double)", prog, onerror=on_error)
+    cb = ffi.new("sqRunCallbacks *")
+    cb.sample = cb_sample
+    if want_frames:
+        cb.frame = cb_frame
+    if progress is not None:
+        cb.progress = cb_prog
+    res = ffi.new("sqRunResult *")
+    err = ffi.new("char[]", _ERR)
+    for note in run.notes():
+        warnings.warn("squama: " + note, stacklevel=3)
+    st = lib.sq_run_execute(run._ptr, cb, res, err, _ERR)
+    if c.error is not None:  # an exception in a callback (KeyboardInterrupt too)
+        raise c.error
+    if st in (lib.SQ_ERR_INPUT, lib.SQ_ERR_IO, lib.SQ_ERR_NOMEM):
+        _raise(st, err)
+    r = Result()
+    r.status = status_name(res.status)
+    r.ok = res.status == lib.SQ_OK
+    r.end_reason = _s(res.end_reason)
+    r.message = _s(res.message)
+    r.fail_t_s = float(res.fail_t_s)
+    r.wall_s = float(res.wall_s)
+    r.values = {}
+    kinds = {}
+    for i in range(res.count):
+        v = res.values[i]
+        r.values[_s(v.name)] = _typed(v)
+        kinds[_s(v.name)] = v.kind
+    names = ffi.new("char ***")
+    n = lib.sq_run_columns(run._ptr, 1, ffi.cast("const char *const **", names))
+    r.summary = {}
+    r._kinds = {}
+    for i in range(n):
+        key = _s(names[0][i])
+        if key in r.values:
+            r.summary[key] = r.values[key]
+            r._kinds[key] = kinds[key]
+    for i, name in enumerate(c.names or []):
+        k = c.kinds[i]
+        if k == VALUE_TEXT:
+            a = np.array(c.cols[i], dtype=str)
+        elif k == VALUE_COUNT and not any(math.isnan(x) for x in c.cols[i]):
+            a = np.array(c.cols[i], dtype=np.int64)
+        else:
+            a = np.array(c.cols[i], dtype=np.float64)
+        r.timeseries[name] = a
+    if c.frames is not None:
+        t, body, node, x, y = c.frames
+        r.frames = {"t_s": np.array(t), "body": np.array(body, dtype=str),
+                    "node": np.array(node, dtype=np.int64), "x_mm": np.array(x),
+                    "y_mm": np.array(y)}
+    r.run_ini = run.to_ini()
+    if check and not r.ok:
+        raise NumericalError(r)
+    return r
+
+
+def run(path, set=None, frames=False, progress=None, check=True):
+    """Run a run file, as `squama run FILE --set K=V ...` does, in this
+    process: a Result with .summary, .timeseries, .frame().
+
+        r = squama.run("examples/engagement_active.ini",
+                       set={"scale.theta_free_deg": 12})
+    """
+    rr = path if isinstance(path, Run) else Run(path)
+    if set:
+        if isinstance(path, Run):
+            rr = rr.copy()
+        rr.update(set)
+    return rr.execute(frames=frames, progress=progress, check=check)
+
+
+class SweepResult:
+    """What a sweep gave.
+
+    params   the swept keys, in order
+    csv      sweep.csv's text, byte for byte what `squama sweep` writes
+    columns  column name -> numpy array: index, the parameters, status, then
+             the run kind's sweep values (float64 with NaN where empty;
+             int64, bool or str where every point has one)
+    """
+
+    def frame(self):
+        import pandas as pd
+        return pd.DataFrame(self.columns)
+
+    def grid(self, column):
+        """A column as an array shaped like the grid (counts of the
+        parameters in order; the last varies fastest)."""
+        return np.asarray(self.columns[column]).reshape(self.shape)
+
+    def __repr__(self):
+        return "<squama.SweepResult %s over %s>" % ("x".join(map(str, self.shape)), self.params)
+
+
+def sweep(path, threads=None, progress=None):
+    """Run every point of a sweep file (a run file with a [sweep] section),
+    as `squama sweep FILE` does, on `threads` threads (default: every
+    core): a SweepResult whose .csv equals the command's sweep.csv.
+    progress(done, total) is called as points finish."""
+    err = ffi.new("char[]", _ERR)
+    pbase = ffi.new("sqRun **")
+    psw = ffi.new("sqSweep **")
+    st = lib.sq_sweep_load(os.fsencode(path), pbase, psw, err, _ERR)
+    if st != lib.SQ_OK:
+        _raise(st, err)
+    base = ffi.gc(pbase[0], lib.sq_run_free)
+    sw = ffi.gc(psw[0], lib.sq_sweep_free)
+    dims = lib.sq_sweep_dims(sw)
+    params = [_s(lib.sq_sweep_param(sw, d)) for d in range(dims)]
+    shape = tuple(lib.sq_sweep_count(sw, d) for d in range(dims))
+    npts = lib.sq_sweep_points(sw)
+    hdr = ffi.new("char[]", 8192)
+    lib.sq_sweep_header(sw, base, hdr, 8192)
+    header = _s(hdr).split(",")
+    names = ffi.new("char ***")
+    nm = lib.sq_run_columns(base, 2, ffi.cast("const char *const **", names))
+    metrics = [_s(names[0][i]) for i in range(nm)]
+    stop = ffi.new("int *")
+    rows = [None] * npts
+    values = [None] * npts
+    kinds = {}
+    lock = threading.Lock()
+    done = [0]
+
+    def point(i):
+        if stop[0]:
+            return
+        perr = ffi.new("char[]", _ERR)
+        pdef = ffi.new("sqRun **")
+        res = ffi.new("sqRunResult *")
+        pst = lib.sq_sweep_point(sw, base, i, pdef, perr, _ERR)
+        if pst == lib.SQ_OK:
+            cb = ffi.new("sqRunCallbacks *")
+            cb.interrupt = ffi.cast("volatile int *", stop)
+            pst = lib.sq_run_execute(pdef[0], cb, res, perr, _ERR)
+        lib.sq_run_free(pdef[0])
+        if pst == lib.SQ_ERR_INTERRUPTED:
+            return
+        row = ffi.new("char[]", 8192)
+        lib.sq_sweep_row(sw, base, i, pst, res, row, 8192)
+        got = {}
+        if pst != lib.SQ_ERR_INPUT:
+            for m in metrics:
+                v = lib.sq_result_find(res, m.encode())
+                if v != ffi.NULL:
+                    got[m] = _typed(v)
+                    with lock:
+                        kinds[m] = v.kind
+        with lock:
+            rows[i] = _s(row)
+            values[i] = (status_name(pst) if pst != lib.SQ_OK else "ok", got)
+            done[0] += 1
+            if progress is not None:
+                progress(done[0], npts)
+
+    workers = threads or os.cpu_count() or 1
+    try:
+        with ThreadPoolExecutor(max_workers=workers) as ex:
+            for f in [ex.submit(point, i) for i in range(npts)]:
+                f.result()
+    except BaseException:
+        stop[0] = 1  # points in flight stop at their next step
+        raise
+    r = SweepResult()
+    r.params = params
+    r.shape = shape
+    r.csv = ",".join(header) + "\n" + "".join(rows)
+    cols = {"index": np.arange(npts, dtype=np.int64)}
+    pv = [[] for _ in range(dims)]
+    for i in range(npts):
+        j = i
+        for d in reversed(range(dims)):
+            pv[d].append(lib.sq_sweep_value(sw, d, j % shape[d]))
+            j //= shape[d]
+    for d in range(dims):
+        cols[params[d]] = np.array(pv[d], dtype=np.float64)
+    cols["status"] = np.array([v[0] for v in values], dtype=str)
+    for m in metrics:
+        col = [v[1].get(m) for v in values]
+        k = kinds.get(m, VALUE_NUMBER)
+        if k == VALUE_TEXT:
+            cols[m] = np.array(["" if x is None else x for x in col], dtype=str)
+        elif k == VALUE_BOOL and None not in col:
+            cols[m] = np.array(col, dtype=bool)
+        elif k == VALUE_COUNT and None not in col:
+            cols[m] = np.array(col, dtype=np.int64)
+        else:
+            cols[m] = np.array([math.nan if x is None else float(x) for x in col])
+    r.columns = cols
+    return r

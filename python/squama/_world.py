@@ -1,0 +1,297 @@
+"""Worlds built and stepped from Python: sq_model_build, sq_state_*,
+sq_integrator_*, sq_step, without run files.
+
+    w = squama.World()
+    p = w.add_pillar(segments=8)
+    w.add_load(p, segment=8, r_mm=w.segment(p, 8)["length_mm"], fx_N=0.1, ramp_s=2e-3)
+    m = w.build()
+    s = m.state()
+    rk4 = m.integrator("rk4", dt_s=1e-6)
+    rk4.advance(s, 20e-3)
+    x, y = s.node(p, 8)
+"""
+import numpy as np
+
+from ._lib import ffi, lib
+from ._run import _ERR, Error, _raise, _s, status_name
+
+_SECTIONS = {"rect": 0, "u": 1}
+_PATHS = {"fixed": 0, "constant_velocity": 1, "table": 2}
+_RULES = {"given": 0, "zero_slope": 1}
+MATERIALS = {"scale": 0, "plastic": 1, "glass": 2, "wood": 3}
+
+
+def _set_fields(cdata, fields, what):
+    for k, v in fields.items():
+        try:
+            setattr(cdata, k, v)
+        except AttributeError:
+            raise TypeError("%s has no field %r" % (what, k)) from None
+
+
+class World:
+    """Definitions of bodies, loads and contact, turned into a Model by
+    build().  Bodies are numbered in the order they are added."""
+
+    def __init__(self, gravity_mm_s2=(0.0, 0.0), **contact):
+        self._def = ffi.new("sqWorldDef *", lib.sq_default_world_def())
+        self._def.gravity_mm_s2 = list(gravity_mm_s2)
+        _set_fields(self._def.contact, contact, "sqContactDef")
+        self._bodies = []  # (sqBodyDef, segments, keep-alive)
+        self._loads = []
+
+    def _add(self, body, segs, keep, fields, path):
+        name = fields.pop("name", None)
+        if name is not None:
+            keep.append(ffi.new("char[]", name.encode()))
+            body.name = keep[-1]
+        if "base_rule" in fields and isinstance(fields["base_rule"], str):
+            fields["base_rule"] = _RULES[fields["base_rule"]]
+        if "material" in fields and isinstance(fields["material"], str):
+            fields["material"] = MATERIALS[fields["material"]]
+        _set_fields(body, fields, "sqBodyDef")
+        if path:
+            path = dict(path)
+            kind = path.pop("kind", "fixed")
+            body.path.kind = _PATHS[kind] if isinstance(kind, str) else kind
+            table = {k: path.pop(k) for k in ("t_s", "dx_mm", "dy_mm") if k in path}
+            if table:
+                arrs = [ffi.new("double[]", [float(v) for v in table[k]])
+                        for k in ("t_s", "dx_mm", "dy_mm")]
+                keep.extend(arrs)
+                body.path.table.count = len(table["t_s"])
+                body.path.table.t_s, body.path.table.dx_mm, body.path.table.dy_mm = arrs
+            _set_fields(body.path, path, "sqPathDef")
+        self._bodies.append((body, segs, keep))
+        return len(self._bodies) - 1
+
+    def add_pillar(self, segments=8, base_x_mm=0.0, **fields):
+        """The paper's pillar (sq_pillar_def); fields override its sqBodyDef."""
+        body = ffi.new("sqBodyDef *")
+        segs = ffi.new("sqSegmentDef[]", segments)
+        err = ffi.new("char[]", _ERR)
+        st = lib.sq_pillar_def(body, segs, segments, base_x_mm, err, _ERR)
+        if st != lib.SQ_OK:
+            _raise(st, err)
+        return self._add(body, segs, [], fields, fields.pop("path", None))
+
+    def add_scale(self, segments=8, theta0_deg=0.0, k_base_Nmm_per_rad=4.0, **fields):
+        """The paper's scale (sq_scale_def) at base angle theta0_deg below
+        the horizontal; fields override its sqBodyDef."""
+        body = ffi.new("sqBodyDef *")
+        segs = ffi.new("sqSegmentDef[]", segments)
+        err = ffi.new("char[]", _ERR)
+        st = lib.sq_scale_def(body, segs, segments, theta0_deg, k_base_Nmm_per_rad, err, _ERR)
+        if st != lib.SQ_OK:
+            _raise(st, err)
+        return self._add(body, segs, [], fields, fields.pop("path", None))
+
+    def add_body(self, segments, **fields):
+        """Any chain: segments is a list of dicts with length_mm,
+        thickness_mm, width_mm (and wall_height_mm, kind "rect" or "u");
+        fields are sqBodyDef's (youngs_modulus_MPa, density_kg_m3, ...),
+        path a dict of sqPathDef's fields (kind "fixed",
+        "constant_velocity" or "table" with t_s, dx_mm, dy_mm lists)."""
+        body = ffi.new("sqBodyDef *", lib.sq_default_body_def())
+        segs = ffi.new("sqSegmentDef[]", len(segments))
+        for i, sd in enumerate(segments):
+            sd = dict(sd)
+            if isinstance(sd.get("kind"), str):
+                sd["kind"] = _SECTIONS[sd["kind"]]
+            _set_fields(segs[i], sd, "sqSegmentDef")
+        body.segment_count = len(segments)
+        body.segments = segs
+        return self._add(body, segs, [], fields, fields.pop("path", None))
+
+    def segment(self, body, seg):
+        """Segment seg (1..n) of a body's definition, as a dict."""
+        s = self._bodies[body][1][seg - 1]
+        return {k: getattr(s, k) for k in ("length_mm", "thickness_mm", "width_mm",
+                                          "wall_height_mm", "kind")}
+
+    def add_load(self, body, segment, r_mm, fx_N=0.0, fy_N=0.0, ramp_s=0.0):
+        """A dead point force on a body's segment (1..n) at r_mm from its
+        proximal node, raised over ramp_s."""
+        self._loads.append((body, segment, r_mm, fx_N, fy_N, ramp_s))
+
+    def build(self):
+        """Validate the definitions: an immutable Model."""
+        nb = len(self._bodies)
+        bodies = ffi.new("sqBodyDef[]", max(nb, 1))
+        for i, (b, _, _) in enumerate(self._bodies):
+            bodies[i] = b[0]
+        loads = ffi.new("sqLoadDef[]", max(len(self._loads), 1))
+        for i, L in enumerate(self._loads):
+            loads[i] = L
+        self._def.body_count = nb
+        self._def.bodies = bodies
+        self._def.load_count = len(self._loads)
+        self._def.loads = loads
+        out = ffi.new("sqModel **")
+        err = ffi.new("char[]", _ERR)
+        st = lib.sq_model_build(self._def, out, err, _ERR)
+        if st != lib.SQ_OK:
+            _raise(st, err)
+        return Model(ffi.gc(out[0], lib.sq_model_free))
+
+
+class Model:
+    """An immutable model (sqModel): bodies, their derived properties."""
+
+    def __init__(self, ptr):
+        self._ptr = ptr
+
+    @property
+    def body_count(self):
+        return lib.sq_model_body_count(self._ptr)
+
+    @property
+    def dof(self):
+        return lib.sq_model_dof(self._ptr)
+
+    def body_name(self, body):
+        return _s(lib.sq_model_body_name(self._ptr, body))
+
+    def find_body(self, name):
+        return lib.sq_model_find_body(self._ptr, name.encode())
+
+    def segment_count(self, body):
+        return lib.sq_model_segment_count(self._ptr, body)
+
+    def segment(self, body, seg):
+        """Derived properties of segment seg (1..n): mass_kg, k_joint_Nmm_per_rad, ..."""
+        p = ffi.new("sqSegmentProps *")
+        if lib.sq_model_segment(self._ptr, body, seg, p) != lib.SQ_OK:
+            raise IndexError("body %d has no segment %d" % (body, seg))
+        return {k: getattr(p, k) for k in dir(p)}
+
+    def max_frequency_rad_s(self):
+        w = ffi.new("double *")
+        st = lib.sq_model_max_frequency(self._ptr, w)
+        if st != lib.SQ_OK:
+            raise Error(status_name(st), status_name(st))
+        return w[0]
+
+    def state(self):
+        """A new state at t = 0: straight bodies at their initial directions, at rest."""
+        out = ffi.new("sqState **")
+        st = lib.sq_state_new(self._ptr, out)
+        if st != lib.SQ_OK:
+            raise MemoryError(status_name(st))
+        return State(self, ffi.gc(out[0], lib.sq_state_free))
+
+    def integrator(self, kind="rk4", dt_s=1e-6, **fields):
+        """An integrator: "rk4" (fixed step dt_s), "rkf45" or "rk8pd"
+        (adaptive; abs_tol, rel_tol, min_dt_s ...)."""
+        d = ffi.new("sqIntegratorDef *", lib.sq_default_integrator_def())
+        k = lib.sq_integrator_kind_from_name(kind.encode()) if isinstance(kind, str) else kind
+        if k < 0:
+            raise ValueError("integrator %r: rk4, rkf45 or rk8pd" % (kind,))
+        d.kind = k
+        d.dt_s = dt_s
+        _set_fields(d, fields, "sqIntegratorDef")
+        out = ffi.new("sqIntegrator **")
+        err = ffi.new("char[]", _ERR)
+        st = lib.sq_integrator_new(self._ptr, d, out, err, _ERR)
+        if st != lib.SQ_OK:
+            _raise(st, err)
+        return Integrator(self, ffi.gc(out[0], lib.sq_integrator_free))
+
+
+class State:
+    """Everything that changes during a run (sqState)."""
+
+    def __init__(self, model, ptr):
+        self.model = model
+        self._ptr = ptr
+
+    @property
+    def time_s(self):
+        return lib.sq_state_time_s(self._ptr)
+
+    def node(self, body, node):
+        """(x_mm, y_mm) of node 0..n of a body."""
+        x = ffi.new("double *")
+        y = ffi.new("double *")
+        lib.sq_state_node(self.model._ptr, self._ptr, body, node, x, y)
+        return x[0], y[0]
+
+    def nodes(self, body):
+        """Every node of a body: two arrays x_mm, y_mm (base to tip)."""
+        n = self.model.segment_count(body) + 1
+        pts = [self.node(body, k) for k in range(n)]
+        return np.array([p[0] for p in pts]), np.array([p[1] for p in pts])
+
+    def angle_rad(self, body, seg):
+        return lib.sq_state_angle_rad(self.model._ptr, self._ptr, body, seg)
+
+    def vector(self):
+        """The state vector: angles (rad), then rates (rad/s)."""
+        n = lib.sq_model_state_size(self.model._ptr)
+        y = ffi.new("double[]", n)
+        lib.sq_state_get(self.model._ptr, self._ptr, y)
+        return np.array(ffi.unpack(y, n))
+
+    def set_vector(self, t_s, y):
+        n = lib.sq_model_state_size(self.model._ptr)
+        y = [float(v) for v in y]
+        if len(y) != n:
+            raise ValueError("the state vector has %d values, not %d" % (n, len(y)))
+        st = lib.sq_state_set(self.model._ptr, self._ptr, t_s, ffi.new("double[]", y))
+        if st != lib.SQ_OK:
+            raise Error(status_name(st), status_name(st))
+
+    def reset(self):
+        lib.sq_state_reset(self.model._ptr, self._ptr)
+
+    def copy(self):
+        s = self.model.state()
+        lib.sq_state_copy(self.model._ptr, s._ptr, self._ptr)
+        return s
+
+    def energy(self):
+        """kinetic_mJ, spring_mJ, gravity_mJ, load_mJ, contact_mJ."""
+        e = lib.sq_state_energy(self.model._ptr, self._ptr)
+        return {k: getattr(e, k) for k in ("kinetic_mJ", "spring_mJ", "gravity_mJ", "load_mJ",
+                                           "contact_mJ")}
+
+    def contacts(self):
+        """The tracked contacts, as dicts of sqContactInfo's fields."""
+        out = []
+        info = ffi.new("sqContactInfo *")
+        for i in range(lib.sq_state_contact_count(self._ptr)):
+            lib.sq_state_contact(self._ptr, i, info)
+            out.append({k: getattr(info, k) for k in dir(info)})
+        return out
+
+    @property
+    def steps(self):
+        return int(lib.sq_state_stats(self._ptr).steps)
+
+
+class StepError(Error):
+    """A step failed numerically; the state is left at the last good step."""
+
+    def __init__(self, status, t_s):
+        super().__init__("%s at t = %.9g s" % (status, t_s), status)
+        self.t_s = t_s
+
+
+class Integrator:
+    """A stepper and its buffers (sqIntegrator)."""
+
+    def __init__(self, model, ptr):
+        self.model = model
+        self._ptr = ptr
+
+    def step(self, state, t_max_s):
+        """One step (RK4: dt; adaptive: one accepted step of at most t_max - t)."""
+        st = lib.sq_step(self.model._ptr, state._ptr, self._ptr, t_max_s)
+        if st != lib.SQ_OK:
+            raise StepError(status_name(st), state.time_s)
+
+    def advance(self, state, t_end_s):
+        """Step to t_end_s exactly (the last fixed step is shortened)."""
+        st = lib.sq_advance(self.model._ptr, state._ptr, self._ptr, t_end_s)
+        if st != lib.SQ_OK:
+            raise StepError(status_name(st), state.time_s)

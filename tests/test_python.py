@@ -1,0 +1,277 @@
+"""test_python.py: the Python package against the squama command.
+
+Run by ctest as `python3 tests/test_python.py` with SQUAMA_LIBRARY (the
+shared library of the build under test), SQUAMA_CLI (its squama command)
+and SQUAMA_EXAMPLE_C (the C example, examples/c/pillar.c, built).  The
+package's results must be the command's: summary.csv, timeseries.csv and
+sweep.csv are compared as text, byte for byte, for the same inputs.
+"""
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+import warnings
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SRC = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(SRC, "python"))
+import numpy as np  # noqa: E402
+
+import squama  # noqa: E402
+
+CLI = os.environ.get("SQUAMA_CLI", os.path.join(SRC, "build", "squama"))
+EX = os.path.join(SRC, "examples")
+
+try:
+    import pandas  # noqa: F401
+    HAVE_PANDAS = True
+except ImportError:
+    HAVE_PANDAS = False
+
+
+def cli(*args):
+    p = subprocess.run([CLI, *args], capture_output=True, text=True)
+    return p.returncode, p.stderr
+
+
+def read(path):
+    with open(path, encoding="utf-8") as f:
+        return f.read()
+
+
+class Runs(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.dir = cls.tmp.name
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def same_as_cli(self, ini, sets, name):
+        out = os.path.join(self.dir, name)
+        args = ["run", ini, "--out", out, "--quiet", "--no-figures"]
+        for k, v in sets.items():
+            args += ["--set", "%s=%s" % (k, squama._run.value_text(v))]
+        rc, err = cli(*args)
+        r = squama.run(ini, set=sets, check=False)
+        self.assertEqual(r.summary_csv(), read(os.path.join(out, "summary.csv")))
+        self.assertEqual(r.timeseries_csv(), read(os.path.join(out, "timeseries.csv")))
+        return r, rc
+
+    def test_engagement_as_the_cli(self):
+        r, rc = self.same_as_cli(os.path.join(EX, "engagement_active.ini"),
+                                 {"scale.theta_free_deg": 12}, "act12")
+        self.assertEqual(rc, 0)
+        s = r.summary
+        # typed values, in summary.csv's order
+        self.assertEqual(list(s)[:3], ["engaged", "first_contact_t_s", "lost_contact_t_s"])
+        self.assertIs(s["engaged"], True)
+        self.assertIsInstance(s["steps"], int)
+        self.assertIsInstance(s["peak_F_N"], float)
+        self.assertIsInstance(s["end_reason"], str)
+        ts = r.timeseries
+        self.assertEqual(ts["t_s"].dtype, np.float64)
+        self.assertEqual(ts["n_contacts"].dtype, np.int64)
+        self.assertIn(ts["state"][0], ("none", "stick", "slip"))
+        self.assertEqual(len({len(a) for a in ts.values()}), 1)
+        # a value set from Python is the run's (and so in its run file)
+        self.assertIn("theta_free_deg = 12 ", r.run_ini)
+
+    def test_glass_arm_and_passive_as_the_cli(self):
+        self.same_as_cli(os.path.join(EX, "glass_arm_a3.ini"), {"run.t_end_s": 0.05}, "ga")
+        self.same_as_cli(os.path.join(EX, "engagement_passive.ini"),
+                         {"run.t_end_s": 0.02, "contact.floor": False}, "pas")
+
+    def test_numerical_failure_as_the_cli(self):
+        # a step far beyond RK4's limit: the CLI exits 3 and still writes
+        # the files; Python raises, or with check=False returns the same
+        sets = {"integrator.dt_s": 2e-4, "run.t_end_s": 0.01}
+        r, rc = self.same_as_cli(os.path.join(EX, "engagement_active.ini"), sets, "fail")
+        self.assertEqual(rc, 3)
+        self.assertFalse(r.ok)
+        self.assertTrue(r.status.startswith("SQ_ERR_"), r.status)
+        self.assertIn("integrator.dt_s", r.message)
+        with self.assertRaises(squama.NumericalError) as e:
+            squama.run(os.path.join(EX, "engagement_active.ini"), set=sets)
+        self.assertEqual(e.exception.result.status, r.status)
+
+    def test_frame(self):
+        if not HAVE_PANDAS:
+            self.skipTest("pandas is not installed")
+        r = squama.run(os.path.join(EX, "glass_arm_a3.ini"), set={"run.t_end_s": 0.01})
+        df = r.frame()
+        self.assertEqual(list(df.columns), list(r.timeseries))
+        self.assertEqual(len(df), len(r.timeseries["t_s"]))
+
+    def test_frames(self):
+        out = os.path.join(self.dir, "fr")
+        sets = {"run.t_end_s": 0.01}
+        cli("run", os.path.join(EX, "glass_arm_a3.ini"), "--out", out, "--quiet", "--no-figures",
+            "--set", "run.t_end_s=0.01")
+        r = squama.run(os.path.join(EX, "glass_arm_a3.ini"), set=sets, frames=True)
+        f = r.frames
+        lines = ["t_s,body,node,x_mm,y_mm"] + [
+            "%.10g,%s,%d,%.10g,%.10g" % row
+            for row in zip(f["t_s"], f["body"], f["node"], f["x_mm"], f["y_mm"])]
+        self.assertEqual("\n".join(lines) + "\n", read(os.path.join(out, "frames.csv")))
+
+    def test_bad_input(self):
+        with self.assertRaises(squama.InputError) as e:
+            squama.run(os.path.join(EX, "engagement_active.ini"), set={"scale.no_such_key": 1})
+        self.assertIn("no_such_key", str(e.exception))
+        with self.assertRaises(squama.InputError) as e:
+            squama.run(os.path.join(EX, "engagement_active.ini"), set={"scale.theta0_deg": 200})
+        self.assertIn("theta0_deg", str(e.exception))
+        bad = os.path.join(self.dir, "bad.ini")
+        with open(bad, "w") as f:
+            f.write("[run]\nkind = engagement\nt_end_s = -1\n")
+        with self.assertRaises(squama.InputError) as e:
+            squama.run(bad)
+        self.assertIn("bad.ini:3", str(e.exception))
+        self.assertIsInstance(e.exception, ValueError)
+
+    def test_run_object(self):
+        run = squama.Run(os.path.join(EX, "engagement_active.ini"))
+        self.assertEqual(run.kind, "engagement")
+        run["scale.k_base_Nmm_per_rad"] = 5.12
+        self.assertEqual(run["scale.k_base_Nmm_per_rad"], 5.12)
+        self.assertIn("scale.theta_free_deg", run.keys())
+        names = [k for k, _, _ in squama.keys()]
+        self.assertIn("path.length_unit_mm", names)
+
+    def test_interrupt_from_a_callback(self):
+        def progress(t, t_end):
+            if t > 0.005:
+                raise KeyboardInterrupt
+        with self.assertRaises(KeyboardInterrupt):
+            squama.run(os.path.join(EX, "engagement_active.ini"), progress=progress)
+
+    def test_tracker_units_from_the_header(self):
+        # a Tracker export in s and m, and a run file that names no unit:
+        # the base travels the track's 2.5 mm, not 2.5 um
+        d = os.path.join(self.dir, "trk")
+        os.makedirs(d, exist_ok=True)
+        with open(os.path.join(d, "track.txt"), "w") as f:
+            f.write("mass A\nt (s)\tx (m)\ty (m)\n")
+            for k in range(11):
+                f.write(("%.3f\t%.5f\t0,00000\n" % (k * 0.001, 0.010 + 0.00025 * k))
+                        .replace(".", ","))
+        ini = os.path.join(d, "r.ini")
+        with open(os.path.join(EX, "engagement_active.ini")) as f, open(ini, "w") as g:
+            text = f.read().replace("kind = constant_velocity\nvx_mm_s = 26.2",
+                                    "kind = table\nfile = track.txt")
+            g.write(text.replace("t_end_s = 0.3", "t_end_s = 0.012"))
+        with warnings.catch_warnings(record=True) as w:
+            warnings.simplefilter("always")
+            r = squama.run(ini, check=False)
+        self.assertTrue(any("units from its header" in str(x.message) for x in w),
+                        [str(x.message) for x in w])
+        # the track is linear: 0.25 mm per ms, read as metres (not as mm)
+        t, bx = r.timeseries["t_s"], r.timeseries["base_x_mm"]
+        self.assertGreater(t[-1], 0.004)
+        inside = t <= 0.010
+        self.assertLess(np.max(np.abs((bx - bx[0] - 250.0 * t)[inside])), 1e-9)
+        # and the CLI says the same and writes the same
+        out = os.path.join(self.dir, "trk_out")
+        rc, err = cli("run", ini, "--out", out, "--quiet", "--no-figures")
+        self.assertIn("units from its header", err)
+        self.assertEqual(r.timeseries_csv(), read(os.path.join(out, "timeseries.csv")))
+
+
+class Sweeps(unittest.TestCase):
+    def test_sweep_csv_as_the_cli(self):
+        with tempfile.TemporaryDirectory() as d:
+            ini = os.path.join(d, "sw.ini")
+            with open(os.path.join(EX, "fig7_sweep_quick.ini")) as f, open(ini, "w") as g:
+                g.write(f.read().replace("t_end_s = 0.2", "t_end_s = 0.02")
+                        .replace("count1 = 7", "count1 = 3").replace("count2 = 6", "count2 = 2"))
+            rc, err = cli("sweep", ini, "--out", os.path.join(d, "sw"), "--quiet", "--threads", "2")
+            self.assertEqual(rc, 0, err)
+            done = []
+            s = squama.sweep(ini, threads=2, progress=lambda k, n: done.append((k, n)))
+            self.assertEqual(s.csv, read(os.path.join(d, "sw", "sweep.csv")))
+            self.assertEqual(s.shape, (3, 2))
+            self.assertEqual(done[-1], (6, 6))
+            self.assertEqual(s.params, ["scale.theta_free_deg", "scale.k_base_Nmm_per_rad"])
+            g = s.grid("scale.k_base_Nmm_per_rad")
+            self.assertTrue(np.all(g[0] == g[1]))  # the last parameter varies fastest
+            self.assertEqual(s.columns["engaged"].dtype, bool)
+            # one thread gives the same file
+            self.assertEqual(squama.sweep(ini, threads=1).csv, s.csv)
+
+
+class Worlds(unittest.TestCase):
+    def test_pillar_as_the_c_example(self):
+        # examples/c/pillar.c, from Python: the same numbers
+        w = squama.World()
+        p = w.add_pillar(segments=8)
+        w.add_load(p, segment=8, r_mm=w.segment(p, 8)["length_mm"], fx_N=0.1, ramp_s=2e-3)
+        m = w.build()
+        s = m.state()
+        rk4 = m.integrator("rk4", dt_s=1e-6)
+        rk4.advance(s, 20e-3)
+        x, y = s.node(p, 8)
+        exe = os.environ.get("SQUAMA_EXAMPLE_C")
+        if exe:
+            out = subprocess.run([exe], capture_output=True, text=True).stdout
+            self.assertIn("tip at x = %.5f mm" % x, out)
+            self.assertIn("%d RK4 steps" % s.steps, out)
+        # near rest under a dead load the spring holds half the work the
+        # load did (Clapeyron: U = F x / 2 for a linear structure)
+        e = s.energy()
+        self.assertLess(e["kinetic_mJ"], 1e-9)
+        self.assertAlmostEqual(e["spring_mJ"] / (0.5 * 0.1 * x), 1.0, delta=0.01)
+        self.assertAlmostEqual(e["load_mJ"], -0.1 * x, places=12)
+
+    def test_step_and_state(self):
+        w = squama.World()
+        w.add_body([dict(length_mm=1.0, thickness_mm=0.12, width_mm=24.2)] * 4,
+                   name="rod", youngs_modulus_MPa=2280, density_kg_m3=1390,
+                   base_stiffness_Nmm_per_rad=5.0, initial_direction_deg=80)
+        m = w.build()
+        self.assertEqual((m.body_count, m.dof, m.body_name(0)), (1, 4, "rod"))
+        s = m.state()
+        rk4 = m.integrator("rk4", dt_s=2.5e-7)
+        e0 = sum(s.energy().values())
+        for _ in range(8000):
+            rk4.step(s, 1.0)
+        self.assertAlmostEqual(s.time_s, 2e-3, places=12)
+        # undamped, unloaded: the energy of the released spring is kept (to
+        # RK4's small dissipation at this step)
+        e1 = sum(s.energy().values())
+        self.assertGreater(e0, 0)
+        self.assertGreater(s.energy()["kinetic_mJ"], 0.01 * e0)
+        self.assertAlmostEqual(e1 / e0, 1.0, delta=1e-5)
+        y = s.vector()
+        s2 = s.copy()
+        s2.set_vector(s.time_s, y)
+        self.assertTrue(np.array_equal(s2.vector(), y))
+        with self.assertRaises(squama.InputError):
+            squama.World().build()
+
+
+class Example(unittest.TestCase):
+    def test_fig5_script(self):
+        try:
+            import matplotlib  # noqa: F401
+        except ImportError:
+            self.skipTest("matplotlib is not installed")
+        with tempfile.TemporaryDirectory() as d:
+            env = dict(os.environ, PYTHONPATH=os.path.join(SRC, "python"))
+            p = subprocess.run([sys.executable, os.path.join(SRC, "python", "examples", "fig5.py"),
+                                "--out", d, "--t-end-s", "0.02"], capture_output=True, text=True,
+                               env=env)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(os.path.join(d, "fig5_py.png"), "rb") as f:
+                png = f.read()
+            self.assertEqual(png[:8], b"\x89PNG\r\n\x1a\n")
+            self.assertGreater(len(png), 20000)  # drawn, not blank
+            with open(os.path.join(d, "fig5_py.pdf"), "rb") as f:
+                self.assertEqual(f.read(5), b"%PDF-")
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=1)
