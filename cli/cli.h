@@ -60,6 +60,18 @@ void cli_help(const CliCommand *c, FILE *f);
 int cli_number(const CliCommand *c, const char *opt, const char *v, double *out);
 int cli_int(const CliCommand *c, const char *opt, const char *v, int lo, int hi, int *out);
 
+/* A progress display on stderr.  On a terminal it is one line, redrawn
+ * with a carriage return; cli_progress_done() ends that line (a newline)
+ * if one is open, so that whatever is printed next (the result, a warning,
+ * "interrupted") starts on a line of its own.  Call it before any message
+ * that may follow a progress line (options.c). */
+void cli_progress_line(const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+void cli_progress_done(void);
+
 /* An output file written to a temporary name and renamed when complete. */
 typedef struct {
   FILE *f;
@@ -125,9 +137,12 @@ enum {
   FIG_WHITE = 0, FIG_BLACK, FIG_BLUE, FIG_VERMILLION, FIG_GREEN, FIG_PURPLE, FIG_ORANGE, FIG_SKY,
   FIG_GREY, FIG_LIGHTGREY, FIG_NCOLORS
 };
-enum { FIG_TOP_LEFT = 1, FIG_TOP_RIGHT = 2, FIG_BOTTOM_RIGHT = 3 }; /* legend positions, inside the axes */
+/* legend positions, all outside the data: one row above the viewport, a
+ * column to its right, or one row at the top of a viewport of its own */
+enum { FIG_ABOVE = 1, FIG_RIGHT = 2, FIG_STRIP = 3 };
 typedef void (*FigDrawFn)(void *ctx);
-/* DIR/NAME.png and DIR/NAME.svg, w x h pixels; 0 or -1 with err. */
+/* DIR/NAME.png, .svg and .pdf, w x h pixels (points for the vector
+ * formats); 0 or -1 with err. */
 int fig_write(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx, char *err,
               size_t err_sz);
 /* DIR/NAME.png only (animation frames) */
@@ -142,16 +157,20 @@ void fig_line(const double *x, const double *y, int n, int color, int style, dou
 #define FIG_CROSS "\u00D7"
 #define FIG_DOT "\u2022"
 void fig_points(const double *x, const double *y, int n, int color, const char *glyph);
-/* symbol NULL: none; style 0: no line */
-void fig_legend(int n, const char *const *text, const int *color, const int *style,
-                const char *const *symbol, int position);
+/* symbol NULL: none; style 0: no line.  Returns the legend's height in
+ * character heights (to place a title above a FIG_ABOVE legend). */
+double fig_legend(int n, const char *const *text, const int *color, const int *style,
+                  const char *const *symbol, int position);
 void fig_text(double x, double y, const char *s, int color, double just);
 void fig_colorbar(double lo, double hi, const char *label);
 void fig_subpage(int nx, int ny);
 void fig_next(int page);
 void fig_viewport(double x0, double x1, double y0, double y1);
 void fig_window(double x0, double x1, double y0, double y1);
+/* Axes with as many tick labels as fit, and their labels. */
 void fig_box(const char *xlab, const char *ylab, const char *title);
+/* A title disp character heights above the viewport. */
+void fig_title(const char *title, double disp);
 /* color0 >= 0: that palette colour; else cmap1 at cmap1_value in [0, 1] */
 void fig_fill_rect(double x0, double x1, double y0, double y1, double cmap1_value, int color0);
 void fig_arrow(double x, double y, double dx, double dy, int color);
@@ -166,8 +185,9 @@ int plot_dir(const char *dir, const char *metric, int quiet);
 /* Only the figure of the runs in DIR's sub-folders drawn together (what
  * plot_dir adds to the sub-folders' own figures); the count, or -1. */
 int plot_runs_together(const char *dir, int quiet);
-/* A readable axis label from a column or key name (plots.c):
- * "scale.theta_free_deg" -> "theta_free (deg)". */
+/* An axis label from a column or key name, as a symbol with its unit
+ * (plots.c): "scale.theta_free_deg" -> "θ_free (deg)" (subscript),
+ * "max_horizontal_disp_mm" -> "engaged travel (mm)". */
 void label_of(const char *name, char *out, size_t sz);
 /* Fig. 7 of DIR/sweep.csv (plot_sweep.c): 1 drawn, 0 nothing to draw, -1 error. */
 int plot_sweep(const char *dir, const char *metric, int quiet);

@@ -47,8 +47,8 @@ static void on_eval(void *user, int evals, int budget, double obj, double best, 
   fprintf(o->evals, ",%.10g\n", obj);
   if (o->quiet) return;
   if (o->tty)
-    fprintf(stderr, "\r  evaluation %d of at most %d, objective %.4g, best %.4g   ", evals, budget,
-            obj, best);
+    cli_progress_line("  evaluation %d of at most %d, objective %.4g, best %.4g   ", evals, budget,
+                      obj, best);
   else if (evals % 20 == 0)
     fprintf(stderr, "  evaluation %d of at most %d, best objective %.4g\n", evals, budget, best);
 }
@@ -99,7 +99,7 @@ int cmd_fit(int argc, char **argv) {
   sqFitResult r;
   st = sq_fit_run(&f, base, on_eval, &fo, &cli_interrupted, &r, err, sizeof err);
   cli_signals_release();
-  if (!quiet && fo.tty) fputc('\n', stderr);
+  cli_progress_done(); /* the messages below on lines of their own */
   if (out_commit(&ev) != 0) goto end;
   if (st != SQ_OK && r.evals == 0) {
     fprintf(stderr, "squama fit: %s\n", err);

@@ -16,7 +16,7 @@ static const CliOption plot_opts[] = {
 static const CliCommand plot_cmd = {
     "plot", "DIR [--metric COLUMN] [--quiet]",
     "Draws every figure the CSV files in DIR (and in its sub-folders, two levels\n"
-    "down) allow, as DIR/NAME.png and DIR/NAME.svg:\n"
+    "down) allow, as DIR/NAME.png, DIR/NAME.svg and DIR/NAME.pdf:\n"
     "  cantilever_profile.csv            fig3a: deflection vs height, four models, per load\n"
     "  glass-arm run folders             fig3b: force vs arm travel, slide-off marked\n"
     "  engagement run folders            fig5: base angle, overlap, pillar tip vs travel\n"
@@ -36,7 +36,7 @@ static const CliCommand draw_cmd = {
     "draw", "DIR [--at T1,T2,...] [--name NAME] [--quiet]",
     "Draws the bodies of the run in DIR (frames.csv, timeseries.csv) to scale at\n"
     "the frames nearest the given times (s), with the contact force on the pillar\n"
-    "(or arm) as an arrow, into DIR/NAME.png and .svg (Fig. 4). Without --at:\n"
+    "(or arm) as an arrow, into DIR/NAME.png, .svg and .pdf (Fig. 4). Without --at:\n"
     "first contact, deepest engagement (lowest contact on the pillar) and last\n"
     "contact.\n",
     draw_opts, (int)(sizeof draw_opts / sizeof draw_opts[0]), 1};

@@ -203,7 +203,8 @@ int cmd_reproduce(int argc, char **argv) {
       snprintf(rel, sizeof rel, "%.*s", (int)(bar - st->figs[j]), st->figs[j]);
       snprintf(png, sizeof png, "%s.png", rel);
       if (out_exists(out, png))
-        fprintf(md, "![%s](%s.png)\n\n*%s* ([SVG](%s.svg))\n\n", bar + 1, rel, bar + 1, rel);
+        fprintf(md, "![%s](%s.png)\n\n*%s* ([SVG](%s.svg), [PDF](%s.pdf))\n\n", bar + 1, rel, bar + 1,
+                rel, rel);
       else
         fprintf(md, "*%s*: the figure %s.png could not be drawn.\n\n", bar + 1, rel);
     }

@@ -287,7 +287,7 @@ int draw_frames(const char *dir, const double *t, int n, const char *name, int q
     goto out;
   }
   if (!quiet) {
-    fprintf(stderr, "figure: %s/%s.png, .svg at t =", dir, name);
+    fprintf(stderr, "figure: %s/%s.png, .svg, .pdf at t =", dir, name);
     for (int i = 0; i < ns; i++) fprintf(stderr, " %.6g", f.times[sel[i]]);
     fprintf(stderr, " s\n");
   }
@@ -300,9 +300,9 @@ out:
 static void progress_bar(const char *what, int done, int total) {
   if (isatty(2)) {
     int w = 30, k = total ? w * done / total : w;
-    fprintf(stderr, "\r  %s [%.*s%*s] %d/%d", what, k, "##############################", w - k, "",
-            done, total);
-    if (done == total) fputc('\n', stderr);
+    cli_progress_line("  %s [%.*s%*s] %d/%d", what, k, "##############################", w - k, "",
+                      done, total);
+    if (done == total) cli_progress_done();
   } else if (done == total || done % 50 == 0) {
     fprintf(stderr, "  %s: %d/%d frames\n", what, done, total);
   }
@@ -367,6 +367,7 @@ int animate_frames(const char *dir, double fps, int max_frames, int gif, int qui
   cli_signals_catch();
   for (int i = 0; i < n; i++) {
     if (cli_interrupted) {
+      cli_progress_done();
       fprintf(stderr, "squama animate: interrupted after %d of %d frames\n", i, n);
       rc = EXIT_RUNTIME;
       goto out;
@@ -375,6 +376,7 @@ int animate_frames(const char *dir, double fps, int max_frames, int gif, int qui
     char name[64];
     snprintf(name, sizeof name, "frame_%05d", i);
     if (fig_write_png(fdir, name, page_w(1), page_h(&f), draw_one, &f, err, sizeof err) != 0) {
+      cli_progress_done();
       fprintf(stderr, "squama animate: %s\n", err);
       rc = EXIT_RUNTIME;
       goto out;

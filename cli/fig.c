@@ -1,9 +1,10 @@
 /*
  * fig.c: the figure layer over PLplot (cairo driver).  A figure is a draw
- * function; fig_write renders it twice, to PNG (pngcairo) and SVG
- * (svgcairo), each into a temporary file renamed when complete, with one
- * palette (Okabe-Ito, safe for colour-blind readers), white background and
- * black axes.
+ * function; fig_write renders it three times, to PNG (pngcairo), SVG
+ * (svgcairo) and PDF (pdfcairo), each into a temporary file renamed when
+ * complete, with one palette (Okabe-Ito, safe for colour-blind readers),
+ * white background and black axes.  Axes get as many tick labels as fit
+ * their length (fig_box), legends go outside the data (fig_legend).
  */
 #include "cli.h"
 
@@ -63,7 +64,8 @@ static int render(const char *dev, const char *tmp, int w, int h, FigDrawFn draw
 
 static int write_formats(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx,
                          int nformats, char *err, size_t err_sz) {
-  static const char *const dev[2] = {"pngcairo", "svgcairo"}, *const ext[2] = {"png", "svg"};
+  static const char *const dev[3] = {"pngcairo", "svgcairo", "pdfcairo"},
+                          *const ext[3] = {"png", "svg", "pdf"};
   for (int k = 0; k < nformats; k++) {
     char path[4096], tmp[4200];
     snprintf(path, sizeof path, "%s/%s.%s", dir, name, ext[k]);
@@ -79,7 +81,7 @@ static int write_formats(const char *dir, const char *name, int w, int h, FigDra
 
 int fig_write(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx, char *err,
               size_t err_sz) {
-  return write_formats(dir, name, w, h, draw, ctx, 2, err, err_sz);
+  return write_formats(dir, name, w, h, draw, ctx, 3, err, err_sz);
 }
 
 int fig_write_png(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx,
@@ -134,8 +136,23 @@ void fig_points(const double *x, const double *y, int n, int color, const char *
     if (isfinite(x[i]) && isfinite(y[i])) plstring(1, x + i, y + i, glyph);
 }
 
-void fig_legend(int n, const char *const *text, const int *color, const int *style,
-                const char *const *symbol, int position) {
+/* The width of a text line (mm) at character height ht_mm, estimated:
+ * characters (UTF-8 code points, PLplot's #d/#u escapes not counted)
+ * times an average advance of 0.62 heights. */
+static double text_mm(const char *s, double ht_mm) {
+  int n = 0;
+  for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+    if (p[0] == '#' && p[1]) {
+      p++;
+      continue;
+    }
+    n += (*p & 0xC0) != 0x80;
+  }
+  return 0.62 * ht_mm * n;
+}
+
+double fig_legend(int n, const char *const *text, const int *color, const int *style,
+                  const char *const *symbol, int position) {
   PLINT opt[16], tc[16], lc[16], ls[16], sc[16], sn[16];
   PLFLT lw[16], ss[16];
   const char *sym[16];
@@ -152,11 +169,40 @@ void fig_legend(int n, const char *const *text, const int *color, const int *sty
   }
   PLFLT w, h;
   plcol0(FIG_BLACK);
-  PLINT pos = PL_POSITION_INSIDE | (position == FIG_BOTTOM_RIGHT ? PL_POSITION_BOTTOM : PL_POSITION_TOP) |
-              (position == FIG_TOP_LEFT ? PL_POSITION_LEFT : PL_POSITION_RIGHT);
-  pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.02, 0.02, 0.08,
-           FIG_WHITE, FIG_BLACK, 1, 0, 0, n, opt, 1.0, 0.9, 2.0, 0.0, tc, (PLCHAR_MATRIX)text,
-           NULL, NULL, NULL, NULL, lc, ls, lw, sc, ss, sn, (PLCHAR_MATRIX)sym);
+  /* outside the viewport, so it never covers data: one row above it, or a
+   * column to its right, or one row centred in a viewport of its own */
+  PLINT pos, lopt = 0, nrow = n, ncol = 1;
+  PLFLT x = 0.0, y = 0.0;
+  if (position == FIG_RIGHT) {
+    pos = PL_POSITION_OUTSIDE | PL_POSITION_RIGHT | PL_POSITION_TOP;
+    x = 0.02;
+  }
+  /* the text at the size the axes' labels have now (fig_char_scale) */
+  PLFLT vx0, vx1, vy0, vy1, sx0, sx1, sy0, sy1, def, ht;
+  plgchr(&def, &ht);
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  plgspa(&sx0, &sx1, &sy0, &sy1);
+  PLFLT scale = def > 0 ? ht / def : 1.0;
+  if (position != FIG_RIGHT) {
+    /* in rows: as many columns as fit the viewport's width */
+    pos = position == FIG_ABOVE ? PL_POSITION_OUTSIDE | PL_POSITION_TOP
+                                : PL_POSITION_INSIDE | PL_POSITION_TOP;
+    lopt = PL_LEGEND_ROW_MAJOR;
+    double wmax = 0, vw = (vx1 - vx0) * (sx1 - sx0);
+    for (int i = 0; i < n; i++) wmax = fmax(wmax, text_mm(text[i], ht));
+    /* a column: the text (PLplot's glyphs are wider than the estimate), the
+     * line sample, the gaps around them (measured on PLplot's cairo output) */
+    double col_mm = 1.2 * wmax + 0.04 * vw + 5.5 * ht;
+    ncol = n;
+    while (ncol > 1 && ncol * col_mm > vw) ncol--;
+    nrow = (n + ncol - 1) / ncol;
+    y = 0.01;
+  }
+  pllegend(&w, &h, lopt, pos, x, y, 0.04, FIG_WHITE, FIG_BLACK, 1, nrow, ncol, n, opt, 0.6,
+           scale, 2.0, 0.0, tc, (PLCHAR_MATRIX)text, NULL, NULL, NULL, NULL, lc, ls, lw, sc, ss,
+           sn, (PLCHAR_MATRIX)sym);
+  /* its height in character heights, for a title above it */
+  return ht > 0 ? h * (vy1 - vy0) * (sy1 - sy0) / ht : 0.0;
 }
 
 void fig_text(double x, double y, const char *s, int color, double just) {
@@ -184,10 +230,60 @@ void fig_subpage(int nx, int ny) { plssub(nx, ny); }
 void fig_next(int page) { pladv(page); }
 void fig_viewport(double x0, double x1, double y0, double y1) { plvpor(x0, x1, y0, y1); }
 void fig_window(double x0, double x1, double y0, double y1) { plwind(x0, x1, y0, y1); }
+/* A tick spacing of 1, 2 or 5 times a power of ten, with at most
+ * about max_ticks intervals over range. */
+static double nice_step(double range, int max_ticks) {
+  double raw = range / max_ticks, p = pow(10.0, floor(log10(raw))), m = raw / p;
+  return (m <= 1.0 ? 1.0 : m <= 2.0 ? 2.0 : m <= 5.0 ? 5.0 : 10.0) * p;
+}
+
+/* The widest tick label over [lo, hi] at spacing step, in characters, as
+ * PLplot prints them (as many decimals as the step has). */
+static int label_chars(double lo, double hi, double step) {
+  int dec = step < 1.0 ? (int)ceil(-log10(step) - 1e-9) : 0, w = 1;
+  char buf[64];
+  for (double v = ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step) {
+    int n = snprintf(buf, sizeof buf, "%.*f", dec, fabs(v) < 1e-12 * step ? 0.0 : v);
+    if (n > w) w = n;
+  }
+  return w;
+}
+
+/* The spacing of readable ticks along an axis of len_mm for [lo, hi]:
+ * labels side by side (along x) or stacked (along y) must not touch. */
+static double tick_step(double lo, double hi, double len_mm, double ch_mm, int along_x) {
+  double range = fabs(hi - lo);
+  if (!(range > 0) || !isfinite(range) || !(ch_mm > 0)) return 0.0; /* PLplot chooses */
+  if (lo > hi) {
+    double t = lo;
+    lo = hi, hi = t;
+  }
+  for (int k = 8; k >= 2; k--) {
+    double step = nice_step(range, k);
+    double nt = floor(hi / step + 1e-9) - ceil(lo / step - 1e-9) + 1;
+    double need = along_x ? nt * (label_chars(lo, hi, step) + 2.0) * 0.62 * ch_mm /* text_mm */
+                          : nt * 2.2 * ch_mm;
+    if (need <= len_mm) return step;
+  }
+  return nice_step(range, 1);
+}
+
 void fig_box(const char *xlab, const char *ylab, const char *title) {
+  PLFLT wx0, wx1, wy0, wy1, vx0, vx1, vy0, vy1, sx0, sx1, sy0, sy1, def, ht;
+  plgvpw(&wx0, &wx1, &wy0, &wy1);
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  plgspa(&sx0, &sx1, &sy0, &sy1);
+  plgchr(&def, &ht);
+  double xt = tick_step(wx0, wx1, (vx1 - vx0) * (sx1 - sx0), ht, 1);
+  double yt = tick_step(wy0, wy1, (vy1 - vy0) * (sy1 - sy0), ht, 0);
   plcol0(FIG_BLACK);
-  plbox("bcnstf", 0, 0, "bcnstfv", 0, 0);
+  plbox("bcnstf", xt, 0, "bcnstfv", yt, 0);
   pllab(xlab, ylab, title);
+}
+
+void fig_title(const char *title, double disp) {
+  plcol0(FIG_BLACK);
+  plmtex("t", disp, 0.5, 0.5, title);
 }
 void fig_fill_rect(double x0, double x1, double y0, double y1, double cmap1_value, int color0) {
   PLFLT x[4] = {x0, x1, x1, x0}, y[4] = {y0, y0, y1, y1};

@@ -18,7 +18,7 @@ static const char usage[] =
     "  scales-needed  engaged scales that hold a snake (section 4)\n"
     "  sweep       a grid of runs over 1-3 parameters, threads and MPI (Fig. 7)\n"
     "  fit         fit run parameters to measured targets, NLopt (Table 3)\n"
-    "  plot        draw the paper's figures from an earlier result folder (PNG + SVG)\n"
+    "  plot        draw the paper's figures from an earlier result folder (PNG, SVG, PDF)\n"
     "  draw        the bodies of a run at chosen times, with the contact force (Fig. 4)\n"
     "  animate     the whole run as an MP4 or GIF animation (ffmpeg)\n"
     "  version     print the version and git revision (also --version)\n"

@@ -7,6 +7,7 @@
 
 #include <getopt.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -150,6 +151,22 @@ int cli_int(const CliCommand *c, const char *opt, const char *v, int lo, int hi,
   fprintf(stderr, "squama %s: --%s: '%s' must be a whole number from %d to %d\n", c->cmd, opt, v,
           lo, hi);
   return 0;
+}
+
+static int progress_open; /* a progress line without its newline is on stderr */
+
+void cli_progress_line(const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  fputc('\r', stderr);
+  vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  progress_open = 1;
+}
+
+void cli_progress_done(void) {
+  if (progress_open) fputc('\n', stderr);
+  progress_open = 0;
 }
 
 int cli_table_read(const char *path, sqTable **t, char *err, size_t err_sz) {

@@ -178,7 +178,7 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
   }
   if (!isfinite(f.lo)) f.lo = 0, f.hi = 1;
   if (fig_write(dir, "fig7", 1000, 720, draw_fig7, &f, err, sizeof err) != 0) goto fail;
-  if (!quiet) fprintf(stderr, "figure: %s/fig7.png, .svg\n", dir);
+  if (!quiet) fprintf(stderr, "figure: %s/fig7.png, .svg, .pdf\n", dir);
   rc = 1;
   goto out;
 fail:

@@ -19,15 +19,60 @@
 
 #define MAXSER 8
 
-/* A readable axis label from a column or key name: "scale.theta_free_deg"
- * -> "theta_free (deg)". */
+/* Axis labels as a paper prints them: the symbol (PLplot's #d...#u is a
+ * subscript) and the unit, for the keys and result columns that figures
+ * show; other names fall back to "name (unit)" from their suffix. */
 void label_of(const char *name, char *out, size_t sz) {
+  static const char *const sym[][2] = {
+      {"theta_free_deg", "\u03B8#dfree#u (deg)"},
+      {"theta0_deg", "\u03B8#d0#u (deg)"},
+      {"belly_angle_deg", "\u03B8#db#u (deg)"},
+      {"k_base_Nmm_per_rad", "k#dbase#u (N\u00B7mm/rad)"},
+      {"max_horizontal_disp_mm", "engaged travel (mm)"},
+      {"peak_F_N", "peak force F#dmax#u (N)"},
+      {"min_contact_s_mm", "lowest contact s#dmin#u (mm)"},
+      {"final_opening_deg", "final opening \u03B8#do#u (deg)"},
+      {"final_F_N", "final force F (N)"},
+      {"first_contact_t_s", "first contact t (s)"},
+      {"lost_contact_t_s", "contact lost t (s)"},
+      {"F0_N", "F#d0#u (N)"},
+      {"start.overlap_mm", "start depth below the pillar top (mm)"},
+      {"scale.youngs_modulus_MPa", "E#dscale#u (MPa)"},
+      {"pillar.youngs_modulus_MPa", "E#dpillar#u (MPa)"},
+      {"scale.segments", "scale segments"},
+      {"pillar.segments", "pillar segments"},
+      {"mu_scale_plastic", "\u03BC scale\u2013pillar"},
+      {"mu_scale_glass", "\u03BC scale\u2013glass"},
+      {"mu_glass_plastic", "\u03BC glass\u2013pillar"},
+      {"mu_scale_wood", "\u03BC scale\u2013floor"},
+      {"Kn_N_per_mm", "K#dn#u (N/mm)"},
+      {"Ks_N_per_mm", "K#ds#u (N/mm)"},
+      {"d_ref_mm", "d#dref#u (mm)"},
+      {"youngs_modulus_MPa", "E (MPa)"},
+      {"density_kg_m3", "\u03C1 (kg/m#u3#d)"},
+      {"damping_ratio", "\u03B6"},
+      {"dt_s", "\u0394t (s)"},
+      {"vx_mm_s", "v#dx#u (mm/s)"},
+      {"vy_mm_s", "v#dy#u (mm/s)"},
+      {"speed_mm_s", "v (mm/s)"},
+      {"contact_height_mm", "a (mm)"},
+      {"k_Nmm_per_rad", "k#darm#u (N\u00B7mm/rad)"},
+      {"scale_base_x_mm", "x#dbase#u (mm)"},
+      {"initial_opening_deg", "\u03B8#do,0#u (deg)"},
+  };
   static const char *const suf[][2] = {
-      {"_Nmm_per_rad", "N mm/rad"}, {"_N_per_mm", "N/mm"}, {"_kg_m3", "kg/m#u3#d"},
+      {"_Nmm_per_rad", "N\u00B7mm/rad"}, {"_N_per_mm", "N/mm"}, {"_kg_m3", "kg/m#u3#d"},
       {"_mm_s", "mm/s"}, {"_deg", "deg"}, {"_MPa", "MPa"}, {"_mm", "mm"}, {"_kg", "kg"},
       {"_N", "N"}, {"_s", "s"}};
   const char *dot = strrchr(name, '.');
   const char *b = dot ? dot + 1 : name;
+  /* the whole "section.key" first (keys two sections share), then the key */
+  for (int pass = 0; pass < 2; pass++)
+    for (size_t i = 0; i < sizeof sym / sizeof sym[0]; i++)
+      if (strcmp(pass ? b : name, sym[i][0]) == 0) {
+        snprintf(out, sz, "%s", sym[i][1]);
+        return;
+      }
   size_t n = strlen(b);
   for (size_t i = 0; i < sizeof suf / sizeof suf[0]; i++) {
     size_t m = strlen(suf[i][0]);
@@ -48,6 +93,19 @@ typedef struct {
   int nloads;
 } Fig3a;
 
+/* A viewport given in pixels of a w x h page, y measured from the top. */
+static void viewport_px(double w, double h, double x0, double x1, double top, double bottom) {
+  fig_viewport(x0 / w, x1 / w, 1.0 - bottom / h, 1.0 - top / h);
+}
+
+/* Fig. 3a's page: panels of 420 x 520 px, three across, after a 60 px
+ * margin, and a 60 px strip at the bottom for the legend (two rows of it
+ * on a one-panel page). */
+#define F3A_W 420
+#define F3A_H 520
+#define F3A_L 60
+#define F3A_LEGEND 60
+
 static void draw_fig3a(void *vp) {
   Fig3a *f = vp;
   static const char *const models[4] = {"dynamic", "discrete_static", "euler_bernoulli", "elastica"};
@@ -57,12 +115,12 @@ static void draw_fig3a(void *vp) {
   static const int style[4] = {0, 1, 2, 1};
   static const char *const symbol[4] = {FIG_CIRCLE, FIG_PLUS, NULL, NULL};
   int cols = f->nloads < 3 ? f->nloads : 3, rows = (f->nloads + cols - 1) / cols;
-  fig_subpage(cols, rows);
+  double W = F3A_W * cols + F3A_L, H = F3A_H * rows + F3A_LEGEND;
+  fig_next(0);
   fig_char_scale(0.8);
   double *x = malloc(sizeof(double) * (size_t)sq_table_rows(f->t)), *y = malloc(sizeof(double) * (size_t)sq_table_rows(f->t));
   if (!x || !y) goto out;
   for (int l = 0; l < f->nloads; l++) {
-    fig_next(0);
     double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
     for (int r = 0; r < sq_table_rows(f->t); r++)
       if (sq_table_value(f->t, r, f->c_load) == f->loads[l]) {
@@ -74,9 +132,11 @@ static void draw_fig3a(void *vp) {
     y1 *= 1.05;
     char title[64];
     snprintf(title, sizeof title, "tip load %g N", f->loads[l]);
-    fig_viewport(0.2, 0.96, 0.14, 0.9);
+    double px = F3A_L + F3A_W * (l % cols), py = F3A_H * (l / cols);
+    viewport_px(W, H, px + 40, px + F3A_W - 20, py + 50, py + F3A_H - 70);
     fig_window(x0, x1, y0, y1);
-    fig_box("horizontal position x (mm)", "height y (mm)", title);
+    /* the height axis is the same in every panel: labelled in the first column */
+    fig_box("horizontal position x (mm)", l % cols == 0 ? "height y (mm)" : "", title);
     for (int m = 0; m < 4; m++) {
       int n = 0;
       for (int r = 0; r < sq_table_rows(f->t); r++)
@@ -97,8 +157,11 @@ static void draw_fig3a(void *vp) {
         fig_points(x, y, n, color[m], symbol[m]);
       }
     }
-    if (l == 0) fig_legend(4, names, color, style, symbol, FIG_BOTTOM_RIGHT);
   }
+  /* one legend for every panel, in its strip below them */
+  viewport_px(W, H, 0, W, H - F3A_LEGEND, H - 4);
+  fig_window(0, 1, 0, 1);
+  fig_legend(4, names, color, style, symbol, FIG_STRIP);
 out:
   free(x);
   free(y);
@@ -126,10 +189,11 @@ static int plot_fig3a(const char *dir, int quiet) {
     goto fail;
   }
   int cols = f.nloads < 3 ? f.nloads : 3, rows = (f.nloads + cols - 1) / cols;
-  if (fig_write(dir, "fig3a", 420 * cols + 60, 520 * rows, draw_fig3a, &f, err, sizeof err) != 0)
+  if (fig_write(dir, "fig3a", F3A_W * cols + F3A_L, F3A_H * rows + F3A_LEGEND, draw_fig3a, &f, err,
+                sizeof err) != 0)
     goto fail;
   sq_table_free(f.t);
-  if (!quiet) fprintf(stderr, "figure: %s/fig3a.png, .svg\n", dir);
+  if (!quiet) fprintf(stderr, "figure: %s/fig3a.png, .svg, .pdf\n", dir);
   return 1;
 fail:
   sq_table_free(f.t);
@@ -150,6 +214,7 @@ typedef struct {
   int kind; /* CLI_KIND_* */
   Series s[MAXSER];
   int ns;
+  int w, h; /* the page (px) */
 } RunFig;
 
 static void series_free(Series *s) {
@@ -210,9 +275,16 @@ static int series_read(const char *dir, const char *label, Series *s, int *kind,
 static const int ser_color[MAXSER] = {FIG_BLUE, FIG_VERMILLION, FIG_GREEN, FIG_PURPLE,
                                       FIG_ORANGE, FIG_SKY, FIG_BLACK, FIG_GREY};
 
-/* one panel: y(series) vs x(series) for every series */
-static void run_panel(const RunFig *f, int use_time, int which, const char *ylab, const char *title,
-                      int legend, int mark_lost) {
+/* The run figures' page: a 70 px head (title and legend), then n panels
+ * stacked, each with room for its axis labels. */
+#define RUN_HEAD 70
+#define RUN_LEFT 100
+#define RUN_RIGHT 30
+
+/* Panel i of n: y(series) against base travel (or time) for every series;
+ * the first carries the title and, above its axes, the legend. */
+static void run_panel(const RunFig *f, int i_panel, int n_panels, int use_time, int which,
+                      const char *ylab, const char *title, int mark_lost) {
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
   for (int i = 0; i < f->ns; i++) {
     const Series *s = &f->s[i];
@@ -226,13 +298,13 @@ static void run_panel(const RunFig *f, int use_time, int which, const char *ylab
   }
   fig_pad(&x0, &x1, 0.02);
   fig_pad(&y0, &y1, 0.08);
-  if (legend) y1 += 0.06 * (f->ns + 1) * (y1 - y0); /* room for the legend above the curves */
-  fig_viewport(0.12, 0.96, 0.14, 0.88);
+  double slot = (f->h - RUN_HEAD) / (double)n_panels, top = RUN_HEAD + i_panel * slot;
+  viewport_px(f->w, f->h, RUN_LEFT, f->w - RUN_RIGHT, top + (i_panel ? 20 : 10), top + slot - 60);
   fig_window(x0, x1, y0, y1);
   fig_box(use_time ? "time t (s)"
           : f->kind == CLI_KIND_GLASS_ARM ? "arm travel since first contact (mm)"
                                         : "base travel since first contact (mm)",
-          ylab, title);
+          ylab, "");
   const char *txt[MAXSER + 1];
   int col[MAXSER + 1], sty[MAXSER + 1], nl = 0, any_lost = 0;
   const char *sym[MAXSER + 1];
@@ -248,39 +320,41 @@ static void run_panel(const RunFig *f, int use_time, int which, const char *ylab
     txt[nl] = s->label, col[nl] = ser_color[i], sty[nl] = 1, sym[nl] = NULL;
     nl++;
   }
+  if (i_panel > 0) return;
+  /* every panel shows the same runs: one legend, and every lost contact */
+  for (int i = 0; i < f->ns && mark_lost; i++) any_lost |= f->s[i].lost >= 0;
   if (any_lost) {
     txt[nl] = f->kind == CLI_KIND_GLASS_ARM ? "slide-off (contact lost)" : "contact lost";
     col[nl] = FIG_BLACK, sty[nl] = 0, sym[nl] = FIG_CROSS;
     nl++;
   }
-  if (legend) fig_legend(nl, txt, col, sty, sym, FIG_TOP_RIGHT);
+  double lh = fig_legend(nl, txt, col, sty, sym, FIG_ABOVE);
+  fig_title(title, lh + 1.0);
 }
 
 static void draw_fig3b(void *vp) {
   RunFig *f = vp;
   fig_next(0);
-  run_panel(f, 0, 0, "horizontal force on the pillar F (N)",
-            "Pillar pushed by a glass arm (Fig. 3b)", 1, 1);
+  run_panel(f, 0, 1, 0, 0, "horizontal force on the pillar F (N)",
+            "Pillar pushed by a glass arm (Fig. 3b)", 1);
 }
 
 static void draw_fig5(void *vp) {
   RunFig *f = vp;
-  fig_subpage(1, 3);
   fig_next(0);
-  run_panel(f, 0, 1, "base angle (deg)", "Scale-pillar engagement (Fig. 5)", 1, 1);
-  fig_next(0);
-  run_panel(f, 0, 2, "overlap (mm)", "", 0, 1);
-  fig_next(0);
-  run_panel(f, 0, 3, "pillar tip deflection (mm)", "", 0, 1);
+  fig_char_scale(0.75);
+  run_panel(f, 0, 3, 0, 1, "base angle \u03B8 (deg)", "Scale-pillar engagement (Fig. 5)", 1);
+  run_panel(f, 1, 3, 0, 2, "overlap (mm)", "", 1);
+  run_panel(f, 2, 3, 0, 3, "pillar tip deflection \u03B4 (mm)", "", 1);
 }
 
 static void draw_load_cell(void *vp) {
   RunFig *f = vp;
-  fig_subpage(1, 2);
   fig_next(0);
-  run_panel(f, 1, 0, "horizontal force on the arm F (N)", "Scale on the load-cell arm (Table 3)", 1, 0);
-  fig_next(0);
-  run_panel(f, 1, 1, "base angle (deg)", "", 0, 0);
+  fig_char_scale(0.85);
+  run_panel(f, 0, 2, 1, 0, "horizontal force on the arm F (N)",
+            "Scale on the load-cell arm (Table 3)", 0);
+  run_panel(f, 1, 2, 1, 1, "base angle \u03B8 (deg)", "", 0);
 }
 
 static int plot_runs(const char *dir, char labels[][128], char paths[][4096], int n, int quiet) {
@@ -307,12 +381,13 @@ static int plot_runs(const char *dir, char labels[][128], char paths[][4096], in
   }
   const char *name = f.kind == CLI_KIND_GLASS_ARM ? "fig3b" : f.kind == CLI_KIND_ENGAGEMENT ? "fig5" : "load_cell";
   FigDrawFn fn = f.kind == CLI_KIND_GLASS_ARM ? draw_fig3b : f.kind == CLI_KIND_ENGAGEMENT ? draw_fig5 : draw_load_cell;
-  int h = f.kind == CLI_KIND_GLASS_ARM ? 600 : f.kind == CLI_KIND_ENGAGEMENT ? 1100 : 800;
-  if (fig_write(dir, name, 900, h, fn, &f, err, sizeof err) != 0) {
+  f.w = 900;
+  f.h = f.kind == CLI_KIND_GLASS_ARM ? 600 : f.kind == CLI_KIND_ENGAGEMENT ? 1100 : 800;
+  if (fig_write(dir, name, f.w, f.h, fn, &f, err, sizeof err) != 0) {
     fprintf(stderr, "squama plot: %s\n", err);
     goto out;
   }
-  if (!quiet) fprintf(stderr, "figure: %s/%s.png, .svg\n", dir, name);
+  if (!quiet) fprintf(stderr, "figure: %s/%s.png, .svg, .pdf\n", dir, name);
   rc = 1;
 out:
   for (int i = 0; i < f.ns; i++) series_free(&f.s[i]);

@@ -42,3 +42,6 @@ if(SQUAMA_PYTHON AND TARGET squama_shared AND NOT SQUAMA_SANITIZE)
   set_tests_properties(python PROPERTIES ENVIRONMENT
     "SQUAMA_LIBRARY=$<TARGET_FILE:squama_shared>;SQUAMA_CLI=$<TARGET_FILE:squama_cli>;SQUAMA_EXAMPLE_C=$<TARGET_FILE:example_pillar>;PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# messages after a progress display start on a line of their own (a terminal, by script(1))
+add_test(NAME progress COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_progress.sh $<TARGET_FILE:squama_cli> ${CMAKE_SOURCE_DIR}/examples)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # test_figures.sh: every figure command draws a non-empty PNG of the size it
-# promises (and its SVG) from a small run; `squama plot` redraws from the CSV
+# promises, its SVG and its PDF (of the same size in points) from a small
+# run; tick labels do not run together; `squama plot` redraws from the CSV
 # files alone; draw and animate refuse bad input and say what is missing.
 set -u
 SQ="$1"; EX="$2"
@@ -23,14 +24,30 @@ svg() {
   local f=$1
   [ -s "$f" ] && grep -q '<svg' "$f" && [ "$(grep -c '<path' "$f")" -gt 20 ] && ok || bad "$f: not a drawn SVG"
 }
+# pdf FILE W H: a one-page PDF of W x H points that is not blank (a blank
+# page of cairo's compresses to under 2 kB)
+pdf() {
+  local f=$1 w=$2 h=$3
+  if [ ! -s "$f" ]; then bad "$f missing"; return; fi
+  [ "$(head -c 5 "$f")" = "%PDF-" ] || { bad "$f is not a PDF"; return; }
+  grep -aq "MediaBox \[ 0 0 $w $h \]" "$f" || { bad "$f: page is not $w x $h"; return; }
+  [ "$(stat -c %s "$f")" -gt 5000 ] || { bad "$f looks blank ($(stat -c %s "$f") bytes)"; return; }
+  ok
+}
+# ticks SVG X0 X1 Y: the tick labels under the axis X0..X1 (px) whose
+# bottom is at Y are apart from each other (tests/svg_ticks.py)
+ticks() {
+  python3 "$(dirname "$0")/svg_ticks.py" "$@" >"$T/ticks" 2>&1 && ok || bad "tick labels run together: $(cat "$T/ticks")"
+}
 
 # a short engagement run: its figures come with it
 "$SQ" run "$EX/engagement_active.ini" --out "$T/act" --quiet --set run.t_end_s=0.03 2>"$T/err" || bad "run: $(cat "$T/err")"
-png "$T/act/fig5.png" 900 1100; svg "$T/act/fig5.svg"
+png "$T/act/fig5.png" 900 1100; svg "$T/act/fig5.svg"; pdf "$T/act/fig5.pdf" 900 1100
+ticks "$T/act/fig5.svg" 100 870 1040
 h4=$(od -An -tu1 -j20 -N4 "$T/act/fig4.png" | awk '{print $1*16777216+$2*65536+$3*256+$4}')
 [ "$h4" -ge 330 ] && [ "$h4" -le 700 ] && ok || bad "fig4 height $h4 outside 330-700"
 png "$T/act/fig4.png" 1570 "$h4"
-svg "$T/act/fig4.svg"
+svg "$T/act/fig4.svg"; pdf "$T/act/fig4.pdf" 1570 "$h4"
 # --no-figures
 "$SQ" run "$EX/engagement_passive.ini" --out "$T/pas" --quiet --no-figures --set run.t_end_s=0.02 || bad "run --no-figures"
 [ ! -e "$T/pas/fig5.png" ] && ok || bad "--no-figures drew a figure"
@@ -38,18 +55,21 @@ svg "$T/act/fig4.svg"
 rm -f "$T/act"/fig*.png "$T/act"/fig*.svg
 "$SQ" plot "$T" --quiet 2>"$T/err" || bad "plot: $(cat "$T/err")"
 png "$T/act/fig5.png" 900 1100
-png "$T/fig5.png" 900 1100; svg "$T/fig5.svg"
+png "$T/fig5.png" 900 1100; svg "$T/fig5.svg"; pdf "$T/fig5.pdf" 900 1100
 # glass arm: Fig. 3b
 "$SQ" run "$EX/glass_arm_a3.ini" --out "$T/ga" --quiet --set run.t_end_s=0.05 2>"$T/err" || bad "glass arm: $(cat "$T/err")"
-png "$T/ga/fig3b.png" 900 600; svg "$T/ga/fig3b.svg"
-# cantilever: Fig. 3a, one panel per load
+png "$T/ga/fig3b.png" 900 600; svg "$T/ga/fig3b.svg"; pdf "$T/ga/fig3b.pdf" 900 600
+# cantilever: Fig. 3a, one panel per load (420 x 520 px, after 60 px), a
+# 60 px legend strip below; the small load's panel had its ticks run together
 "$SQ" cantilever --load-N 0.01,1 --out "$T/c" >/dev/null 2>"$T/err" || bad "cantilever: $(cat "$T/err")"
-png "$T/c/fig3a.png" 900 520; svg "$T/c/fig3a.svg"
+png "$T/c/fig3a.png" 900 580; svg "$T/c/fig3a.svg"; pdf "$T/c/fig3a.pdf" 900 580
+ticks "$T/c/fig3a.svg" 100 460 450; ticks "$T/c/fig3a.svg" 520 880 450
 # a 3 x 2 sweep: Fig. 7
 sed -e 's/^t_end_s = 0.2/t_end_s = 0.02/' -e 's/^count1 = 7/count1 = 3/' -e 's/^count2 = 6/count2 = 2/' \
   "$EX/fig7_sweep_quick.ini" > "$T/sw.ini"
 "$SQ" sweep "$T/sw.ini" --out "$T/sw" --quiet 2>"$T/err" || bad "sweep: $(cat "$T/err")"
-png "$T/sw/fig7.png" 1000 720; svg "$T/sw/fig7.svg"
+png "$T/sw/fig7.png" 1000 720; svg "$T/sw/fig7.svg"; pdf "$T/sw/fig7.pdf" 1000 720
+ticks "$T/sw/fig7.svg" 100 840 598
 # a failed point is drawn as failed: make one fail and redraw
 awk -F, 'BEGIN {OFS=","} NR == 3 {$4 = "SQ_ERR_PENETRATION"} {print}' "$T/sw/sweep.csv" > "$T/sw2.csv"
 mkdir -p "$T/swf" && mv "$T/sw2.csv" "$T/swf/sweep.csv"

@@ -37,7 +37,7 @@ fi
 for s in $studies; do
   grep -qF "${table[$s]}" "$T/r/report.md" && ok || bad "report.md lacks the $s table"
   for f in ${figs[$s]:-}; do
-    [ -s "$T/r/$f.png" ] && [ -s "$T/r/$f.svg" ] && grep -qF "]($f.png)" "$T/r/report.md" && ok || bad "figure $f"
+    [ -s "$T/r/$f.png" ] && [ -s "$T/r/$f.svg" ] && [ -s "$T/r/$f.pdf" ] && grep -qF "]($f.png)" "$T/r/report.md" && ok || bad "figure $f"
   done
 done
 grep -q "squama $("$SQ" version | awk '{print $2}')" "$T/r/report.md" && grep -q "git revision" "$T/r/report.md" && ok || bad "version and revision in the report"

@@ -9,6 +9,7 @@ set -euo pipefail
 SQ=$1 OUT=$2
 [ -n "${3:-}" ] && export SOURCE_DATE_EPOCH=$3
 mkdir -p "$OUT"
+rm -f "$OUT"/*.1 "$OUT"/*.1.tmp # no page of a command that is gone, nor of a failed run
 version=$("$SQ" --version | awk '{print $2}')
 # the commands: indented lines under "commands:" in squama --help
 mapfile -t cmds < <("$SQ" --help | awk '/^commands:/ {on = 1; next} on && /^  [a-z]/ {print $1} on && /^$/ {on = 0}' |
