@@ -137,7 +137,10 @@ if(NOT SQUAMA_FUZZ)
     $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(squama_shared PRIVATE PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT m)
   # every symbol resolved at link time: a missing dependency fails the build
-  target_link_options(squama_shared PRIVATE -Wl,--no-undefined)
+  # (not under the sanitizers, whose runtime the executable brings)
+  if(NOT SQUAMA_SANITIZE)
+    target_link_options(squama_shared PRIVATE -Wl,--no-undefined)
+  endif()
   add_library(squama::squama ALIAS squama_shared)
   # the header's declarations for the Python package (cffi), beside the library
   add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/squama_cdef.h
