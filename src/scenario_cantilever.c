@@ -66,8 +66,7 @@ static sqStatus relax(const sqModel *m, sqState *s, const sqCantileverDef *def, 
   dd.exact_outputs = 1;
   dd.rest_rate_rad_s = def->relax_tol_rel * wmin;
   dd.rest_after_s = def->load_ramp_s + 5.0 * chunk;
-  sqDriveResult dr;
-  dr.engagements = NULL;
+  sqDriveResult dr = {.engagements = NULL}; /* sq_drive fills the rest */
   st = sq_drive(m, s, &dd, NULL, &dr, err, err_sz);
   *stats = dr.stats;
   if (st != SQ_OK) {
