@@ -170,6 +170,7 @@ add_executable(squama_cli
   cli/fig.c
   cli/plots.c
   cli/plot_sweep.c
+  cli/plot_belly.c
   cli/draw.c
   cli/report_html.c
 )

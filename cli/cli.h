@@ -201,6 +201,14 @@ int plot_sweep(const char *dir, const char *metric, int quiet);
  * engagement, last contact; n < 0: the same, and nothing if the bodies never
  * touch) into DIR/NAME.png/.svg. */
 int draw_frames(const char *dir, const double *t, int n, const char *name, int quiet);
+/* The belly's figures (plot_belly.c): "belly" of the belly runs in paths
+ * (n, labelled) into DIR: 1 drawn, -1 error; and the belly on the surface
+ * at times t (n; n <= 0: the drive's start, the most scales engaged, the
+ * peak resisting force, the end) into DIR/NAME: an exit status. */
+int plot_belly(const char *dir, char labels[][128], char paths[][4096], int n, int quiet);
+int draw_belly(const char *dir, const double *t, int n, const char *name, int quiet);
+/* The kind of the run folder DIR (CLI_KIND_*), from its run.ini; -1 if none. */
+int cli_dir_kind(const char *dir);
 /* The whole run as an animation, DIR/engagement.mp4 (or .gif), at most
  * max_frames frames; returns an exit status. */
 int animate_frames(const char *dir, double fps, int max_frames, int gif, int quiet);

@@ -240,6 +240,8 @@ static int nearest_frame(const Frames *f, double t) {
 }
 
 int draw_frames(const char *dir, const double *t, int n, const char *name, int quiet) {
+  if (cli_dir_kind(dir) == CLI_KIND_BELLY) /* the belly on the surface */
+    return draw_belly(dir, t, n, strcmp(name, "fig4") == 0 ? "belly_frames" : name, quiet);
   Frames f;
   char err[8192];
   int sel[16];

@@ -189,3 +189,13 @@ int cli_kind(const sqRun *r) {
     if (!strcmp(sq_run_kind(r), k[i])) return i;
   return CLI_KIND_OTHER;
 }
+
+int cli_dir_kind(const char *dir) {
+  char path[4096], err[512];
+  if (snprintf(path, sizeof path, "%s/run.ini", dir) >= (int)sizeof path) return -1;
+  sqRun *r;
+  if (sq_run_load(path, &r, err, sizeof err) != SQ_OK) return -1;
+  int k = cli_kind(r);
+  sq_run_free(r);
+  return k;
+}

@@ -358,12 +358,27 @@ static void draw_load_cell(void *vp) {
 }
 
 static int plot_runs(const char *dir, char labels[][128], char paths[][4096], int n, int quiet) {
+  if (n > 0 && cli_dir_kind(paths[0]) == CLI_KIND_BELLY) { /* a figure of its own */
+    char (*bl)[128] = malloc(sizeof(*bl) * (size_t)n);
+    char (*bp)[4096] = malloc(sizeof(*bp) * (size_t)n);
+    int nb = 0, r = -1;
+    for (int i = 0; bl && bp && i < n; i++)
+      if (cli_dir_kind(paths[i]) == CLI_KIND_BELLY) {
+        memcpy(bl[nb], labels[i], sizeof bl[nb]);
+        memcpy(bp[nb++], paths[i], sizeof bp[nb - 1]);
+      }
+    if (bl && bp) r = plot_belly(dir, bl, bp, nb, quiet);
+    free(bl);
+    free(bp);
+    return r;
+  }
   RunFig f;
   memset(&f, 0, sizeof f);
   char err[8192];
   int rc = -1;
   for (int i = 0; i < n && i < MAXSER; i++) {
     int k;
+    if (cli_dir_kind(paths[i]) == CLI_KIND_BELLY) continue; /* drawn by plot_belly */
     if (series_read(paths[i], labels[i], &f.s[f.ns], &k, err, sizeof err) != 0) {
       fprintf(stderr, "squama plot: %s\n", err);
       goto out;
