@@ -11,8 +11,9 @@ trap 'rm -rf "$T"' EXIT
 echo "case,dt_s,replicas,steps,wall_s,steps_per_s,pair_steps_per_s,max_horizontal_disp_mm" > "$OUT"
 for spec in "5e-7 1" "1e-6 1" "1e-6 10" "1e-6 100"; do
   set -- $spec
-  "$SQ" run "$EX" --out "$T/r" --quiet --set integrator.dt_s="$1" --set run.replicas="$2"
-  awk -F, -v dt="$1" -v n="$2" 'NR==2 {printf "engagement_active,%s,%s,%s,%s,%.0f,%.0f,%s\n", dt, n, $8, $10, $8/$10, n*$8/$10, $4}' \
+  "$SQ" run "$EX" --out "$T/r" --quiet --no-figures --set integrator.dt_s="$1" --set run.replicas="$2"
+  wall=$(tail -1 "$T/r/timing.csv")
+  awk -F, -v dt="$1" -v n="$2" -v w="$wall" 'NR==2 {printf "engagement_active,%s,%s,%s,%s,%.0f,%.0f,%s\n", dt, n, $8, w, $8/w, n*$8/w, $4}' \
     "$T/r/summary.csv" >> "$OUT"
 done
 cat "$OUT"
