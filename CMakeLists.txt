@@ -40,6 +40,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+# SHA-256 of copied path tables and of sweep log records (GNU Nettle)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 # the CLI's figures (cairo driver) and report.html (GitHub-flavoured markdown)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
@@ -68,6 +70,7 @@ configure_file(src/version.h.in ${CMAKE_BINARY_DIR}/generated/squama_version.h @
 add_library(squama
   src/status.c
   src/util.c
+  src/digest.c
   src/io_table.c
   src/io_path.c
   src/beam.c
@@ -103,7 +106,7 @@ add_library(squama
 target_include_directories(squama
   PUBLIC  ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(squama PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT m)
+target_link_libraries(squama PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT PkgConfig::NETTLE m)
 
 add_executable(squama_cli
   cli/main.c

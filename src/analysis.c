@@ -147,7 +147,8 @@ static int table_row(void *user, const sqTableLine *L, char *err, size_t err_sz)
   }
   snprintf(r->scale, sizeof r->scale, "%s", label);
   double *dst[5] = {&r->theta_b_deg, &r->theta_o_deg, &r->F_N, &r->d2_mm, &r->d1_mm};
-  static const double lo[5] = {-90, 0, 0, 0, 0}, hi[5] = {90, 180, 1e3, 1e3, 1e3};
+  /* theta_o: an opening under 0.01 deg is no measurement (eq. 8 divides by it) */
+  static const double lo[5] = {-90, 0.01, 0, 0, 0}, hi[5] = {90, 180, 1e3, 1e3, 1e3};
   for (int k = 1; k < 6; k++) {
     const char *text = L->field[c->idx[k]];
     double v;
@@ -156,7 +157,7 @@ static int table_row(void *user, const sqTableLine *L, char *err, size_t err_sz)
               text);
       return -1;
     }
-    if (v < lo[k - 1] || v > hi[k - 1] || (k == 2 && v <= 0.0)) {
+    if (v < lo[k - 1] || v > hi[k - 1]) {
       sq__err(err, err_sz, "%s:%d: %s = %g is out of range (%g to %g)", c->path, L->line, cols[k],
               v, lo[k - 1], hi[k - 1]);
       return -1;

@@ -1,3 +1,4 @@
+#define _POSIX_C_SOURCE 200809L /* open_memstream */
 /*
  * fit.c: fitting run parameters to measured targets with NLopt's
  * derivative-free local methods (paper 3.8, Table 3).
@@ -251,6 +252,43 @@ sqStatus sq_fit_load(const char *path, sqRun **base, sqFitDef *f, char *err, siz
 fail:
   sq_run_free(run);
   return st;
+}
+
+static void put_list(FILE *f, const char *key, const double *v, int n) {
+  fprintf(f, "%s =", key);
+  for (int i = 0; i < n; i++) {
+    char b[40];
+    sq__format_exact(b, sizeof b, v[i]);
+    fprintf(f, "%s %s", i ? "," : "", b);
+  }
+  fputc('\n', f);
+}
+
+char *sq_fit_to_ini(const sqFitDef *f) {
+  char *buf = NULL;
+  size_t n = 0;
+  FILE *m = open_memstream(&buf, &n);
+  if (!m) return NULL;
+  fprintf(m, "\n[fit]\nparameters =");
+  for (int i = 0; i < f->nparam; i++) fprintf(m, "%s %s", i ? "," : "", f->param[i]);
+  fputc('\n', m);
+  put_list(m, "lower", f->lower, f->nparam);
+  put_list(m, "upper", f->upper, f->nparam);
+  if (f->have_start) put_list(m, "start", f->start, f->nparam);
+  fprintf(m, "targets =");
+  for (int i = 0; i < f->ntarget; i++) fprintf(m, "%s %s", i ? "," : "", f->target[i]);
+  fputc('\n', m);
+  put_list(m, "measured", f->measured, f->ntarget);
+  put_list(m, "tolerance", f->tolerance, f->ntarget);
+  char x[40];
+  sq__format_exact(x, sizeof x, f->xtol_rel);
+  fprintf(m, "algorithm = %s\nstarts = %d\nxtol_rel = %s\nmax_evals = %d\n",
+          algo_names[f->algorithm], f->starts, x, f->max_evals);
+  if (fclose(m) != 0) {
+    free(buf);
+    return NULL;
+  }
+  return buf;
 }
 
 /* --- the search ------------------------------------------------------- */

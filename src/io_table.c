@@ -77,8 +77,10 @@ typedef struct {
 
 /* One complete line (without its newline): skip, split and hand on.
  * Returns 0 go on, 1 stop, -1 error. */
-static int take_line(Scan *sc, int lineno, size_t len, char *err, size_t err_sz) {
+static int take_line(Scan *sc, int lineno, size_t len, long long offset, int ended, char *err,
+                     size_t err_sz) {
   char *s = sc->line;
+  size_t raw = len;
   s[len] = '\0';
   for (size_t i = 0; i < len; i++) {
     unsigned char ch = (unsigned char)s[i];
@@ -110,7 +112,7 @@ static int take_line(Scan *sc, int lineno, size_t len, char *err, size_t err_sz)
     sc->fields = nf;
     sc->fcap = need;
   }
-  sqTableLine L = {lineno, split(t, delim, sc->fields, need), sc->fields, delim};
+  sqTableLine L = {lineno, split(t, delim, sc->fields, need), sc->fields, delim, offset, raw, ended};
   err[0] = '\0';
   int r = sc->row(sc->user, &L, err, err_sz);
   if (r == SQ__TABLE_LOCK) {
@@ -144,14 +146,14 @@ sqStatus sq_table_scan(const char *path, const sqTableDef *def,
     goto done;
   }
   size_t len = 0;
-  long long total = 0;
+  long long total = 0, start = 0; /* bytes read; where the current line starts */
   int lineno = 1, first = 1, r = 0;
   size_t got;
   while (r == 0 && (got = fread(blk, 1, BLOCK, f)) > 0) {
     size_t i = 0;
     if (first) {
       first = 0;
-      if (got >= 3 && blk[0] == 0xEF && blk[1] == 0xBB && blk[2] == 0xBF) i = 3; /* UTF-8 BOM */
+      if (got >= 3 && blk[0] == 0xEF && blk[1] == 0xBB && blk[2] == 0xBF) i = start = 3; /* UTF-8 BOM */
     }
     total += (long long)got;
     if (total > d.max_bytes) {
@@ -162,9 +164,10 @@ sqStatus sq_table_scan(const char *path, const sqTableDef *def,
     for (; i < got && r == 0; i++) {
       unsigned char ch = blk[i];
       if (ch == '\n') {
-        r = take_line(&sc, lineno, len, err, err_sz);
+        r = take_line(&sc, lineno, len, start, 1, err, err_sz);
         lineno++;
         len = 0;
+        start = total - (long long)got + (long long)i + 1;
         continue;
       }
       if (ch == 0) {
@@ -186,7 +189,7 @@ sqStatus sq_table_scan(const char *path, const sqTableDef *def,
     st = SQ_ERR_IO;
     goto done;
   }
-  if (r == 0 && len > 0) r = take_line(&sc, lineno, len, err, err_sz); /* no final newline */
+  if (r == 0 && len > 0) r = take_line(&sc, lineno, len, start, 0, err, err_sz); /* no final newline */
   if (r < 0) st = SQ_ERR_INPUT;
 done:
   fclose(f);

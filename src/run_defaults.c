@@ -13,6 +13,7 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->frame_interval_s = 2e-3;
   d->stop_on_lost_contact = 1;
   d->lost_contact_hold_s = 2e-3;
+  d->max_steps = SQ_RUN_DEFAULT_MAX_STEPS;
   d->replicas = 1;
   d->replica_spacing_mm = 30.0;
   d->method = SQ_INTEGRATOR_RK4;
@@ -103,6 +104,13 @@ sqRun *sq_run_copy(const sqRun *r) {
 void sq_run_free(sqRun *r) { free(r); }
 
 const char *sq_run_kind(const sqRun *r) { return sq__kind_name(r->p.kind); }
+
+int sq_run_table_file(const sqRun *r, char *path, size_t n) {
+  if (r->p.kind != SQ_KIND_ENGAGEMENT || r->p.path_kind != SQ_RUNPATH_TABLE || !r->p.path_file[0])
+    return 0;
+  sq__run_path(r, r->p.path_file, path, n);
+  return 1;
+}
 
 void sq__run_path(const sqRun *r, const char *file, char *out, size_t n) {
   if (file[0] == '/' || !r->base_dir[0])

@@ -27,28 +27,60 @@ typedef struct {
   size_t err_sz;
   int failed;
   int line;          /* updated by the reader */
-  FILE *f;
+  int continued;     /* the line read starts with white space: it continues a value */
+  const char *text;  /* the whole file */
+  size_t len, pos;
   const char *extra;
   sqExtraKeyFn fn;
   void *fn_user;
+  char *pend_name, *pend_value; /* a key of the extra section, until its continuation lines are in */
+  int pend_line;
 } LoadCtx;
 
-/* A line reader that counts lines, so messages name the line at fault;
- * it also refuses lines longer than the buffer. */
+/* A line reader over the file's text that counts lines, so messages name
+ * the line at fault; it also refuses lines longer than libinih's buffer. */
 static char *reader(char *str, int num, void *stream) {
   LoadCtx *c = stream;
-  if (!fgets(str, num, c->f)) return NULL;
+  if (c->pos >= c->len || c->failed) return NULL;
+  const char *p = c->text + c->pos, *nl = memchr(p, '\n', c->len - c->pos);
+  size_t n = nl ? (size_t)(nl - p) + 1 : c->len - c->pos;
   c->line++;
-  size_t n = strlen(str);
-  if (n == (size_t)num - 1 && str[n - 1] != '\n' && !feof(c->f)) {
-    if (!c->failed) {
-      sq__err(c->err, c->err_sz, "%s:%d: line is longer than %d characters", c->path, c->line,
-              num - 2);
-      c->failed = 1;
-    }
+  if (n > (size_t)num - 1) {
+    sq__err(c->err, c->err_sz, "%s:%d: line is longer than %d characters", c->path, c->line,
+            num - 2);
+    c->failed = 1;
     return NULL;
   }
+  memcpy(str, p, n);
+  str[n] = '\0';
+  c->pos += n;
+  c->continued = 0;
+  if (str[0] == ' ' || str[0] == '\t')
+    for (const char *q = str; *q && !c->continued; q++) c->continued = !strchr(" \t\r\n", *q);
   return str;
+}
+
+static char *dup_text(const char *s, size_t extra) {
+  size_t n = strlen(s);
+  char *d = malloc(n + extra + 1);
+  if (d) memcpy(d, s, n + 1);
+  return d;
+}
+
+/* Give the pending key of the extra section to its handler. */
+static int flush_pending(LoadCtx *c) {
+  if (!c->pend_name) return 1;
+  char msg[512] = "";
+  sqStatus st = c->fn(c->fn_user, c->run, c->pend_name, c->pend_value, msg, sizeof msg);
+  if (st != SQ_OK && !c->failed) {
+    sq__err(c->err, c->err_sz, "%s:%d: %s.%s: %s", c->path, c->pend_line, c->extra, c->pend_name,
+            msg);
+    c->failed = 1;
+  }
+  free(c->pend_name);
+  free(c->pend_value);
+  c->pend_name = c->pend_value = NULL;
+  return !c->failed;
 }
 
 /* Record the first error, at the current line; stops the parse. */
@@ -61,21 +93,36 @@ static int fail(LoadCtx *c, const char *msg) {
 static int handler(void *user, const char *section, const char *name, const char *value) {
   LoadCtx *c = user;
   if (c->failed) return 0;
-  if (strcmp(section, "provenance") == 0) {
+  if (strcmp(section, "provenance") == 0) { /* a record, not input (command = may go on for lines) */
     c->from_squama = 1;
     return 1;
   }
+  if (c->continued) { /* libinih's multi-line value: a line indented under a key */
+    if (c->pend_name && strcmp(name, c->pend_name) == 0) {
+      char *v = realloc(c->pend_value, strlen(c->pend_value) + strlen(value) + 2);
+      if (!v) return fail(c, "out of memory");
+      strcat(strcat(v, " "), value);
+      c->pend_value = v;
+      return 1;
+    }
+    char msg[300];
+    snprintf(msg, sizeof msg,
+             "this line starts with white space, so it would go on with the value of %.60s.%.60s "
+             "on the line before (only lists in [sweep] and [fit] may): remove the indent",
+             section, name);
+    return fail(c, msg);
+  }
+  if (!flush_pending(c)) return 0;
   int is_kind = strcmp(section, "run") == 0 && strcmp(name, "kind") == 0;
   if (!c->seen_kind && !is_kind)
     return fail(c, "run.kind must be the first key of the file: it selects the keys and their "
                    "defaults");
   char msg[512] = "";
-  if (c->extra && c->fn && strcmp(section, c->extra) == 0) {
-    if (c->fn(c->fn_user, c->run, name, value, msg, sizeof msg) != SQ_OK) {
-      sq__err(c->err, c->err_sz, "%s:%d: %s.%s: %s", c->path, c->line, section, name, msg);
-      c->failed = 1;
-      return 0;
-    }
+  if (c->extra && c->fn && strcmp(section, c->extra) == 0) { /* handled once its lines are in */
+    c->pend_name = dup_text(name, 0);
+    c->pend_value = dup_text(value, 0);
+    c->pend_line = c->line;
+    if (!c->pend_name || !c->pend_value) return fail(c, "out of memory");
     return 1;
   }
   const void *k = sq__run_key_lookup(section, name, c->run->p.kind, msg, sizeof msg);
@@ -115,16 +162,67 @@ static int was_seen(const LoadCtx *c, const char *full) {
   return k && c->seen[sq__run_key_index(k)];
 }
 
-/* The file's first NUL byte, by line, or 0 if none; -1 if it is empty. */
-static int nul_line(FILE *f) {
-  int ch, line = 1, any = 0;
-  while ((ch = fgetc(f)) != EOF) {
-    any = 1;
-    if (ch == '\n') line++;
-    if (ch == 0) return line;
+/* The whole file into *text (NUL-terminated), at most SQ_RUN_FILE_MAX_BYTES
+ * (an endless input, /dev/zero or a pipe that never ends, is refused as
+ * soon as it passes that), with no NUL byte. */
+static sqStatus read_whole(const char *path, char **text, size_t *len, char *err, size_t err_sz) {
+  *text = NULL;
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    sq__err(err, err_sz, "%s: cannot open: %s", path, strerror(errno));
+    return SQ_ERR_IO;
   }
-  rewind(f);
-  return any ? 0 : -1;
+  struct stat sb;
+  if (fstat(fileno(f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+    fclose(f);
+    sq__err(err, err_sz, "%s: is a folder, not a run file", path);
+    return SQ_ERR_INPUT;
+  }
+  size_t cap = 4096, n = 0;
+  char *buf = malloc(cap + 1);
+  sqStatus st = SQ_OK;
+  while (buf) {
+    if (n == cap) {
+      if (cap > SQ_RUN_FILE_MAX_BYTES) {
+        sq__err(err, err_sz, "%s: more than %d bytes: not a run file", path, SQ_RUN_FILE_MAX_BYTES);
+        st = SQ_ERR_INPUT;
+        break;
+      }
+      char *b = realloc(buf, 2 * cap + 1);
+      if (!b) break;
+      buf = b;
+      cap *= 2;
+    }
+    size_t got = fread(buf + n, 1, cap - n, f);
+    const char *nul = memchr(buf + n, '\0', got);
+    if (nul) {
+      int line = 1;
+      for (const char *q = buf; q < nul; q++) line += *q == '\n';
+      sq__err(err, err_sz, "%s:%d: the file holds a NUL byte: not a text run file", path, line);
+      st = SQ_ERR_INPUT;
+      break;
+    }
+    n += got;
+    if (got == 0) break;
+  }
+  if (!buf) st = SQ_ERR_NOMEM;
+  if (st == SQ_OK && ferror(f)) {
+    sq__err(err, err_sz, "%s: read error: %s", path, strerror(errno));
+    st = SQ_ERR_IO;
+  }
+  if (st == SQ_OK && n > SQ_RUN_FILE_MAX_BYTES) {
+    sq__err(err, err_sz, "%s: more than %d bytes: not a run file", path, SQ_RUN_FILE_MAX_BYTES);
+    st = SQ_ERR_INPUT;
+  }
+  fclose(f);
+  if (st != SQ_OK) {
+    free(buf);
+    return st;
+  }
+  buf[n] = '\0';
+  *text = buf;
+  *len = n;
+  return SQ_OK;
 }
 
 sqStatus sq_run_load(const char *path, sqRun **out, char *err, size_t err_sz) {
@@ -155,30 +253,20 @@ sqStatus sq_run_load_with(const char *path, sqRun **out, const char *extra, sqEx
   c.fn = fn;
   c.fn_user = user;
   c.seen = calloc((size_t)sq__run_key_count(), 1);
-  c.f = fopen(path, "r");
-  if (!c.seen || !c.f) {
-    if (!c.f) sq__err(err, err_sz, "%s: cannot open: %s", path, strerror(errno));
-    st = c.seen ? SQ_ERR_IO : SQ_ERR_NOMEM;
+  char *text = NULL;
+  if (!c.seen) {
+    st = SQ_ERR_NOMEM;
     goto done;
   }
-  struct stat sb;
-  if (fstat(fileno(c.f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
-    sq__err(err, err_sz, "%s: is a folder, not a run file", path);
-    st = SQ_ERR_INPUT;
-    goto done;
-  }
-  int nl = nul_line(c.f);
-  if (nl > 0) {
-    sq__err(err, err_sz, "%s:%d: the file holds a NUL byte: not a text run file", path, nl);
-    st = SQ_ERR_INPUT;
-    goto done;
-  }
-  if (nl < 0) {
+  if ((st = read_whole(path, &text, &c.len, err, err_sz)) != SQ_OK) goto done;
+  c.text = text;
+  if (c.len == 0) {
     sq__err(err, err_sz, "%s:1: the file is empty: a run file needs at least run.kind", path);
     st = SQ_ERR_INPUT;
     goto done;
   }
   int r = ini_parse_stream(reader, &c, handler, &c);
+  if (!c.failed) flush_pending(&c);
   st = SQ_ERR_INPUT;
   if (c.failed) goto done;
   if (r != 0) {
@@ -201,7 +289,9 @@ sqStatus sq_run_load_with(const char *path, sqRun **out, const char *extra, sqEx
   }
   st = SQ_OK;
 done:
-  if (c.f) fclose(c.f);
+  free(c.pend_name);
+  free(c.pend_value);
+  free(text);
   free(c.seen);
   if (st != SQ_OK)
     sq_run_free(run);

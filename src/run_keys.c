@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef enum { K_DOUBLE, K_INT, K_BOOL, K_ENUM, K_STRING, K_ANGLE_OR_INITIAL } KeyType;
+typedef enum { K_DOUBLE, K_INT, K_BOOL, K_ENUM, K_STRING, K_ANGLE_OR_INITIAL, K_SHA256 } KeyType;
 
 enum { KE = 1 << SQ_KIND_ENGAGEMENT, KG = 1 << SQ_KIND_GLASS_ARM, KL = 1 << SQ_KIND_LOAD_CELL,
        KALL = KE | KG | KL };
@@ -39,7 +39,7 @@ static const Key keys[] = {
     {"run", "stop_on_lost_contact", K_BOOL, F(stop_on_lost_contact), 0, 1, "", "end when the engagement is over", NULL, KALL},
     {"run", "lost_contact_hold_s", K_DOUBLE, F(lost_contact_hold_s), 0, 10, "s", "contact must stay lost this long", NULL, KALL},
     {"run", "max_wall_s", K_DOUBLE, F(max_wall_s), 0, 1e7, "s", "wall-time budget, 0 = none", NULL, KALL},
-    {"run", "max_steps", K_DOUBLE, F(max_steps), 0, 1e15, "", "step budget, 0 = none", NULL, KALL},
+    {"run", "max_steps", K_DOUBLE, F(max_steps), 0, 1e15, "", "step budget (default 1e8; RK4 runs beyond it are refused before they start), 0 = none", NULL, KALL},
     {"run", "replicas", K_INT, F(replicas), 1, 500, "", "engagement: identical scale-pillar pairs", NULL, KE},
     {"run", "replica_spacing_mm", K_DOUBLE, F(replica_spacing_mm), 15, 1e5, "mm", "spacing of the pairs", NULL, KE},
     {"integrator", "method", K_ENUM, F(method), 0, 0, "", "rk4 (fixed step), rkf45 or rk8pd (adaptive)", methods, KALL},
@@ -77,6 +77,7 @@ static const Key keys[] = {
     {"path", "vx_mm_s", K_DOUBLE, F(vx_mm_s), -1e4, 1e4, "mm/s", "base velocity, x", NULL, KE},
     {"path", "vy_mm_s", K_DOUBLE, F(vy_mm_s), -1e4, 1e4, "mm/s", "base velocity, y", NULL, KE},
     {"path", "file", K_STRING, F(path_file), 0, 0, "", "t x y table or Tracker export", NULL, KE},
+    {"path", "sha256", K_SHA256, F(path_sha256), 0, 0, "", "SHA-256 the file must have (squama's run.ini), empty = any", NULL, KE},
     {"path", "time_unit_s", K_DOUBLE, F(path_time_unit_s), 1e-9, 1e3, "s", "seconds per time unit of the file", NULL, KE},
     {"path", "length_unit_mm", K_DOUBLE, F(path_length_unit_mm), 1e-9, 1e6, "mm", "mm per length unit of the file", NULL, KE},
     {"glass_arm", "contact_height_mm", K_DOUBLE, F(arm_contact_height_mm), 0.05, 3.99, "mm", "height a of the arm's tip", NULL, KG},
@@ -270,6 +271,18 @@ static sqStatus set_key(sqRunParams *d, const Key *k, const char *value, char *e
     }
     snprintf(base, sizeof d->path_file, "%s", value);
     return SQ_OK;
+  case K_SHA256: {
+    size_t n = strlen(value);
+    int hex = n == 64;
+    for (size_t i = 0; i < n && hex; i++) hex = isxdigit((unsigned char)value[i]) != 0;
+    if (n != 0 && !hex) {
+      sq__err(err, err_sz, "%s.%s: '%.80s' is not 64 hexadecimal digits (a SHA-256) or empty",
+              k->section, k->name, value);
+      return SQ_ERR_INPUT;
+    }
+    for (size_t i = 0; i <= n; i++) ((char *)base)[i] = (char)tolower((unsigned char)value[i]);
+    return SQ_OK;
+  }
   case K_ANGLE_OR_INITIAL:
     if (!strcmp(value, "initial")) {
       d->theta_free_initial = 1;
@@ -403,6 +416,17 @@ sqStatus sq_run_validate(const sqRun *r, char *err, size_t err_sz) {
             d->output_interval_s, d->dt_s, d->t_end_s);
     return SQ_ERR_INPUT;
   }
+  /* the step budget, before anything runs: a fixed step's count is known */
+  double steps = d->t_end_s / d->dt_s;
+  if (d->method == SQ_INTEGRATOR_RK4 && d->max_steps > 0 && steps > d->max_steps) {
+    sq__err(err, err_sz,
+            "run.max_steps: run.t_end_s / integrator.dt_s = %g s / %g s = %.3g steps, more than "
+            "the budget run.max_steps = %.3g%s: raise run.max_steps (0 = no budget), or use a "
+            "larger integrator.dt_s or a shorter run.t_end_s",
+            d->t_end_s, d->dt_s, steps, d->max_steps,
+            d->max_steps == SQ_RUN_DEFAULT_MAX_STEPS ? " (the default)" : "");
+    return SQ_ERR_INPUT;
+  }
   if (d->band_mm < d->d_ref_mm) {
     sq__err(err, err_sz, "contact.band_mm = %g must be at least contact.d_ref_mm = %g", d->band_mm,
             d->d_ref_mm);
@@ -438,7 +462,8 @@ char *sq_run_to_ini(const sqRun *r) {
     case K_INT: snprintf(val, sizeof val, "%d", get_int(d, k)); break;
     case K_BOOL: snprintf(val, sizeof val, "%s", get_int(d, k) ? "true" : "false"); break;
     case K_ENUM: snprintf(val, sizeof val, "%s", k->choices[get_int(d, k)]); break;
-    case K_STRING: snprintf(val, sizeof val, "%s", (const char *)cfield(d, k)); break;
+    case K_STRING:
+    case K_SHA256: snprintf(val, sizeof val, "%s", (const char *)cfield(d, k)); break;
     case K_ANGLE_OR_INITIAL:
       if (d->theta_free_initial)
         snprintf(val, sizeof val, "initial");

@@ -26,7 +26,7 @@ typedef struct {
   int stop_on_lost_contact;   /* end when the engagement is over */
   double lost_contact_hold_s; /* contact must stay lost this long to end (s) */
   double max_wall_s;          /* wall-time budget (s); 0 = none */
-  double max_steps;           /* step budget; 0 = none */
+  double max_steps;           /* step budget; 0 = none (default SQ_RUN_DEFAULT_MAX_STEPS) */
   int replicas;               /* engagement: identical scale-pillar pairs side by side */
   double replica_spacing_mm;  /* their spacing along x (mm) */
   /* [integrator] */
@@ -56,6 +56,7 @@ typedef struct {
   int path_kind;
   double vx_mm_s, vy_mm_s;
   char path_file[1024];       /* relative to the run file's folder */
+  char path_sha256[65];       /* the file's SHA-256 (hex), or "": not checked */
   double path_time_unit_s;    /* seconds per time unit of the file */
   double path_length_unit_mm; /* mm per length unit of the file */
   /* [glass_arm] */

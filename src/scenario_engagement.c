@@ -115,6 +115,18 @@ static sqStatus drive_path(const sqRun *r, sqScene *sc, sqPathDef *p, char *err,
   if (d->path_kind == SQ_RUNPATH_TABLE) {
     char path[2200];
     sq__run_path(r, d->path_file, path, sizeof path);
+    if (d->path_sha256[0]) { /* the table a run.ini was made with, and no other */
+      char hex[65];
+      sqStatus hs = sq_file_sha256(path, hex, err, err_sz);
+      if (hs != SQ_OK) return hs;
+      if (strcmp(hex, d->path_sha256) != 0) {
+        sq__err(err, err_sz,
+                "path.sha256: %s has SHA-256 %.12s..., not the %.12s... path.sha256 names: the "
+                "table is not the one this run was made with",
+                path, hex, d->path_sha256);
+        return SQ_ERR_INPUT;
+      }
+    }
     int n;
     double *t, *x, *y;
     sqStatus st = sq_path_read(path, d->path_time_unit_s, d->path_length_unit_mm, &n, &t, &x, &y,

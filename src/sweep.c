@@ -233,6 +233,11 @@ fail:
   return st;
 }
 
+sqStatus sq_sweep_check(const sqSweep *sw, const sqRun *base, const char *path, char *err,
+                        size_t err_sz) {
+  return check_values(sw, base, path, err, err_sz);
+}
+
 int sq_sweep_dims(const sqSweep *sw) { return sw->dims; }
 const char *sq_sweep_param(const sqSweep *sw, int d) { return d >= 0 && d < sw->dims ? sw->param[d] : ""; }
 int sq_sweep_count(const sqSweep *sw, int d) { return d >= 0 && d < sw->dims ? sw->count[d] : 0; }

@@ -11,7 +11,7 @@ LIB="$1"
 order="core io model state kinematics chain passive contact dynamics observe integrate drive runcfg scenario run studies"
 module_of() {
   case "$1" in
-    util|status|io_table) echo core ;;
+    util|status|digest|io_table) echo core ;;
     io_path) echo io ;;
     beam|model|modal) echo model ;;
     state) echo state ;;

@@ -2,7 +2,7 @@
 # install-deps.sh: the Debian 12 packages squama needs to build and test.
 # Installs only what is missing; uses sudo when not root.
 set -euo pipefail
-pkgs=(build-essential cmake pkg-config git clang libomp-dev libgsl-dev libinih-dev libnlopt-dev
+pkgs=(build-essential cmake pkg-config git clang libomp-dev libgsl-dev libinih-dev libnlopt-dev nettle-dev
       libopenmpi-dev openmpi-bin libclang-rt-14-dev cppcheck valgrind
       libplplot-dev plplot-driver-cairo libcmark-gfm-dev libcmark-gfm-extensions-dev ffmpeg)
 missing=()

@@ -119,6 +119,9 @@ typedef struct {
   int count;               /**< number of fields */
   char *const *field;      /**< trimmed fields (writable; valid during the call) */
   char delimiter;          /**< the delimiter in use */
+  long long offset;        /**< byte offset of the line's start in the file */
+  size_t length;           /**< its bytes, without the newline */
+  int ended;               /**< 1 if a newline ends it (0: the file's cut last line) */
 } sqTableLine;
 
 /**
@@ -154,6 +157,14 @@ int sq_table_line(const sqTable *t, int row);
  * "FILE: no column 'NAME'". */
 sqStatus sq_table_require(const sqTable *t, const char *const *names, int *cols, int n, char *err,
                           size_t err_sz);
+
+/** SHA-256 of n bytes as 64 lowercase hexadecimal digits. */
+void sq_sha256_hex(const void *data, size_t n, char hex[65]);
+/** The most bytes sq_file_sha256 reads (1 GiB, the table reader's limit). */
+#define SQ_FILE_HASH_MAX_BYTES (1LL << 30)
+/** SHA-256 of a file's bytes into hex; SQ_ERR_IO if it cannot be read,
+ * SQ_ERR_INPUT past SQ_FILE_HASH_MAX_BYTES (an endless input). */
+sqStatus sq_file_sha256(const char *path, char hex[65], char *err, size_t err_sz);
 
 /** @} */
 
@@ -737,6 +748,8 @@ typedef struct sqRun sqRun;
  * allowed".  Relative file names in it are resolved from its folder.
  */
 sqStatus sq_run_load(const char *path, sqRun **out, char *err, size_t err_sz);
+/** The largest run file read (1 MiB); lines are at most 200 characters. */
+#define SQ_RUN_FILE_MAX_BYTES 1048576
 /** A handler for the keys of one extra section of a run file ([sweep],
  * [fit]), given the run as read so far (its kind is known: run.kind comes
  * first): return SQ_OK or fill err (without file and line: the loader adds
@@ -764,7 +777,15 @@ sqStatus sq_run_get(const sqRun *r, const char *key, double *value);
 /** 1 if the key is continuous (a real number), 0 otherwise (whole numbers,
  * booleans, choices, text) or unknown. */
 int sq_run_key_is_real(const sqRun *r, const char *key);
-/** Cross-key checks (after all keys are set). */
+/** The default of run.max_steps: 50 times the longest shipped example's
+ * 2 million steps, about 10 minutes of the paper's engagement on one core. */
+#define SQ_RUN_DEFAULT_MAX_STEPS 1e8
+/** 1 if the run reads its base path from a table file (path.kind =
+ * table), with that file's name resolved from the run file's folder. */
+int sq_run_table_file(const sqRun *r, char *path, size_t n);
+/** Cross-key checks (after all keys are set), and the step budget: a
+ * fixed-step run of more than run.max_steps steps (t_end_s / dt_s) is
+ * refused before it starts. */
 sqStatus sq_run_validate(const sqRun *r, char *err, size_t err_sz);
 /** Every key of the run's kind with its resolved value, as the text of a
  * run file (free with sq_free); numbers in the shortest form that reads
@@ -916,6 +937,11 @@ void sq_sweep_row(const sqSweep *sw, const sqRun *base, long index, sqStatus st,
                   const sqRunResult *res, char *buf, size_t n);
 /** The [sweep] section that sq_sweep_load reads (sq_free). */
 char *sq_sweep_to_ini(const sqSweep *sw);
+/** Check every value, and every point of grids up to 100 000 points, of a
+ * sweep over base (as sq_sweep_load does; again after base has changed,
+ * e.g. by --set); err names `path`. */
+sqStatus sq_sweep_check(const sqSweep *sw, const sqRun *base, const char *path, char *err,
+                        size_t err_sz);
 
 /** @} */
 
@@ -956,6 +982,8 @@ typedef void (*sqFitProgress)(void *user, int evals, int budget, double objectiv
 double sq_fit_target_value(const char *target, const sqRunResult *r);
 /** Read a fit file: a run file with a [fit] section (docs/run-files.md#fits). */
 sqStatus sq_fit_load(const char *path, sqRun **base, sqFitDef *fit, char *err, size_t err_sz);
+/** The [fit] section that sq_fit_load reads, every setting resolved (sq_free). */
+char *sq_fit_to_ini(const sqFitDef *fit);
 /** The run of parameters x: base with the fit's keys set to x. */
 sqStatus sq_fit_apply(const sqFitDef *fit, const double *x, sqRun *run, char *err, size_t err_sz);
 /** One evaluation: run base with parameters x; returns the objective. */
