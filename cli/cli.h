@@ -60,12 +60,47 @@ void cli_help(const CliCommand *c, FILE *f);
 int cli_number(const CliCommand *c, const char *opt, const char *v, double *out);
 int cli_int(const CliCommand *c, const char *opt, const char *v, int lo, int hi, int *out);
 
-/* An output file written to a temporary name and renamed when complete. */
+/* ---- output that is never half-written (out.c) ---- */
+
+/* An output file: written to .NAME.tmp.PID beside it, flushed to disk and
+ * renamed when complete. */
 typedef struct {
   FILE *f;
   char tmp[4096];
   char path[4096];
+  char shown[8400]; /* its name in messages */
+  void *sink;
 } OutFile;
+
+/* An output folder written as a whole: files go into a hidden sibling
+ * folder that replaces the folder at out_dir_commit (docs/robustness.md). */
+typedef struct {
+  char cmd[32];
+  char dir[4096];    /* as the user named it */
+  char real[4096];   /* its absolute path */
+  char parent[4096];
+  char base[1024];
+  char tmp[5200];    /* PARENT/.BASE.tmp.PID, where the files are written */
+  int open, created;
+} OutDir;
+
+/* Start writing folder dir for `squama cmd`.  dir may be missing, empty,
+ * or hold only names matching the patterns (fnmatch) of what cmd writes:
+ * an earlier output, replaced as a whole.  A file, or a folder holding
+ * anything else, is refused (EXIT_INPUT, with a message); leftovers of
+ * killed processes beside it are removed.  Returns an exit status. */
+int out_dir_begin(OutDir *d, const char *dir, const char *cmd, const char *const *names);
+/* Open NAME inside the folder being written. */
+int out_dir_file(const OutDir *d, OutFile *o, const char *name);
+/* Put the folder in place (everything in it appears at once); on failure
+ * the earlier folder stays as it was; 0 or -1 after a message. */
+int out_dir_commit(OutDir *d);
+/* Drop what was written; the earlier folder stays. */
+void out_dir_abort(OutDir *d);
+/* Copy a file into the folder being written as NAME; 0 or -1 with err. */
+int out_copy(const char *from, OutDir *d, const char *name, char *err, size_t err_sz);
+/* Remove leftovers of killed processes (.NAME.tmp.PID) in dir. */
+void out_clean_stale(const char *dir);
 
 int out_mkdir_p(const char *dir);
 /* Why the last out_mkdir_p failed (strerror). */
@@ -75,13 +110,29 @@ int out_refuse_file(const char *dir, const char *cmd);
 /* 1 if DIR/NAME is a regular file */
 int out_exists(const char *dir, const char *name);
 int out_open(OutFile *o, const char *dir, const char *name);
-/* Close and rename; returns 0 on success. */
+/* Flush to disk, close and rename; returns 0 on success (else -1 after a
+ * message naming the file and the reason). */
 int out_commit(OutFile *o);
 void out_abort(OutFile *o);
+/* write(2) all of buf, through the fault point; 0 or -1 with errno. */
+int out_write_all(int fd, const void *buf, size_t n);
+/* Every output operation passes here: 0, or -1 with errno when a test
+ * injects a fault (SQUAMA_FAIL_IO, SQUAMA_KILL_IO; docs/robustness.md). */
+int out_fault(void);
 /* Print a CSV number: empty for NaN, else %.10g. */
 void csv_num(FILE *f, double v);
 /* The provenance block: version, revision, command line. */
 void out_provenance(FILE *f, int argc, char **argv);
+/* "command = ..." in lines of at most OUT_INI_LINE characters (INI
+ * continuation lines), so squama reads it back. */
+#define OUT_INI_LINE 120
+void out_command(FILE *f, int argc, char **argv);
+
+/* A progress bar drawn with \r stays open until a newline: progress
+ * printers say whether theirs is open; cli_bar_close ends it, so the next
+ * message starts on its own line. */
+void cli_bar_printed(int open);
+void cli_bar_close(void);
 
 int cmd_describe(int argc, char **argv);
 int cmd_cantilever(int argc, char **argv);

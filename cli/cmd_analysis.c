@@ -35,7 +35,6 @@ int cmd_estimate_k(int argc, char **argv) {
     fprintf(stderr, "squama estimate-k: a table and --out are required (squama estimate-k --help)\n");
     return EXIT_INPUT;
   }
-  if (out_refuse_file(out, "estimate-k")) return EXIT_INPUT;
   sqLoadCellRow *rows;
   int n;
   char err[1024];
@@ -55,20 +54,19 @@ int cmd_estimate_k(int argc, char **argv) {
     return cli_exit_for(st);
   }
   OutFile fe, fi, fr;
+  static const char *const names[] = {"k_estimates.csv", "k_interval.csv", "run.ini", NULL};
+  OutDir od;
+  if ((rc = out_dir_begin(&od, out, "estimate-k", names)) != EXIT_OK) goto end;
   rc = EXIT_RUNTIME;
-  if (out_mkdir_p(out) != 0) {
-    fprintf(stderr, "squama estimate-k: cannot create folder %s: %s\n", out, out_reason());
-    goto end;
-  }
-  if (out_open(&fe, out, "k_estimates.csv") != 0) goto end;
-  if (out_open(&fi, out, "k_interval.csv") != 0) {
+  if (out_dir_file(&od, &fe, "k_estimates.csv") != 0) goto abort;
+  if (out_dir_file(&od, &fi, "k_interval.csv") != 0) {
     out_abort(&fe);
-    goto end;
+    goto abort;
   }
-  if (out_open(&fr, out, "run.ini") != 0) {
+  if (out_dir_file(&od, &fr, "run.ini") != 0) {
     out_abort(&fe);
     out_abort(&fi);
-    goto end;
+    goto abort;
   }
   fprintf(fe.f, "scale,k_up_Nmm_per_rad,k_down_Nmm_per_rad\n");
   printf("base stiffness from eq. 8 (mu = %g, theta_o in radians)\n", mu);
@@ -88,7 +86,16 @@ int cmd_estimate_k(int argc, char **argv) {
   fprintf(fr.f, "# squama estimate-k\n");
   out_provenance(fr.f, argc, argv);
   fprintf(fr.f, "\n[estimate_k]\ntable = %s\nmu = %.10g\nrows = %d\n", file, mu, n);
-  rc = (out_commit(&fe) || out_commit(&fi) || out_commit(&fr)) ? EXIT_RUNTIME : EXIT_OK;
+  if (out_commit(&fe) != 0) {
+    out_abort(&fi);
+    out_abort(&fr);
+  } else if (out_commit(&fi) != 0) {
+    out_abort(&fr);
+  } else if (out_commit(&fr) == 0 && out_dir_commit(&od) == 0) {
+    rc = EXIT_OK;
+  }
+abort:
+  out_dir_abort(&od);
 end:
   sq_free(rows);
   free(k);
@@ -194,14 +201,15 @@ int cmd_scales_needed(int argc, char **argv) {
                 forces[i], masses[j], incline, mu_body);
         goto end;
       }
-  if (out && out_refuse_file(out, "scales-needed")) goto end;
   OutFile o;
+  static const char *const names[] = {"scales_needed.csv", NULL};
+  OutDir od;
+  if (out && (rc = out_dir_begin(&od, out, "scales-needed", names)) != EXIT_OK) goto end;
   rc = EXIT_RUNTIME;
-  if (out && out_mkdir_p(out) != 0) {
-    fprintf(stderr, "squama scales-needed: cannot create folder %s: %s\n", out, out_reason());
+  if (out && out_dir_file(&od, &o, "scales_needed.csv") != 0) {
+    out_dir_abort(&od);
     goto end;
   }
-  if (out && out_open(&o, out, "scales_needed.csv") != 0) goto end;
   if (out) fprintf(o.f, "force_N,mass_kg,incline_deg,mu_body,weight_N,load_N,share_of_weight,scales_needed\n");
   printf("%10s %9s %11s %9s %16s %14s\n", "force_N", "mass_kg", "weight_N", "load_N",
          "share_of_weight", "scales_needed");
@@ -219,7 +227,11 @@ int cmd_scales_needed(int argc, char **argv) {
   printf("incline %g deg; the paper: forces of 0.16-0.5 N are about 6 %% of the body weight, so "
          "about 16 engaged scales hold the snake\n",
          incline);
-  rc = out && out_commit(&o) != 0 ? EXIT_RUNTIME : EXIT_OK;
+  rc = EXIT_OK;
+  if (out && (out_commit(&o) != 0 || out_dir_commit(&od) != 0)) {
+    out_dir_abort(&od);
+    rc = EXIT_RUNTIME;
+  }
 end:
   cli_args_free(&a);
   return rc;

@@ -27,10 +27,18 @@ static const CliCommand cant_cmd = {
 int cantilever_study(const double *loads, int nloads, int segments, sqIntegratorDef integ,
                      const char *dir, FILE *table, int argc, char **argv,
                      sqCantileverResult ***results_out) {
+  static const char *const names[] = {"cantilever_tip.csv", "cantilever_profile.csv", "run.ini",
+                                      "*.png", "*.svg", NULL};
+  OutDir od;
+  int rc = out_dir_begin(&od, dir, "cantilever", names);
+  if (rc != EXIT_OK) return rc;
   sqCantileverResult **res = calloc((size_t)nloads, sizeof *res);
-  if (!res) return EXIT_RUNTIME;
+  if (!res) {
+    out_dir_abort(&od);
+    return EXIT_RUNTIME;
+  }
   char err[512] = "";
-  int rc = EXIT_RUNTIME;
+  rc = EXIT_RUNTIME;
   for (int k = 0; k < nloads; k++) {
     sqCantileverDef def = sq_default_cantilever_def();
     def.load_N = loads[k];
@@ -43,14 +51,10 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
       goto fail0;
     }
   }
-  if (out_mkdir_p(dir) != 0) {
-    fprintf(stderr, "squama cantilever: cannot create folder %s: %s\n", dir, out_reason());
-    goto fail0;
-  }
   OutFile tip, prof, ini;
-  if (out_open(&tip, dir, "cantilever_tip.csv") != 0) goto fail0;
-  if (out_open(&prof, dir, "cantilever_profile.csv") != 0) goto fail1;
-  if (out_open(&ini, dir, "run.ini") != 0) goto fail2;
+  if (out_dir_file(&od, &tip, "cantilever_tip.csv") != 0) goto fail0;
+  if (out_dir_file(&od, &prof, "cantilever_profile.csv") != 0) goto fail1;
+  if (out_dir_file(&od, &ini, "run.ini") != 0) goto fail2;
   fprintf(tip.f, "model,load_N,segments,tip_dx_mm,tip_dy_mm\n");
   fprintf(prof.f, "model,load_N,node,y_mm,x_mm\n");
   for (int k = 0; k < nloads; k++) {
@@ -87,8 +91,21 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
           "2280\ndensity_kg_m3 = 1390\ndamping_ratio = 0.1\nbase_rule = zero_slope\n"
           "base_factor = %.10g\n",
           sq_zero_slope_factor(segments));
-  if (out_commit(&tip) != 0 || out_commit(&prof) != 0 || out_commit(&ini) != 0) goto fail0;
-  figures_for(dir, 0, table == NULL);
+  if (out_commit(&tip) != 0) {
+    out_abort(&ini);
+    goto fail2;
+  }
+  if (out_commit(&prof) != 0) {
+    out_abort(&ini);
+    goto fail0;
+  }
+  if (out_commit(&ini) != 0) goto fail0;
+  figures_for(od.tmp, 0, 1); /* they appear with the folder */
+  if (out_dir_commit(&od) != 0) {
+    rc = EXIT_RUNTIME;
+    goto fail0;
+  }
+  if (table) fprintf(stderr, "figures: %s/*.png, *.svg\n", dir);
   if (table) {
     fprintf(table, "tip deflection tip_dx_mm (pillar, %d segments)\n", segments);
     fprintf(table, "%10s %14s %16s %16s %14s   %s\n", "load_N", "dynamic", "discrete_static",
@@ -109,6 +126,7 @@ fail2:
 fail1:
   out_abort(&tip);
 fail0:
+  out_dir_abort(&od);
   for (int k = 0; k < nloads; k++) sq_free(res[k]);
   free(res);
   return rc;

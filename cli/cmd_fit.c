@@ -8,19 +8,23 @@
 #include <unistd.h>
 
 static const CliOption fit_opts[] = {
-    {"out", "DIR", "output folder (created)", 0},
+    {"out", "DIR", "output folder (created; an earlier fit there is replaced as a whole)", 0},
+    {"set", "K=V", "override a key of the run before fitting, e.g. --set run.t_end_s=0.5", 1},
     {"quiet", NULL, "no progress display", 0},
+    {"no-figures", NULL, "do not draw the best run's figures", 0},
 };
 
 static const CliCommand fit_cmd = {
-    "fit", "FILE.ini --out DIR [--quiet]",
+    "fit", "FILE.ini --out DIR [--set section.key=value ...] [--quiet] [--no-figures]",
     "Fits run parameters to measured targets with NLopt's derivative-free\n"
     "methods (paper 3.8, Table 3). FILE.ini is a run file with a [fit] section\n"
     "(docs/run-files.md#fits): parameters, lower, upper, [start], targets,\n"
     "measured, [tolerance], [algorithm], [starts], [xtol_rel], [max_evals].\n"
     "Writes DIR/fit.csv (parameter,value,unit,lower,upper), DIR/targets.csv\n"
-    "(target,measured,simulated,residual), DIR/evals.csv (every evaluation), and\n"
-    "the best run in DIR/best/ (timeseries.csv, summary.csv, frames.csv, run.ini).\n",
+    "(target,measured,simulated,residual), DIR/evals.csv (every evaluation),\n"
+    "DIR/fit.ini (the resolved fit, version and revision), and the best run in\n"
+    "DIR/best/ (timeseries.csv, summary.csv, frames.csv, run.ini).  The folder\n"
+    "appears complete at the end, or not at all.\n",
     fit_opts, (int)(sizeof fit_opts / sizeof fit_opts[0]), 1};
 
 /* The unit of a target: its name's ending. */
@@ -46,10 +50,11 @@ static void on_eval(void *user, int evals, int budget, double obj, double best, 
   for (int i = 0; i < o->f->nparam; i++) fprintf(o->evals, ",%.10g", x[i]);
   fprintf(o->evals, ",%.10g\n", obj);
   if (o->quiet) return;
-  if (o->tty)
+  if (o->tty) {
     fprintf(stderr, "\r  evaluation %d of at most %d, objective %.4g, best %.4g   ", evals, budget,
             obj, best);
-  else if (evals % 20 == 0)
+    cli_bar_printed(1);
+  } else if (evals % 20 == 0)
     fprintf(stderr, "  evaluation %d of at most %d, best objective %.4g\n", evals, budget, best);
 }
 
@@ -62,6 +67,10 @@ static const char *key_unit(const char *key) {
   return "";
 }
 
+/* What a fit folder may hold (an earlier fit, replaced as a whole). */
+static const char *const fit_names[] = {"evals.csv", "fit.csv", "targets.csv", "fit.ini",
+                                        "best",      "*.png",   "*.svg",       NULL};
+
 int cmd_fit(int argc, char **argv) {
   CliArgs a;
   int rc = cli_parse(&fit_cmd, argc, argv, &a);
@@ -70,10 +79,12 @@ int cmd_fit(int argc, char **argv) {
     return rc;
   }
   const char *out = cli_opt(&fit_cmd, &a, "out"), *file = a.npos ? a.pos[0] : NULL;
-  int quiet = cli_opt(&fit_cmd, &a, "quiet") != NULL;
-  cli_args_free(&a);
+  int quiet = cli_opt(&fit_cmd, &a, "quiet") != NULL, nsets,
+      run_flags = RUN_QUIET | (cli_opt(&fit_cmd, &a, "no-figures") ? RUN_NO_FIGURES : 0);
+  const char **sets = cli_opts(&fit_cmd, &a, "set", &nsets);
   if (!file || !out) {
     fprintf(stderr, "squama fit: a fit file and --out are required (squama fit --help)\n");
+    cli_args_free(&a);
     return EXIT_INPUT;
   }
   sqRun *base;
@@ -82,15 +93,44 @@ int cmd_fit(int argc, char **argv) {
   sqStatus st = sq_fit_load(file, &base, &f, err, sizeof err);
   if (st != SQ_OK) {
     fprintf(stderr, "squama fit: %s\n", err);
+    cli_args_free(&a);
     return st == SQ_ERR_NOMEM ? EXIT_RUNTIME : EXIT_INPUT;
   }
-  rc = EXIT_RUNTIME;
-  if (out_mkdir_p(out) != 0) {
-    fprintf(stderr, "squama fit: cannot create folder %s: %s\n", out, out_reason());
-    goto end;
+  for (int i = 0; i < nsets; i++)
+    for (int p = 0; p < f.nparam; p++) {
+      size_t n = strlen(f.param[p]);
+      if (!strncmp(sets[i], f.param[p], n) && sets[i][n] == '=') {
+        fprintf(stderr, "squama fit: --set %s: %s is a fitted parameter; change its bounds in %s\n",
+                sets[i], f.param[p], file);
+        cli_args_free(&a);
+        sq_run_free(base);
+        return EXIT_INPUT;
+      }
+    }
+  rc = apply_sets(base, sets, nsets, "fit");
+  cli_args_free(&a); /* out and file point into argv */
+  if (rc != EXIT_OK) {
+    sq_run_free(base);
+    return rc;
   }
-  OutFile ev;
-  if (out_open(&ev, out, "evals.csv") != 0) goto end;
+  OutDir od;
+  if ((rc = out_dir_begin(&od, out, "fit", fit_names)) != EXIT_OK) {
+    sq_run_free(base);
+    return rc;
+  }
+  rc = EXIT_RUNTIME;
+  OutFile ev, spec;
+  char *run_text = sq_run_to_ini(base), *fit_text = sq_fit_to_ini(&f);
+  int ok = run_text && fit_text && out_dir_file(&od, &spec, "fit.ini") == 0;
+  if (ok) {
+    fprintf(spec.f, "# squama fit: the resolved fit of this folder (squama fit fit.ini reruns it)\n");
+    out_provenance(spec.f, argc, argv);
+    fprintf(spec.f, "\n%s%s", run_text, fit_text);
+    ok = out_commit(&spec) == 0;
+  }
+  sq_free(run_text);
+  sq_free(fit_text);
+  if (!ok || out_dir_file(&od, &ev, "evals.csv") != 0) goto fail;
   fprintf(ev.f, "eval");
   for (int i = 0; i < f.nparam; i++) fprintf(ev.f, ",%s", f.param[i]);
   fprintf(ev.f, ",objective\n");
@@ -99,15 +139,20 @@ int cmd_fit(int argc, char **argv) {
   sqFitResult r;
   st = sq_fit_run(&f, base, on_eval, &fo, &cli_interrupted, &r, err, sizeof err);
   cli_signals_release();
-  if (!quiet && fo.tty) fputc('\n', stderr);
-  if (out_commit(&ev) != 0) goto end;
+  cli_bar_close();
+  if (out_commit(&ev) != 0) goto fail;
   if (st != SQ_OK && r.evals == 0) {
     fprintf(stderr, "squama fit: %s\n", err);
-    rc = cli_exit_for(st);
-    goto end;
+    out_dir_abort(&od);
+    sq_run_free(base);
+    return cli_exit_for(st);
   }
   OutFile fp, ft;
-  if (out_open(&fp, out, "fit.csv") != 0 || out_open(&ft, out, "targets.csv") != 0) goto end;
+  if (out_dir_file(&od, &fp, "fit.csv") != 0) goto fail;
+  if (out_dir_file(&od, &ft, "targets.csv") != 0) {
+    out_abort(&fp);
+    goto fail;
+  }
   fprintf(fp.f, "parameter,value,unit,lower,upper\n");
   for (int i = 0; i < f.nparam; i++)
     fprintf(fp.f, "%s,%.10g,%s,%.10g,%.10g\n", f.param[i], r.x[i], key_unit(f.param[i]), f.lower[i],
@@ -120,15 +165,25 @@ int cmd_fit(int argc, char **argv) {
     csv_num(ft.f, r.simulated[t] - f.measured[t]);
     fputc('\n', ft.f);
   }
-  if (out_commit(&fp) != 0 || out_commit(&ft) != 0) goto end;
-  /* the best run, with its full outputs */
+  if (out_commit(&fp) != 0) {
+    out_abort(&ft);
+    goto fail;
+  }
+  if (out_commit(&ft) != 0) goto fail;
+  /* the best run, with its full outputs, inside the new folder */
   sqRun *best = sq_run_copy(base);
-  if (!best) goto end;
+  if (!best) goto fail;
   sq_fit_apply(&f, r.x, best, err, sizeof err);
-  char sub[4200];
-  snprintf(sub, sizeof sub, "%s/best", out);
-  rc = run_to_dir(best, sub, RUN_QUIET, argc, argv, NULL);
+  char sub[sizeof od.tmp + 8];
+  snprintf(sub, sizeof sub, "%s/best", od.tmp);
+  int brc = run_to_dir(best, sub, run_flags, argc, argv, NULL);
   sq_run_free(best);
+  if (brc == EXIT_RUNTIME || brc == EXIT_INPUT) goto fail;
+  if (out_dir_commit(&od) != 0) {
+    sq_run_free(base);
+    return EXIT_RUNTIME;
+  }
+  rc = brc;
   if (!quiet) {
     printf("fit: %d evaluations (%d failed), %d start%s, objective %.4g\n", r.evals, r.failed_evals,
            r.starts_done, r.starts_done == 1 ? "" : "s", r.objective);
@@ -146,7 +201,11 @@ int cmd_fit(int argc, char **argv) {
     fprintf(stderr, "squama fit: %s\n", err);
     rc = cli_exit_for(st);
   }
-end:
   sq_run_free(base);
   return rc;
+fail:
+  fprintf(stderr, "squama fit: %s is as it was before this fit\n", out);
+  out_dir_abort(&od);
+  sq_run_free(base);
+  return EXIT_RUNTIME;
 }

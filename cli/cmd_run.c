@@ -76,6 +76,7 @@ static void on_progress(void *user, double t, double t_end) {
     fprintf(stderr, "\r  [%.*s%*s] %5.1f%%  t = %.4f s", k,
             "########################################", w - k, "", 100 * f, t);
     if (f >= 1) fputc('\n', stderr);
+    cli_bar_printed(f < 1);
   } else if (f - o->last_print >= 0.1 || f >= 1) {
     fprintf(stderr, "  %3.0f%%  t = %.4f s\n", 100 * f, t);
     o->last_print = f;
@@ -133,6 +134,54 @@ static void write_summary(FILE *f, const sqRun *run, const sqRunResult *res) {
   fputc('\n', f);
 }
 
+/* What a run folder may hold: what run_to_dir, plot, draw and animate write
+ * there (an earlier run, replaced as a whole). */
+static const char *const run_names[] = {"timeseries.csv", "frames.csv",  "summary.csv",
+                                        "timing.csv",     "run.ini",     "path_table.*",
+                                        "*.png",          "*.svg",       "*.mp4",
+                                        "*.gif",          "animation_frames", NULL};
+
+/* run.ini: provenance, then the run; a path table is copied beside it as
+ * path_table.EXT and named by its sha256, so OUT/run.ini reruns alone. */
+static int write_run_ini(const sqRun *run, OutDir *od, int argc, char **argv) {
+  sqRun *copy = sq_run_copy(run);
+  if (!copy) return -1;
+  char file[4200], err[1024];
+  if (sq_run_table_file(run, file, sizeof file)) {
+    const char *base = strrchr(file, '/'), *dot;
+    base = base ? base + 1 : file;
+    dot = strrchr(base, '.');
+    char name[64], sha[65];
+    snprintf(name, sizeof name, "path_table%.16s", dot && strlen(dot) <= 16 ? dot : "");
+    if (out_copy(file, od, name, err, sizeof err) != 0) {
+      fprintf(stderr, "squama run: %s\n", err);
+      sq_run_free(copy);
+      return -1;
+    }
+    char copied[8400];
+    snprintf(copied, sizeof copied, "%s/%s", od->tmp, name);
+    if (sq_file_sha256(copied, sha, err, sizeof err) != SQ_OK ||
+        sq_run_set(copy, "path.file", name, err, sizeof err) != SQ_OK ||
+        sq_run_set(copy, "path.sha256", sha, err, sizeof err) != SQ_OK) {
+      fprintf(stderr, "squama run: %s\n", err);
+      sq_run_free(copy);
+      return -1;
+    }
+  }
+  OutFile ini;
+  char *text = sq_run_to_ini(copy);
+  sq_run_free(copy);
+  if (!text || out_dir_file(od, &ini, "run.ini") != 0) {
+    sq_free(text);
+    return -1;
+  }
+  fprintf(ini.f, "# squama run: the fully resolved parameters of this folder\n");
+  out_provenance(ini.f, argc, argv);
+  fprintf(ini.f, "\n%s", text);
+  sq_free(text);
+  return out_commit(&ini);
+}
+
 int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **argv,
                sqRunResult *res_out) {
   char cerr[1024] = "";
@@ -141,15 +190,14 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
     fprintf(stderr, "squama run: %s\n", cerr);
     return cli_exit_for(cst);
   }
-  if (out_mkdir_p(dir) != 0) {
-    fprintf(stderr, "squama run: cannot create folder %s: %s\n", dir, out_reason());
-    return EXIT_RUNTIME;
-  }
-  OutFile ts, fr, sm, tm, ini;
-  if (out_open(&ts, dir, "timeseries.csv") != 0) return EXIT_RUNTIME;
-  if (out_open(&fr, dir, "frames.csv") != 0) {
+  OutDir od;
+  int rc = out_dir_begin(&od, dir, "run", run_names);
+  if (rc != EXIT_OK) return rc;
+  OutFile ts, fr, sm, tm;
+  if (out_dir_file(&od, &ts, "timeseries.csv") != 0) goto fail;
+  if (out_dir_file(&od, &fr, "frames.csv") != 0) {
     out_abort(&ts);
-    return EXIT_RUNTIME;
+    goto fail;
   }
   fprintf(fr.f, "t_s,body,node,x_mm,y_mm\n");
   RunOut o = {ts.f, fr.f, isatty(2), flags & RUN_QUIET, 0, -1.0};
@@ -159,36 +207,40 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
   char err[1024] = "";
   sqStatus st = sq_run_execute(run, &cb, &res, err, sizeof err);
   cli_signals_release();
+  cli_bar_close();
   if (st == SQ_ERR_INPUT || st == SQ_ERR_IO || st == SQ_ERR_NOMEM) {
     out_abort(&ts);
     out_abort(&fr);
+    out_dir_abort(&od);
     fprintf(stderr, "squama run: %s\n", err);
     return cli_exit_for(st);
   }
-  if (out_open(&sm, dir, "summary.csv") != 0 || out_open(&tm, dir, "timing.csv") != 0 ||
-      out_open(&ini, dir, "run.ini") != 0) {
-    out_abort(&ts);
+  /* a failed write stopped the run (the callbacks said so): nothing of it is kept */
+  if (out_commit(&ts) != 0) {
     out_abort(&fr);
-    return EXIT_RUNTIME;
+    goto fail;
   }
+  if (out_commit(&fr) != 0) goto fail;
+  if (out_dir_file(&od, &sm, "summary.csv") != 0) goto fail;
   write_summary(sm.f, run, &res);
+  if (out_commit(&sm) != 0) goto fail;
+  if (out_dir_file(&od, &tm, "timing.csv") != 0) goto fail;
   fprintf(tm.f, "wall_s\n%.3f\n", res.wall_s);
-  fprintf(ini.f, "# squama run: the fully resolved parameters of this folder\n");
-  out_provenance(ini.f, argc, argv);
-  fprintf(ini.f, "\n");
-  char *text = sq_run_to_ini(run);
-  if (text) fputs(text, ini.f);
-  sq_free(text);
-  if (!text || out_commit(&ts) || out_commit(&fr) || out_commit(&sm) || out_commit(&tm) ||
-      out_commit(&ini))
-    return EXIT_RUNTIME;
+  if (out_commit(&tm) != 0 || write_run_ini(run, &od, argc, argv) != 0) goto fail;
+  int figs = st != SQ_ERR_INTERRUPTED && !(flags & RUN_NO_FIGURES);
+  if (figs) figures_for(od.tmp, 1, 1); /* into the new folder, which appears with them */
+  if (out_dir_commit(&od) != 0) return EXIT_RUNTIME;
+  if (figs && !(flags & RUN_QUIET)) fprintf(stderr, "figures: %s/*.png, *.svg\n", dir);
   if (res_out) *res_out = res;
-  if (st != SQ_ERR_INTERRUPTED && !(flags & RUN_NO_FIGURES)) figures_for(dir, 1, flags & RUN_QUIET);
   if (st != SQ_OK) {
     fprintf(stderr, "squama run: %s: %s\n", sq_status_name(st), res.message);
     return st == SQ_ERR_INTERRUPTED ? EXIT_RUNTIME : EXIT_NUMERICAL;
   }
   return EXIT_OK;
+fail:
+  fprintf(stderr, "squama run: %s is as it was before this run\n", dir);
+  out_dir_abort(&od);
+  return EXIT_RUNTIME;
 }
 
 int cmd_run(int argc, char **argv) {

@@ -13,6 +13,7 @@ add_test(NAME examples COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_examples.sh $
 add_test(NAME layers COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_layers.sh $<TARGET_FILE:squama>)
 add_test(NAME cli COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_cli.sh $<TARGET_FILE:squama_cli>)
 add_test(NAME sweep COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_sweep.sh $<TARGET_FILE:squama_cli> ${CMAKE_SOURCE_DIR}/examples)
+add_test(NAME faults COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_faults.sh $<TARGET_FILE:squama_cli> ${CMAKE_SOURCE_DIR}/examples)
 add_test(NAME figures COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_figures.sh $<TARGET_FILE:squama_cli> ${CMAKE_SOURCE_DIR}/examples)
 if(SQUAMA_SANITIZE)
   set(report_mode subset)

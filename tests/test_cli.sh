@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # test_cli.sh: the squama CLI's contract: commands, files, columns, exit codes.
 set -u
-SQ="$1"
+SQ="$1"; SQA=$(realpath "$1")
 . "$(dirname "$0")/lib.sh"
 expect() { # expect STATUS CMD...
   local want=$1; shift
@@ -79,8 +79,15 @@ expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b4" --set integrator.d
 expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/nf" --quiet --set integrator.dt_s=2e-5 --set run.output_interval_s=1e-4
 grep -q "at t = " "$T/err" && grep -q "integrator.dt_s" "$T/err" && ok || bad "failure names the time and the fix: $(cat "$T/err")"
 grep -q ',SQ_ERR_' "$T/nf/summary.csv" && ok || bad "summary records the failure"
-expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/nb" --quiet --set run.max_steps=200
-grep -q "run.max_steps" "$T/err" && grep -q ',SQ_ERR_BUDGET,' "$T/nb/summary.csv" && ok || bad "step budget: $(cat "$T/err")"
+# budgets: an RK4 run beyond its step budget is refused before it starts
+# (the default budget too: 1e12 steps would take months); an adaptive one
+# is stopped when it has spent it
+expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/nb" --quiet --set run.max_steps=200
+grep -q "6e+05 steps, more than the budget run.max_steps = 200" "$T/err" && [ ! -e "$T/nb" ] && ok || bad "step budget, RK4: $(cat "$T/err")"
+expect 2 "$SQ" run "$EX/engagement_active.ini" --out "$T/nb" --set integrator.dt_s=1e-12 --set run.t_end_s=1
+grep -q "1e+12 steps, more than the budget run.max_steps = 1e+08 (the default): raise run.max_steps" "$T/err" && [ ! -e "$T/nb" ] && ok || bad "default step budget: $(cat "$T/err")"
+expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/nb" --quiet --set run.max_steps=200 --set integrator.method=rkf45
+grep -q "run.max_steps" "$T/err" && grep -q ',SQ_ERR_BUDGET,' "$T/nb/summary.csv" && ok || bad "step budget, adaptive: $(cat "$T/err")"
 expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/nw" --quiet --set run.max_wall_s=1e-6
 grep -q ',SQ_ERR_BUDGET,' "$T/nw/summary.csv" && ok || bad "wall-time budget: $(cat "$T/err")"
 expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/np" --quiet --set contact.penetration_limit_mm=1e-3
@@ -119,6 +126,104 @@ grep -q "lower 2.8 must be below upper 2" "$T/err" && ok || bad "bad bounds: $(c
 sed 's/^targets = peak_F_N/targets = peak_force/' "$T/fit.ini" > "$T/fitbad2.ini"
 expect 2 "$SQ" fit "$T/fitbad2.ini" --out "$T/fb2"
 grep -q "fitbad2.ini:.*: fit.targets: 'peak_force' is not a target" "$T/err" && ok || bad "bad target names the line: $(cat "$T/err")"
+
+# --- what the hostile-input probe (issue 16) found ------------------------------
+# endless inputs end at once: the readers hold a bounded line, a bounded file
+printf '[run]\nkind = engagement\nt_end_s = 0.01\n[integrator]\ndt_s = 5e-7\n[scale]\nk_base_Nmm_per_rad = 4\ntheta0_deg = 5\ntheta_free_deg = 14\n[path]\nkind = table\nfile = %s\n' /dev/zero > "$T/zero.ini"
+expect 2 timeout 20 "$SQ" run "$T/zero.ini" --out "$T/z1" --quiet
+grep -q "/dev/zero:1: binary data (a NUL byte)" "$T/err" && ok || bad "a path table at /dev/zero: $(cat "$T/err")"
+expect 2 timeout 20 "$SQ" estimate-k /dev/zero --out "$T/z2"
+grep -q "/dev/zero:1: binary data" "$T/err" && ok || bad "estimate-k /dev/zero: $(cat "$T/err")"
+expect 2 timeout 20 "$SQ" run /dev/zero --out "$T/z3"
+expect 2 timeout 20 "$SQ" run <(yes 'a = 1') --out "$T/z4"
+grep -q "more than 1048576 bytes: not a run file" "$T/err" && ok || bad "an endless run file: $(cat "$T/err")"
+expect 2 timeout 20 "$SQ" sweep <(yes '; a comment') --out "$T/z5"
+mkfifo "$T/endless.csv"
+{ printf 't,x,y\n0,'; yes 1 | tr -d '\n'; } > "$T/endless.csv" 2>/dev/null &
+sed "s|/dev/zero|$T/endless.csv|" "$T/zero.ini" > "$T/endless.ini"
+expect 2 timeout 20 "$SQ" run "$T/endless.ini" --out "$T/z6" --quiet
+grep -q "endless.csv:2: line is longer than 65536 characters" "$T/err" && ok || bad "an endless line: $(cat "$T/err")"
+kill %1 2>/dev/null; wait 2>/dev/null
+[ ! -e "$T/z1" ] && [ ! -e "$T/z4" ] && [ ! -e "$T/z6" ] && ok || bad "nothing written for endless inputs"
+# a run file from a pipe
+expect 0 "$SQ" run <(cat "$EX/engagement_active.ini") --out "$T/pipe" --quiet --no-figures --set run.t_end_s=0.002
+# run.ini reads back, however long the command line: "command =" goes on in
+# indented lines of at most 120 characters
+sets=(); for i in $(seq 40); do sets+=(--set "scale.theta0_deg=5"); done
+long="$T/$(printf 'd%.0s' $(seq 230))"
+expect 0 "$SQ" run "$EX/engagement_active.ini" --out "$long" --quiet --set run.t_end_s=0.002 "${sets[@]}"
+awk 'length > 120 {exit 1}' "$long/run.ini" && ok || bad "run.ini: a line over 120 characters"
+[ "$(sed -n '/^command = /,/^$/p' "$long/run.ini" | grep -c '^  ')" -gt 3 ] && ok || bad "the command goes on in continuation lines"
+expect 0 "$SQ" run "$long/run.ini" --out "$T/long2" --quiet --no-figures
+cmp -s "$long/timeseries.csv" "$T/long2/timeseries.csv" && ok || bad "the long run.ini reruns"
+expect 0 "$SQ" plot "$long"
+# 300 --set, the last one wins
+expect 0 "$SQ" run "$EX/engagement_active.ini" --out "$T/m300" --quiet --no-figures --set run.t_end_s=0.001 "${sets[@]}" "${sets[@]}" "${sets[@]}" "${sets[@]}" "${sets[@]}" "${sets[@]}" "${sets[@]}" --set scale.theta0_deg=6
+grep -q '^theta0_deg = 6 ' "$T/m300/run.ini" && ok || bad "the 281st --set is applied"
+# bad input that used to succeed
+expect 2 "$SQ" run "$EX/engagement_active.ini" --out "$T/k1" --set run.kind=glass_arm
+grep -q "run.kind: cannot be changed" "$T/err" && [ ! -e "$T/k1" ] && ok || bad "--set run.kind: $(cat "$T/err")"
+expect 2 "$SQ" estimate-k "$EX/table2.csv" --out "$T/k2" --mu 11
+printf 'scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm\n1,2.5,1e-300,1.13,6.41,6.87\n' > "$T/tiny.csv"
+expect 2 "$SQ" estimate-k "$T/tiny.csv" --out "$T/k3" --mu 10
+grep -q "theta_o_deg = 1e-300 is out of range" "$T/err" && [ ! -e "$T/k3" ] && ok || bad "theta_o = 1e-300: $(cat "$T/err")"
+expect 2 "$SQ" fit "$T/fit.ini" --out "$T/k4" --set glass_arm.contact_height_mm=3
+grep -q "is a fitted parameter" "$T/err" && [ ! -e "$T/k4" ] && ok || bad "fit --set of a fitted key: $(cat "$T/err")"
+# messages: a folder as run file, a table without its file, a byte-order mark
+expect 2 "$SQ" run "$EX" --out "$T/k5"
+grep -q "is a folder, not a run file" "$T/err" && ok || bad "a folder as run file: $(cat "$T/err")"
+expect 2 "$SQ" run "$EX/engagement_active.ini" --out "$T/k6" --set path.kind=table
+grep -q "path.file: missing; path.kind = table needs it" "$T/err" && ok || bad "path.kind=table without a file: $(cat "$T/err")"
+{ printf '\xef\xbb\xbf'; cat "$EX/table2.csv"; } > "$T/bom.csv"
+expect 0 "$SQ" estimate-k "$T/bom.csv" --out "$T/k7"
+cmp -s "$T/k7/k_estimates.csv" "$T/k/k_estimates.csv" && ok || bad "a table with a byte-order mark reads as without"
+# measurement tables: 100000 rows read, the 100001st refused
+awk 'BEGIN {print "scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm"; for (i = 0; i < 100000; i++) print i ",2.5,45.5,1.13,6.41,6.87"}' > "$T/rows.csv"
+expect 0 "$SQ" estimate-k "$T/rows.csv" --out "$T/k8"
+echo "x,2.5,45.5,1.13,6.41,6.87" >> "$T/rows.csv"
+expect 2 "$SQ" estimate-k "$T/rows.csv" --out "$T/k9"
+grep -q "rows.csv:100002: more than 100000 rows" "$T/err" && ok || bad "the 100001st row: $(cat "$T/err")"
+# --out on a regular file: refused by every command, before any work
+: > "$T/afile"
+for c in "run $EX/engagement_active.ini" "fit $T/fit.ini" "sweep $EX/fig7_sweep_quick.ini" "estimate-k $EX/table2.csv" \
+         "cantilever --load-N 0.1" "scales-needed"; do
+  expect 2 "$SQ" $c --out "$T/afile"
+  grep -q "is a file, not a folder" "$T/err" && [ ! -s "$T/afile" ] && ok || bad "$c --out FILE: $(cat "$T/err")"
+done
+
+# --- an output folder is replaced as a whole, or refused ---------------------
+expect 0 "$SQ" run "$EX/engagement_active.ini" --out "$T/whole" --quiet --set run.t_end_s=0.002
+ls "$T/whole"/*.png >/dev/null 2>&1 && ok || bad "a run draws its figures"
+expect 0 "$SQ" run "$EX/engagement_active.ini" --out "$T/whole" --quiet --set run.t_end_s=0.003 --no-figures
+! ls "$T/whole"/*.png >/dev/null 2>&1 && ok || bad "run --no-figures leaves no earlier figures beside its data"
+[ -z "$(find "$T" -maxdepth 1 -name '.whole.*')" ] && [ -z "$(find "$T/whole" -name '.*')" ] && ok || bad "no temporary files after a run"
+echo "notes" > "$T/whole/notes.txt"
+expect 2 "$SQ" run "$EX/engagement_active.ini" --out "$T/whole" --quiet --set run.t_end_s=0.002
+grep -q "holds notes.txt, which squama run does not write" "$T/err" && [ -f "$T/whole/notes.txt" ] && ok || bad "a folder holding other files: $(cat "$T/err")"
+mkdir -p "$T/empty"
+expect 0 "$SQ" run "$EX/engagement_active.ini" --out "$T/empty" --quiet --no-figures --set run.t_end_s=0.002
+# stale temporary folders and files of a killed process are removed by the next run
+mkdir "$T/.whole2.tmp.999999999"; mkdir -p "$T/whole2"; : > "$T/whole2/.summary.csv.tmp.999999999"
+expect 0 "$SQ" run "$EX/engagement_active.ini" --out "$T/whole2" --quiet --no-figures --set run.t_end_s=0.002
+[ ! -e "$T/.whole2.tmp.999999999" ] && [ ! -e "$T/whole2/.summary.csv.tmp.999999999" ] && ok || bad "leftovers of a killed run removed"
+
+# --- a path table is copied into the folder and named by its SHA-256 --------
+mkdir -p "$T/tab"
+awk 'BEGIN {print "t,x,y"; for (i = 0; i <= 100; i++) printf "%.3f,%.5f,0\n", i * 0.001, i * 0.0262}' > "$T/tab/base.csv"
+sed -e 's/^kind = constant_velocity/kind = table\nfile = base.csv/' -e '/^vx_mm_s/d' "$EX/engagement_active.ini" > "$T/tab/run.ini"
+expect 0 "$SQ" run "$T/tab/run.ini" --out "$T/tr1" --quiet --no-figures --set run.t_end_s=0.05
+cmp -s "$T/tab/base.csv" "$T/tr1/path_table.csv" && ok || bad "the table is copied"
+grep -qx "file = path_table.csv" "$T/tr1/run.ini" && grep -qx "sha256 = $(sha256sum < "$T/tab/base.csv" | cut -c1-64)" "$T/tr1/run.ini" && ok || bad "run.ini names the copy and its sha256"
+rm "$T/tab/base.csv"
+(cd / && "$SQA" run "$T/tr1/run.ini" --out "$T/tr2" --quiet --no-figures) && ok || bad "OUT/run.ini runs without the original table"
+for f in timeseries.csv frames.csv summary.csv path_table.csv; do cmp -s "$T/tr1/$f" "$T/tr2/$f" && ok || bad "rerun: $f differs"; done
+echo "9,9,0" >> "$T/tr2/path_table.csv"
+expect 2 "$SQ" run "$T/tr2/run.ini" --out "$T/tr3" --quiet
+grep -q "path.sha256: .* the table is not the one this run was made with" "$T/err" && ok || bad "a changed table is refused: $(cat "$T/err")"
+# the fit folder's spec names its squama
+grep -q "^squama_version = " "$T/fit/fit.ini" && grep -q '^\[fit\]' "$T/fit/fit.ini" && ok || bad "fit.ini: version and the resolved fit"
+expect 0 "$SQ" fit "$T/fit/fit.ini" --out "$T/fit2" --quiet --no-figures
+cmp -s "$T/fit/fit.csv" "$T/fit2/fit.csv" && ok || bad "fit.ini reruns the fit"
 
 echo "cli: $((n-fail)) passed, $fail failed"
 [ "$fail" = 0 ]

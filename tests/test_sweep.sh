@@ -32,7 +32,7 @@ sed -e 's/^t_end_s = 0.2/t_end_s = 0.06/' -e 's/^count1 = 7/count1 = 4/' -e 's/^
   "$EX/fig7_sweep_quick.ini" > "$T/kill.ini"
 "$SQ" sweep "$T/kill.ini" --out "$T/ref" --threads 2 --quiet || bad "reference sweep"
 for delay in 0.3 0.7 1.1; do
-  ( timeout -s KILL "$delay" "$SQ" sweep "$T/kill.ini" --out "$T/k" --threads 2 --quiet ) 2>/dev/null
+  { timeout -s KILL "$delay" "$SQ" sweep "$T/kill.ini" --out "$T/k" --threads 2 --quiet; } 2>/dev/null
 done
 before=$(cat "$T"/k/points.*.log 2>/dev/null | grep -c .)
 echo "test_sweep: $before of 16 points were done when the last kill came"
@@ -70,6 +70,83 @@ sed -e 's/^param1 = .*/param1 = integrator.dt_s/' -e 's/^from1 = 0/from1 = 5e-7/
   "$T/small.ini" > "$T/fails.ini"
 "$SQ" sweep "$T/fails.ini" --out "$T/f" --quiet || bad "a sweep with failing points completes"
 grep -q ',SQ_ERR_' "$T/f/sweep.csv" && grep -q ',ok,' "$T/f/sweep.csv" && ok || bad "failed points recorded beside good ones"
+
+# --- resume logs that cannot lie --------------------------------------------
+# a grid of short runs (40 points)
+cat > "$T/torn.ini" <<'EOF2'
+[run]
+kind = engagement
+t_end_s = 0.0005
+output_interval_s = 1e-4
+[integrator]
+dt_s = 5e-7
+[scale]
+k_base_Nmm_per_rad = 4
+theta0_deg = 5
+theta_free_deg = 14
+[sweep]
+param1 = scale.theta_free_deg
+from1 = 0
+to1 = 30
+count1 = 8
+param2 = scale.k_base_Nmm_per_rad
+values2 = 1, 2, 4, 8, 12
+EOF2
+TS=("$SQ" sweep "$T/torn.ini" --threads 1 --quiet --no-figures)
+"${TS[@]}" --out "$T/tr" || bad "the torn-log reference sweep"
+LOG="$T/tr/points.0.log"
+[ "$(grep -c . "$LOG")" = 40 ] && ok || bad "40 records in the log"
+awk -F'\t' 'NF != 2 || length($2) != 16 {exit 1}' "$LOG" && ok || bad "each record: the row, a tab, 16 hex digits of its checksum"
+# torn at every byte offset of the last two records: the resume gives the same sweep.csv
+size=$(stat -c %s "$LOG"); start=$(head -n -2 "$LOG" | wc -c); torn_bad=0
+for off in $(seq "$start" $((size - 1))); do
+  rm -rf "$T/tt"; mkdir "$T/tt"; cp "$T/tr/sweep_spec.ini" "$T/tt/"
+  head -c "$off" "$LOG" > "$T/tt/points.0.log"
+  "${TS[@]}" --out "$T/tt" 2>/dev/null && cmp -s "$T/tt/sweep.csv" "$T/tr/sweep.csv" || torn_bad=$((torn_bad + 1))
+done
+[ "$torn_bad" = 0 ] && ok || bad "$torn_bad of $((size - start)) logs torn inside their last two records resumed to another sweep.csv"
+echo "test_sweep: the log torn at each of its last $((size - start)) bytes resumes to the same sweep.csv"
+# the probe's case: points 0 and 2-30 kept, then '3' without its newline (a cut inside the
+# index digits), resumed twice
+rm -rf "$T/tc"; mkdir "$T/tc"; cp "$T/tr/sweep_spec.ini" "$T/tc/"
+awk -F, '$1 == 0 || ($1 >= 2 && $1 <= 30)' "$LOG" > "$T/tc/points.0.log"; printf 3 >> "$T/tc/points.0.log"
+"${TS[@]}" --out "$T/tc" && "${TS[@]}" --out "$T/tc" && cmp -s "$T/tc/sweep.csv" "$T/tr/sweep.csv" && ok || bad "a log cut inside an index resumes to the same sweep.csv"
+# a record changed inside (one digit), or a block of NUL bytes after a crash: detected, run again
+rm -rf "$T/tk"; mkdir "$T/tk"; cp "$T/tr/sweep_spec.ini" "$T/tk/"
+awk 'NR == 20 {sub(/,ok,true,0\./, ",ok,true,1.")} {print}' "$LOG" > "$T/tk/points.0.log"
+cmp -s "$LOG" "$T/tk/points.0.log" && bad "the test changed no record"
+"${TS[@]}" --out "$T/tk" && cmp -s "$T/tk/sweep.csv" "$T/tr/sweep.csv" && ok || bad "a changed record is run again"
+rm -rf "$T/tn"; mkdir "$T/tn"; cp "$T/tr/sweep_spec.ini" "$T/tn/"
+head -n 25 "$LOG" > "$T/tn/points.0.log"; head -c 300 /dev/zero >> "$T/tn/points.0.log"
+"${TS[@]}" --out "$T/tn" && cmp -s "$T/tn/sweep.csv" "$T/tr/sweep.csv" && ok || bad "NUL bytes after the records"
+[ "$(grep -c . "$T/tn/points.0.log")" = 40 ] && ! grep -qaP '\x00' "$T/tn/points.0.log" && ok || bad "the log was cut back before the resume appended"
+
+# --- one sweep at a time ----------------------------------------------------
+sed 's/^t_end_s = 0.0005/t_end_s = 0.01/' "$T/torn.ini" > "$T/lock.ini"
+"$SQ" sweep "$T/lock.ini" --out "$T/lk" --threads 1 --quiet --no-figures & pid=$!
+for i in $(seq 50); do [ -s "$T/lk/sweep.lock" ] && break; sleep 0.1; done
+"$SQ" sweep "$T/lock.ini" --out "$T/lk" --quiet --no-figures 2>"$T/err"; rc=$?
+[ "$rc" = 1 ] && grep -q "is in use by another sweep (process $pid)" "$T/err" && ok || bad "a second sweep into the folder fails at once (rc $rc): $(cat "$T/err")"
+{ kill -KILL $pid; wait $pid; } 2>/dev/null
+"$SQ" sweep "$T/lock.ini" --out "$T/lk" --quiet --no-figures 2>"$T/err" && ok || bad "a killed sweep leaves the folder unlocked: $(cat "$T/err")"
+
+# --- the spec names its squama; --set on sweeps; --out on a file ------------------
+grep -q "^squama_version = " "$T/tr/sweep_spec.ini" && grep -q "^git_revision = " "$T/tr/sweep_spec.ini" && ok || bad "sweep_spec.ini records version and revision"
+sed -i 's/^git_revision = .*/git_revision = 000000000000/' "$T/tk/sweep_spec.ini"; rm "$T/tk/sweep.csv"
+"${TS[@]}" --out "$T/tk" 2>"$T/err"; rc=$?
+[ "$rc" = 2 ] && grep -q "was started by another squama" "$T/err" && ok || bad "a sweep of another squama is refused (rc $rc): $(cat "$T/err")"
+"${TS[@]}" --out "$T/ts" --set run.t_end_s=0.0004 || bad "sweep --set"
+grep -q "^t_end_s = 0.0004" "$T/ts/sweep_spec.ini" && ! cmp -s "$T/ts/sweep.csv" "$T/tr/sweep.csv" && ok || bad "sweep --set reaches every point and the spec"
+"${TS[@]}" --out "$T/ts2" --set scale.theta_free_deg=3 2>"$T/err"; rc=$?
+[ "$rc" = 2 ] && grep -q "is swept (param1)" "$T/err" && [ ! -e "$T/ts2" ] && ok || bad "--set of a swept key (rc $rc): $(cat "$T/err")"
+"${TS[@]}" --out "$T/ts3" --set scale.segments=3 2>"$T/err"; rc=$?
+[ "$rc" = 2 ] && grep -q "must be even" "$T/err" && [ ! -e "$T/ts3" ] && ok || bad "--set checked at every point (rc $rc): $(cat "$T/err")"
+sed -e 's/^param2 = .*/param2 = scale.segments/' -e 's/^values2 = .*/values2 = 3, 5/' "$T/torn.ini" > "$T/seg.ini"
+"$SQ" sweep "$T/seg.ini" --out "$T/seg" --quiet 2>"$T/err"; rc=$?
+[ "$rc" = 2 ] && grep -q "sweep value 1 of param2" "$T/err" && grep -q "must be even" "$T/err" && [ ! -e "$T/seg" ] && ok || bad "values valid only per point refused (rc $rc): $(cat "$T/err")"
+: > "$T/afile"
+"${TS[@]}" --out "$T/afile" 2>"$T/err"; rc=$?
+[ "$rc" = 2 ] && grep -q "is a file, not a folder" "$T/err" && ok || bad "--out on a file (rc $rc): $(cat "$T/err")"
 
 echo "sweep: $((n-fail)) passed, $fail failed"
 [ "$fail" = 0 ]
