@@ -37,4 +37,11 @@ int sq__split_list(char *s, char **items, int max);
 /* The shortest decimal text that reads back to exactly v (%.17g at most). */
 void sq__format_exact(char *buf, size_t n, double v);
 
+/* One item of a comma list in a written run file ("key =" first, its
+ * column in *col): past SQ__INI_WIDTH characters the list goes on in an
+ * indented line, which the loader joins ([sweep] and [fit] lists), so no
+ * line passes libinih's 200. */
+#define SQ__INI_WIDTH 100
+void sq__ini_item(FILE *f, int *col, int first, const char *item);
+
 #endif

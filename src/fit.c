@@ -254,12 +254,12 @@ fail:
   return st;
 }
 
-static void put_list(FILE *f, const char *key, const double *v, int n) {
-  fprintf(f, "%s =", key);
+static void put_numbers(FILE *f, const char *key, const double *v, int n) {
+  int col = fprintf(f, "%s =", key);
   for (int i = 0; i < n; i++) {
     char b[40];
     sq__format_exact(b, sizeof b, v[i]);
-    fprintf(f, "%s %s", i ? "," : "", b);
+    sq__ini_item(f, &col, i == 0, b);
   }
   fputc('\n', f);
 }
@@ -269,17 +269,17 @@ char *sq_fit_to_ini(const sqFitDef *f) {
   size_t n = 0;
   FILE *m = open_memstream(&buf, &n);
   if (!m) return NULL;
-  fprintf(m, "\n[fit]\nparameters =");
-  for (int i = 0; i < f->nparam; i++) fprintf(m, "%s %s", i ? "," : "", f->param[i]);
+  int col = fprintf(m, "\n[fit]\nparameters =") - 7;
+  for (int i = 0; i < f->nparam; i++) sq__ini_item(m, &col, i == 0, f->param[i]);
   fputc('\n', m);
-  put_list(m, "lower", f->lower, f->nparam);
-  put_list(m, "upper", f->upper, f->nparam);
-  if (f->have_start) put_list(m, "start", f->start, f->nparam);
-  fprintf(m, "targets =");
-  for (int i = 0; i < f->ntarget; i++) fprintf(m, "%s %s", i ? "," : "", f->target[i]);
+  put_numbers(m, "lower", f->lower, f->nparam);
+  put_numbers(m, "upper", f->upper, f->nparam);
+  if (f->have_start) put_numbers(m, "start", f->start, f->nparam);
+  col = fprintf(m, "targets =");
+  for (int i = 0; i < f->ntarget; i++) sq__ini_item(m, &col, i == 0, f->target[i]);
   fputc('\n', m);
-  put_list(m, "measured", f->measured, f->ntarget);
-  put_list(m, "tolerance", f->tolerance, f->ntarget);
+  put_numbers(m, "measured", f->measured, f->ntarget);
+  put_numbers(m, "tolerance", f->tolerance, f->ntarget);
   char x[40];
   sq__format_exact(x, sizeof x, f->xtol_rel);
   fprintf(m, "algorithm = %s\nstarts = %d\nxtol_rel = %s\nmax_evals = %d\n",

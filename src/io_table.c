@@ -8,7 +8,8 @@
  * buffer of max_line_bytes and handed on as soon as its newline arrives,
  * so memory is bounded by the longest line allowed and nothing past a bad
  * line is read: a line that does not fit, a NUL or control byte (binary
- * data), more rows than max_rows or more bytes than max_bytes end the scan
+ * data), more rows than max_rows, more lines than 2 max_rows + 1024 (blank
+ * lines and comments included) or more bytes than max_bytes end the scan
  * at once with FILE:LINE.  A UTF-8 byte-order mark at the start is skipped.
  * Blank lines and, optionally, '#' comments are skipped; every other line
  * is split at the delimiter into trimmed fields ("blanks": runs of spaces
@@ -19,6 +20,7 @@
 #include "io_table.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -81,6 +83,14 @@ static int take_line(Scan *sc, int lineno, size_t len, long long offset, int end
                      size_t err_sz) {
   char *s = sc->line;
   size_t raw = len;
+  /* blank and comment lines count too, so an endless stream of them ends */
+  long long max_lines =
+      sc->def->max_rows > LLONG_MAX / 4 ? LLONG_MAX : 2LL * sc->def->max_rows + 1024;
+  if ((long long)lineno > max_lines) {
+    sq__err(err, err_sz, "%s:%d: more than %lld lines (twice the rows allowed, and 1024)", sc->path,
+            lineno, max_lines);
+    return -1;
+  }
   s[len] = '\0';
   for (size_t i = 0; i < len; i++) {
     unsigned char ch = (unsigned char)s[i];

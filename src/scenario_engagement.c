@@ -1,3 +1,4 @@
+#define _POSIX_C_SOURCE 200809L /* stat, S_ISSOCK */
 /*
  * scenario_engagement.c: a scale catching on a pillar, from the first video
  * frame (docs/model.md#first-frame; Figs. 4, 5, 7).
@@ -16,6 +17,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 /* Arc-length point of a chain from its nodes: position and segment normal. */
 static void chain_point(const double *nx, const double *ny, const double *ds, int n, double s,
@@ -115,6 +117,12 @@ static sqStatus drive_path(const sqRun *r, sqScene *sc, sqPathDef *p, char *err,
   if (d->path_kind == SQ_RUNPATH_TABLE) {
     char path[2200];
     sq__run_path(r, d->path_file, path, sizeof path);
+    struct stat sb; /* a run reads its table more than once (check, run, copy) */
+    if (stat(path, &sb) == 0 && (S_ISDIR(sb.st_mode) || S_ISFIFO(sb.st_mode) || S_ISSOCK(sb.st_mode))) {
+      sq__err(err, err_sz, "path.file: %s is a %s, not a file: a path table is read more than once",
+              path, S_ISDIR(sb.st_mode) ? "folder" : "pipe");
+      return SQ_ERR_INPUT;
+    }
     if (d->path_sha256[0]) { /* the table a run.ini was made with, and no other */
       char hex[65];
       sqStatus hs = sq_file_sha256(path, hex, err, err_sz);

@@ -1,3 +1,4 @@
+#define _POSIX_C_SOURCE 200809L /* open_memstream */
 /*
  * sweep.c: parameter grids over the keys of any run (Fig. 7), their points
  * and the rows of sweep.csv.  Running the points (threads, processes,
@@ -302,16 +303,24 @@ void sq_sweep_row(const sqSweep *sw, const sqRun *base, long index, sqStatus st,
 }
 
 char *sq_sweep_to_ini(const sqSweep *sw) {
-  size_t cap = 64;
-  for (int d = 0; d < sw->dims; d++) cap += 256 + 26 * (size_t)sw->count[d];
-  char *out = malloc(cap);
-  if (!out) return NULL;
-  size_t k = (size_t)snprintf(out, cap, "\n[sweep]\n");
+  char *buf = NULL;
+  size_t n = 0;
+  FILE *m = open_memstream(&buf, &n);
+  if (!m) return NULL;
+  fprintf(m, "\n[sweep]\n");
   for (int d = 0; d < sw->dims; d++) {
-    k += (size_t)snprintf(out + k, cap - k, "param%d = %s\nvalues%d = ", d + 1, sw->param[d], d + 1);
-    for (int i = 0; i < sw->count[d]; i++)
-      k += (size_t)snprintf(out + k, cap - k, "%s%.17g", i ? ", " : "", sw->values[d][i]);
-    k += (size_t)snprintf(out + k, cap - k, "\n");
+    int col = fprintf(m, "param%d = %s\nvalues%d =", d + 1, sw->param[d], d + 1) -
+              (int)strlen(sw->param[d]) - 10;
+    for (int i = 0; i < sw->count[d]; i++) {
+      char b[40];
+      sq__format_exact(b, sizeof b, sw->values[d][i]);
+      sq__ini_item(m, &col, i == 0, b);
+    }
+    fputc('\n', m);
   }
-  return out;
+  if (fclose(m) != 0) {
+    free(buf);
+    return NULL;
+  }
+  return buf;
 }

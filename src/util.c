@@ -77,3 +77,19 @@ void sq__format_exact(char *buf, size_t n, double v) {
     if (strtod(buf, NULL) == v) return;
   }
 }
+
+void sq__ini_item(FILE *f, int *col, int first, const char *item) {
+  int n = (int)strlen(item);
+  if (first) {
+    fputc(' ', f);
+    *col += 1;
+  } else if (*col + 2 + n > SQ__INI_WIDTH) { /* an indented line goes on with the value */
+    fputs(",\n  ", f);
+    *col = 2;
+  } else {
+    fputs(", ", f);
+    *col += 2;
+  }
+  fputs(item, f);
+  *col += n;
+}

@@ -100,7 +100,8 @@ int sq_parse_number_list(const char *text, double *out, int max);
  * A delimited text table (CSV, or Tracker's tab- or semicolon-separated
  * exports): read as a stream of rows, each a list of trimmed fields.  The
  * reader is bounded: a line longer than max_line_bytes, a NUL or control
- * byte, more than max_rows rows or more than max_bytes bytes end it with an
+ * byte, more than max_rows rows, more than 2 max_rows + 1024 lines (blank
+ * and comment lines included) or more than max_bytes bytes end it with an
  * error naming FILE:LINE, before the rest of the input is read.
  */
 typedef struct {
