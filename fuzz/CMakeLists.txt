@@ -1,5 +1,5 @@
 # libFuzzer harnesses (clang): -DSQUAMA_FUZZ=ON -DCMAKE_C_COMPILER=clang
-foreach(f fuzz_run_file fuzz_path fuzz_table)
+foreach(f fuzz_run_file fuzz_path fuzz_table fuzz_spec fuzz_endless)
   add_executable(${f} ${f}.c)
   target_link_libraries(${f} PRIVATE squama)
   target_compile_options(${f} PRIVATE -fsanitize=fuzzer,address,undefined)

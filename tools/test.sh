@@ -39,12 +39,15 @@ rm -rf build-fuzz
 cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DSQUAMA_FUZZ=ON -DSQUAMA_TESTS=OFF \
       -DSQUAMA_BENCH=OFF -DSQUAMA_MPI=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build-fuzz -j"$jobs"
-for h in run_file:run path:path table:table csv:csv; do
+# fuzz_spec: the [sweep] and [fit] readers behind a valid run, written back and read
+# again; fuzz_endless: each input repeated without end into a pipe, which every
+# reader must refuse at once (a hang fails by -timeout)
+for h in run_file:run path:path table:table csv:csv spec:spec endless:endless; do
   corpus=$(mktemp -d)
   cp fuzz/corpus/"${h#*:}"/* "$corpus"/
   log="$corpus.log"
   if ! build-fuzz/fuzz/fuzz_"${h%%:*}" -max_total_time="${SQUAMA_FUZZ_SECONDS:-10}" -max_len=4096 \
-       -rss_limit_mb=2048 "$corpus" >"$log" 2>&1; then
+       -timeout=60 -rss_limit_mb=2048 "$corpus" >"$log" 2>&1; then
     tail -40 "$log"
     echo "fuzz_${h%%:*}: a crash or sanitizer report (the input is in the current folder)"
     exit 1
