@@ -112,6 +112,7 @@ int cmd_reproduce(int argc, char **argv) {
     fprintf(stderr, "squama reproduce: --out is required (squama reproduce --help)\n");
     return EXIT_INPUT;
   }
+  if (out_refuse_file(out, "reproduce")) return EXIT_INPUT;
   Paper paper;
   char perr[1024];
   if (paper_load(&paper, perr, sizeof perr) != 0) {
@@ -144,8 +145,9 @@ int cmd_reproduce(int argc, char **argv) {
   FILE *md = NULL;
   if (out_mkdir_p(out) != 0) {
     fprintf(stderr, "squama reproduce: cannot create folder %s: %s\n", out, out_reason());
-  } else if (!(md = open_memstream(&mdtext, &mdlen))) {
-    fprintf(stderr, "squama reproduce: out of memory\n");
+  } else {
+    out_clean_stale(out); /* the report's temporary files of a killed reproduce */
+    if (!(md = open_memstream(&mdtext, &mdlen))) fprintf(stderr, "squama reproduce: out of memory\n");
   }
   if (!md) {
     paper_free(&paper);

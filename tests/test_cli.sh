@@ -139,12 +139,15 @@ expect 2 timeout 20 "$SQ" run <(yes 'a = 1') --out "$T/z4"
 grep -q "more than 1048576 bytes: not a run file" "$T/err" && ok || bad "an endless run file: $(cat "$T/err")"
 expect 2 timeout 20 "$SQ" sweep <(yes '; a comment') --out "$T/z5"
 mkfifo "$T/endless.csv"
-{ printf 't,x,y\n0,'; yes 1 | tr -d '\n'; } > "$T/endless.csv" 2>/dev/null &
+{ printf 'scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm\n1,'; yes 1 | tr -d '\n'; } > "$T/endless.csv" 2>/dev/null &
+expect 2 timeout 20 "$SQ" estimate-k "$T/endless.csv" --out "$T/z6"
+grep -q "endless.csv:2: line is longer than 4096 characters" "$T/err" && ok || bad "an endless line: $(cat "$T/err")"
+wait 2>/dev/null
+# a path table is read more than once: a pipe is refused, not waited for
 sed "s|/dev/zero|$T/endless.csv|" "$T/zero.ini" > "$T/endless.ini"
-expect 2 timeout 20 "$SQ" run "$T/endless.ini" --out "$T/z6" --quiet
-grep -q "endless.csv:2: line is longer than 65536 characters" "$T/err" && ok || bad "an endless line: $(cat "$T/err")"
-kill %1 2>/dev/null; wait 2>/dev/null
-[ ! -e "$T/z1" ] && [ ! -e "$T/z4" ] && [ ! -e "$T/z6" ] && ok || bad "nothing written for endless inputs"
+expect 2 timeout 20 "$SQ" run "$T/endless.ini" --out "$T/z7" --quiet
+grep -q "path.file: .*endless.csv is a pipe, not a file" "$T/err" && ok || bad "a pipe as path table: $(cat "$T/err")"
+[ ! -e "$T/z1" ] && [ ! -e "$T/z4" ] && [ ! -e "$T/z6" ] && [ ! -e "$T/z7" ] && ok || bad "nothing written for endless inputs"
 # a run file from a pipe
 expect 0 "$SQ" run <(cat "$EX/engagement_active.ini") --out "$T/pipe" --quiet --no-figures --set run.t_end_s=0.002
 # run.ini reads back, however long the command line: "command =" goes on in
@@ -183,10 +186,16 @@ expect 0 "$SQ" estimate-k "$T/rows.csv" --out "$T/k8"
 echo "x,2.5,45.5,1.13,6.41,6.87" >> "$T/rows.csv"
 expect 2 "$SQ" estimate-k "$T/rows.csv" --out "$T/k9"
 grep -q "rows.csv:100002: more than 100000 rows" "$T/err" && ok || bad "the 100001st row: $(cat "$T/err")"
+# path tables: the 10 000 001st row is refused (10 million are read: 18 s, 1.3 GB, not run here)
+awk 'BEGIN {print "t,x,y"; for (i = 0; i <= 10000000; i++) printf "%d,0,0\n", i}' > "$T/rows_path.csv"
+sed "s|/dev/zero|$T/rows_path.csv|" "$T/zero.ini" > "$T/rows_path.ini"
+expect 2 "$SQ" run "$T/rows_path.ini" --out "$T/k10" --quiet
+grep -q "rows_path.csv:10000002: more than 10000000 rows" "$T/err" && ok || bad "the 10 000 001st path row: $(cat "$T/err")"
+rm -f "$T/rows_path.csv"
 # --out on a regular file: refused by every command, before any work
 : > "$T/afile"
 for c in "run $EX/engagement_active.ini" "fit $T/fit.ini" "sweep $EX/fig7_sweep_quick.ini" "estimate-k $EX/table2.csv" \
-         "cantilever --load-N 0.1" "scales-needed"; do
+         "cantilever --load-N 0.1" "scales-needed" "reproduce --quick --studies scales"; do
   expect 2 "$SQ" $c --out "$T/afile"
   grep -q "is a file, not a folder" "$T/err" && [ ! -s "$T/afile" ] && ok || bad "$c --out FILE: $(cat "$T/err")"
 done
