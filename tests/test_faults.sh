@@ -97,17 +97,7 @@ done
 
 
 # --- a sweep failed or killed at every operation, then resumed ----------
-cat > "$T/sw.ini" <<'EOF'
-[run]
-kind = engagement
-t_end_s = 0.0005
-output_interval_s = 1e-4
-[integrator]
-dt_s = 5e-7
-[scale]
-k_base_Nmm_per_rad = 4
-theta0_deg = 5
-theta_free_deg = 14
+{ short_engagement; cat <<'EOF'; } > "$T/sw.ini"
 [sweep]
 param1 = scale.theta_free_deg
 values1 = 0, 10, 20

@@ -73,17 +73,7 @@ grep -q ',SQ_ERR_' "$T/f/sweep.csv" && grep -q ',ok,' "$T/f/sweep.csv" && ok || 
 
 # --- resume logs that cannot lie --------------------------------------------
 # a grid of short runs (40 points)
-cat > "$T/torn.ini" <<'EOF2'
-[run]
-kind = engagement
-t_end_s = 0.0005
-output_interval_s = 1e-4
-[integrator]
-dt_s = 5e-7
-[scale]
-k_base_Nmm_per_rad = 4
-theta0_deg = 5
-theta_free_deg = 14
+{ short_engagement; cat <<'EOF2'; } > "$T/torn.ini"
 [sweep]
 param1 = scale.theta_free_deg
 from1 = 0
