@@ -67,6 +67,7 @@ static sqStatus relax(const sqModel *m, sqState *s, const sqCantileverDef *def, 
   dd.rest_rate_rad_s = def->relax_tol_rel * wmin;
   dd.rest_after_s = def->load_ramp_s + 5.0 * chunk;
   sqDriveResult dr;
+  memset(&dr, 0, sizeof dr); /* no engagement monitors: res->engagements is NULL */
   dr.engagements = NULL;
   st = sq_drive(m, s, &dd, NULL, &dr, err, err_sz);
   *stats = dr.stats;
