@@ -51,21 +51,12 @@ if(SQUAMA_MPI)
 endif()
 
 # The version and the git revision are recorded in every output.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SQUAMA_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET RESULT_VARIABLE _git_rc)
-if(NOT _git_rc EQUAL 0 OR SQUAMA_GIT_REV STREQUAL "")
-  set(SQUAMA_GIT_REV "unknown")
-else()
-  execute_process(COMMAND git status --porcelain --untracked-files=no
-                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                  OUTPUT_VARIABLE _dirty OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(NOT _dirty STREQUAL "")
-    set(SQUAMA_GIT_REV "${SQUAMA_GIT_REV}-dirty")
-  endif()
-endif()
-configure_file(src/version.h.in ${CMAKE_BINARY_DIR}/generated/squama_version.h @ONLY)
+# (tools/version.cmake, at configure time and again at every build)
+set(SQUAMA_VERSION_ARGS -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/squama_version.h
+                        -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/tools/version.cmake)
+execute_process(COMMAND ${CMAKE_COMMAND} ${SQUAMA_VERSION_ARGS})
+add_custom_target(squama_revision COMMAND ${CMAKE_COMMAND} ${SQUAMA_VERSION_ARGS}
+                  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/squama_version.h VERBATIM)
 
 add_library(squama
   src/status.c
@@ -103,6 +94,7 @@ add_library(squama
   src/sweep.c
   src/fit.c
 )
+add_dependencies(squama squama_revision)
 target_include_directories(squama
   PUBLIC  ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)

@@ -127,6 +127,8 @@ void out_provenance(FILE *f, int argc, char **argv);
  * continuation lines), so squama reads it back. */
 #define OUT_INI_LINE 120
 void out_command(FILE *f, int argc, char **argv);
+/* "key = a, b, ..." in the shortest forms that read back, folded likewise. */
+void out_numbers(FILE *f, const char *key, const double *v, int n);
 
 /* A progress bar drawn with \r stays open until a newline: progress
  * printers say whether theirs is open; cli_bar_close ends it, so the next

@@ -143,8 +143,13 @@ static int force_row(void *user, const sqTableLine *L, char *err, size_t err_sz)
     return 0;
   }
   double v;
-  if (c->col < L->count && sq_parse_number(L->field[c->col], &v) && v > 0.0 && c->n < c->max)
+  if (c->col < L->count && sq_parse_number(L->field[c->col], &v) && v > 0.0) {
+    if (c->n == c->max) { /* not dropped silently */
+      snprintf(err, err_sz, "%s:%d: more than %d forces", c->path, L->line, c->max);
+      return -1;
+    }
     c->out[c->n++] = v;
+  }
   return 0;
 }
 
@@ -202,7 +207,7 @@ int cmd_scales_needed(int argc, char **argv) {
         goto end;
       }
   OutFile o;
-  static const char *const names[] = {"scales_needed.csv", NULL};
+  static const char *const names[] = {"scales_needed.csv", "run.ini", NULL};
   OutDir od;
   if (out && (rc = out_dir_begin(&od, out, "scales-needed", names)) != EXIT_OK) goto end;
   rc = EXIT_RUNTIME;
@@ -228,7 +233,20 @@ int cmd_scales_needed(int argc, char **argv) {
          "about 16 engaged scales hold the snake\n",
          incline);
   rc = EXIT_OK;
-  if (out && (out_commit(&o) != 0 || out_dir_commit(&od) != 0)) {
+  OutFile ini;
+  if (out && out_commit(&o) == 0 && out_dir_file(&od, &ini, "run.ini") == 0) {
+    fprintf(ini.f, "# squama scales-needed: the inputs of this folder\n");
+    out_provenance(ini.f, argc, argv);
+    fprintf(ini.f, "\n[scales_needed]\n");
+    if ((v = cli_opt(&s_cmd, &a, "from"))) fprintf(ini.f, "from = %s\n", v);
+    out_numbers(ini.f, "force_N", forces, nf);
+    out_numbers(ini.f, "mass_kg", masses, nm);
+    fprintf(ini.f, "incline_deg = %.17g\nmu_body = %.17g\n", incline, mu_body);
+    if (out_commit(&ini) != 0) rc = EXIT_RUNTIME;
+  } else if (out) {
+    rc = EXIT_RUNTIME;
+  }
+  if (out && (rc != EXIT_OK || out_dir_commit(&od) != 0)) {
     out_dir_abort(&od);
     rc = EXIT_RUNTIME;
   }

@@ -551,6 +551,32 @@ void out_command(FILE *f, int argc, char **argv) {
   fputc('\n', f);
 }
 
+void out_numbers(FILE *f, const char *key, const double *v, int n) {
+  int col = fprintf(f, "%s =", key);
+  for (int i = 0; i < n; i++) {
+    char b[40];
+    snprintf(b, sizeof b, "%.17g", v[i]);
+    for (int prec = 6; prec < 17; prec++) { /* the shortest that reads back */
+      char t[40];
+      snprintf(t, sizeof t, "%.*g", prec, v[i]);
+      if (strtod(t, NULL) == v[i]) {
+        memcpy(b, t, sizeof t);
+        break;
+      }
+    }
+    int len = (int)strlen(b);
+    if (i > 0 && col + 2 + len > OUT_INI_LINE) {
+      fputs(",\n ", f);
+      col = 1;
+    } else if (i > 0) {
+      fputc(',', f);
+      col++;
+    }
+    col += fprintf(f, " %s", b);
+  }
+  fputc('\n', f);
+}
+
 /* ---- signals ------------------------------------------------------------ */
 
 volatile int cli_interrupted = 0;

@@ -111,6 +111,10 @@ head -1 "$T/s/scales_needed.csv" | grep -qx 'force_N,mass_kg,incline_deg,mu_body
 grep -q '^0.5,0.73,90,0,.*,15$' "$T/s/scales_needed.csv" && ok || bad "0.5 N, 0.73 kg: 15 scales"
 expect 0 "$SQ" scales-needed --from "$T/r/summary.csv" --mass-kg 0.73
 expect 2 "$SQ" scales-needed --incline-deg 120
+grep -q '^squama_version = ' "$T/s/run.ini" && grep -qx 'force_N = 0.16, 0.35, 0.5' "$T/s/run.ini" && ok || bad "scales-needed records its inputs and version"
+awk 'BEGIN {print "peak_F_N"; for (i = 0; i <= 100000; i++) print 0.1}' > "$T/forces.csv"
+expect 2 "$SQ" scales-needed --from "$T/forces.csv"
+grep -q "forces.csv:100002: more than 100000 forces" "$T/err" && ok || bad "forces past the limit are not dropped silently: $(cat "$T/err")"
 # fit: the files of the contract, on a tiny fit
 { grep -v '^;' "$EX/glass_arm_a3.ini" | sed 's/^speed_mm_s = 20/speed_mm_s = 200/'
   printf '\n[fit]\nparameters = glass_arm.contact_height_mm\nlower = 2.8\nupper = 3.4\ntargets = peak_F_N\nmeasured = 0.9\nmax_evals = 6\nstarts = 1\n'; } > "$T/fit.ini"
