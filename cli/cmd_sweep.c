@@ -389,6 +389,8 @@ int cmd_sweep(int argc, char **argv) {
     fprintf(stderr, "sweep: %ld points, %ld done before, %ld to run here (%d process%s)\n",
             res.npoints, res.done, ntodo, size, size > 1 ? "es" : "");
   int write_failed = 0, write_errno = 0;
+  long n_refused = 0, first_refused = -1; /* points whose run is bad input (grids past 100 000) */
+  char refused_why[1024] = "";
 #pragma omp parallel for schedule(dynamic, 1)
   for (long k = 0; k < ntodo; k++) {
     int stop;
@@ -409,6 +411,15 @@ int cmd_sweep(int argc, char **argv) {
     }
     sq_run_free(def);
     if (pst == SQ_ERR_INTERRUPTED) continue; /* not a result: run again on resume */
+    if (pst == SQ_ERR_INPUT) {
+#pragma omp critical(sweep_refused)
+      {
+        if (n_refused++ == 0 || i < first_refused) {
+          first_refused = i;
+          snprintf(refused_why, sizeof refused_why, "%s", perr);
+        }
+      }
+    }
     sq_sweep_row(sw, base, i, pst, &sum, row, sizeof row);
     size_t n = strcspn(row, "\n");
     char check[CHECK_HEX + 1];
@@ -446,6 +457,9 @@ int cmd_sweep(int argc, char **argv) {
   interrupted = any_int;
   write_failed = any_wf;
 #endif
+  if (n_refused > 0) /* the status column says SQ_ERR_INPUT; here is why */
+    fprintf(stderr, "squama sweep: %ld point%s refused as bad input; point %ld: %s\n", n_refused,
+            n_refused == 1 ? "" : "s", first_refused, refused_why);
   if (write_failed) {
     if (rank == 0)
       fprintf(stderr,
