@@ -41,6 +41,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+# SHA-256 of copied path tables and of sweep log records (GNU Nettle)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 # the CLI's figures (cairo driver) and report.html (GitHub-flavoured markdown)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
@@ -50,24 +52,15 @@ if(SQUAMA_MPI)
 endif()
 
 # The version and the git revision are recorded in every output.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SQUAMA_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET RESULT_VARIABLE _git_rc)
-if(NOT _git_rc EQUAL 0 OR SQUAMA_GIT_REV STREQUAL "")
-  set(SQUAMA_GIT_REV "unknown")
-else()
-  execute_process(COMMAND git status --porcelain --untracked-files=no
-                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                  OUTPUT_VARIABLE _dirty OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(NOT _dirty STREQUAL "")
-    set(SQUAMA_GIT_REV "${SQUAMA_GIT_REV}-dirty")
-  endif()
-endif()
+# (tools/version.cmake, at configure time and again at every build)
+set(SQUAMA_VERSION_ARGS -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/squama_version.h
+                        -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/tools/version.cmake)
+execute_process(COMMAND ${CMAKE_COMMAND} ${SQUAMA_VERSION_ARGS})
+add_custom_target(squama_revision COMMAND ${CMAKE_COMMAND} ${SQUAMA_VERSION_ARGS}
+                  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/squama_version.h VERBATIM)
 # the last commit's time dates the man pages (reproducible builds)
 execute_process(COMMAND git log -1 --format=%ct WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                 OUTPUT_VARIABLE SQUAMA_SOURCE_EPOCH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-configure_file(src/version.h.in ${CMAKE_BINARY_DIR}/generated/squama_version.h @ONLY)
 
 # The library's objects, compiled once for both libraries: position
 # independent, and with hidden visibility so that only the functions
@@ -75,6 +68,7 @@ configure_file(src/version.h.in ${CMAKE_BINARY_DIR}/generated/squama_version.h @
 set(SQUAMA_SOURCES
   src/status.c
   src/util.c
+  src/digest.c
   src/io_table.c
   src/io_path.c
   src/beam.c
@@ -110,19 +104,20 @@ set(SQUAMA_SOURCES
   src/fit.c
 )
 add_library(squama_objects OBJECT ${SQUAMA_SOURCES})
+add_dependencies(squama_objects squama_revision)
 set_target_properties(squama_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
   C_VISIBILITY_PRESET hidden)
 target_include_directories(squama_objects
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(squama_objects PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT m)
+target_link_libraries(squama_objects PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT PkgConfig::NETTLE m)
 
 # libsquama.a: what the CLI, the tests and the benchmarks link (and what
 # tests/test_layers.sh reads per object file).
 add_library(squama STATIC $<TARGET_OBJECTS:squama_objects>)
 target_include_directories(squama PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(squama PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT m)
+target_link_libraries(squama PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT PkgConfig::NETTLE m)
 
 # libsquama.so.SOVERSION: for programs and the Python package.  The
 # SONAME's number is the ABI's: it goes up whenever a program built against
@@ -137,7 +132,7 @@ if(NOT SQUAMA_FUZZ)
     VERSION ${PROJECT_VERSION} SOVERSION ${SQUAMA_SOVERSION} EXPORT_NAME squama)
   target_include_directories(squama_shared INTERFACE
     $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(squama_shared PRIVATE PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT m)
+  target_link_libraries(squama_shared PRIVATE PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT PkgConfig::NETTLE m)
   # every symbol resolved at link time: a missing dependency fails the build
   # (not under the sanitizers, whose runtime the executable brings)
   if(NOT SQUAMA_SANITIZE)

@@ -34,7 +34,7 @@ typedef struct {
   FILE *ts, *fr;
   int tty, quiet, header;
   double last_print;
-  const char *dir;
+  OutDir *od;                       /* the folder being written */
   int ntables;                      /* a kind's extra tables (the belly's scales.csv) */
   char table_name[RUN_MAX_TABLES][32];
   OutFile tables[RUN_MAX_TABLES];
@@ -76,7 +76,7 @@ static int on_table(void *user, const char *name, const sqRow *r) {
     char file[64];
     if (k == RUN_MAX_TABLES || strlen(name) >= sizeof o->table_name[k]) return 1;
     snprintf(file, sizeof file, "%s.csv", name);
-    if (out_open(&o->tables[k], o->dir, file) != 0) return 1;
+    if (out_dir_file(o->od, &o->tables[k], file) != 0) return 1;
     snprintf(o->table_name[k], sizeof o->table_name[k], "%s", name);
     o->ntables++;
     write_row(o->tables[k].f, r, 1);
@@ -108,6 +108,7 @@ static void on_progress(void *user, double t, double t_end) {
     fprintf(stderr, "\r  [%.*s%*s] %5.1f%%  t = %.4f s", k,
             "########################################", w - k, "", 100 * f, t);
     if (f >= 1) fputc('\n', stderr);
+    cli_progress_open(f < 1);
   } else if (f - o->last_print >= 0.1 || f >= 1) {
     fprintf(stderr, "  %3.0f%%  t = %.4f s\n", 100 * f, t);
     o->last_print = f;
@@ -165,6 +166,55 @@ static void write_summary(FILE *f, const sqRun *run, const sqRunResult *res) {
   fputc('\n', f);
 }
 
+/* What a run folder may hold: what run_to_dir, plot, draw and animate write
+ * there (an earlier run, replaced as a whole). */
+static const char *const run_names[] = {"timeseries.csv", "frames.csv",  "summary.csv",
+                                        "timing.csv",     "run.ini",     "path_table.*",
+                                        "scales.csv",     "*.png",       "*.svg",
+                                        "*.pdf",          "*.mp4",       "*.gif",
+                                        "animation_frames", NULL};
+
+/* run.ini: provenance, then the run; a path table is copied beside it as
+ * path_table.EXT and named by its sha256, so OUT/run.ini reruns alone. */
+static int write_run_ini(const sqRun *run, OutDir *od, int argc, char **argv) {
+  sqRun *copy = sq_run_copy(run);
+  if (!copy) return -1;
+  char file[4200], err[1024];
+  if (sq_run_table_file(run, file, sizeof file)) {
+    const char *base = strrchr(file, '/'), *dot;
+    base = base ? base + 1 : file;
+    dot = strrchr(base, '.');
+    char name[64], sha[65];
+    snprintf(name, sizeof name, "path_table%.16s", dot && strlen(dot) <= 16 ? dot : "");
+    if (out_copy(file, od, name, err, sizeof err) != 0) {
+      fprintf(stderr, "squama run: %s\n", err);
+      sq_run_free(copy);
+      return -1;
+    }
+    char copied[8400];
+    snprintf(copied, sizeof copied, "%s/%s", od->tmp, name);
+    if (sq_file_sha256(copied, sha, err, sizeof err) != SQ_OK ||
+        sq_run_set(copy, "path.file", name, err, sizeof err) != SQ_OK ||
+        sq_run_set(copy, "path.sha256", sha, err, sizeof err) != SQ_OK) {
+      fprintf(stderr, "squama run: %s\n", err);
+      sq_run_free(copy);
+      return -1;
+    }
+  }
+  OutFile ini;
+  char *text = sq_run_to_ini(copy);
+  sq_run_free(copy);
+  if (!text || out_dir_file(od, &ini, "run.ini") != 0) {
+    sq_free(text);
+    return -1;
+  }
+  fprintf(ini.f, "# squama run: the fully resolved parameters of this folder\n");
+  out_provenance(ini.f, argc, argv);
+  fprintf(ini.f, "\n%s", text);
+  sq_free(text);
+  return out_commit(&ini);
+}
+
 int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **argv,
                sqRunResult *res_out) {
   char cerr[1024] = "";
@@ -177,15 +227,14 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
   if (sq_run_notes(run, notes, sizeof notes) > 0)
     for (char *l = strtok(notes, "\n"); l; l = strtok(NULL, "\n"))
       fprintf(stderr, "squama run: note: %s\n", l);
-  if (out_mkdir_p(dir) != 0) {
-    fprintf(stderr, "squama run: cannot create folder %s: %s\n", dir, out_reason());
-    return EXIT_RUNTIME;
-  }
-  OutFile ts, fr, sm, tm, ini;
-  if (out_open(&ts, dir, "timeseries.csv") != 0) return EXIT_RUNTIME;
-  if (out_open(&fr, dir, "frames.csv") != 0) {
+  OutDir od;
+  int rc = out_dir_begin(&od, dir, "run", run_names);
+  if (rc != EXIT_OK) return rc;
+  OutFile ts, fr, sm, tm;
+  if (out_dir_file(&od, &ts, "timeseries.csv") != 0) goto fail;
+  if (out_dir_file(&od, &fr, "frames.csv") != 0) {
     out_abort(&ts);
-    return EXIT_RUNTIME;
+    goto fail;
   }
   fprintf(fr.f, "t_s,body,node,x_mm,y_mm\n");
   RunOut o;
@@ -195,46 +244,49 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
   o.tty = isatty(2);
   o.quiet = flags & RUN_QUIET;
   o.last_print = -1.0;
-  o.dir = dir;
+  o.od = &od;
   sqRunCallbacks cb = {on_sample, on_frame, on_progress, &o, &cli_interrupted, on_table};
   cli_signals_catch();
   sqRunResult res;
   char err[1024] = "";
   sqStatus st = sq_run_execute(run, &cb, &res, err, sizeof err);
   cli_signals_release();
+  cli_progress_done();
   if (st == SQ_ERR_INPUT || st == SQ_ERR_IO || st == SQ_ERR_NOMEM) {
     out_abort(&ts);
     out_abort(&fr);
     for (int k = 0; k < o.ntables; k++) out_abort(&o.tables[k]);
+    out_dir_abort(&od);
     fprintf(stderr, "squama run: %s\n", err);
     return cli_exit_for(st);
   }
-  if (out_open(&sm, dir, "summary.csv") != 0 || out_open(&tm, dir, "timing.csv") != 0 ||
-      out_open(&ini, dir, "run.ini") != 0) {
-    out_abort(&ts);
-    out_abort(&fr);
-    for (int k = 0; k < o.ntables; k++) out_abort(&o.tables[k]);
-    return EXIT_RUNTIME;
-  }
+  /* a failed write stopped the run (the callbacks said so): nothing of it is kept */
+  int bad = 0;
+  if (out_commit(&ts) != 0) bad = 1;
+  if (out_commit(&fr) != 0) bad = 1;
+  for (int k = 0; k < o.ntables; k++)
+    if (bad) out_abort(&o.tables[k]); else if (out_commit(&o.tables[k]) != 0) bad = 1;
+  if (bad) goto fail;
+  if (out_dir_file(&od, &sm, "summary.csv") != 0) goto fail;
   write_summary(sm.f, run, &res);
+  if (out_commit(&sm) != 0) goto fail;
+  if (out_dir_file(&od, &tm, "timing.csv") != 0) goto fail;
   fprintf(tm.f, "wall_s\n%.3f\n", res.wall_s);
-  fprintf(ini.f, "# squama run: the fully resolved parameters of this folder\n");
-  out_provenance(ini.f, argc, argv);
-  fprintf(ini.f, "\n");
-  char *text = sq_run_to_ini(run);
-  if (text) fputs(text, ini.f);
-  sq_free(text);
-  int bad = !text || out_commit(&ts) || out_commit(&fr) || out_commit(&sm) || out_commit(&tm) ||
-            out_commit(&ini);
-  for (int k = 0; k < o.ntables; k++) bad |= out_commit(&o.tables[k]) != 0;
-  if (bad) return EXIT_RUNTIME;
+  if (out_commit(&tm) != 0 || write_run_ini(run, &od, argc, argv) != 0) goto fail;
+  int figs = st != SQ_ERR_INTERRUPTED && !(flags & RUN_NO_FIGURES);
+  if (figs) figures_for(od.tmp, 1, 1); /* into the new folder, which appears with them */
+  if (out_dir_commit(&od) != 0) return EXIT_RUNTIME;
+  if (figs && !(flags & RUN_QUIET)) fprintf(stderr, "figures: %s/*.png, *.svg, *.pdf\n", dir);
   if (res_out) *res_out = res;
-  if (st != SQ_ERR_INTERRUPTED && !(flags & RUN_NO_FIGURES)) figures_for(dir, 1, flags & RUN_QUIET);
   if (st != SQ_OK) {
     fprintf(stderr, "squama run: %s: %s\n", sq_status_name(st), res.message);
     return st == SQ_ERR_INTERRUPTED ? EXIT_RUNTIME : EXIT_NUMERICAL;
   }
   return EXIT_OK;
+fail:
+  fprintf(stderr, "squama run: %s is as it was before this run\n", dir);
+  out_dir_abort(&od);
+  return EXIT_RUNTIME;
 }
 
 int cmd_run(int argc, char **argv) {

@@ -164,6 +164,8 @@ void cli_progress_line(const char *fmt, ...) {
   progress_open = 1;
 }
 
+void cli_progress_open(int open) { progress_open = open; }
+
 void cli_progress_done(void) {
   if (progress_open) fputc('\n', stderr);
   progress_open = 0;

@@ -1,3 +1,4 @@
+#define _POSIX_C_SOURCE 200809L /* open_memstream */
 /*
  * fit.c: fitting run parameters to measured targets with NLopt's
  * derivative-free local methods (paper 3.8, Table 3).
@@ -251,6 +252,43 @@ sqStatus sq_fit_load(const char *path, sqRun **base, sqFitDef *f, char *err, siz
 fail:
   sq_run_free(run);
   return st;
+}
+
+static void put_numbers(FILE *f, const char *key, const double *v, int n) {
+  int col = fprintf(f, "%s =", key);
+  for (int i = 0; i < n; i++) {
+    char b[40];
+    sq__format_exact(b, sizeof b, v[i]);
+    sq__ini_item(f, &col, i == 0, b);
+  }
+  fputc('\n', f);
+}
+
+char *sq_fit_to_ini(const sqFitDef *f) {
+  char *buf = NULL;
+  size_t n = 0;
+  FILE *m = open_memstream(&buf, &n);
+  if (!m) return NULL;
+  int col = fprintf(m, "\n[fit]\nparameters =") - 7;
+  for (int i = 0; i < f->nparam; i++) sq__ini_item(m, &col, i == 0, f->param[i]);
+  fputc('\n', m);
+  put_numbers(m, "lower", f->lower, f->nparam);
+  put_numbers(m, "upper", f->upper, f->nparam);
+  if (f->have_start) put_numbers(m, "start", f->start, f->nparam);
+  col = fprintf(m, "targets =");
+  for (int i = 0; i < f->ntarget; i++) sq__ini_item(m, &col, i == 0, f->target[i]);
+  fputc('\n', m);
+  put_numbers(m, "measured", f->measured, f->ntarget);
+  put_numbers(m, "tolerance", f->tolerance, f->ntarget);
+  char x[40];
+  sq__format_exact(x, sizeof x, f->xtol_rel);
+  fprintf(m, "algorithm = %s\nstarts = %d\nxtol_rel = %s\nmax_evals = %d\n",
+          algo_names[f->algorithm], f->starts, x, f->max_evals);
+  if (fclose(m) != 0) {
+    free(buf);
+    return NULL;
+  }
+  return buf;
 }
 
 /* --- the search ------------------------------------------------------- */

@@ -8,7 +8,8 @@
  * buffer of max_line_bytes and handed on as soon as its newline arrives,
  * so memory is bounded by the longest line allowed and nothing past a bad
  * line is read: a line that does not fit, a NUL or control byte (binary
- * data), more rows than max_rows or more bytes than max_bytes end the scan
+ * data), more rows than max_rows, more lines than 2 max_rows + 1024 (blank
+ * lines and comments included) or more bytes than max_bytes end the scan
  * at once with FILE:LINE.  A UTF-8 byte-order mark at the start is skipped.
  * Blank lines and, optionally, '#' comments are skipped; every other line
  * is split at the delimiter into trimmed fields ("blanks": runs of spaces
@@ -19,6 +20,7 @@
 #include "io_table.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -77,8 +79,18 @@ typedef struct {
 
 /* One complete line (without its newline): skip, split and hand on.
  * Returns 0 go on, 1 stop, -1 error. */
-static int take_line(Scan *sc, int lineno, size_t len, char *err, size_t err_sz) {
+static int take_line(Scan *sc, int lineno, size_t len, long long offset, int ended, char *err,
+                     size_t err_sz) {
   char *s = sc->line;
+  size_t raw = len;
+  /* blank and comment lines count too, so an endless stream of them ends */
+  long long max_lines =
+      sc->def->max_rows > LLONG_MAX / 4 ? LLONG_MAX : 2LL * sc->def->max_rows + 1024;
+  if ((long long)lineno > max_lines) {
+    sq__err(err, err_sz, "%s:%d: more than %lld lines (twice the rows allowed, and 1024)", sc->path,
+            lineno, max_lines);
+    return -1;
+  }
   s[len] = '\0';
   for (size_t i = 0; i < len; i++) {
     unsigned char ch = (unsigned char)s[i];
@@ -110,7 +122,7 @@ static int take_line(Scan *sc, int lineno, size_t len, char *err, size_t err_sz)
     sc->fields = nf;
     sc->fcap = need;
   }
-  sqTableLine L = {lineno, split(t, delim, sc->fields, need), sc->fields, delim};
+  sqTableLine L = {lineno, split(t, delim, sc->fields, need), sc->fields, delim, offset, raw, ended};
   err[0] = '\0';
   int r = sc->row(sc->user, &L, err, err_sz);
   if (r == SQ__TABLE_LOCK) {
@@ -144,14 +156,14 @@ sqStatus sq_table_scan(const char *path, const sqTableDef *def,
     goto done;
   }
   size_t len = 0;
-  long long total = 0;
+  long long total = 0, start = 0; /* bytes read; where the current line starts */
   int lineno = 1, first = 1, r = 0;
   size_t got;
   while (r == 0 && (got = fread(blk, 1, BLOCK, f)) > 0) {
     size_t i = 0;
     if (first) {
       first = 0;
-      if (got >= 3 && blk[0] == 0xEF && blk[1] == 0xBB && blk[2] == 0xBF) i = 3; /* UTF-8 BOM */
+      if (got >= 3 && blk[0] == 0xEF && blk[1] == 0xBB && blk[2] == 0xBF) i = start = 3; /* UTF-8 BOM */
     }
     total += (long long)got;
     if (total > d.max_bytes) {
@@ -162,9 +174,10 @@ sqStatus sq_table_scan(const char *path, const sqTableDef *def,
     for (; i < got && r == 0; i++) {
       unsigned char ch = blk[i];
       if (ch == '\n') {
-        r = take_line(&sc, lineno, len, err, err_sz);
+        r = take_line(&sc, lineno, len, start, 1, err, err_sz);
         lineno++;
         len = 0;
+        start = total - (long long)got + (long long)i + 1;
         continue;
       }
       if (ch == 0) {
@@ -186,7 +199,7 @@ sqStatus sq_table_scan(const char *path, const sqTableDef *def,
     st = SQ_ERR_IO;
     goto done;
   }
-  if (r == 0 && len > 0) r = take_line(&sc, lineno, len, err, err_sz); /* no final newline */
+  if (r == 0 && len > 0) r = take_line(&sc, lineno, len, start, 0, err, err_sz); /* no final newline */
   if (r < 0) st = SQ_ERR_INPUT;
 done:
   fclose(f);

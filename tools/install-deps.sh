@@ -5,7 +5,7 @@
 # Fig. 5 example), -pandas (Result.frame(), optional for users, tested in
 # CI); help2man (the man pages, from the CLI's --help).
 set -euo pipefail
-pkgs=(build-essential cmake pkg-config git clang libomp-dev libgsl-dev libinih-dev libnlopt-dev
+pkgs=(build-essential cmake pkg-config git clang libomp-dev libgsl-dev libinih-dev libnlopt-dev nettle-dev
       libopenmpi-dev openmpi-bin libclang-rt-14-dev cppcheck valgrind
       libplplot-dev plplot-driver-cairo libcmark-gfm-dev libcmark-gfm-extensions-dev ffmpeg
       python3 python3-numpy python3-cffi python3-matplotlib python3-pandas help2man)
