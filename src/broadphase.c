@@ -1,6 +1,6 @@
 /*
  * broadphase.c: which bodies may touch.  Every body's box, inflated by the
- * tracking band, is sorted along x (insertion sort from the last order:
+ * tracking band and its largest contact radius, is sorted along x (insertion sort from the last order:
  * nearly linear, since the order changes little between steps) and swept,
  * so the cost grows with the number of overlapping pairs, not with the
  * square of the number of bodies.  Bodies of one group, and two kinematic
@@ -62,10 +62,11 @@ sqStatus sq__broadphase(const sqModel *m, sqState *s, const sqScratch *w) {
       if (y < box[1]) box[1] = y;
       if (y > box[3]) box[3] = y;
     }
-    box[0] -= band;
-    box[1] -= band;
-    box[2] += band;
-    box[3] += band;
+    double reach = band + bm->hr_max; /* surface geometry: the capsules reach further */
+    box[0] -= reach;
+    box[1] -= reach;
+    box[2] += reach;
+    box[3] += reach;
   }
   sort_bodies(s->order, m->body_count, s->aabb);
   s->npairs = 0;

@@ -2,8 +2,9 @@
  * contact.h: node-to-segment penalty contact with stick-slip friction
  * (paper 3.2, read as docs/model.md#contact), in four parts:
  *   broadphase.c   bodies' boxes, sorted and swept -> candidate body pairs
- *   narrowphase.c  the feature of a body under a node (segment, joint,
- *                  end cap) and the signed distance on the tracked side
+ *   narrowphase.c  the feature of a body under a node (segment, rounded
+ *                  joint, end cap), the signed distance on the tracked
+ *                  side, and whether two segments cross
  *   friction.c     the force law: normal penalty, stick spring, slip cap
  *   contact.c      the tracks (history) and their update after an
  *                  accepted step; the forces inside the right-hand side
@@ -16,18 +17,30 @@
 #include "kinematics.h"
 #include "state.h"
 
+/* What the node faces. */
+typedef enum {
+  SQ_FEAT_SEGMENT = 0,  /* the straight part of a segment */
+  SQ_FEAT_ROUNDING = 1, /* the rounded joint (an arc tangent to both segments; radius 0: the
+                           joint node itself, on the convex side) */
+  SQ_FEAT_CAP = 2       /* beyond a free end: point contact with the end node */
+} sqFeatureKind;
+
 /* The closest feature of a body to a node. */
 typedef struct {
-  int seg;        /* segment of the opposing body (0-based) */
-  int wedge;      /* 1: the node faces the joint at node `seg` (between seg-1 and seg) */
-  int cap;        /* 1: the node is beyond a free end: it touches the end node (seg, s) */
-  double s;       /* local coordinate along seg (mm), in [0, ds] */
+  int kind;       /* sqFeatureKind */
+  int seg;        /* SEGMENT, CAP: segment of the opposing body (0-based); ROUNDING: the joint
+                     node J, between segments J-1 and J */
+  double s;       /* SEGMENT, CAP: local coordinate along seg (mm), in [0, ds] */
+  double lam;     /* ROUNDING: place on the arc, 0 at segment J-1's tangent point, 1 at J's */
+  double sa, sb;  /* ROUNDING: the contact point's projections on segments J-1 and J (mm) */
   double arc;     /* arc length from the body's base (mm) */
-  double qx, qy;  /* closest point on the body */
-  double ux, uy;  /* unit normal of the feature, on the node's geometric side or seg's +n */
+  double qx, qy;  /* closest point on the body's centre line */
+  double ux, uy;  /* unit normal: the centre line's +n (SEGMENT, ROUNDING), or from the end
+                     node toward the node (CAP) */
   double tx, ty;  /* unit tangent along the body, toward its tip */
   double d;       /* signed distance along (ux, uy) */
-  double conv;    /* wedge and cap: sign of the node's side w.r.t. seg's normal */
+  double conv;    /* CAP: the node's side of the end segment's line (+1: its +n side) */
+  double radius;  /* the body's contact radius at q (surface geometry; 0 on centre lines) */
 } sqFeature;
 
 /* The force of one contact on its node. */
@@ -38,15 +51,20 @@ typedef struct {
 
 /* --- narrowphase.c --- */
 
-/* Walk from segment `hint` to the feature of bm under (px, py).  Returns 0
- * if the foot lies beyond the body's base or free end and caps are off. */
+/* Walk from segment `hint` to the feature of bm under (px, py); joints are
+ * rounded with radius r + the body's contact radius there.  Returns 0 if
+ * the foot lies beyond the body's base or free end and caps are off. */
 int sq__find_feature(const sqBodyModel *bm, const sqScratch *w, int hint, double px, double py,
-                     int caps, sqFeature *f);
+                     int caps, double r, sqFeature *f);
 /* The segment of bm nearest to (px, py), by a full scan. */
 int sq__nearest_segment(const sqBodyModel *bm, const sqScratch *w, double px, double py);
-/* Signed distance on the tracked side, and the direction of the normal
- * force on the node. */
+/* Signed distance of the node's centre line point on the tracked side, and
+ * the direction of the normal force on the node. */
 double sq__side_distance(const sqFeature *f, int side, double *nx, double *ny);
+/* 1 if segment i of body A and segment j of body B cross properly (each
+ * one's ends strictly on the two sides of the other's line). */
+int sq__segments_cross(const sqBodyModel *A, int i, const sqBodyModel *B, int j,
+                       const sqScratch *w);
 
 /* --- friction.c --- */
 
@@ -57,7 +75,7 @@ int sq__contact_force(const sqModel *m, const sqScratch *w, const sqContact *c,
 
 /* --- broadphase.c --- */
 
-/* Bodies' boxes (inflated by the band) into s->aabb, and the pairs whose
+/* Bodies' boxes (inflated by the band and their contact radii) into s->aabb, and the pairs whose
  * boxes overlap into s->pairs, in key order (a, b), both directions. */
 sqStatus sq__broadphase(const sqModel *m, sqState *s, const sqScratch *w);
 
@@ -69,7 +87,8 @@ void sq__contact_forces(const sqModel *m, sqScratch *w, const sqState *hist);
 
 /* After an accepted step (or a reset): update tracks, anchors, stick/slip,
  * and the reported forces.  Returns SQ_ERR_PENETRATION if an overlap went
- * past the limit, SQ_ERR_NOMEM if the track buffer cannot grow. */
+ * past the limit, SQ_ERR_CROSSING if two bodies' centre lines cross where
+ * no node is in force, SQ_ERR_NOMEM if the track buffer cannot grow. */
 sqStatus sq__contact_update(const sqModel *m, sqState *s, sqScratch *w);
 
 /* Update the tracks if the state's configuration was set since. */

@@ -293,7 +293,8 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
     sqStatus sst = sq_step(m, s, in, target);
     if (sst != SQ_OK) {
       run_st = sst;
-      res->fail_t_s = sst == SQ_ERR_PENETRATION ? s->t : tprev;
+      /* the contact checks look at the accepted step; the others refuse it */
+      res->fail_t_s = sst == SQ_ERR_PENETRATION || sst == SQ_ERR_CROSSING ? s->t : tprev;
     }
   }
   if (run_st != SQ_OK) {

@@ -1,8 +1,9 @@
 /*
  * friction.c: the contact force law of one node-feature contact.
  *
- * Normal: N = K_n (d_ref - d) while d < d_ref (paper eq. 1), plus an
- * optional dashpot on the approach speed.  Tangential: the stick spring
+ * Normal: N = K_n (d_ref - d) while the gap d < d_ref (paper eq. 1), plus
+ * an optional dashpot on the approach speed; d is measured between centre
+ * lines, or, in surface geometry, between the capsules' surfaces.  Tangential: the stick spring
  * T = -K_s (s - s0) along the opposing body, s the arc length of the
  * contact point along it (a material coordinate, continuous across
  * segments) and s0 the anchor (the paper's d_so), capped at mu N (slip,
@@ -15,7 +16,9 @@ int sq__contact_force(const sqModel *m, const sqScratch *w, const sqContact *c,
                       const sqFeature *f, double anchor, sqForce *out) {
   const sqPairParams *pp = sq__pair(m, c->a, c->b);
   double nx, ny;
-  double d = sq__side_distance(f, c->side, &nx, &ny);
+  /* the gap: on centre lines the signed distance; in surface geometry less
+   * the two capsules' radii (docs/model.md#surface-geometry) */
+  double d = sq__side_distance(f, c->side, &nx, &ny) - m->bodies[c->a].hr[c->node] - f->radius;
   if (d >= pp->d_ref) return 0;
   double N = pp->Kn * (pp->d_ref - d);
   if (pp->damping > 0.0) {
@@ -23,7 +26,7 @@ int sq__contact_force(const sqModel *m, const sqScratch *w, const sqContact *c,
     const sqBodyModel *ba = &m->bodies[c->a], *bb = &m->bodies[c->b];
     int ka = ba->node0 + c->node;
     double vqx, vqy;
-    if (f->wedge) {
+    if (f->kind == SQ_FEAT_ROUNDING) { /* the joint node */
       vqx = w->nvx[bb->node0 + f->seg];
       vqy = w->nvy[bb->node0 + f->seg];
     } else {

@@ -52,6 +52,8 @@ sqContactDef sq_default_contact_def(void) {
   c.band_mm = 10.0 * c.other.d_ref_mm;
   c.penetration_limit_mm = 3.0 * c.other.d_ref_mm;
   c.end_caps = 1;
+  c.geometry = SQ_CONTACT_CENTERLINE;
+  c.joint_radius_mm = 3.0 * c.other.d_ref_mm;
   return c;
 }
 
@@ -105,6 +107,14 @@ static sqStatus validate_contact(const sqWorldDef *w, char *err, size_t err_sz) 
     sq__err(err, err_sz,
             "contact: band = %g mm must be >= d_ref and the penetration limit = %g mm > 0",
             c->band_mm, c->penetration_limit_mm);
+    return SQ_ERR_INPUT;
+  }
+  if (!(isfinite(c->joint_radius_mm) && c->joint_radius_mm >= 0.0) ||
+      (c->geometry != SQ_CONTACT_CENTERLINE && c->geometry != SQ_CONTACT_SURFACE)) {
+    sq__err(err, err_sz,
+            "contact: joint radius = %g mm must be >= 0 and the geometry (%d) centerline (0) or "
+            "surface (1)",
+            c->joint_radius_mm, (int)c->geometry);
     return SQ_ERR_INPUT;
   }
   sqStatus st = validate_pair(&c->other, "(unlisted pairs)", c->band_mm, err, err_sz);
@@ -237,9 +247,17 @@ void sq_model_free(sqModel *m) {
   free(m);
 }
 
-static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm) {
+double sq__contact_radius(const sqBodyDef *d, int node) {
+  if (d->one_sided) return 0.0;
+  int n = d->segment_count, j = node;
+  double h0 = 0.5 * d->segments[j > 0 ? j - 1 : 0].thickness_mm;
+  double h1 = 0.5 * d->segments[j < n ? j : n - 1].thickness_mm;
+  return 0.5 * (h0 + h1);
+}
+
+static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm, int surface) {
   int n = d->segment_count;
-  double *blk = calloc((size_t)n * 8 + 1, sizeof(double));
+  double *blk = calloc((size_t)n * 9 + 2, sizeof(double));
   bm->props = calloc((size_t)n, sizeof(sqSegmentProps));
   if (!blk || !bm->props) {
     free(blk);
@@ -253,6 +271,12 @@ static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm) {
   bm->mu_off = blk + 5 * n;
   bm->mu_diag = blk + 6 * n;
   bm->arc0 = blk + 7 * n; /* n + 1 values */
+  bm->hr = blk + 8 * n + 1; /* n + 1 values */
+  bm->hr_max = 0.0;
+  for (int j = 0; j <= n && surface; j++) {
+    bm->hr[j] = sq__contact_radius(d, j);
+    if (bm->hr[j] > bm->hr_max) bm->hr_max = bm->hr[j];
+  }
   snprintf(bm->name, sizeof bm->name, "%s", d->name ? d->name : "body");
   bm->n = n;
   bm->kinematic = d->kinematic;
@@ -396,12 +420,14 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
   m->material_count = nmat;
   m->contact_enabled = def->contact.enabled;
   m->end_caps = def->contact.end_caps;
+  m->surface = def->contact.geometry == SQ_CONTACT_SURFACE;
+  m->joint_radius = def->contact.joint_radius_mm;
   m->band = def->contact.band_mm;
   m->penetration_limit = def->contact.penetration_limit_mm;
   int dof = 0;
   for (int b = 0; b < def->body_count; b++) {
     m->body_count = b + 1; /* what sq_model_free must release */
-    st = build_body(&def->bodies[b], &m->bodies[b]);
+    st = build_body(&def->bodies[b], &m->bodies[b], m->surface);
     if (st != SQ_OK) {
       sq_model_free(m);
       sq__err(err, err_sz, "out of memory building body %d", b);

@@ -35,6 +35,10 @@ typedef struct {
   double *c;        /* viscous moment coefficient (N*mm*s/rad) */
   double *mu_off;   /* m_j/2 + sum_{k>j} m_k: off-diagonal mass-matrix weight */
   double *mu_diag;  /* m_j/4 + sum_{k>j} m_k: diagonal weight */
+  double *hr;       /* contact radius of node j (mm), n + 1 values: in surface geometry half
+                       the thickness (the mean of the two segments at an inner node), 0 for a
+                       one-sided body and on centre lines */
+  double hr_max;    /* the largest of them */
   sqSegmentProps *props; /* the describe table, in user units */
 } sqBodyModel;
 
@@ -52,7 +56,9 @@ struct sqModel {
   int total_nodes;    /* all bodies' nodes */
   /* contact */
   int contact_enabled, end_caps;
+  int surface;        /* contact.geometry = surface: gaps between capsules */
   double band, penetration_limit;
+  double joint_radius; /* rounded joints: arc radius (mm), 0 = sharp */
   int material_count;
   sqPairParams *pair; /* material_count x material_count, symmetric */
   int load_count;
@@ -68,6 +74,11 @@ static inline const sqPairParams *sq__pair(const sqModel *m, int a, int b) {
 /* The paper's scale length, 9.4 mm (Table 1): the scenarios place the
  * scale by it (beam.c). */
 double sq__scale_length_mm(void);
+
+/* The contact radius of node `node` (0..n) of a body in surface geometry
+ * (model.c): half the thickness, the mean of the two segments at an inner
+ * node; 0 for a one-sided body. */
+double sq__contact_radius(const sqBodyDef *d, int node);
 
 /* Area (mm^2) and centroidal area moment (mm^4) of a section (beam.c). */
 void sq__section(const sqSegmentDef *s, double *area_mm2, double *I_mm4);

@@ -1,19 +1,41 @@
 /*
- * narrowphase.c: which feature of a body lies under a node, and how far.
+ * narrowphase.c: which feature of a body lies under a node, and how far;
+ * and whether two segments cross.
  *
- * The closest feature is found by walking from the remembered segment to
- * its neighbours, so a contact whose foot moves onto the next segment
- * continues without a jump.  On the convex side of a joint the node may
- * lie beyond both segments' ends: it then touches the joint itself, with
- * the normal along the line from the joint to the node.  A foot beyond a
- * body's end means the node has slid off; with end caps a contact already
- * made carries on around the end node as a rounded end of radius d_ref,
- * so its force fades instead of vanishing in one step (contact.c decides
- * that no contact starts there).
+ * For contact a body's centre line is a G1 curve: its segments' straight
+ * parts joined at every joint by an arc tangent to both (a rounded joint,
+ * docs/model.md#rounded-joints), so the distance of a node and its normal
+ * are continuous as the node slides over a joint, on either side.  The arc
+ * of joint J has radius R = r + h_J (r = contact.joint_radius_mm; h_J the
+ * body's contact radius there, 0 on centre lines, so in surface geometry
+ * the capsules' inner corners keep the rounding r); its tangent points lie
+ * L = R tan(|a|/2) from the joint node along each segment (a: the turning
+ * angle), L at most half the shorter segment.  R = 0 is the sharp joint:
+ * a node on its convex side, beyond both segments' ends, touches the joint
+ * node itself.
+ *
+ * The feature is found by walking from the remembered segment to its
+ * neighbours, so a contact whose foot moves onto the next segment
+ * continues without a jump.  A foot beyond a body's end means the node has
+ * slid off; with end caps a contact carries on around the end node (a
+ * rounded end), so its force fades instead of vanishing in one step
+ * (contact.c decides when a contact may start there).
  */
 #include "contact.h"
 
 #include <math.h>
+
+/* The contact radius of bm along segment j at local s (linear between its
+ * nodes' values). */
+static double radius_at(const sqBodyModel *bm, int j, double s) {
+  double l = s / bm->ds[j];
+  return (1.0 - l) * bm->hr[j] + l * bm->hr[j + 1];
+}
+
+static double local_s(const sqBodyModel *bm, const sqScratch *w, int j, double px, double py) {
+  int g = bm->seg0 + j, k = bm->node0 + j;
+  return (px - w->nx[k]) * w->cs[g] + (py - w->ny[k]) * w->sn[g];
+}
 
 static void segment_feature(const sqBodyModel *bm, const sqScratch *w, int j, double s, double px,
                             double py, sqFeature *f) {
@@ -21,9 +43,8 @@ static void segment_feature(const sqBodyModel *bm, const sqScratch *w, int j, do
   double c = w->cs[g], sn = w->sn[g];
   if (s < 0.0) s = 0.0;
   if (s > bm->ds[j]) s = bm->ds[j];
+  f->kind = SQ_FEAT_SEGMENT;
   f->seg = j;
-  f->wedge = 0;
-  f->cap = 0;
   f->s = s;
   f->arc = bm->arc0[j] + s;
   f->qx = w->nx[k] + s * c;
@@ -34,100 +55,152 @@ static void segment_feature(const sqBodyModel *bm, const sqScratch *w, int j, do
   f->uy = c;
   f->d = (px - w->nx[k]) * f->ux + (py - w->ny[k]) * f->uy;
   f->conv = 0.0;
+  f->radius = radius_at(bm, j, s);
 }
 
-/* Point contact with q: the normal runs from q to the node (or along
- * (fx, fy) if they coincide), the tangent is normal to it, oriented along
- * the body's direction (bx, by). */
-static void point_contact(sqFeature *f, double qx, double qy, double px, double py, double fx,
-                          double fy, double bx, double by) {
-  double dx = px - qx, dy = py - qy, r = sqrt(dx * dx + dy * dy);
-  f->qx = qx;
-  f->qy = qy;
-  f->ux = r > 0.0 ? dx / r : fx;
-  f->uy = r > 0.0 ? dy / r : fy;
+/* The rounding of joint J (1..n-1): tangent length L (0: none, a sharp
+ * joint), radius R and turn sense sigma (+1: the chain turns left, the
+ * centre lies on the segments' +n side).  tan(|a|/2) = |sin a| / (1 + cos a):
+ * no trigonometric call, since the walk asks at every step of every track. */
+static double rounding_length(const sqBodyModel *bm, const sqScratch *w, double r, int J,
+                              double *R, double *sigma) {
+  *R = 0.0;
+  *sigma = 1.0;
+  if (J <= 0 || J >= bm->n) return 0.0;
+  double rad = r + bm->hr[J];
+  int g0 = bm->seg0 + J - 1, g1 = bm->seg0 + J;
+  double c0 = w->cs[g0], s0 = w->sn[g0], c1 = w->cs[g1], s1 = w->sn[g1];
+  double cr = c0 * s1 - s0 * c1;
+  *sigma = cr >= 0.0 ? 1.0 : -1.0;
+  if (!(rad > 0.0)) return 0.0;
+  double h = fabs(cr) / (1.0 + c0 * c1 + s0 * s1);
+  if (!(h > 1e-12)) return 0.0;
+  double L = rad * h, Lmax = 0.5 * (bm->ds[J - 1] < bm->ds[J] ? bm->ds[J - 1] : bm->ds[J]);
+  if (L > Lmax) L = Lmax; /* a short segment: the radius shrinks with it */
+  *R = L / h;
+  return L;
+}
+
+static double tangent_length(const sqBodyModel *bm, const sqScratch *w, double r, int J) {
+  double R, sigma;
+  return rounding_length(bm, w, r, J, &R, &sigma);
+}
+
+/* The node faces the rounding of joint J: the closest point on its arc.
+ * The normal (ux, uy) is the curve's +n there and d the signed distance
+ * along it, as for a segment, so the side logic is the same. */
+static void rounding_feature(const sqBodyModel *bm, const sqScratch *w, double r, int J, double px,
+                             double py, sqFeature *f) {
+  double R, sg;
+  double L = rounding_length(bm, w, r, J, &R, &sg);
+  int g0 = bm->seg0 + J - 1, g1 = bm->seg0 + J, k = bm->node0 + J;
+  double c0 = w->cs[g0], s0 = w->sn[g0], c1 = w->cs[g1], s1 = w->sn[g1];
+  /* centre: from the tangent point on segment J-1, R along its normal toward the turn */
+  double cx = w->nx[k] - L * c0 - sg * R * s0, cy = w->ny[k] - L * s0 + sg * R * c0;
+  double vx = px - cx, vy = py - cy, rho = sqrt(vx * vx + vy * vy);
+  double ex, ey; /* unit vector from the centre toward the node */
+  if (rho > 1e-15) {
+    ex = vx / rho;
+    ey = vy / rho;
+  } else { /* at the centre: toward the convex side */
+    ex = sg * (s0 + s1);
+    ey = -sg * (c0 + c1);
+    double l = sqrt(ex * ex + ey * ey);
+    ex /= l;
+    ey /= l;
+  }
+  f->kind = SQ_FEAT_ROUNDING;
+  f->seg = J;
+  f->s = 0.0;
+  f->qx = cx + R * ex;
+  f->qy = cy + R * ey;
+  f->ux = -sg * ex; /* the +n side of a left turn is toward its centre */
+  f->uy = -sg * ey;
   f->tx = f->uy;
   f->ty = -f->ux;
-  if (f->tx * bx + f->ty * by < 0.0) {
-    f->tx = -f->tx;
-    f->ty = -f->ty;
-  }
-  f->d = r;
-}
-
-/* The node faces joint J (node J of the body, J = 1..n-1) from outside. */
-static void wedge_feature(const sqBodyModel *bm, const sqScratch *w, int J, double px, double py,
-                          sqFeature *f) {
-  int k = bm->node0 + J, g0 = bm->seg0 + J - 1, g1 = bm->seg0 + J;
-  double qx = w->nx[k], qy = w->ny[k];
-  double dx = px - qx, dy = py - qy;
-  /* mean tangent and normal of the two segments meeting at the joint */
-  double tx = w->cs[g0] + w->cs[g1], ty = w->sn[g0] + w->sn[g1];
-  double tl = sqrt(tx * tx + ty * ty);
-  tx /= tl;
-  ty /= tl;
-  f->seg = J;
-  f->wedge = 1;
-  f->cap = 0;
-  f->s = 0.0;
-  f->arc = bm->arc0[J];
-  point_contact(f, qx, qy, px, py, -ty, tx, tx, ty);
-  /* the wedge lies on the convex side: which side of segment J is that? */
-  f->conv = (dx * (-w->sn[g0] - w->sn[g1]) + dy * (w->cs[g0] + w->cs[g1])) >= 0.0 ? 1.0 : -1.0;
+  f->d = sg * (R - rho);
+  f->conv = 0.0;
+  f->radius = bm->hr[J];
+  /* place on the arc: the angle turned from the tangent point on J-1 */
+  double e0x = sg * s0, e0y = -sg * c0; /* from the centre to that tangent point */
+  double a = atan2(c0 * s1 - s0 * c1, c0 * c1 + s0 * s1);
+  double lam = a != 0.0 ? atan2(e0x * ey - e0y * ex, e0x * ex + e0y * ey) / a : 0.5;
+  if (!(lam >= 0.0)) lam = 0.0;
+  if (lam > 1.0) lam = 1.0;
+  f->lam = lam;
+  f->arc = bm->arc0[J] + L * (2.0 * lam - 1.0);
+  f->sa = local_s(bm, w, J - 1, f->qx, f->qy);
+  f->sb = local_s(bm, w, J, f->qx, f->qy);
+  if (f->sa > bm->ds[J - 1]) f->sa = bm->ds[J - 1];
+  if (f->sa < 0.0) f->sa = 0.0;
+  if (f->sb < 0.0) f->sb = 0.0;
+  if (f->sb > bm->ds[J]) f->sb = bm->ds[J];
 }
 
 /* The node lies beyond the base (end = 0) or the free end (end = 1) of the
- * body: a rounded end cap of radius d_ref, i.e. point contact with the end
- * node (docs/model.md#end-caps). */
+ * body: point contact with the end node, the normal along end node -> node
+ * (or along the body if they coincide), the tangent normal to it, oriented
+ * along the body (docs/model.md#end-caps). */
 static void cap_feature(const sqBodyModel *bm, const sqScratch *w, int end, double px, double py,
                         sqFeature *f) {
   int j = end ? bm->n - 1 : 0, g = bm->seg0 + j, k = bm->node0 + (end ? bm->n : 0);
-  double qx = w->nx[k], qy = w->ny[k], dx = px - qx, dy = py - qy;
+  double qx = w->nx[k], qy = w->ny[k], dx = px - qx, dy = py - qy, d = sqrt(dx * dx + dy * dy);
+  double c = w->cs[g], sn = w->sn[g];
+  f->kind = SQ_FEAT_CAP;
   f->seg = j;
-  f->wedge = 0;
-  f->cap = 1;
   f->s = end ? bm->ds[j] : 0.0;
   f->arc = end ? bm->length : 0.0;
-  double c = w->cs[g], sn = w->sn[g];
-  point_contact(f, qx, qy, px, py, end ? c : -c, end ? sn : -sn, c, sn);
+  f->qx = qx;
+  f->qy = qy;
+  f->ux = d > 0.0 ? dx / d : (end ? c : -c);
+  f->uy = d > 0.0 ? dy / d : (end ? sn : -sn);
+  f->tx = f->uy;
+  f->ty = -f->ux;
+  if (f->tx * c + f->ty * sn < 0.0) {
+    f->tx = -f->tx;
+    f->ty = -f->ty;
+  }
+  f->d = d;
   /* the geometric side of the end segment's line, for re-entering it */
-  f->conv = (dx * -w->sn[g] + dy * w->cs[g]) >= 0.0 ? 1.0 : -1.0;
+  f->conv = (dx * -sn + dy * c) >= 0.0 ? 1.0 : -1.0;
+  f->radius = bm->hr[end ? bm->n : 0];
 }
 
-static double local_s(const sqBodyModel *bm, const sqScratch *w, int j, double px, double py) {
-  int g = bm->seg0 + j, k = bm->node0 + j;
-  return (px - w->nx[k]) * w->cs[g] + (py - w->ny[k]) * w->sn[g];
-}
-
+/* Segment j's straight part is [a_j, b_j], between the tangent points of
+ * the roundings at its two ends; a node past b_j and before a_{j+1} faces
+ * the rounding of joint j+1. */
 int sq__find_feature(const sqBodyModel *bm, const sqScratch *w, int hint, double px, double py,
-                     int caps, sqFeature *f) {
+                     int caps, double r, sqFeature *f) {
   int n = bm->n, j = hint < 0 ? 0 : (hint >= n ? n - 1 : hint);
   for (int guard = 0; guard <= n; guard++) {
-    double s = local_s(bm, w, j, px, py);
-    if (s < 0.0) {
+    double s = local_s(bm, w, j, px, py), half = 0.5 * bm->ds[j];
+    /* a tangent length is at most half the segment: only the nearer end's */
+    double a = s < half ? tangent_length(bm, w, r, j) : 0.0;
+    double b = s > half ? bm->ds[j] - tangent_length(bm, w, r, j + 1) : bm->ds[j];
+    if (s < a) {
       if (j == 0) {
         if (!caps) return 0;
         cap_feature(bm, w, 0, px, py, f);
         return 1;
       }
-      if (local_s(bm, w, j - 1, px, py) <= bm->ds[j - 1]) {
+      if (local_s(bm, w, j - 1, px, py) <= bm->ds[j - 1] - a) {
         j--;
         continue;
       }
-      wedge_feature(bm, w, j, px, py, f);
+      rounding_feature(bm, w, r, j, px, py, f);
       return 1;
     }
-    if (s > bm->ds[j]) {
+    if (s > b) {
       if (j == n - 1) {
         if (!caps) return 0;
         cap_feature(bm, w, 1, px, py, f);
         return 1;
       }
-      if (local_s(bm, w, j + 1, px, py) >= 0.0) {
+      if (local_s(bm, w, j + 1, px, py) >= bm->ds[j] - b) {
         j++;
         continue;
       }
-      wedge_feature(bm, w, j + 1, px, py, f);
+      rounding_feature(bm, w, r, j + 1, px, py, f);
       return 1;
     }
     segment_feature(bm, w, j, s, px, py, f);
@@ -156,20 +229,35 @@ int sq__nearest_segment(const sqBodyModel *bm, const sqScratch *w, double px, do
 }
 
 double sq__side_distance(const sqFeature *f, int side, double *nx, double *ny) {
-  if (f->cap) { /* beyond an end the node is outside, whatever its side */
+  if (f->kind == SQ_FEAT_CAP) { /* beyond an end the node is outside, whatever its side */
     *nx = f->ux;
     *ny = f->uy;
     return f->d;
   }
-  if (!f->wedge) {
-    *nx = side * f->ux;
-    *ny = side * f->uy;
-    return side * f->d;
-  }
-  /* on the convex side the node is outside (d > 0); a node tracked on the
-   * other side that shows up here has passed through the joint */
-  double sg = side * f->conv >= 0.0 ? 1.0 : -1.0;
-  *nx = sg * f->ux;
-  *ny = sg * f->uy;
-  return sg * f->d;
+  /* a segment or a rounding: signed along the curve's +n, so a node tracked
+   * on one side keeps measuring from it past the centre line */
+  *nx = side * f->ux;
+  *ny = side * f->uy;
+  return side * f->d;
+}
+
+/* Twice the signed area of (a, b, c): > 0 if c lies left of a -> b. */
+static double orient(double ax, double ay, double bx, double by, double cx, double cy) {
+  return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+}
+
+int sq__segments_cross(const sqBodyModel *A, int i, const sqBodyModel *B, int j,
+                       const sqScratch *w) {
+  int a0 = A->node0 + i, b0 = B->node0 + j;
+  double ax0 = w->nx[a0], ay0 = w->ny[a0], ax1 = w->nx[a0 + 1], ay1 = w->ny[a0 + 1];
+  double bx0 = w->nx[b0], by0 = w->ny[b0], bx1 = w->nx[b0 + 1], by1 = w->ny[b0 + 1];
+  /* boxes first: most pairs are apart */
+  if ((ax0 < bx0 && ax0 < bx1 && ax1 < bx0 && ax1 < bx1) ||
+      (ax0 > bx0 && ax0 > bx1 && ax1 > bx0 && ax1 > bx1) ||
+      (ay0 < by0 && ay0 < by1 && ay1 < by0 && ay1 < by1) ||
+      (ay0 > by0 && ay0 > by1 && ay1 > by0 && ay1 > by1))
+    return 0;
+  double o1 = orient(ax0, ay0, ax1, ay1, bx0, by0), o2 = orient(ax0, ay0, ax1, ay1, bx1, by1);
+  double o3 = orient(bx0, by0, bx1, by1, ax0, ay0), o4 = orient(bx0, by0, bx1, by1, ax1, ay1);
+  return o1 * o2 < 0.0 && o3 * o4 < 0.0; /* touching at an end is no crossing */
 }

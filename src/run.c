@@ -88,6 +88,14 @@ static void advise(sqRunResult *res, sqStatus st, double t, const sqRunParams *d
              "a larger contact.Kn_N_per_mm only postpones it",
              t, d->penetration_limit_mm, d->Kn_N_per_mm * (d->penetration_limit_mm), d->dt_s / 4);
     break;
+  case SQ_ERR_CROSSING:
+    snprintf(m, n,
+             "at t = %.9g s two bodies' centre lines crossed where no node was in contact: the "
+             "node-to-segment rule (contact.geometry = centerline) cannot see such a crossing; use "
+             "contact.geometry = surface, or a smaller integrator.dt_s (e.g. %.3g) if a node "
+             "jumped the tracking band in one step",
+             t, d->dt_s / 4);
+    break;
   case SQ_ERR_STEP_COLLAPSE:
     snprintf(m, n,
              "at t = %.9g s the adaptive step collapsed: loosen integrator.abs_tol/rel_tol or use "
@@ -127,15 +135,21 @@ static sqStatus setup(const sqRun *r, sqScene *sc, sqModel **mp, sqState **sp, c
   if ((st = sq_model_build(&w, &m, err, err_sz)) != SQ_OK) goto fail;
   if ((st = sq_state_new(m, &s)) != SQ_OK) goto fail;
   for (int i = 0; i < sc->nbent; i++) sq_state_set_angles(m, s, sc->bent[i], sc->bent_angles);
-  if (sq_state_refresh_contacts(m, s) != SQ_OK) {
-    sq__err(err, err_sz,
-            "contact.penetration_limit_mm: the bodies already overlap by %.3g mm at t = 0, more "
-            "than the limit %g mm; start them apart (the path's first point, the pillar's "
-            "position) or raise the limit",
-            sq_state_max_overlap_mm(s), r->p.penetration_limit_mm);
+  if ((st = sq_state_refresh_contacts(m, s)) != SQ_OK && st != SQ_ERR_NOMEM) {
+    if (st == SQ_ERR_CROSSING)
+      sq__err(err, err_sz,
+              "the bodies' centre lines already cross at t = 0 where no node is in contact; "
+              "start them apart (the path's first point, the pillar's position)");
+    else
+      sq__err(err, err_sz,
+              "contact.penetration_limit_mm: the bodies already overlap by %.3g mm at t = 0, more "
+              "than the limit %g mm; start them apart (the path's first point, the pillar's "
+              "position) or raise the limit",
+              sq_state_max_overlap_mm(s), r->p.penetration_limit_mm);
     st = SQ_ERR_INPUT;
     goto fail;
   }
+  if (st != SQ_OK) goto fail;
   *mp = m;
   *sp = s;
   return SQ_OK;

@@ -32,6 +32,8 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->mu_scale_wood = 0.13;
   d->floor = kind == SQ_KIND_ENGAGEMENT;
   d->end_caps = 1;
+  d->contact_geometry = SQ_CONTACT_CENTERLINE;
+  d->joint_radius_mm = 0.027;      /* 3 d_ref */
   d->scale_segments = 8;
   d->k_base_Nmm_per_rad = 4.0;
   d->theta0_deg = 5.0;

@@ -29,6 +29,7 @@ typedef struct {
 static const char *const kinds[] = {"engagement", "glass_arm", "load_cell", NULL};
 static const char *const methods[] = {"rk4", "rkf45", "rk8pd", NULL};
 static const char *const path_kinds[] = {"constant_velocity", "table", NULL};
+static const char *const geometries[] = {"centerline", "surface", NULL};
 
 #define F(field) offsetof(sqRunParams, field)
 static const Key keys[] = {
@@ -59,6 +60,8 @@ static const Key keys[] = {
     {"contact", "mu_scale_wood", K_DOUBLE, F(mu_scale_wood), 0, 10, "", "friction, scale on the floor", NULL, KE},
     {"contact", "floor", K_BOOL, F(floor), 0, 1, "", "the block the pillars stand in, at y = 0", NULL, KE},
     {"contact", "end_caps", K_BOOL, F(end_caps), 0, 1, "", "rounded body ends of radius d_ref", NULL, KALL},
+    {"contact", "geometry", K_ENUM, F(contact_geometry), 0, 0, "", "centerline (the paper's rule) or surface (capsules of half the thickness)", geometries, KALL},
+    {"contact", "joint_radius_mm", K_DOUBLE, F(joint_radius_mm), 0, 10, "mm", "rounded joints: arc radius, 0 = sharp", NULL, KALL},
     {"scale", "segments", K_INT, F(scale_segments), 2, 256, "", "even: half walled, half tip", NULL, KE | KL},
     {"scale", "k_base_Nmm_per_rad", K_DOUBLE, F(k_base_Nmm_per_rad), 1e-6, 1e6, "N*mm/rad", "base spring", NULL, KE | KL},
     {"scale", "theta0_deg", K_DOUBLE, F(theta0_deg), -60, 85, "deg", "initial base angle below the horizontal", NULL, KE},

@@ -38,6 +38,8 @@ typedef struct {
   double mu_scale_plastic, mu_scale_glass, mu_glass_plastic, mu_scale_wood;
   int floor;                  /* the wooden block the pillars stand in, at y = 0 */
   int end_caps;               /* rounded body ends */
+  int contact_geometry;       /* sqContactGeometry: centerline or surface */
+  double joint_radius_mm;     /* rounded joints: arc radius (mm), 0 = sharp */
   /* [scale] */
   int scale_segments;
   double k_base_Nmm_per_rad;

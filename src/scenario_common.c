@@ -67,6 +67,8 @@ void sq__scene_contact(const sqRunParams *p, sqScene *sc) {
   c->band_mm = p->band_mm;
   c->penetration_limit_mm = p->penetration_limit_mm;
   c->end_caps = p->end_caps;
+  c->geometry = (sqContactGeometry)p->contact_geometry;
+  c->joint_radius_mm = p->joint_radius_mm;
   static const int ab[5][2] = {{SQ_MAT_SCALE, SQ_MAT_SCALE},
                                {SQ_MAT_SCALE, SQ_MAT_PLASTIC},
                                {SQ_MAT_SCALE, SQ_MAT_GLASS},

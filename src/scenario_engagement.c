@@ -146,17 +146,25 @@ sqStatus sq__scene_engagement(const sqRun *r, sqScene *sc, char *err, size_t err
                                  1e4, 700, SQ_MAT_WOOD, 1, 0.0);
     if (!f) return SQ_ERR_NOMEM;
     f->path.x0_mm = -100.0;
+    f->one_sided = 1; /* its centre line is its top face */
   }
   if ((st = sq__scene_pillar(d, sc, 0.0, &pillar, err, err_sz)) != SQ_OK) return st;
   double qx, qy, ux, uy;
   if ((st = first_frame(d, &sc->bodies[pillar], sc, &qx, &qy, &ux, &uy, err, err_sz)) != SQ_OK)
     return st;
+  st = sq__scene_scale(d, sc, d->theta0_deg, 0.0, 0.0, &scale, err, err_sz);
+  if (st != SQ_OK) return st;
+  /* the tip at the gap that carries F0; in surface geometry the gap is
+   * between the faces, so the centre lines lie the two radii further apart */
   double d0 = d->d_ref_mm - d->F0_N / d->Kn_N_per_mm;
+  if (d->contact_geometry == SQ_CONTACT_SURFACE) {
+    const sqBodyDef *sb = &sc->bodies[scale], *pb = &sc->bodies[pillar];
+    d0 += sq__contact_radius(sb, sb->segment_count) + sq__contact_radius(pb, pb->segment_count);
+  }
   double tipx = qx + d0 * ux, tipy = qy + d0 * uy, th = d->theta0_deg * SQ_DEG;
   double L = sq__scale_length_mm();
-  st = sq__scene_scale(d, sc, d->theta0_deg, tipx - L * cos(th), tipy + L * sin(th), &scale, err,
-                       err_sz);
-  if (st != SQ_OK) return st;
+  sc->bodies[scale].path.x0_mm = tipx - L * cos(th);
+  sc->bodies[scale].path.y0_mm = tipy + L * sin(th);
   if ((st = drive_path(r, sc, &sc->bodies[scale].path, err, err_sz)) != SQ_OK) return st;
   sc->bent[sc->nbent++] = pillar;
   /* identical scale-pillar pairs side by side */

@@ -22,7 +22,10 @@ sqStatus sq__scene_glass_arm(const sqRun *r, sqScene *sc, char *err, size_t err_
                                70000, 2500, SQ_MAT_GLASS, 3, 90.0);
   if (!a) return SQ_ERR_NOMEM;
   a->path.kind = SQ_PATH_CONSTANT_VELOCITY;
+  a->one_sided = 1; /* surface geometry: its face is its centre line, its edge sharp */
   a->path.x0_mm = -(d->arm_gap_mm + d->d_ref_mm);
+  if (d->contact_geometry == SQ_CONTACT_SURFACE) /* the gap between faces */
+    a->path.x0_mm -= sq__contact_radius(&sc->bodies[pillar], 0);
   a->path.y0_mm = d->arm_contact_height_mm;
   a->path.vx_mm_s = d->arm_speed_mm_s;
   sq__scene_watch(d, sc, arm, pillar, 0, -1, pillar);

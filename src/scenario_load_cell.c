@@ -30,7 +30,14 @@ sqStatus sq__scene_load_cell(const sqRun *r, sqScene *sc, char *err, size_t err_
   a->damping_ratio = 0.1;
   a->base_stiffness_Nmm_per_rad = d->lc_k_Nmm_per_rad;
   double L = sq__scale_length_mm(), th0 = d->lc_initial_opening_deg - d->belly_angle_deg;
+  double y = d->lc_scale_base_y_mm;
+  if ((st = sq__scene_scale(d, sc, th0, 0.0, y, &scale, err, err_sz)) != SQ_OK) return st;
   double x0 = -d->d_ref_mm - L * cos(th0 * SQ_DEG), x1 = d->lc_scale_base_x_mm;
+  if (d->contact_geometry == SQ_CONTACT_SURFACE) { /* the tip's face touches the arm's face */
+    const sqBodyDef *sb = &sc->bodies[scale];
+    x0 -= sq__contact_radius(&sc->bodies[arm], 0) + sq__contact_radius(sb, sb->segment_count);
+  }
+  sc->bodies[scale].path.x0_mm = x0;
   if (!(x1 > x0 + 1e-6)) {
     sq__err(err, err_sz,
             "load_cell.scale_base_x_mm = %g mm is not past the start x0 = %g mm where the tip "
@@ -39,13 +46,11 @@ sqStatus sq__scene_load_cell(const sqRun *r, sqScene *sc, char *err, size_t err_
             x1, x0, d->lc_initial_opening_deg);
     return SQ_ERR_INPUT;
   }
-  double y = d->lc_scale_base_y_mm;
   if (y - L * sin(th0 * SQ_DEG) > d->lc_length_mm || y - L > d->lc_length_mm) {
     sq__err(err, err_sz, "load_cell.scale_base_y_mm = %g mm puts the contact above the arm's top",
             y);
     return SQ_ERR_INPUT;
   }
-  if ((st = sq__scene_scale(d, sc, th0, x0, y, &scale, err, err_sz)) != SQ_OK) return st;
   double t_stop = (x1 - x0) / d->lc_approach_speed_mm_s;
   sc->t_end_s = t_stop < d->t_end_s ? t_stop : d->t_end_s;
   sc->lc_path[0][0] = 0.0;

@@ -13,9 +13,12 @@
  * step (contact.c). */
 typedef struct {
   int a, node, b;
-  int seg;          /* segment of b (0-based) under the node */
+  int seg;          /* segment of b (0-based) under the node; the joint node for a rounding */
+  int feat;         /* sqFeatureKind of that feature (contact.h) */
   int side;         /* +1: the node is on the +normal side of b */
-  int active;
+  int active;       /* in force (gap < d_ref) */
+  int dup;          /* surface geometry: a cap contact mirroring the end node's own contact
+                       with this node's neighbourhood, tracked but not in force */
   int slipping;
   double anchor;    /* d_so: stick anchor, arc length along b (mm) */
   double arc;       /* contact point, arc length along b (mm) */

@@ -1,5 +1,5 @@
 # One test executable per concern; all register with ctest.
-set(SQ_TESTS test_beam test_dynamics test_cantilever test_status test_contact test_engagement test_run_config test_fit)
+set(SQ_TESTS test_beam test_dynamics test_cantilever test_status test_contact test_contact_geometry test_engagement test_run_config test_fit)
 foreach(t ${SQ_TESTS})
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE squama)

@@ -62,7 +62,8 @@ extern "C" {
   X(SQ_ERR_BUDGET, "the step or wall-time budget was exceeded")                  \
   X(SQ_ERR_SOLVE, "a linear or nonlinear solve failed")                          \
   X(SQ_ERR_NO_CONVERGENCE, "an iteration did not converge")                      \
-  X(SQ_ERR_INTERRUPTED, "the run was interrupted")
+  X(SQ_ERR_INTERRUPTED, "the run was interrupted")                              \
+  X(SQ_ERR_CROSSING, "two bodies' centre lines crossed where no node was in contact")
 
 typedef enum {
 #define SQ_X_ENUM(name, msg) name,
@@ -225,6 +226,9 @@ typedef struct {
   int kinematic;               /**< 1: rigid, moved only by its path (a glass arm, the floor) */
   int group;                   /**< bodies of one group do not touch each other */
   int material;                /**< index into the world's materials (default 1, plastic) */
+  int one_sided;               /**< contact.geometry = surface: 1 = the centre line is the body's
+                                    contact face (a floor, a glass edge); 0 (default) = every
+                                    segment is a capsule of half its thickness */
   sqPathDef path;
 } sqBodyDef;
 
@@ -298,6 +302,13 @@ typedef struct {
   double damping_Ns_per_mm;    /**< optional normal dashpot (N*s/mm); default 0, as the paper */
 } sqContactPairDef;
 
+/** What the contact law measures its gap between. */
+typedef enum {
+  SQ_CONTACT_CENTERLINE = 0, /**< nodes against centre lines (paper 3.2); bodies have no thickness */
+  SQ_CONTACT_SURFACE = 1     /**< every segment a capsule of half its thickness (one_sided bodies:
+                                  their centre line); the gap is between surfaces */
+} sqContactGeometry;
+
 /** World-wide contact settings, and the parameters of every material
  * pair that the world's pair table does not list. */
 typedef struct {
@@ -307,6 +318,11 @@ typedef struct {
   double penetration_limit_mm; /**< overlap d_ref - d beyond which a run fails, default 3 d_ref */
   int end_caps;                /**< 1 (default): a node past a body's end touches the end node
                                     (a rounded end of radius d_ref); 0: the paper's literal rule */
+  sqContactGeometry geometry;  /**< what touches: centre lines (default, the paper's rule) or
+                                    capsules of half the thickness (docs/model.md#surface-geometry) */
+  double joint_radius_mm;      /**< rounded joints: for contact every joint of a chain is an arc of
+                                    this radius (mm) tangent to both segments, so gap and normal
+                                    are continuous over it; default 0.027 (3 d_ref), 0 = sharp */
 } sqContactDef;
 
 /** Defaults: the paper's K_n, d_ref, K_s = K_n; mu 0.3 for unlisted pairs. */
