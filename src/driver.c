@@ -4,8 +4,8 @@
  * Each pass of the loop looks at the accepted state: the engagement
  * monitors are updated, then (when due) a row of observers is sampled, a
  * frame handed on and progress reported; then the stop conditions are
- * tested (end time, a failure, every stopping monitor over, an interrupt, a
- * budget) and otherwise one step is taken.  So the last row always shows
+ * tested (end time, a failure, every stopping monitor over or one of them
+ * anchored, an interrupt, a budget) and otherwise one step is taken.  So the last row always shows
  * the state the run ended in.  Nothing here knows what the bodies are: the
  * scenarios say what to watch (observers) and what an engagement is
  * (monitors).
@@ -34,11 +34,61 @@ sqDriveDef sq_default_drive_def(void) {
   return d;
 }
 
+/* The recent history of an engagement for the anchoring test: (travel,
+ * place, force) points, one every anchor_travel_mm / 32 of travel, in a
+ * ring (head: the oldest). */
+#define ANCHOR_POINTS 40
+typedef struct {
+  double x[ANCHOR_POINTS], s[ANCHOR_POINTS], F[ANCHOR_POINTS];
+  int n, head;
+} AnchorWindow;
+
 /* A monitor's working state beside its public result. */
 typedef struct {
   double disp0, last_contact;
   int on;
+  AnchorWindow aw;
 } Monitor;
+
+/* Add the point (travel x, contact place s, force F) to the window if the
+ * driver moved on by a window step, and decide: over the last
+ * anchor_travel_mm the place moved at most anchor_slide_mm, the force
+ * stayed at or above anchor_force_N, and it is above its value at the
+ * window's start (docs/model.md#anchoring). */
+static int anchored_now(AnchorWindow *a, const sqEngagementDef *e, double x, double s, double F) {
+  if (!isfinite(s) || !isfinite(x)) {
+    a->n = a->head = 0;
+    return 0;
+  }
+  int last = (a->head + a->n - 1) % ANCHOR_POINTS;
+  if (a->n == 0 || x - a->x[last] >= e->anchor_travel_mm / 32.0) {
+    int k;
+    if (a->n < ANCHOR_POINTS) {
+      k = (a->head + a->n) % ANCHOR_POINTS;
+      a->n++;
+    } else {
+      k = a->head;
+      a->head = (a->head + 1) % ANCHOR_POINTS;
+    }
+    a->x[k] = x;
+    a->s[k] = s;
+    a->F[k] = F;
+  }
+  if (!(F >= e->anchor_force_N)) return 0;
+  /* the newest point at or before x - travel starts the window */
+  int start = -1;
+  for (int i = a->n - 1; i >= 0 && start < 0; i--)
+    if (a->x[(a->head + i) % ANCHOR_POINTS] <= x - e->anchor_travel_mm) start = i;
+  if (start < 0) return 0;
+  double lo = s, hi = s;
+  for (int i = start; i < a->n; i++) {
+    int k = (a->head + i) % ANCHOR_POINTS;
+    if (!(a->F[k] >= e->anchor_force_N)) return 0;
+    if (a->s[k] < lo) lo = a->s[k];
+    if (a->s[k] > hi) hi = a->s[k];
+  }
+  return hi - lo <= e->anchor_slide_mm && F > a->F[(a->head + start) % ANCHOR_POINTS];
+}
 
 /* The engagement test of monitor e now; its pair sum into ps. */
 static int engaged_now(const sqModel *m, const sqState *s, const sqEngagementDef *e,
@@ -53,10 +103,11 @@ static int engaged_now(const sqModel *m, const sqState *s, const sqEngagementDef
 }
 
 /* Update every monitor at the accepted state; returns 1 if the run should
- * stop because every stopping monitor is over. */
+ * stop because every stopping monitor is over, 2 because a stopping monitor
+ * anchored. */
 static int watch(const sqModel *m, const sqState *s, const sqDriveDef *d, Monitor *mon,
                  sqEngagementResult *res) {
-  int stoppers = 0, over = 0;
+  int stoppers = 0, over = 0, anchored = 0;
   for (int i = 0; i < d->engagement_count; i++) {
     const sqEngagementDef *e = &d->engagements[i];
     sqEngagementResult *r = &res[i];
@@ -77,6 +128,16 @@ static int watch(const sqModel *m, const sqState *s, const sqDriveDef *d, Monito
       if (!(disp <= r->max_horizontal_disp_mm)) r->max_horizontal_disp_mm = disp;
       if (!(ps.fx <= r->peak_F_N)) r->peak_F_N = ps.fx;
       if (!(ps.arc >= r->min_contact_s_mm)) r->min_contact_s_mm = ps.arc;
+      if (e->anchor_force_N > 0.0 && anchored_now(&mon[i].aw, e, disp, ps.arc_mean, ps.fx)) {
+        /* the driver holds: an outcome, not a failure */
+        r->over = r->anchored = 1;
+        r->anchor_t_s = s->t;
+        r->anchor_s_mm = ps.arc_mean;
+        r->anchor_F_N = ps.fx;
+        anchored += e->stop_when_over;
+      }
+    } else {
+      mon[i].aw.n = mon[i].aw.head = 0; /* the window holds only an unbroken contact */
     }
     if (r->engaged && !r->over && !on && s->t - mon[i].last_contact >= e->hold_s) {
       r->over = 1;
@@ -87,7 +148,7 @@ static int watch(const sqModel *m, const sqState *s, const sqDriveDef *d, Monito
       over += r->over;
     }
   }
-  return stoppers > 0 && over == stoppers;
+  return anchored ? 2 : stoppers > 0 && over == stoppers;
 }
 
 /* Every flexible segment turning slower than the drive's rest rate. */
@@ -127,6 +188,16 @@ static sqStatus check_def(const sqModel *m, const sqDriveDef *d, char *err, size
       sq__err(err, err_sz, "engagement %d: driver %d, target %d, tips %d, %d, hold %g s: out of "
                            "range for this world", i, e->driver, e->target, e->driver_tip,
               e->target_tip, e->hold_s);
+      return SQ_ERR_INPUT;
+    }
+    if (!(isfinite(e->anchor_force_N) && e->anchor_force_N >= 0.0) ||
+        (e->anchor_force_N > 0.0 &&
+         !(isfinite(e->anchor_travel_mm) && e->anchor_travel_mm > 0.0 &&
+           isfinite(e->anchor_slide_mm) && e->anchor_slide_mm >= 0.0))) {
+      sq__err(err, err_sz,
+              "engagement %d: anchoring force %g N must be >= 0 (0: off), and then its travel "
+              "%g mm > 0 and slide %g mm >= 0",
+              i, e->anchor_force_N, e->anchor_travel_mm, e->anchor_slide_mm);
       return SQ_ERR_INPUT;
     }
   }
@@ -220,7 +291,9 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
     memset(&eng[i], 0, sizeof eng[i]);
     eng[i].first_contact_t_s = eng[i].lost_contact_t_s = eng[i].max_horizontal_disp_mm = NAN;
     eng[i].min_contact_s_mm = eng[i].final_contact_s_mm = eng[i].final_F_N = NAN;
+    eng[i].anchor_t_s = eng[i].anchor_s_mm = eng[i].anchor_F_N = NAN;
   }
+  res->max_overlap_mm = s->max_overlap;
   sqIntegrator *in = NULL;
   if ((st = sq_integrator_new(m, &d->integrator, &in, err, err_sz)) != SQ_OK)
     return res->status = st;
@@ -243,7 +316,7 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
     for (int i = 0; i < d->engagement_count; i++) engaged_count += mon[i].on;
     take_starts(m, s, d, &row, eng, engaged_count);
     if (stop && strcmp(res->end_reason, "t_end") == 0)
-      snprintf(res->end_reason, sizeof res->end_reason, "lost_contact");
+      snprintf(res->end_reason, sizeof res->end_reason, stop == 2 ? "anchored" : "lost_contact");
     int due = s->t >= next_out - 1e-9 * d->output_interval_s;
     if (due && d->rest_rate_rad_s > 0.0 && s->t >= d->rest_after_s && at_rest(m, s, d)) {
       stop = 1;
@@ -291,6 +364,7 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
     }
     double tprev = s->t, target = d->exact_outputs && next_out < t_end ? next_out : t_end;
     sqStatus sst = sq_step(m, s, in, target);
+    if (s->max_overlap > res->max_overlap_mm) res->max_overlap_mm = s->max_overlap;
     if (sst != SQ_OK) {
       run_st = sst;
       /* the contact checks look at the accepted step; the others refuse it */

@@ -99,6 +99,7 @@ double sq__omega_bound(const sqModel *m, const sqState *s, sqScratch *w) {
 void sq__pair_sum(const sqModel *m, const sqState *s, int by, int on, sqPairSum *e) {
   memset(e, 0, sizeof *e);
   e->arc = NAN;
+  double sum_fn = 0.0;
   const sqBodyModel *tb = &m->bodies[on];
   for (int i = 0; i < s->ncon; i++) {
     const sqContact *c = &s->con[i];
@@ -115,6 +116,8 @@ void sq__pair_sum(const sqModel *m, const sqState *s, int by, int on, sqPairSum 
     }
     e->fx += sgn * c->fx;
     e->fy += sgn * c->fy;
+    e->arc_mean += c->fn * arc;
+    sum_fn += c->fn;
     if (!e->any || c->fn > e->fn) {
       e->fn = c->fn;
       e->arc = arc;
@@ -122,6 +125,7 @@ void sq__pair_sum(const sqModel *m, const sqState *s, int by, int on, sqPairSum 
     }
     e->any = 1;
   }
+  e->arc_mean = sum_fn > 0.0 ? e->arc_mean / sum_fn : e->arc;
 }
 
 int sq__active_contacts(const sqState *s) {

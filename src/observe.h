@@ -17,12 +17,14 @@
 double sq__omega_bound(const sqModel *m, const sqState *s, sqScratch *w);
 
 /* The contacts between bodies `by` and `on` (both directions) as of the
- * last accepted step: the force `by` exerts on `on`, and their strongest
- * contact (largest normal force): its arc length along `on` and state. */
+ * last accepted step: the force `by` exerts on `on`, their strongest
+ * contact (largest normal force): its arc length along `on` and state, and
+ * their mean place along `on`. */
 typedef struct {
   int any;          /* an active contact between them */
   double fx, fy;    /* force by -> on (N) */
   double arc;       /* strongest contact's arc along `on` (mm), NaN if none */
+  double arc_mean;  /* the contacts' normal-force-weighted mean arc along `on` (mm), NaN */
   double fn;        /* its normal force */
   int state;        /* 0 none, 1 stick, 2 slip */
 } sqPairSum;

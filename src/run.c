@@ -236,6 +236,11 @@ sqStatus sq_run_execute(const sqRun *r, const sqRunCallbacks *cb, sqRunResult *r
   add_value(res, "steps", SQ_VALUE_COUNT, (double)dr.stats.steps);
   add_value(res, "rhs_evals", SQ_VALUE_COUNT, (double)dr.stats.rhs_evals);
   add_value(res, "dt_s", SQ_VALUE_NUMBER, r->p.dt_s);
+  /* anchoring (docs/model.md#anchoring): when, where along the target, the force */
+  add_value(res, "anchor_t_s", SQ_VALUE_NUMBER, e->anchor_t_s);
+  add_value(res, "anchor_s_mm", SQ_VALUE_NUMBER, e->anchor_s_mm);
+  add_value(res, "anchor_F_N", SQ_VALUE_NUMBER, e->anchor_F_N);
+  add_value(res, "max_overlap_mm", SQ_VALUE_NUMBER, dr.max_overlap_mm);
   st = dr.status;
 out:
   sq__scene_free(&sc);

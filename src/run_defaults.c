@@ -13,6 +13,9 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->frame_interval_s = 2e-3;
   d->stop_on_lost_contact = 1;
   d->lost_contact_hold_s = 2e-3;
+  d->anchor_force_N = 3.0;   /* docs/model.md#anchoring */
+  d->anchor_travel_mm = 0.5;
+  d->anchor_slide_mm = 0.25;
   d->replicas = 1;
   d->replica_spacing_mm = 30.0;
   d->method = SQ_INTEGRATOR_RK4;

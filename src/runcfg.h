@@ -25,6 +25,9 @@ typedef struct {
   double frame_interval_s;    /* frames.csv interval (s) */
   int stop_on_lost_contact;   /* end when the engagement is over */
   double lost_contact_hold_s; /* contact must stay lost this long to end (s) */
+  double anchor_force_N;      /* anchoring: x force held throughout the window (N); 0 = off */
+  double anchor_travel_mm;    /* anchoring: the driver's travel the window spans (mm) */
+  double anchor_slide_mm;     /* anchoring: the contact moved at most this along the target (mm) */
   double max_wall_s;          /* wall-time budget (s); 0 = none */
   double max_steps;           /* step budget; 0 = none */
   int replicas;               /* engagement: identical scale-pillar pairs side by side */

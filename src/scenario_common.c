@@ -163,4 +163,7 @@ void sq__scene_watch(const sqRunParams *p, sqScene *sc, int driver, int target, 
   e->target_tip = target == pillar ? np : -1;
   e->hold_s = p->lost_contact_hold_s;
   e->stop_when_over = p->stop_on_lost_contact;
+  e->anchor_force_N = p->anchor_force_N;
+  e->anchor_travel_mm = p->anchor_travel_mm;
+  e->anchor_slide_mm = p->anchor_slide_mm;
 }

@@ -5,6 +5,13 @@
  *   more than 1 mm of base displacement;
  * - the passive scale only slides up and loses contact far sooner, for
  *   k_base from 2 to 12 N*mm/rad;
+ * - the shipped examples keep the distances they had before rounded joints
+ *   and the cap rule (issue 9) within 2 %;
+ * - the glass arm's force curve has no dip: no sample more than 2 % below
+ *   the mean of its two neighbours;
+ * - a scale whose tip slides into the corner between the floor and the
+ *   pillar's root, and wedges there while its base keeps coming, anchors:
+ *   end_reason anchored, status ok, every contact within the penalty range;
  * - results converge as the time step halves. */
 #include "check.h"
 
@@ -106,6 +113,69 @@ static double slow_slope(const char *example, const char *segments, const char *
   return initial_slope(rows);
 }
 
+/* Samples of a force curve more than 2 % below the mean of their two
+ * neighbours, among the interior samples in contact (F > 0, both
+ * neighbours too) above 2 % of the peak; the deepest departure into *worst. */
+static int dips(const Rows *r, double *worst) {
+  double peak = 0.0;
+  for (int i = 0; i < r->n; i++)
+    if (r->F[i] > peak) peak = r->F[i];
+  int n = 0;
+  *worst = 0.0;
+  for (int i = 1; i + 1 < r->n; i++) {
+    if (!(r->F[i - 1] > 0 && r->F[i + 1] > 0) || r->F[i] < 0.02 * peak) continue;
+    double rel = r->F[i] / (0.5 * (r->F[i - 1] + r->F[i + 1])) - 1.0;
+    if (rel < *worst) *worst = rel;
+    n += rel < -0.02;
+  }
+  return n;
+}
+
+/* The corner: theta_free 11 deg, k 9 N*mm/rad (a point of Fig. 7's band). */
+static void test_corner_anchors(void) {
+  char path[1024], err[1024] = "";
+  snprintf(path, sizeof path, "%s/examples/engagement_active.ini", SQUAMA_SOURCE_DIR);
+  for (int anchoring = 1; anchoring >= 0; anchoring--) {
+    sqRun *d;
+    CHECK(sq_run_load(path, &d, err, sizeof err) == SQ_OK, "load: %s", err);
+    sq_run_set(d, "scale.theta_free_deg", "11", err, sizeof err);
+    sq_run_set(d, "scale.k_base_Nmm_per_rad", "9", err, sizeof err);
+    sq_run_set(d, "run.t_end_s", "0.2", err, sizeof err);
+    if (!anchoring) sq_run_set(d, "run.anchor_force_N", "0", err, sizeof err);
+    sqRunResult res;
+    sqStatus st = sq_run_execute(d, NULL, &res, err, sizeof err);
+    double limit;
+    sq_run_get(d, "contact.penetration_limit_mm", &limit);
+    sq_run_free(d);
+    double as = sq_result_number(&res, "anchor_s_mm"), aF = sq_result_number(&res, "anchor_F_N");
+    double ov = sq_result_number(&res, "max_overlap_mm");
+    double travel = sq_result_number(&res, "max_horizontal_disp_mm");
+    double peak = sq_result_number(&res, "peak_F_N"), smin = sq_result_number(&res, "min_contact_s_mm");
+    printf("corner, anchoring %s: %s, %s after %.3f mm of travel; anchored %.3f mm up the pillar "
+           "at %.2f N; lowest contact %.4f mm; largest overlap %.4f mm (limit %g); peak %.2f N\n",
+           anchoring ? "on" : "off", sq_status_name(st), res.end_reason, travel, as, aF, smin, ov,
+           limit, peak);
+    if (anchoring) {
+      CHECK(st == SQ_OK && strcmp(res.end_reason, "anchored") == 0,
+            "the scale anchors in the corner: %s, %s", sq_status_name(st), res.end_reason);
+      CHECK(smin < 0.05 && as < 1.0, "in the corner at the pillar's root: lowest contact %.4f mm, "
+            "anchored %.3f mm up", smin, as);
+      CHECK(aF >= 3.0 && isfinite(travel) && travel > 1.0,
+            "anchored at %.2f N (>= run.anchor_force_N) after %.3f mm", aF, travel);
+      CHECK(ov < limit, "the corner contacts stay within the penalty range: %.4f < %g mm", ov,
+            limit);
+      CHECK(!isfinite(sq_result_number(&res, "lost_contact_t_s")), "an anchored scale never lost "
+            "contact");
+    } else {
+      /* without anchoring the jammed scale is pushed on until the pillar
+       * folds under it: forces past 10 N (before issue 9 this ended in
+       * SQ_ERR_PENETRATION) */
+      CHECK(strcmp(res.end_reason, "anchored") != 0 && peak > 10.0,
+            "without anchoring the jam goes on: %s, peak %.2f N", res.end_reason, peak);
+    }
+  }
+}
+
 int main(void) {
   static Rows rows;
   double EI = 2280.0 * 24.2 * 0.12 * 0.12 * 0.12 / 12.0;
@@ -125,8 +195,16 @@ int main(void) {
   CHECK(fabs(k3_16 - 3 * EI / 27.0) < 0.5 * fabs(k3 - 3 * EI / 27.0),
         "16 segments halve the error at least: %.4f vs %.4f", k3_16, k3);
   CHECK_CLOSE(k3_16, 3 * EI / 27.0, 0.01, "a = 3 mm, 16 segments, vs 3EI/a^3");
-  Summary g35 = run("glass_arm_a3.5.ini", NULL, NULL, NULL, NULL, &rows);
-  CHECK(strcmp(g35.end, "lost_contact") == 0, "the arm slides past the tip: %s", g35.end);
+  const char *arms[2] = {"glass_arm_a3.ini", "glass_arm_a3.5.ini"};
+  for (int i = 0; i < 2; i++) {
+    Summary g = run(arms[i], NULL, NULL, NULL, NULL, &rows);
+    CHECK(strcmp(g.end, "lost_contact") == 0, "the arm slides past the tip: %s", g.end);
+    double worst;
+    int nd = dips(&rows, &worst);
+    printf("%s: %d samples, %d dips > 2 %%, deepest %+.3f %%\n", arms[i], rows.n, nd, 100 * worst);
+    CHECK(rows.n > 100 && nd == 0, "%s: the force curve has no dip: %d (deepest %+.2f %%)", arms[i],
+          nd, 100 * worst);
+  }
 
   /* Figs. 4b, 5b: active */
   Summary act = run("engagement_active.ini", NULL, NULL, NULL, NULL, &rows);
@@ -142,6 +220,8 @@ int main(void) {
   CHECK(s_after > smin + 0.5, "then up: %.3f -> %.3f mm", smin, s_after);
   CHECK(act.disp > 1.0, "engaged over %.3f mm > 1 mm", act.disp);
   CHECK(strcmp(act.end, "lost_contact") == 0, "active ends by losing contact: %s", act.end);
+  /* before rounded joints and the cap rule (issue 9): 1.3094 mm */
+  CHECK_CLOSE(act.disp, 1.3094, 0.02, "the active distance within 2 % of 1.3094 mm");
 
   /* Figs. 4c, 5c: passive, whatever its stiffness */
   const char *ks[] = {"2", "4", "5.12", "8", "10", "12"};
@@ -157,7 +237,11 @@ int main(void) {
     CHECK(p.disp < act.disp / 3, "k = %s: loses contact far sooner",
           ks[i]);
     CHECK(strcmp(p.end, "lost_contact") == 0, "k = %s: %s", ks[i], p.end);
+    /* the shipped passive example (k = 5.12): 0.2586 mm before issue 9 */
+    if (i == 2) CHECK_CLOSE(p.disp, 0.2586, 0.02, "the passive distance within 2 % of 0.2586 mm");
   }
+
+  test_corner_anchors();
 
   /* time-step convergence of the active engagement */
   Summary half = run("engagement_active.ini", "integrator.dt_s", "2.5e-7", NULL, NULL, NULL);

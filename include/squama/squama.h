@@ -579,24 +579,45 @@ typedef struct {
  * tip in x.  It starts at the first such moment and is over once it has
  * not been so for hold_s.  Its displacement is the x travel of node 0 of
  * `driver` since it started.
+ *
+ * Anchoring (anchor_force_N > 0; docs/model.md#anchoring): the engagement
+ * is also over, *anchored*, when over the last anchor_travel_mm of the
+ * driver's travel the contact (its normal-force-weighted mean place along
+ * the target) moved at most anchor_slide_mm, the x force on the target
+ * stayed at or above anchor_force_N throughout, and it is now above its
+ * value at the window's start: the driver has stopped following the target
+ * while it keeps coming and the holding force keeps rising.  An anchored
+ * monitor with stop_when_over ends the run at once (end_reason "anchored",
+ * status SQ_OK): the driver moves on a prescribed path, so what the world
+ * does after it is held is not the physics of a held body.
  */
 typedef struct {
   int driver, target;           /**< bodies */
   int driver_tip, target_tip;   /**< nodes for the pass test, or -1 */
   double hold_s;                /**< contact must stay lost this long to end it (s), e.g. 2e-3 */
-  int stop_when_over;           /**< 1: the run ends when every such monitor is over */
+  int stop_when_over;           /**< 1: the run ends when every such monitor is over, or when
+                                     one of them anchors */
+  double anchor_force_N;        /**< anchoring: the x force held throughout the window (N), e.g. 3;
+                                     0 (default) = never anchors */
+  double anchor_travel_mm;      /**< anchoring: the driver's x travel the window spans (mm), e.g. 0.5 */
+  double anchor_slide_mm;       /**< anchoring: the contact moved at most this along the target in
+                                     the window (mm), e.g. 0.25 */
 } sqEngagementDef;
 
 /** What one engagement monitor saw. */
 typedef struct {
   int engaged;                  /**< it started */
-  int over;                     /**< it ended */
+  int over;                     /**< it ended (lost contact, or anchored) */
+  int anchored;                 /**< it ended by anchoring */
   double first_contact_t_s, lost_contact_t_s; /**< NaN where not reached */
-  double max_horizontal_disp_mm;/**< largest displacement while engaged */
+  double max_horizontal_disp_mm;/**< largest displacement while engaged (up to anchoring) */
   double peak_F_N;              /**< largest x force on the target while engaged */
   double min_contact_s_mm;      /**< lowest arc of the contact along the target */
   double final_F_N;             /**< x force on the target at the end */
   double final_contact_s_mm;    /**< arc of the strongest contact at the end */
+  double anchor_t_s;            /**< when it anchored (s); NaN if it did not */
+  double anchor_s_mm;           /**< the contact's mean place along the target then (mm); NaN */
+  double anchor_F_N;            /**< the x force on the target then (N); NaN */
 } sqEngagementResult;
 
 typedef struct {
@@ -633,10 +654,12 @@ typedef struct {
 
 typedef struct {
   sqStatus status;              /**< SQ_OK, or why the run stopped early */
-  char end_reason[64];          /**< t_end, lost_contact, or the status name */
+  char end_reason[64];          /**< t_end, lost_contact, anchored, at_rest, or the status name */
   double t_end_s;               /**< the time reached */
   double fail_t_s;              /**< when a failure happened (NaN if none) */
   double stable_dt_s;           /**< the integrator's largest stable step at its last check */
+  double max_overlap_mm;        /**< the largest contact overlap d_ref - gap over every accepted
+                                     step (mm); the penetration limit bounds it */
   sqStats stats;                /**< steps and right-hand sides */
   double wall_s;                /**< wall time of the integration (s) */
   sqEngagementResult *engagements; /**< the caller's array, engagement_count of them */
@@ -803,7 +826,7 @@ typedef struct {
 
 typedef struct {
   sqStatus status;     /**< SQ_OK, or the numerical failure that ended the run */
-  char end_reason[64]; /**< t_end, lost_contact, or the status name */
+  char end_reason[64]; /**< t_end, lost_contact, anchored, at_rest, or the status name */
   char message[512];   /**< what happened and what to change, for failures */
   double fail_t_s;     /**< when a failure happened (NaN if none) */
   double wall_s;       /**< wall time of the run (s) */
