@@ -49,7 +49,8 @@ static const Study studies[] = {
     {"engagement", "Scale-pillar engagement with and without an opening moment (Figs. 4, 5)",
      study_engagement,
      {"engagement/fig5|Fig. 5: base angle, overlap and pillar tip deflection against base travel, "
-      "with (active) and without (passive) the opening moment; x marks the loss of contact",
+      "with (active) and without (passive) the opening moment, between centre lines and (_surface) "
+      "between bodies of thickness; x marks the loss of contact",
       "engagement/active/fig4|Fig. 4, active: first contact, deepest engagement and last contact, to "
       "scale, with the contact force on the pillar",
       "engagement/passive/fig4|Fig. 4, passive: the same three moments"}},
@@ -60,8 +61,10 @@ static const Study studies[] = {
     {"table3", "Fitting the load-cell engagement (paper 3.8, Table 3)", study_table3,
      {"table3/load_cell|The best-fit runs of scales 1-4"}},
     {"fig7", "Free angle x base stiffness sweep (Fig. 7)", study_fig7,
-     {"fig7/fig7|Fig. 7: base travel while engaged over the free angle and the base stiffness; grey "
-      "cells with x failed, + marks the largest"}},
+     {"fig7/fig7|Fig. 7: base travel while engaged over the free angle and the base stiffness "
+      "(centre lines, the paper's rule); black cells with o anchored, grey cells with x failed, + "
+      "marks the largest",
+      "fig7/surface/fig7|Fig. 7 with bodies of thickness (contact.geometry = surface)"}},
     {"scales", "Scales needed to hold the snake (section 4)", study_scales, {NULL}},
 };
 

@@ -1,7 +1,8 @@
 /*
  * plot_sweep.c: Fig. 7 from a sweep.csv: a heat map of a two-parameter
- * sweep (cells at their own size, colour bar, failed points grey and
- * crossed, the largest value marked), or a line for one parameter.
+ * sweep (cells at their own size, colour bar, anchored points black with a
+ * circle, failed points grey and crossed, the largest value marked), or a
+ * line for one parameter.
  */
 #include "cli.h"
 
@@ -13,14 +14,22 @@
 
 typedef struct {
   sqTable *t;
-  int c_p[2], np, c_status, c_metric;
+  int c_p[2], np, c_status, c_metric, c_end;
   char plab[2][128], mlab[128];
   double *ux, *uy;
   int nx, ny;
   double lo, hi;
-  long nfail;
+  long nfail, nanch;
   char fail_status[64];
 } Fig7;
+
+/* What became of point r: 0 it ended normally (its value is on the colour
+ * scale), 1 it anchored (end_reason "anchored": the scale holds, its own
+ * category, docs/model.md#anchoring), 2 it failed. */
+static int outcome(const Fig7 *f, int r) {
+  if (strcmp(sq_table_text(f->t, r, f->c_status), "ok") != 0) return 2;
+  return f->c_end >= 0 && strcmp(sq_table_text(f->t, r, f->c_end), "anchored") == 0;
+}
 
 static int cmp_d(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
@@ -67,15 +76,18 @@ static void draw_fig7(void *vp) {
     int n = 0;
     for (int r = 0; r < sq_table_rows(f->t); r++) {
       x[n] = sq_table_value(f->t, r, f->c_p[0]);
-      y[n] = strcmp(sq_table_text(f->t, r, f->c_status), "ok") == 0 ? sq_table_value(f->t, r, f->c_metric) : NAN;
+      y[n] = outcome(f, r) == 0 ? sq_table_value(f->t, r, f->c_metric) : NAN;
       n++;
     }
     fig_line(x, y, n, FIG_BLUE, 1, 2.0);
     fig_points(x, y, n, FIG_BLUE, FIG_CIRCLE);
     for (int r = 0; r < n; r++)
-      if (strcmp(sq_table_text(f->t, r, f->c_status), "ok") != 0) {
+      if (outcome(f, r) != 0) { /* anchored: a black dot; failed: a cross, at the foot */
         double yy = y0 + 0.05 * (y1 - y0);
-        fig_points(x + r, &yy, 1, FIG_VERMILLION, FIG_CROSS);
+        if (outcome(f, r) == 1)
+          fig_points(x + r, &yy, 1, FIG_BLACK, FIG_DOT);
+        else
+          fig_points(x + r, &yy, 1, FIG_VERMILLION, FIG_CROSS);
       }
     free(x);
     free(y);
@@ -93,10 +105,14 @@ static void draw_fig7(void *vp) {
     int iy = find(f->uy, f->ny, sq_table_value(f->t, r, f->c_p[1]));
     if (ix < 0 || iy < 0) continue;
     double v = sq_table_value(f->t, r, f->c_metric);
-    int ok = strcmp(sq_table_text(f->t, r, f->c_status), "ok") == 0;
+    int oc = outcome(f, r);
     double cx0 = edge(f->ux, f->nx, ix), cx1 = edge(f->ux, f->nx, ix + 1);
     double cy0 = edge(f->uy, f->ny, iy), cy1 = edge(f->uy, f->ny, iy + 1);
-    if (ok && isfinite(v)) {
+    if (oc == 1) { /* anchored: the scale holds, off the colour scale */
+      fig_fill_rect(cx0, cx1, cy0, cy1, 0, FIG_BLACK);
+      double cx = 0.5 * (cx0 + cx1), cy = 0.5 * (cy0 + cy1);
+      fig_points(&cx, &cy, 1, FIG_WHITE, FIG_CIRCLE);
+    } else if (oc == 0 && isfinite(v)) {
       fig_fill_rect(cx0, cx1, cy0, cy1, (v - f->lo) / span, -1);
       if (v > best) best = v, best_r = r;
     } else {
@@ -110,12 +126,13 @@ static void draw_fig7(void *vp) {
     double bx = sq_table_value(f->t, (int)best_r, f->c_p[0]), by = sq_table_value(f->t, (int)best_r, f->c_p[1]);
     fig_points(&bx, &by, 1, FIG_WHITE, FIG_PLUS);
   }
-  char note[256];
+  char note[256], anote[96] = "";
+  if (f->nanch) snprintf(anote, sizeof anote, "black, o: %ld anchored points;  ", f->nanch);
   if (f->nfail)
-    snprintf(note, sizeof note, "grey, x: %ld failed points (%s);  +: the largest value", f->nfail,
-             f->fail_status);
+    snprintf(note, sizeof note, "%sgrey, x: %ld failed points (%s);  +: the largest value", anote,
+             f->nfail, f->fail_status);
   else
-    snprintf(note, sizeof note, "+: the largest value");
+    snprintf(note, sizeof note, "%s+: the largest value", anote);
   fig_char_scale(0.85);
   fig_mtex("b", 5.6, 0.0, 0.0, note);
   fig_char_scale(1.0);
@@ -135,6 +152,7 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
     goto fail;
   }
   f.np = f.c_status - 1;
+  f.c_end = sq_table_column(f.t, "end_reason");
   if (f.np > 2) {
     if (!quiet) fprintf(stderr, "plot: %s: a %d-parameter sweep has no map; plot two at a time\n", path, f.np);
     sq_table_free(f.t);
@@ -162,9 +180,12 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
   for (int r = 0; r < sq_table_rows(f.t); r++) {
     f.ux[r] = sq_table_value(f.t, r, f.c_p[0]);
     f.uy[r] = f.np > 1 ? sq_table_value(f.t, r, f.c_p[1]) : 0;
-    if (strcmp(sq_table_text(f.t, r, f.c_status), "ok") == 0) {
+    int oc = outcome(&f, r);
+    if (oc == 0) {
       double v = sq_table_value(f.t, r, f.c_metric);
       fig_range(&v, 1, &f.lo, &f.hi);
+    } else if (oc == 1) {
+      f.nanch++;
     } else {
       f.nfail++;
       snprintf(f.fail_status, sizeof f.fail_status, "%s", sq_table_text(f.t, r, f.c_status));

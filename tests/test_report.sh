@@ -22,7 +22,7 @@ declare -A table=(
 )
 declare -A figs=(
   [cantilever]='cantilever/fig3a' [glass_arm]='glass_arm/fig3b' [engagement]='engagement/fig5 engagement/active/fig4'
-  [load_cell]='load_cell/load_cell' [table3]='table3/load_cell' [fig7]='fig7/fig7'
+  [load_cell]='load_cell/load_cell' [table3]='table3/load_cell' [fig7]='fig7/fig7 fig7/surface/fig7'
 )
 if [ "$MODE" = full ]; then
   studies="cantilever glass_arm engagement load_cell table2 table3 fig7 scales"
@@ -40,6 +40,12 @@ for s in $studies; do
     [ -s "$T/r/$f.png" ] && [ -s "$T/r/$f.svg" ] && grep -qF "]($f.png)" "$T/r/report.md" && ok || bad "figure $f"
   done
 done
+# both contact geometries where the issue asks for them (Figs. 5 and 7, the passive distance)
+grep -qF '| passive, bodies with thickness |' "$T/r/report.md" && ok || bad "the engagement table lacks the surface geometry"
+if [ "$MODE" = full ]; then
+  grep -qF '| anchored points (the scale holds) |' "$T/r/report.md" && ok || bad "the Fig. 7 table lacks the anchored count"
+  grep -qF '| dips > 2 % (deepest) |' "$T/r/report.md" && ok || bad "the glass-arm table lacks the dips"
+fi
 grep -q "squama $("$SQ" version | awk '{print $2}')" "$T/r/report.md" && grep -q "git revision" "$T/r/report.md" && ok || bad "version and revision in the report"
 grep -q "none failed" "$T/r/report.md" && ok || bad "summary says none failed"
 [ "$(grep -c '<table>' "$T/r/report.html")" -ge "$(echo $studies | wc -w)" ] && ok || bad "report.html has the tables"
