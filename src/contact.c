@@ -76,10 +76,16 @@ static void add_couple(const sqBodyModel *bm, sqScratch *w, int j, double arc, d
 static void apply(const sqModel *m, sqScratch *w, const sqContact *c, const sqFeature *f,
                   const sqForce *F) {
   const sqBodyModel *ba = &m->bodies[c->a], *bb = &m->bodies[c->b];
-  /* a force on a base node is carried by the prescribed path */
+  /* a force on a base node, or on a kinematic body, is carried by its path,
+   * or by the carrier it rides */
   if (!ba->kinematic && c->node > 0)
     sq__add_force(ba, w, c->node - 1, ba->ds[c->node - 1], F->fx, F->fy);
-  if (bb->kinematic) return;
+  else if (ba->carrier >= 0)
+    sq__add_carrier_force(w, ba->carrier, F->fx, F->fy);
+  if (bb->kinematic) {
+    if (bb->carrier >= 0) sq__add_carrier_force(w, bb->carrier, -F->fx, -F->fy);
+    return; /* a carrier translates: a couple on it does nothing */
+  }
   if (f->kind == SQ_FEAT_ROUNDING) {
     /* the rounding belongs to both segments: the force is shared by the
      * place on the arc, so the split moves continuously from one to the

@@ -3,11 +3,19 @@
 
 #include <string.h>
 
-double sq__load_factor(const sqLoadDef *l, double t) {
-  if (l->ramp_s <= 0.0 || t >= l->ramp_s) return 1.0;
+double sq__ramp(double t, double ramp_s) {
+  if (ramp_s <= 0.0 || t >= ramp_s) return t >= 0.0 || ramp_s <= 0.0 ? 1.0 : 0.0;
   if (t <= 0.0) return 0.0;
-  double u = t / l->ramp_s;
+  double u = t / ramp_s;
   return u * u * (3.0 - 2.0 * u); /* smoothstep: no jerk at either end of the ramp */
+}
+
+double sq__load_factor(const sqLoadDef *l, double t) { return sq__ramp(t, l->ramp_s); }
+
+void sq__carrier_force(const sqCarrierModel *c, double t, double f[2]) {
+  double u = t < c->release ? 0.0 : sq__ramp(t - c->release, c->ramp);
+  f[0] = u * c->force[0];
+  f[1] = u * c->force[1];
 }
 
 void sq__external_forces(const sqModel *m, double t, double scale, sqScratch *w) {
@@ -27,8 +35,9 @@ void sq__external_forces(const sqModel *m, double t, double scale, sqScratch *w)
   }
 }
 
-void sq__generalised(const sqBodyModel *bm, const double *ang, const double *rates,
-                     const sqScratch *w, double *q) {
+/* Q of body bm from its accumulated point forces and its springs, into
+ * q[0..n-1] (the dynamics' solve forms its own; this is the static one). */
+static void generalised(const sqBodyModel *bm, const double *ang, const sqScratch *w, double *q) {
   int n = bm->n, g0 = bm->seg0;
   double sx = 0.0, sy = 0.0; /* sum of forces on segments beyond j */
   for (int j = n - 1; j >= 0; j--) {
@@ -44,8 +53,6 @@ void sq__generalised(const sqBodyModel *bm, const double *ang, const double *rat
     if (j > 0) q[j - 1] += mom;
     prev = ang[j];
   }
-  if (rates)
-    for (int j = 0; j < n; j++) q[j] -= bm->c[j] * rates[j];
 }
 
 /* The dead loads and gravity of the static problem at `angles`. */
@@ -61,13 +68,13 @@ void sq__static_forces(const sqModel *m, const double *angles, double load_scale
   for (int b = 0; b < m->body_count; b++) {
     const sqBodyModel *bm = &m->bodies[b];
     if (bm->kinematic) continue;
-    sq__generalised(bm, angles + bm->dof0, NULL, w, q + bm->dof0);
+    generalised(bm, angles + bm->dof0, w, q + bm->dof0);
   }
 }
 
 void sq__static_jacobian(const sqModel *m, const double *angles, double load_scale, double *jac,
                          sqScratch *w) {
-  int dof = m->dof;
+  int dof = m->angle_dof;
   memset(jac, 0, sizeof(double) * (size_t)dof * (size_t)dof);
   static_loads(m, angles, load_scale, w);
   for (int b = 0; b < m->body_count; b++) {
