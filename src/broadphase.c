@@ -1,8 +1,8 @@
 /*
  * broadphase.c: which bodies may touch.  Every body's box, inflated by the
- * tracking band and its largest contact radius, is sorted along x (insertion sort from the last order:
- * nearly linear, since the order changes little between steps) and swept,
- * so the cost grows with the number of overlapping pairs, not with the
+ * tracking band and its largest contact radius, is sorted along x
+ * (insertion sort from the last order: nearly linear, since the order
+ * changes little between steps) and swept, so the cost grows with the number of overlapping pairs, not with the
  * square of the number of bodies.  Bodies of one group, and two kinematic
  * bodies, never touch.
  */

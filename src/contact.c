@@ -155,10 +155,11 @@ static sqStatus track_node(const sqModel *m, sqState *s, const sqScratch *w, int
   const sqPairParams *pp = sq__pair(m, a, b);
   int ka = ba->node0 + k;
   double px = w->nx[ka], py = w->ny[ka], hn = ba->hr[k];
+  /* outside b's box (inflated by the band and b's radii) the node is
+   * farther than the band from every point of b: no track, old or new */
   const double *box = &s->aabb[4 * b];
+  if (px < box[0] - hn || px > box[2] + hn || py < box[1] - hn || py > box[3] + hn) return SQ_OK;
   const sqContact *old = find_track(s->con, s->ncon, a, b, k);
-  if (!old && (px < box[0] - hn || px > box[2] + hn || py < box[1] - hn || py > box[3] + hn))
-    return SQ_OK;
   sqFeature f;
   int hint = old ? old->seg : sq__nearest_segment(bb, w, px, py);
   if (!sq__find_feature(bb, w, hint, px, py, m->end_caps, m->joint_radius, &f))
@@ -228,6 +229,15 @@ static int in_force(const sqState *s, int a, int b, int k) {
   return c && c->active;
 }
 
+/* Segment j of body bm has a point in the box (xmin, ymin, xmax, ymax)'s
+ * reach: its own box overlaps it. */
+static int segment_in_box(const sqBodyModel *bm, int j, const sqScratch *w, const double *box) {
+  int k = bm->node0 + j;
+  double x0 = w->nx[k], y0 = w->ny[k], x1 = w->nx[k + 1], y1 = w->ny[k + 1];
+  return !((x0 < box[0] && x1 < box[0]) || (x0 > box[2] && x1 > box[2]) ||
+           (y0 < box[1] && y1 < box[1]) || (y0 > box[3] && y1 > box[3]));
+}
+
 /* Crossings (docs/model.md#crossings).  The node-to-segment rule only sees
  * nodes: two segments can cross with no node inside the other body (a
  * node that jumped the tracking band in one step, or one that entered a
@@ -239,17 +249,18 @@ static int in_force(const sqState *s, int a, int b, int k) {
  * is the penalty at work and is left alone. */
 static int crossed_unseen(const sqModel *m, const sqState *s, const sqScratch *w, int a, int b) {
   const sqBodyModel *A = &m->bodies[a], *B = &m->bodies[b];
-  const double *box = &s->aabb[4 * b];
-  for (int i = 0; i < A->n; i++) {
-    int k = A->node0 + i;
-    double x0 = w->nx[k], y0 = w->ny[k], x1 = w->nx[k + 1], y1 = w->ny[k + 1];
-    if ((x0 < box[0] && x1 < box[0]) || (x0 > box[2] && x1 > box[2]) ||
-        (y0 < box[1] && y1 < box[1]) || (y0 > box[3] && y1 > box[3]))
-      continue; /* this segment is clear of B's box */
-    for (int j = 0; j < B->n; j++)
+  /* only segments that reach into the other body's box can cross it */
+  int cand[SQ_MAX_SEGMENTS], nc = 0;
+  for (int j = 0; j < B->n; j++)
+    if (segment_in_box(B, j, w, &s->aabb[4 * a])) cand[nc++] = j;
+  for (int i = 0; i < A->n && nc > 0; i++) {
+    if (!segment_in_box(A, i, w, &s->aabb[4 * b])) continue;
+    for (int c = 0; c < nc; c++) {
+      int j = cand[c];
       if (sq__segments_cross(A, i, B, j, w) && !in_force(s, a, b, i) &&
           !in_force(s, a, b, i + 1) && !in_force(s, b, a, j) && !in_force(s, b, a, j + 1))
         return 1;
+    }
   }
   return 0;
 }

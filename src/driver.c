@@ -5,8 +5,8 @@
  * monitors are updated, then (when due) a row of observers is sampled, a
  * frame handed on and progress reported; then the stop conditions are
  * tested (end time, a failure, every stopping monitor over or one of them
- * anchored, an interrupt, a budget) and otherwise one step is taken.  So the last row always shows
- * the state the run ended in.  Nothing here knows what the bodies are: the
+ * anchored, an interrupt, a budget) and otherwise one step is taken.  So
+ * the last row always shows the state the run ended in.  Nothing here knows what the bodies are: the
  * scenarios say what to watch (observers) and what an engagement is
  * (monitors).
  */

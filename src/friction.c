@@ -18,7 +18,8 @@ int sq__contact_force(const sqModel *m, const sqScratch *w, const sqContact *c,
   double nx, ny;
   /* the gap: on centre lines the signed distance; in surface geometry less
    * the two capsules' radii (docs/model.md#surface-geometry) */
-  double d = sq__side_distance(f, c->side, &nx, &ny) - m->bodies[c->a].hr[c->node] - f->radius;
+  double d = sq__side_distance(f, c->side, &nx, &ny);
+  if (m->surface) d -= m->bodies[c->a].hr[c->node] + f->radius;
   if (d >= pp->d_ref) return 0;
   double N = pp->Kn * (pp->d_ref - d);
   if (pp->damping > 0.0) {

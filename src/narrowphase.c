@@ -55,7 +55,7 @@ static void segment_feature(const sqBodyModel *bm, const sqScratch *w, int j, do
   f->uy = c;
   f->d = (px - w->nx[k]) * f->ux + (py - w->ny[k]) * f->uy;
   f->conv = 0.0;
-  f->radius = radius_at(bm, j, s);
+  f->radius = bm->hr_max > 0.0 ? radius_at(bm, j, s) : 0.0;
 }
 
 /* The rounding of joint J (1..n-1): tangent length L (0: none, a sharp
@@ -81,7 +81,15 @@ static double rounding_length(const sqBodyModel *bm, const sqScratch *w, double 
   return L;
 }
 
-static double tangent_length(const sqBodyModel *bm, const sqScratch *w, double r, int J) {
+/* The tangent length of joint J's rounding, if the local coordinate s on
+ * the adjacent segment may fall short of it (0 otherwise: the node is on
+ * the straight part whatever the length).  L = R tan(|a|/2) <= R while the
+ * joint turns by at most 90 deg (cos a >= 0), so s >= R needs no more. */
+static inline double tangent_length(const sqBodyModel *bm, const sqScratch *w, double r, int J,
+                                    double s) {
+  if (J <= 0 || J >= bm->n) return 0.0;
+  int g0 = bm->seg0 + J - 1, g1 = bm->seg0 + J;
+  if (s >= r + bm->hr[J] && w->cs[g0] * w->cs[g1] + w->sn[g0] * w->sn[g1] >= 0.0) return 0.0;
   double R, sigma;
   return rounding_length(bm, w, r, J, &R, &sigma);
 }
@@ -175,8 +183,8 @@ int sq__find_feature(const sqBodyModel *bm, const sqScratch *w, int hint, double
   for (int guard = 0; guard <= n; guard++) {
     double s = local_s(bm, w, j, px, py), half = 0.5 * bm->ds[j];
     /* a tangent length is at most half the segment: only the nearer end's */
-    double a = s < half ? tangent_length(bm, w, r, j) : 0.0;
-    double b = s > half ? bm->ds[j] - tangent_length(bm, w, r, j + 1) : bm->ds[j];
+    double a = s < half ? tangent_length(bm, w, r, j, s) : 0.0;
+    double b = s > half ? bm->ds[j] - tangent_length(bm, w, r, j + 1, bm->ds[j] - s) : bm->ds[j];
     if (s < a) {
       if (j == 0) {
         if (!caps) return 0;
