@@ -348,7 +348,9 @@ typedef struct {
   char fail_status[64];
   /* anchored points: where (per free angle, the k range), how far, how hard */
   double th[64], klo[64], khi[64];
-  int nth;
+  double ks[64][64];    /* per free angle: the anchored k values */
+  int nk[64], nth;
+  double kstep;         /* the grid's k spacing */
   double dlo, dhi, flo, fhi;
   char at_paper_k[256]; /* the free angles anchored at the paper's k */
   int paper_anchored;   /* the paper's point itself anchored */
@@ -372,8 +374,13 @@ static int fig7_summary(const char *csv, const Paper *paper, Fig7Sum *o) {
   o->dlo = o->flo = INFINITY;
   o->dhi = o->fhi = -INFINITY;
   o->n = sq_table_rows(t);
+  o->kstep = INFINITY;
   for (long r = 0; r < o->n; r++) {
     double th = sq_table_value(t, (int)r, c_th), kb = sq_table_value(t, (int)r, c_k);
+    if (r > 0) { /* k varies fastest: neighbouring rows are a grid step apart */
+      double dk = fabs(kb - sq_table_value(t, (int)r - 1, c_k));
+      if (dk > 0.0 && dk < o->kstep) o->kstep = dk;
+    }
     double disp = sq_table_value(t, (int)r, c_d), F = sq_table_value(t, (int)r, c_F);
     const char *status = sq_table_text(t, (int)r, c_st);
     double dd = fabs(th - bt0) + fabs(kb - bk0) / 2;
@@ -392,6 +399,7 @@ static int fig7_summary(const char *csv, const Paper *paper, Fig7Sum *o) {
       if (i < o->nth) {
         if (kb < o->klo[i]) o->klo[i] = kb;
         if (kb > o->khi[i]) o->khi[i] = kb;
+        if (o->nk[i] < 64) o->ks[i][o->nk[i]++] = kb;
       }
       if (disp < o->dlo) o->dlo = disp;
       if (disp > o->dhi) o->dhi = disp;
@@ -412,15 +420,30 @@ static int fig7_summary(const char *csv, const Paper *paper, Fig7Sum *o) {
   return 0;
 }
 
-/* "11 deg (k 6-12), 12 deg (k 5-12)": where a sweep's anchored points lie. */
-static void anchored_where(const Fig7Sum *f, char *buf, size_t n) {
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* "11 deg (k 6-12), 15 deg (k 3.5-4, 11.5-12)": where a sweep's anchored
+ * points lie, the k values of each free angle as runs of the grid. */
+static void anchored_where(Fig7Sum *f, char *buf, size_t n) {
   buf[0] = '\0';
   for (int i = 0; i < f->nth; i++) {
+    double *k = f->ks[i];
+    qsort(k, (size_t)f->nk[i], sizeof *k, cmp_double);
     size_t u = strlen(buf);
-    if (f->klo[i] == f->khi[i])
-      snprintf(buf + u, n - u, "%s%g deg (k %g)", i ? ", " : "", f->th[i], f->klo[i]);
-    else
-      snprintf(buf + u, n - u, "%s%g deg (k %g-%g)", i ? ", " : "", f->th[i], f->klo[i], f->khi[i]);
+    snprintf(buf + u, n - u, "%s%g deg (k ", i ? ", " : "", f->th[i]);
+    for (int a = 0, b; a < f->nk[i]; a = b) {
+      for (b = a + 1; b < f->nk[i] && k[b] - k[b - 1] < 1.5 * f->kstep; b++) continue;
+      u = strlen(buf);
+      if (b - 1 == a)
+        snprintf(buf + u, n - u, "%s%g", a ? ", " : "", k[a]);
+      else
+        snprintf(buf + u, n - u, "%s%g-%g", a ? ", " : "", k[a], k[b - 1]);
+    }
+    u = strlen(buf);
+    snprintf(buf + u, n - u, ")");
   }
 }
 
@@ -503,7 +526,7 @@ int study_fig7(const char *dir, int quick, FILE *md, const Paper *paper, int arg
               "at most %.2f mm |\n", c.small_free, su.small_free);
   fprintf(md, "| anchored points (the scale holds) | | %ld | %ld |\n", c.nanch, su.nanch);
   fprintf(md, "| failed points | | %ld | %ld |\n\n", c.nfail, su.nfail);
-  const Fig7Sum *g[2] = {&c, &su};
+  Fig7Sum *g[2] = {&c, &su};
   const char *gname[2] = {"centre lines", "surfaces"};
   for (int i = 0; i < 2; i++) {
     if (!g[i]->nanch) continue;
@@ -535,11 +558,13 @@ int study_fig7(const char *dir, int quick, FILE *md, const Paper *paper, int arg
                 "so by the paper's measure (base travel before disengagement) it beats every "
                 "finite travel of the map: the best free angles are those of the anchored band, "
                 "not the largest finite travel. At the paper's k = %g N mm/rad the scale anchors "
-                "at free angles of %s deg (centre lines) and %s deg (surfaces); at the paper's "
-                "best point (%g deg, %g N mm/rad) it %s (centre lines). Black cells with a circle "
-                "in the maps below.\n\n",
-            bk0, c.at_paper_k[0] ? c.at_paper_k : "no", su.at_paper_k[0] ? su.at_paper_k : "no",
-            bt0, bk0, c.paper_anchored ? "anchors" : "ends normally");
+                "%s%s%s (centre lines) and %s%s%s (surfaces); at the paper's best point (%g deg, "
+                "%g N mm/rad) it %s (centre lines). Black cells with a circle in the maps "
+                "below.\n\n",
+            bk0, c.at_paper_k[0] ? "at free angles of " : "at no free angle", c.at_paper_k,
+            c.at_paper_k[0] ? " deg" : "", su.at_paper_k[0] ? "at free angles of " : "at no free angle",
+            su.at_paper_k, su.at_paper_k[0] ? " deg" : "", bt0, bk0,
+            c.paper_anchored ? "anchors" : "ends normally");
   for (int i = 0; i < 2; i++)
     if (g[i]->nfail)
       fprintf(md, "%ld points failed (%s, %s) after riding the pillar for up to %.2f mm "
