@@ -67,7 +67,7 @@ static sqStatus relax(const sqModel *m, sqState *s, const sqCantileverDef *def, 
   dd.rest_rate_rad_s = def->relax_tol_rel * wmin;
   dd.rest_after_s = def->load_ramp_s + 5.0 * chunk;
   sqDriveResult dr;
-  dr.engagements = NULL;
+  memset(&dr, 0, sizeof dr); /* no engagements (and cppcheck sees it initialised) */
   st = sq_drive(m, s, &dd, NULL, &dr, err, err_sz);
   *stats = dr.stats;
   if (st != SQ_OK) {
