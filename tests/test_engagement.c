@@ -12,6 +12,8 @@
  * - a scale whose tip slides into the corner between the floor and the
  *   pillar's root, and wedges there while its base keeps coming, anchors:
  *   end_reason anchored, status ok, every contact within the penalty range;
+ * - in a world built in C, a stopping monitor's anchoring ends the run at
+ *   once, a monitor that does not stop it records its anchoring;
  * - results converge as the time step halves. */
 #include "check.h"
 
@@ -176,8 +178,90 @@ static void test_corner_anchors(void) {
   }
 }
 
+/* Anchoring in any world, through sq_drive: two bars, each pushing a pillar
+ * low down (1 mm up), where the stiff pillar gives little and the contact
+ * does not slide; the second bar is 5 mm short of its pillar and never
+ * touches it within the run.  With both monitors stopping the run, the
+ * first one's anchoring ends it (the second has not even engaged); with
+ * the first not stopping, it records its anchoring and the run goes on to
+ * its end. */
+static void test_anchor_monitors(void) {
+  sqSegmentDef ps[2][8], bar = {2.0, 0.2, 5.0, 0.0, SQ_SECTION_RECT};
+  sqBodyDef b[4];
+  char err[256];
+  for (int i = 0; i < 2; i++) {
+    sq_pillar_def(&b[i], ps[i], 8, 20.0 * i, err, sizeof err);
+    b[i].group = 1;
+    b[2 + i] = sq_default_body_def();
+    b[2 + i].segment_count = 1;
+    b[2 + i].segments = &bar;
+    b[2 + i].youngs_modulus_MPa = 7e4;
+    b[2 + i].density_kg_m3 = 2500;
+    b[2 + i].kinematic = 1;
+    b[2 + i].group = 2;
+    b[2 + i].initial_direction_deg = b[2 + i].rest_direction_deg = 180.0; /* node 0 leads */
+    b[2 + i].path = (sqPathDef){SQ_PATH_CONSTANT_VELOCITY, 20.0 * i - 0.06 - 5.0 * i, 1.0, 10.0, 0.0,
+                                {0, NULL, NULL, NULL}};
+  }
+  sqWorldDef w = sq_default_world_def();
+  w.body_count = 4;
+  w.bodies = b;
+  for (int stop0 = 1; stop0 >= 0; stop0--) {
+    sqModel *m = NULL;
+    CHECK(sq_model_build(&w, &m, err, sizeof err) == SQ_OK, "build: %s", err);
+    sqState *s;
+    sq_state_new(m, &s);
+    sqEngagementDef e[2];
+    memset(e, 0, sizeof e);
+    for (int i = 0; i < 2; i++) {
+      e[i].driver = 2 + i;
+      e[i].target = i;
+      e[i].driver_tip = e[i].target_tip = -1;
+      e[i].hold_s = 2e-3;
+      e[i].stop_when_over = i == 0 ? stop0 : 1;
+      e[i].anchor_force_N = 1.0;
+      e[i].anchor_travel_mm = 0.2;
+      e[i].anchor_slide_mm = 0.1;
+    }
+    sqDriveDef dd = sq_default_drive_def();
+    dd.t_end_s = 0.04;
+    dd.integrator.dt_s = 5e-7;
+    dd.engagement_count = 2;
+    dd.engagements = e;
+    sqEngagementResult er[2];
+    sqDriveResult res;
+    res.engagements = er;
+    sqStatus st = sq_drive(m, s, &dd, NULL, &res, err, sizeof err);
+    printf("two monitors, the first %s: %s, %s at t = %.4f s; first: anchored %d at t = %.4f s, "
+           "%.3f mm travel, %.2f N, %.3f mm up the pillar; second engaged %d; largest overlap "
+           "%.4f mm\n",
+           stop0 ? "stopping" : "not stopping", sq_status_name(st), res.end_reason, res.t_end_s,
+           er[0].anchored, er[0].anchor_t_s, er[0].max_horizontal_disp_mm, er[0].anchor_F_N,
+           er[0].anchor_s_mm, er[1].engaged, res.max_overlap_mm);
+    CHECK(st == SQ_OK && er[0].anchored && er[0].over && !er[1].engaged,
+          "the first bar anchors, the second never touches: %s, %d, %d", sq_status_name(st),
+          er[0].anchored, er[1].engaged);
+    /* anchored: held >= 1 N over the last 0.2 mm, the contact ~1 mm up */
+    CHECK(er[0].anchor_F_N >= 1.0 && fabs(er[0].anchor_s_mm - 1.0) < 0.1 &&
+              er[0].max_horizontal_disp_mm > 0.2 && !isfinite(er[0].lost_contact_t_s),
+          "anchored at %.3f N, %.3f mm up, after %.3f mm", er[0].anchor_F_N, er[0].anchor_s_mm,
+          er[0].max_horizontal_disp_mm);
+    if (stop0)
+      CHECK(strcmp(res.end_reason, "anchored") == 0 && res.t_end_s == er[0].anchor_t_s,
+            "a stopping monitor's anchoring ends the run then: %s at %g s", res.end_reason,
+            res.t_end_s);
+    else
+      CHECK(strcmp(res.end_reason, "t_end") == 0 && res.t_end_s > er[0].anchor_t_s + 0.005,
+            "a monitor that does not stop the run only records its anchoring: %s at %g s",
+            res.end_reason, res.t_end_s);
+    sq_state_free(s);
+    sq_model_free(m);
+  }
+}
+
 int main(void) {
   static Rows rows;
+  test_anchor_monitors();
   double EI = 2280.0 * 24.2 * 0.12 * 0.12 * 0.12 / 12.0;
 
   /* Fig. 3b: the initial slope, then the whole push at the example's speed */
