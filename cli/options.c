@@ -7,6 +7,7 @@
 
 #include <getopt.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -152,6 +153,22 @@ int cli_int(const CliCommand *c, const char *opt, const char *v, int lo, int hi,
   return 0;
 }
 
+static int progress_open; /* a progress line without its newline is on stderr */
+
+void cli_progress_line(const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  fputc('\r', stderr);
+  vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  progress_open = 1;
+}
+
+void cli_progress_done(void) {
+  if (progress_open) fputc('\n', stderr);
+  progress_open = 0;
+}
+
 int cli_table_read(const char *path, sqTable **t, char *err, size_t err_sz) {
   sqTableDef d = sq_default_table_def();
   d.delimiter = ',';
@@ -167,8 +184,18 @@ int cli_table_require(const sqTable *t, const char *const *names, int *cols, int
 }
 
 int cli_kind(const sqRun *r) {
-  static const char *const k[3] = {"engagement", "glass_arm", "load_cell"};
-  for (int i = 0; i < 3; i++)
+  static const char *const k[4] = {"engagement", "glass_arm", "load_cell", "belly"};
+  for (int i = 0; i < 4; i++)
     if (!strcmp(sq_run_kind(r), k[i])) return i;
   return CLI_KIND_OTHER;
+}
+
+int cli_dir_kind(const char *dir) {
+  char path[4096], err[512];
+  if (snprintf(path, sizeof path, "%s/run.ini", dir) >= (int)sizeof path) return -1;
+  sqRun *r;
+  if (sq_run_load(path, &r, err, sizeof err) != SQ_OK) return -1;
+  int k = cli_kind(r);
+  sq_run_free(r);
+  return k;
 }

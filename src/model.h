@@ -96,10 +96,6 @@ static inline const sqPairParams *sq__pair(const sqModel *m, int a, int b) {
 /* A prescribed motion at time t: position, velocity, acceleration (model.c). */
 void sq__path_eval(const sqPath *p, double t, double pos[2], double vel[2], double acc[2]);
 
-/* The paper's scale length, 9.4 mm (Table 1): the scenarios place the
- * scale by it (beam.c). */
-double sq__scale_length_mm(void);
-
 /* The contact radius of node `node` (0..n) of a body in surface geometry
  * (model.c): half the thickness, the mean of the two segments at an inner
  * node; 0 for a one-sided body. */

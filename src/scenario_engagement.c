@@ -162,7 +162,7 @@ sqStatus sq__scene_engagement(const sqRun *r, sqScene *sc, char *err, size_t err
     d0 += sq__contact_radius(sb, sb->segment_count) + sq__contact_radius(pb, pb->segment_count);
   }
   double tipx = qx + d0 * ux, tipy = qy + d0 * uy, th = d->theta0_deg * SQ_DEG;
-  double L = sq__scale_length_mm();
+  double L = sq__scene_scale_length(d);
   sc->bodies[scale].path.x0_mm = tipx - L * cos(th);
   sc->bodies[scale].path.y0_mm = tipy + L * sin(th);
   if ((st = drive_path(r, sc, &sc->bodies[scale].path, err, err_sz)) != SQ_OK) return st;
