@@ -138,6 +138,7 @@ sqStatus sq__scene_belly(const sqRun *r, sqScene *sc, char *err, size_t err_sz) 
                                  700, SQ_MAT_WOOD, 1, 0.0);
     if (!f) return SQ_ERR_NOMEM;
     f->path.x0_mm = lo;
+    f->one_sided = 1; /* its centre line is its top face */
   }
   /* the body, and its scales */
   sc->ncarriers = 1;
