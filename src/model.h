@@ -54,6 +54,10 @@ typedef struct {
   double *c;        /* viscous moment coefficient (N*mm*s/rad) */
   double *mu_off;   /* m_j/2 + sum_{k>j} m_k: off-diagonal mass-matrix weight */
   double *mu_diag;  /* m_j/4 + sum_{k>j} m_k: diagonal weight */
+  double *hr;       /* contact radius of node j (mm), n + 1 values: in surface geometry half
+                       the thickness (the mean of the two segments at an inner node), 0 for a
+                       one-sided body and on centre lines */
+  double hr_max;    /* the largest of them */
   sqSegmentProps *props; /* the describe table, in user units */
 } sqBodyModel;
 
@@ -74,7 +78,9 @@ struct sqModel {
   int total_nodes;    /* all bodies' nodes */
   /* contact */
   int contact_enabled, end_caps;
+  int surface;        /* contact.geometry = surface: gaps between capsules */
   double band, penetration_limit;
+  double joint_radius; /* rounded joints: arc radius (mm), 0 = sharp */
   int material_count;
   sqPairParams *pair; /* material_count x material_count, symmetric */
   int load_count;
@@ -89,6 +95,11 @@ static inline const sqPairParams *sq__pair(const sqModel *m, int a, int b) {
 
 /* A prescribed motion at time t: position, velocity, acceleration (model.c). */
 void sq__path_eval(const sqPath *p, double t, double pos[2], double vel[2], double acc[2]);
+
+/* The contact radius of node `node` (0..n) of a body in surface geometry
+ * (model.c): half the thickness, the mean of the two segments at an inner
+ * node; 0 for a one-sided body. */
+double sq__contact_radius(const sqBodyDef *d, int node);
 
 /* Area (mm^2) and centroidal area moment (mm^4) of a section (beam.c). */
 void sq__section(const sqSegmentDef *s, double *area_mm2, double *I_mm4);

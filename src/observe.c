@@ -70,6 +70,8 @@ sqEnergy sq_state_energy(const sqModel *m, const sqState *s) {
 static void pair_add(sqPairSum *e, const sqContact *c, double sgn, double arc, int on) {
   e->fx += sgn * c->fx;
   e->fy += sgn * c->fy;
+  e->arc_mean += c->fn * arc; /* a sum until pair_done */
+  e->fn_sum += c->fn;
   if (!e->any || c->fn > e->fn) {
     e->fn = c->fn;
     e->arc = arc;
@@ -77,6 +79,11 @@ static void pair_add(sqPairSum *e, const sqContact *c, double sgn, double arc, i
     e->other = on;
   }
   e->any = 1;
+}
+
+/* The mean place: the normal-force-weighted mean of the arcs added. */
+static void pair_done(sqPairSum *e) {
+  e->arc_mean = e->fn_sum > 0.0 ? e->arc_mean / e->fn_sum : e->arc;
 }
 
 static void pair_clear(sqPairSum *e) {
@@ -98,6 +105,7 @@ void sq__group_sums(const sqModel *m, const sqState *s, const int *driver_of, co
     if (ib >= 0 && ba->group == group[ib] && !ba->kinematic)
       pair_add(&out[ib], c, 1.0, ba->arc0[c->node], c->a);
   }
+  for (int i = 0; i < n; i++) pair_done(&out[i]);
 }
 
 void sq__pair_sum(const sqModel *m, const sqState *s, int by, int on, sqPairSum *e) {
@@ -118,6 +126,7 @@ void sq__pair_sum(const sqModel *m, const sqState *s, int by, int on, sqPairSum 
     }
     pair_add(e, c, sgn, arc, on);
   }
+  pair_done(e);
 }
 
 int sq__active_contacts(const sqState *s) {

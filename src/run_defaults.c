@@ -14,6 +14,9 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->stop_on_lost_contact = 1;
   d->lost_contact_hold_s = 2e-3;
   d->max_steps = SQ_RUN_DEFAULT_MAX_STEPS;
+  d->anchor_force_N = 3.0;   /* docs/model.md#anchoring */
+  d->anchor_travel_mm = 0.5;
+  d->anchor_slide_mm = 0.25;
   d->replicas = 1;
   d->replica_spacing_mm = 30.0;
   d->method = SQ_INTEGRATOR_RK4;
@@ -33,6 +36,8 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->mu_scale_wood = 0.13;
   d->floor = kind == SQ_KIND_ENGAGEMENT || kind == SQ_KIND_BELLY;
   d->end_caps = 1;
+  d->contact_geometry = SQ_CONTACT_CENTERLINE;
+  d->joint_radius_mm = 0.027;      /* 3 d_ref */
   d->scale_segments = 8;
   d->k_base_Nmm_per_rad = 4.0;
   d->theta0_deg = 5.0;

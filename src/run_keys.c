@@ -29,6 +29,7 @@ typedef struct {
 static const char *const kinds[] = {"engagement", "glass_arm", "load_cell", "belly", NULL};
 static const char *const methods[] = {"rk4", "rkf45", "rk8pd", NULL};
 static const char *const path_kinds[] = {"constant_velocity", "table", NULL};
+static const char *const geometries[] = {"centerline", "surface", NULL};
 static const char *const normals[] = {"held", "free", NULL};
 static const char *const drive_kinds[] = {"velocity", "force", NULL};
 static const char *const directions[] = {"backward", "forward", NULL};
@@ -41,6 +42,9 @@ static const Key keys[] = {
     {"run", "frame_interval_s", K_DOUBLE, F(frame_interval_s), 1e-9, 100, "s", "frames.csv interval", NULL, KALL},
     {"run", "stop_on_lost_contact", K_BOOL, F(stop_on_lost_contact), 0, 1, "", "end when the engagement is over", NULL, KE | KG | KL},
     {"run", "lost_contact_hold_s", K_DOUBLE, F(lost_contact_hold_s), 0, 10, "s", "contact must stay lost this long", NULL, KALL},
+    {"run", "anchor_force_N", K_DOUBLE, F(anchor_force_N), 0, 1e3, "N", "anchored: force held throughout the window, 0 = off", NULL, KALL},
+    {"run", "anchor_travel_mm", K_DOUBLE, F(anchor_travel_mm), 1e-6, 100, "mm", "anchored: base travel of the window", NULL, KALL},
+    {"run", "anchor_slide_mm", K_DOUBLE, F(anchor_slide_mm), 0, 100, "mm", "anchored: the contact moved at most this along the target", NULL, KALL},
     {"run", "max_wall_s", K_DOUBLE, F(max_wall_s), 0, 1e7, "s", "wall-time budget, 0 = none", NULL, KALL},
     {"run", "max_steps", K_DOUBLE, F(max_steps), 0, 1e15, "", "step budget (default 1e8; RK4 runs beyond it are refused before they start), 0 = none", NULL, KALL},
     {"run", "replicas", K_INT, F(replicas), 1, 500, "", "engagement: identical scale-pillar pairs", NULL, KE},
@@ -62,6 +66,8 @@ static const Key keys[] = {
     {"contact", "mu_scale_wood", K_DOUBLE, F(mu_scale_wood), 0, 10, "", "friction, scale on the floor", NULL, KE | KB},
     {"contact", "floor", K_BOOL, F(floor), 0, 1, "", "the block the pillars stand in, at y = 0", NULL, KE | KB},
     {"contact", "end_caps", K_BOOL, F(end_caps), 0, 1, "", "rounded body ends of radius d_ref", NULL, KALL},
+    {"contact", "geometry", K_ENUM, F(contact_geometry), 0, 0, "", "centerline (the paper's rule) or surface (capsules of half the thickness)", geometries, KALL},
+    {"contact", "joint_radius_mm", K_DOUBLE, F(joint_radius_mm), 0, 10, "mm", "rounded joints: arc radius, 0 = sharp", NULL, KALL},
     {"scale", "segments", K_INT, F(scale_segments), 2, 256, "", "even: half walled, half tip", NULL, KE | KL | KB},
     {"scale", "k_base_Nmm_per_rad", K_DOUBLE, F(k_base_Nmm_per_rad), 1e-6, 1e6, "N*mm/rad", "base spring", NULL, KE | KL | KB},
     {"scale", "theta0_deg", K_DOUBLE, F(theta0_deg), -60, 85, "deg", "initial base angle below the horizontal", NULL, KE | KB},

@@ -34,6 +34,9 @@ typedef struct {
   double frame_interval_s;    /* frames.csv interval (s) */
   int stop_on_lost_contact;   /* end when the engagement is over */
   double lost_contact_hold_s; /* contact must stay lost this long to end (s) */
+  double anchor_force_N;      /* anchoring: x force held throughout the window (N); 0 = off */
+  double anchor_travel_mm;    /* anchoring: the driver's travel the window spans (mm) */
+  double anchor_slide_mm;     /* anchoring: the contact moved at most this along the target (mm) */
   double max_wall_s;          /* wall-time budget (s); 0 = none */
   double max_steps;           /* step budget; 0 = none (default SQ_RUN_DEFAULT_MAX_STEPS) */
   int replicas;               /* engagement: identical scale-pillar pairs side by side */
@@ -47,6 +50,8 @@ typedef struct {
   double mu_scale_plastic, mu_scale_glass, mu_glass_plastic, mu_scale_wood;
   int floor;                  /* the wooden block the pillars stand in, at y = 0 */
   int end_caps;               /* rounded body ends */
+  int contact_geometry;       /* sqContactGeometry: centerline or surface */
+  double joint_radius_mm;     /* rounded joints: arc radius (mm), 0 = sharp */
   /* [scale] */
   int scale_segments;
   double k_base_Nmm_per_rad;

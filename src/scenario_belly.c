@@ -138,6 +138,7 @@ sqStatus sq__scene_belly(const sqRun *r, sqScene *sc, char *err, size_t err_sz) 
                                  700, SQ_MAT_WOOD, 1, 0.0);
     if (!f) return SQ_ERR_NOMEM;
     f->path.x0_mm = lo;
+    f->one_sided = 1; /* its centre line is its top face */
   }
   /* the body, and its scales */
   sc->ncarriers = 1;
@@ -191,6 +192,9 @@ sqStatus sq__scene_belly(const sqRun *r, sqScene *sc, char *err, size_t err_sz) 
     e->driver_tip = e->target_tip = -1;
     e->hold_s = d->lost_contact_hold_s;
     e->reverse = sc->direction < 0.0;
+    e->anchor_force_N = d->anchor_force_N; /* a scale that holds (docs/model.md#anchoring) */
+    e->anchor_travel_mm = d->anchor_travel_mm;
+    e->anchor_slide_mm = d->anchor_slide_mm;
   }
   return SQ_OK;
 }

@@ -70,6 +70,8 @@ void sq__scene_contact(const sqRunParams *p, sqScene *sc) {
   c->band_mm = p->band_mm;
   c->penetration_limit_mm = p->penetration_limit_mm;
   c->end_caps = p->end_caps;
+  c->geometry = (sqContactGeometry)p->contact_geometry;
+  c->joint_radius_mm = p->joint_radius_mm;
   static const int ab[5][2] = {{SQ_MAT_SCALE, SQ_MAT_SCALE},
                                {SQ_MAT_SCALE, SQ_MAT_PLASTIC},
                                {SQ_MAT_SCALE, SQ_MAT_GLASS},
@@ -175,6 +177,9 @@ void sq__scene_watch(const sqRunParams *p, sqScene *sc, int driver, int target, 
   e->target_tip = target == pillar ? np : -1;
   e->hold_s = p->lost_contact_hold_s;
   e->stop_when_over = p->stop_on_lost_contact;
+  e->anchor_force_N = p->anchor_force_N;
+  e->anchor_travel_mm = p->anchor_travel_mm;
+  e->anchor_slide_mm = p->anchor_slide_mm;
 }
 
 sqValue *sq__result_add(sqRunResult *r, const char *name, sqValueKind kind, double x) {

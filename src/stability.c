@@ -129,7 +129,8 @@ static int collect(const sqModel *m, const sqState *s, const sqScratch *w, Work 
     const sqBodyModel *ba = &m->bodies[c->a], *bb = &m->bodies[c->b];
     int ka = ba->node0 + c->node;
     sqFeature f;
-    if (!sq__find_feature(bb, w, c->seg, w->nx[ka], w->ny[ka], m->end_caps, &f)) continue;
+    if (!sq__find_feature(bb, w, c->seg, w->nx[ka], w->ny[ka], m->end_caps, m->joint_radius, &f))
+      continue;
     double nx, ny;
     sq__side_distance(&f, c->side, &nx, &ny);
     const sqPairParams *pp = sq__pair(m, c->a, c->b);
@@ -139,7 +140,7 @@ static int collect(const sqModel *m, const sqState *s, const sqScratch *w, Work 
     t.r[0] = c->node > 0 ? ba->ds[c->node - 1] : 0.0;
     t.body[1] = c->b;
     t.seg[1] = f.seg;
-    t.r[1] = f.wedge ? 0.0 : f.s;
+    t.r[1] = f.kind == SQ_FEAT_ROUNDING ? 0.0 : f.s; /* a rounding: at its joint node */
     t.row = 0.0;
     int na = coupling_node(m, c->a, s->t), nb = coupling_node(m, c->b, s->t);
     if (na < 0 && nb < 0) continue; /* nothing here can move */

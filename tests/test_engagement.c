@@ -5,6 +5,15 @@
  *   more than 1 mm of base displacement;
  * - the passive scale only slides up and loses contact far sooner, for
  *   k_base from 2 to 12 N*mm/rad;
+ * - the shipped examples keep the distances they had before rounded joints
+ *   and the cap rule (issue 9) within 2 %;
+ * - the glass arm's force curve has no dip: no sample more than 2 % below
+ *   the mean of its two neighbours;
+ * - a scale whose tip slides into the corner between the floor and the
+ *   pillar's root, and wedges there while its base keeps coming, anchors:
+ *   end_reason anchored, status ok, every contact within the penalty range;
+ * - in a world built in C, a stopping monitor's anchoring ends the run at
+ *   once, a monitor that does not stop it records its anchoring;
  * - results converge as the time step halves. */
 #include "check.h"
 
@@ -106,8 +115,153 @@ static double slow_slope(const char *example, const char *segments, const char *
   return initial_slope(rows);
 }
 
+/* Samples of a force curve more than 2 % below the mean of their two
+ * neighbours, among the interior samples in contact (F > 0, both
+ * neighbours too) above 2 % of the peak; the deepest departure into *worst. */
+static int dips(const Rows *r, double *worst) {
+  double peak = 0.0;
+  for (int i = 0; i < r->n; i++)
+    if (r->F[i] > peak) peak = r->F[i];
+  int n = 0;
+  *worst = 0.0;
+  for (int i = 1; i + 1 < r->n; i++) {
+    if (!(r->F[i - 1] > 0 && r->F[i + 1] > 0) || r->F[i] < 0.02 * peak) continue;
+    double rel = r->F[i] / (0.5 * (r->F[i - 1] + r->F[i + 1])) - 1.0;
+    if (rel < *worst) *worst = rel;
+    n += rel < -0.02;
+  }
+  return n;
+}
+
+/* The corner: theta_free 11 deg, k 9 N*mm/rad (a point of Fig. 7's band). */
+static void test_corner_anchors(void) {
+  char path[1024], err[1024] = "";
+  snprintf(path, sizeof path, "%s/examples/engagement_active.ini", SQUAMA_SOURCE_DIR);
+  for (int anchoring = 1; anchoring >= 0; anchoring--) {
+    sqRun *d;
+    CHECK(sq_run_load(path, &d, err, sizeof err) == SQ_OK, "load: %s", err);
+    sq_run_set(d, "scale.theta_free_deg", "11", err, sizeof err);
+    sq_run_set(d, "scale.k_base_Nmm_per_rad", "9", err, sizeof err);
+    sq_run_set(d, "run.t_end_s", "0.2", err, sizeof err);
+    if (!anchoring) sq_run_set(d, "run.anchor_force_N", "0", err, sizeof err);
+    sqRunResult res;
+    sqStatus st = sq_run_execute(d, NULL, &res, err, sizeof err);
+    double limit;
+    sq_run_get(d, "contact.penetration_limit_mm", &limit);
+    sq_run_free(d);
+    double as = sq_result_number(&res, "anchor_s_mm"), aF = sq_result_number(&res, "anchor_F_N");
+    double ov = sq_result_number(&res, "max_overlap_mm");
+    double travel = sq_result_number(&res, "max_horizontal_disp_mm");
+    double peak = sq_result_number(&res, "peak_F_N"), smin = sq_result_number(&res, "min_contact_s_mm");
+    printf("corner, anchoring %s: %s, %s after %.3f mm of travel; anchored %.3f mm up the pillar "
+           "at %.2f N; lowest contact %.4f mm; largest overlap %.4f mm (limit %g); peak %.2f N\n",
+           anchoring ? "on" : "off", sq_status_name(st), res.end_reason, travel, as, aF, smin, ov,
+           limit, peak);
+    if (anchoring) {
+      CHECK(st == SQ_OK && strcmp(res.end_reason, "anchored") == 0,
+            "the scale anchors in the corner: %s, %s", sq_status_name(st), res.end_reason);
+      CHECK(smin < 0.05 && as < 1.0, "in the corner at the pillar's root: lowest contact %.4f mm, "
+            "anchored %.3f mm up", smin, as);
+      CHECK(aF >= 3.0 && isfinite(travel) && travel > 1.0,
+            "anchored at %.2f N (>= run.anchor_force_N) after %.3f mm", aF, travel);
+      CHECK(ov < limit, "the corner contacts stay within the penalty range: %.4f < %g mm", ov,
+            limit);
+      CHECK(!isfinite(sq_result_number(&res, "lost_contact_t_s")), "an anchored scale never lost "
+            "contact");
+    } else {
+      /* without anchoring the jammed scale is pushed on until the pillar
+       * folds under it: forces past 10 N (before issue 9 this ended in
+       * SQ_ERR_PENETRATION) */
+      CHECK(strcmp(res.end_reason, "anchored") != 0 && peak > 10.0,
+            "without anchoring the jam goes on: %s, peak %.2f N", res.end_reason, peak);
+    }
+  }
+}
+
+/* Anchoring in any world, through sq_drive: two bars, each pushing a pillar
+ * low down (1 mm up), where the stiff pillar gives little and the contact
+ * does not slide; the second bar is 5 mm short of its pillar and never
+ * touches it within the run.  With both monitors stopping the run, the
+ * first one's anchoring ends it (the second has not even engaged); with
+ * the first not stopping, it records its anchoring and the run goes on to
+ * its end. */
+static void test_anchor_monitors(void) {
+  sqSegmentDef ps[2][8], bar = {2.0, 0.2, 5.0, 0.0, SQ_SECTION_RECT};
+  sqBodyDef b[4];
+  char err[256];
+  for (int i = 0; i < 2; i++) {
+    sq_pillar_def(&b[i], ps[i], 8, 20.0 * i, err, sizeof err);
+    b[i].group = 1;
+    b[2 + i] = sq_default_body_def();
+    b[2 + i].segment_count = 1;
+    b[2 + i].segments = &bar;
+    b[2 + i].youngs_modulus_MPa = 7e4;
+    b[2 + i].density_kg_m3 = 2500;
+    b[2 + i].kinematic = 1;
+    b[2 + i].group = 2;
+    b[2 + i].initial_direction_deg = b[2 + i].rest_direction_deg = 180.0; /* node 0 leads */
+    b[2 + i].path = (sqPathDef){SQ_PATH_CONSTANT_VELOCITY, 20.0 * i - 0.06 - 5.0 * i, 1.0, 10.0, 0.0,
+                                {0, NULL, NULL, NULL}};
+  }
+  sqWorldDef w = sq_default_world_def();
+  w.body_count = 4;
+  w.bodies = b;
+  for (int stop0 = 1; stop0 >= 0; stop0--) {
+    sqModel *m = NULL;
+    CHECK(sq_model_build(&w, &m, err, sizeof err) == SQ_OK, "build: %s", err);
+    sqState *s;
+    sq_state_new(m, &s);
+    sqEngagementDef e[2];
+    memset(e, 0, sizeof e);
+    for (int i = 0; i < 2; i++) {
+      e[i].driver = 2 + i;
+      e[i].target = i;
+      e[i].driver_tip = e[i].target_tip = -1;
+      e[i].hold_s = 2e-3;
+      e[i].stop_when_over = i == 0 ? stop0 : 1;
+      e[i].anchor_force_N = 1.0;
+      e[i].anchor_travel_mm = 0.2;
+      e[i].anchor_slide_mm = 0.1;
+    }
+    sqDriveDef dd = sq_default_drive_def();
+    dd.t_end_s = 0.04;
+    dd.integrator.dt_s = 5e-7;
+    dd.engagement_count = 2;
+    dd.engagements = e;
+    sqEngagementResult er[2];
+    sqDriveResult res;
+    res.engagements = er;
+    sqStatus st = sq_drive(m, s, &dd, NULL, &res, err, sizeof err);
+    printf("two monitors, the first %s: %s, %s at t = %.4f s; first: anchored %d at t = %.4f s, "
+           "%.3f mm travel, %.2f N, %.3f mm up the pillar; second engaged %d; largest overlap "
+           "%.4f mm\n",
+           stop0 ? "stopping" : "not stopping", sq_status_name(st), res.end_reason, res.t_end_s,
+           er[0].anchored, er[0].anchor_t_s, er[0].max_horizontal_disp_mm, er[0].anchor_F_N,
+           er[0].anchor_s_mm, er[1].engaged, res.max_overlap_mm);
+    CHECK(st == SQ_OK && er[0].anchored && er[0].over && !er[1].engaged,
+          "the first bar anchors, the second never touches: %s, %d, %d", sq_status_name(st),
+          er[0].anchored, er[1].engaged);
+    /* anchored: held >= 1 N over the last 0.2 mm, the contact ~1 mm up */
+    CHECK(er[0].anchor_F_N >= 1.0 && fabs(er[0].anchor_s_mm - 1.0) < 0.1 &&
+              er[0].max_horizontal_disp_mm > 0.2 && !isfinite(er[0].lost_contact_t_s),
+          "anchored at %.3f N, %.3f mm up, after %.3f mm", er[0].anchor_F_N, er[0].anchor_s_mm,
+          er[0].max_horizontal_disp_mm);
+    if (stop0)
+      CHECK(strcmp(res.end_reason, "anchored") == 0 && res.t_end_s == er[0].anchor_t_s,
+            "a stopping monitor's anchoring ends the run then: %s at %g s", res.end_reason,
+            res.t_end_s);
+    else
+      CHECK(strcmp(res.end_reason, "t_end") == 0 && res.t_end_s > er[0].anchor_t_s + 0.005,
+            "a monitor that does not stop the run only records its anchoring: %s at %g s",
+            res.end_reason, res.t_end_s);
+    sq_state_free(s);
+    sq_model_free(m);
+  }
+}
+
 int main(void) {
   static Rows rows;
+  test_anchor_monitors();
   double EI = 2280.0 * 24.2 * 0.12 * 0.12 * 0.12 / 12.0;
 
   /* Fig. 3b: the initial slope, then the whole push at the example's speed */
@@ -125,8 +279,16 @@ int main(void) {
   CHECK(fabs(k3_16 - 3 * EI / 27.0) < 0.5 * fabs(k3 - 3 * EI / 27.0),
         "16 segments halve the error at least: %.4f vs %.4f", k3_16, k3);
   CHECK_CLOSE(k3_16, 3 * EI / 27.0, 0.01, "a = 3 mm, 16 segments, vs 3EI/a^3");
-  Summary g35 = run("glass_arm_a3.5.ini", NULL, NULL, NULL, NULL, &rows);
-  CHECK(strcmp(g35.end, "lost_contact") == 0, "the arm slides past the tip: %s", g35.end);
+  const char *arms[2] = {"glass_arm_a3.ini", "glass_arm_a3.5.ini"};
+  for (int i = 0; i < 2; i++) {
+    Summary g = run(arms[i], NULL, NULL, NULL, NULL, &rows);
+    CHECK(strcmp(g.end, "lost_contact") == 0, "the arm slides past the tip: %s", g.end);
+    double worst;
+    int nd = dips(&rows, &worst);
+    printf("%s: %d samples, %d dips > 2 %%, deepest %+.3f %%\n", arms[i], rows.n, nd, 100 * worst);
+    CHECK(rows.n > 100 && nd == 0, "%s: the force curve has no dip: %d (deepest %+.2f %%)", arms[i],
+          nd, 100 * worst);
+  }
 
   /* Figs. 4b, 5b: active */
   Summary act = run("engagement_active.ini", NULL, NULL, NULL, NULL, &rows);
@@ -142,6 +304,8 @@ int main(void) {
   CHECK(s_after > smin + 0.5, "then up: %.3f -> %.3f mm", smin, s_after);
   CHECK(act.disp > 1.0, "engaged over %.3f mm > 1 mm", act.disp);
   CHECK(strcmp(act.end, "lost_contact") == 0, "active ends by losing contact: %s", act.end);
+  /* before rounded joints and the cap rule (issue 9): 1.3094 mm */
+  CHECK_CLOSE(act.disp, 1.3094, 0.02, "the active distance within 2 % of 1.3094 mm");
 
   /* Figs. 4c, 5c: passive, whatever its stiffness */
   const char *ks[] = {"2", "4", "5.12", "8", "10", "12"};
@@ -157,7 +321,11 @@ int main(void) {
     CHECK(p.disp < act.disp / 3, "k = %s: loses contact far sooner",
           ks[i]);
     CHECK(strcmp(p.end, "lost_contact") == 0, "k = %s: %s", ks[i], p.end);
+    /* the shipped passive example (k = 5.12): 0.2586 mm before issue 9 */
+    if (i == 2) CHECK_CLOSE(p.disp, 0.2586, 0.02, "the passive distance within 2 % of 0.2586 mm");
   }
+
+  test_corner_anchors();
 
   /* time-step convergence of the active engagement */
   Summary half = run("engagement_active.ini", "integrator.dt_s", "2.5e-7", NULL, NULL, NULL);

@@ -71,7 +71,8 @@ extern "C" {
   X(SQ_ERR_BUDGET, "the step or wall-time budget was exceeded")                  \
   X(SQ_ERR_SOLVE, "a linear or nonlinear solve failed")                          \
   X(SQ_ERR_NO_CONVERGENCE, "an iteration did not converge")                      \
-  X(SQ_ERR_INTERRUPTED, "the run was interrupted")
+  X(SQ_ERR_INTERRUPTED, "the run was interrupted")                              \
+  X(SQ_ERR_CROSSING, "two bodies' centre lines crossed where no node was in contact")
 
 typedef enum {
 #define SQ_X_ENUM(name, msg) name,
@@ -170,12 +171,12 @@ SQ_API sqStatus sq_table_require(const sqTable *t, const char *const *names, int
                                  char *err, size_t err_sz);
 
 /** SHA-256 of n bytes as 64 lowercase hexadecimal digits. */
-void sq_sha256_hex(const void *data, size_t n, char hex[65]);
+SQ_API void sq_sha256_hex(const void *data, size_t n, char hex[65]);
 /** The most bytes sq_file_sha256 reads (1 GiB, the table reader's limit). */
 #define SQ_FILE_HASH_MAX_BYTES (1LL << 30)
 /** SHA-256 of a file's bytes into hex; SQ_ERR_IO if it cannot be read,
  * SQ_ERR_INPUT past SQ_FILE_HASH_MAX_BYTES (an endless input). */
-sqStatus sq_file_sha256(const char *path, char hex[65], char *err, size_t err_sz);
+SQ_API sqStatus sq_file_sha256(const char *path, char hex[65], char *err, size_t err_sz);
 
 /** @} */
 
@@ -247,6 +248,9 @@ typedef struct {
   int kinematic;               /**< 1: rigid, moved only by its path (a glass arm, the floor) */
   int group;                   /**< bodies of one group do not touch each other */
   int material;                /**< index into the world's materials (default 1, plastic) */
+  int one_sided;               /**< contact.geometry = surface: 1 = the centre line is the body's
+                                    contact face (a floor, a glass edge); 0 (default) = every
+                                    segment is a capsule of half its thickness */
   int carrier;                 /**< -1 (default): the base follows `path`; k >= 0: the base rides
                                     carrier k, at (path.x0_mm, path.y0_mm) from its reference
                                     point (path.kind must be SQ_PATH_FIXED) */
@@ -383,6 +387,13 @@ typedef struct {
   double damping_Ns_per_mm;    /**< optional normal dashpot (N*s/mm); default 0, as the paper */
 } sqContactPairDef;
 
+/** What the contact law measures its gap between. */
+typedef enum {
+  SQ_CONTACT_CENTERLINE = 0, /**< nodes against centre lines (paper 3.2); bodies have no thickness */
+  SQ_CONTACT_SURFACE = 1     /**< every segment a capsule of half its thickness (one_sided bodies:
+                                  their centre line); the gap is between surfaces */
+} sqContactGeometry;
+
 /** World-wide contact settings, and the parameters of every material
  * pair that the world's pair table does not list. */
 typedef struct {
@@ -392,6 +403,11 @@ typedef struct {
   double penetration_limit_mm; /**< overlap d_ref - d beyond which a run fails, default 3 d_ref */
   int end_caps;                /**< 1 (default): a node past a body's end touches the end node
                                     (a rounded end of radius d_ref); 0: the paper's literal rule */
+  sqContactGeometry geometry;  /**< what touches: centre lines (default, the paper's rule) or
+                                    capsules of half the thickness (docs/model.md#surface-geometry) */
+  double joint_radius_mm;      /**< rounded joints: for contact every joint of a chain is an arc of
+                                    this radius (mm) tangent to both segments, so gap and normal
+                                    are continuous over it; default 0.027 (3 d_ref), 0 = sharp */
 } sqContactDef;
 
 /** Defaults: the paper's K_n, d_ref, K_s = K_n; mu 0.3 for unlisted pairs. */
@@ -674,35 +690,57 @@ typedef struct {
  * tip in x.  It starts at the first such moment and is over once it has
  * not been so for hold_s.  Its displacement is the x travel of node 0 of
  * `driver` since it started.
+ *
+ * Anchoring (anchor_force_N > 0; docs/model.md#anchoring): the engagement
+ * is also over, *anchored*, when over the last anchor_travel_mm of the
+ * driver's travel the contact (its normal-force-weighted mean place along
+ * the target) moved at most anchor_slide_mm, the x force on the target
+ * stayed at or above anchor_force_N throughout, and it is now above its
+ * value at the window's start: the driver has stopped following the target
+ * while it keeps coming and the holding force keeps rising.  An anchored
+ * monitor with stop_when_over ends the run at once (end_reason "anchored",
+ * status SQ_OK): the driver moves on a prescribed path, so what the world
+ * does after it is held is not the physics of a held body.
  */
 typedef struct {
   int driver, target;           /**< bodies */
   int driver_tip, target_tip;   /**< nodes for the pass test, or -1 */
   double hold_s;                /**< contact must stay lost this long to end it (s), e.g. 2e-3 */
-  int stop_when_over;           /**< 1: the run ends when every such monitor is over */
+  int stop_when_over;           /**< 1: the run ends when every such monitor is over, or when
+                                     one of them anchors */
   int target_any;               /**< 1: any flexible body of `target`'s group is a target (a
                                      scale on a field of pillars; the floor they stand in is
                                      not); the pass test then uses the tip of the one its
                                      strongest contact is with */
-  int repeat;                   /**< 1: after an engagement is over another may start; the
-                                     result then sums and maximises over all of them */
+  int repeat;                   /**< 1: after an engagement is over another may start (after an
+                                     anchoring, once the contact was lost); the result then sums
+                                     and maximises over all of them */
   int reverse;                  /**< 1: displacement and force count along -x (a drive that
                                      moves the driver toward -x) */
+  double anchor_force_N;        /**< anchoring: the x force held throughout the window (N), e.g. 3;
+                                     0 (default) = never anchors */
+  double anchor_travel_mm;      /**< anchoring: the driver's x travel the window spans (mm), e.g. 0.5 */
+  double anchor_slide_mm;       /**< anchoring: the contact moved at most this along the target in
+                                     the window (mm), e.g. 0.25 */
 } sqEngagementDef;
 
 /** What one engagement monitor saw. */
 typedef struct {
   int engaged;                  /**< it started */
-  int over;                     /**< it ended (with repeat: the last one ended) */
-  int anchored;                 /**< it ended by anchoring */
+  int over;                     /**< it ended, by lost contact or anchoring (with repeat: the
+                                     last one ended) */
+  int anchored;                 /**< it ended by anchoring (with repeat: one of them did) */
   int engagements;              /**< how many engagements started (1 at most without repeat) */
   double engaged_time_s;        /**< total time from first to last contact of each engagement (s) */
   double first_contact_t_s, lost_contact_t_s; /**< NaN where not reached */
-  double max_horizontal_disp_mm;/**< largest displacement while engaged */
+  double max_horizontal_disp_mm;/**< largest displacement while engaged (up to anchoring) */
   double peak_F_N;              /**< largest x force on the target while engaged */
   double min_contact_s_mm;      /**< lowest arc of the contact along the target */
   double final_F_N;             /**< x force on the target at the end */
   double final_contact_s_mm;    /**< arc of the strongest contact at the end */
+  double anchor_t_s;            /**< when it anchored (s); NaN if it did not */
+  double anchor_s_mm;           /**< the contact's mean place along the target then (mm); NaN */
+  double anchor_F_N;            /**< the x force on the target then (N); NaN */
 } sqEngagementResult;
 
 typedef struct {
@@ -743,10 +781,12 @@ typedef struct {
 
 typedef struct {
   sqStatus status;              /**< SQ_OK, or why the run stopped early */
-  char end_reason[64];          /**< t_end, lost_contact, or the status name */
+  char end_reason[64];          /**< t_end, lost_contact, anchored, at_rest, or the status name */
   double t_end_s;               /**< the time reached */
   double fail_t_s;              /**< when a failure happened (NaN if none) */
   double stable_dt_s;           /**< the integrator's largest stable step at its last check */
+  double max_overlap_mm;        /**< the largest contact overlap d_ref - gap over every accepted
+                                     step (mm); the penetration limit bounds it */
   double min_stable_dt_s;       /**< the smallest such step over the run's checks (s) */
   sqStats stats;                /**< steps and right-hand sides */
   double wall_s;                /**< wall time of the integration (s) */
@@ -927,7 +967,7 @@ typedef struct {
 
 typedef struct {
   sqStatus status;     /**< SQ_OK, or the numerical failure that ended the run */
-  char end_reason[64]; /**< t_end, lost_contact, or the status name */
+  char end_reason[64]; /**< t_end, lost_contact, anchored, at_rest, or the status name */
   char message[512];   /**< what happened and what to change, for failures */
   double fail_t_s;     /**< when a failure happened (NaN if none) */
   double wall_s;       /**< wall time of the run (s) */
