@@ -14,7 +14,7 @@ target_include_directories(test_stability PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CM
 add_test(NAME test_stability COMMAND test_stability)
 add_executable(compare_csv compare_csv.c)
 target_link_libraries(compare_csv PRIVATE squama)
-add_test(NAME examples COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_examples.sh $<TARGET_FILE:squama_cli> $<TARGET_FILE:compare_csv>)
+
 add_test(NAME docs COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_docs.sh $<TARGET_FILE:squama_cli>)
 add_test(NAME layers COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_layers.sh $<TARGET_FILE:squama>)
 add_test(NAME cli COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_cli.sh $<TARGET_FILE:squama_cli>)
@@ -26,6 +26,7 @@ if(SQUAMA_SANITIZE)
 else()
   set(report_mode full)
 endif()
+add_test(NAME examples COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_examples.sh $<TARGET_FILE:squama_cli> $<TARGET_FILE:compare_csv> ${report_mode})
 add_test(NAME report COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_report.sh $<TARGET_FILE:squama_cli> ${CMAKE_SOURCE_DIR}/examples ${report_mode})
 add_test(NAME bad_inputs COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_bad_inputs.sh $<TARGET_FILE:squama_cli> ${CMAKE_SOURCE_DIR}/tests/bad_inputs)
 
