@@ -32,6 +32,7 @@ sqDriveDef sq_default_drive_def(void) {
   d.output_interval_s = 2e-4;
   d.frame_interval_s = 2e-3;
   d.integrator = sq_default_integrator_def();
+  d.stop_observer = -1;
   return d;
 }
 
@@ -217,7 +218,9 @@ static int at_rest(const sqModel *m, const sqState *s, const sqDriveDef *d) {
 static sqStatus check_def(const sqModel *m, const sqDriveDef *d, char *err, size_t err_sz) {
   if (!(d->t_end_s > 0.0) || !isfinite(d->t_end_s) || !(d->output_interval_s > 0.0) ||
       !(d->frame_interval_s > 0.0) || !(d->max_wall_s >= 0.0) || !(d->max_steps >= 0.0) ||
-      !(d->rest_rate_rad_s >= 0.0) || !isfinite(d->rest_after_s)) {
+      !(d->rest_rate_rad_s >= 0.0) || !isfinite(d->rest_after_s) ||
+      d->stop_observer >= d->observer_count || d->stop_observer < -1 ||
+      (d->stop_observer >= 0 && !isfinite(d->stop_at))) {
     sq__err(err, err_sz,
             "drive: t_end %g s, output interval %g s and frame interval %g s must be > 0, "
             "budgets >= 0",
@@ -406,6 +409,17 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
     if (due && d->rest_rate_rad_s > 0.0 && s->t >= d->rest_after_s && at_rest(m, s, d)) {
       stop = 1;
       snprintf(res->end_reason, sizeof res->end_reason, "at_rest");
+    }
+    if (due && d->stop_observer >= 0 && !stop) { /* an observer's limit */
+      const sqObserverDef *o = &d->observers[d->stop_observer];
+      const char *label;
+      double v = sq__observe_raw(m, s, o, engaged_count, anchored_count, row_forces(m, s, &row),
+                                 &label) * o->scale + o->offset;
+      if (d->stop_below ? v <= d->stop_at : v >= d->stop_at) {
+        stop = 1;
+        snprintf(res->end_reason, sizeof res->end_reason, "%s",
+                 d->stop_reason ? d->stop_reason : "limit");
+      }
     }
     int at_end = s->t >= t_end || run_st != SQ_OK || stop;
     int sampled = 0;

@@ -190,6 +190,10 @@ static void drive_def_of(const sqRun *r, const sqScene *sc, sqDriveDef *dd) {
   dd->observers = sc->obs;
   dd->engagement_count = sc->neng;
   dd->engagements = sc->eng;
+  dd->stop_observer = sc->stop_observer;
+  dd->stop_below = sc->stop_below;
+  dd->stop_at = sc->stop_at;
+  dd->stop_reason = sc->stop_reason;
 }
 
 sqStatus sq_run_check(const sqRun *r, char *err, size_t err_sz) {

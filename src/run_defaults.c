@@ -76,6 +76,7 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->drive_ramp_s = 0.01;
   d->drive_sliding_speed_mm_s = 1.0;
   d->drive_hold_tolerance_mm = 0.5;
+  d->drive_slide_limit_mm = 30.0;
   d->F0_N = 0.16;
   d->overlap_mm = 0.2;
   d->path_kind = SQ_RUNPATH_CONSTANT_VELOCITY;

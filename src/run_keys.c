@@ -134,6 +134,7 @@ static const Key keys[] = {
     {"drive", "pull_N", K_DOUBLE, F(drive_pull_N), -1e4, 1e4, "N", "force: a pull on the body along +x (tail-ward)", NULL, KB},
     {"drive", "ramp_s", K_DOUBLE, F(drive_ramp_s), 0, 100, "s", "the speed or the pull rises over this time", NULL, KB},
     {"drive", "sliding_speed_mm_s", K_DOUBLE, F(drive_sliding_speed_mm_s), 1e-9, 1e4, "mm/s", "force: rows this fast count as sliding (mu_eff)", NULL, KB},
+    {"drive", "slide_limit_mm", K_DOUBLE, F(drive_slide_limit_mm), 0.01, 1e6, "mm", "force: the run ends (slid, not held) once the body has slid this far", NULL, KB},
     {"drive", "hold_tolerance_mm", K_DOUBLE, F(drive_hold_tolerance_mm), 0, 1e4, "mm", "force: held if its reach in the second half grows less than this", NULL, KB},
 };
 #undef F

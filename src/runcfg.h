@@ -92,6 +92,7 @@ typedef struct {
   double drive_ramp_s;        /* the speed or the pull rises over this time (s) */
   double drive_sliding_speed_mm_s; /* force: faster than this the body slides (mm/s) */
   double drive_hold_tolerance_mm;  /* force: held if its reach grows less than this (mm) */
+  double drive_slide_limit_mm;     /* force: the run ends ("slid") after this slide (mm) */
   /* [start] (engagement) */
   double F0_N;                /* first-frame contact force on the pillar (N) */
   double overlap_mm;          /* first-frame depth of the contact below the pillar top (mm) */

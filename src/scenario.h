@@ -31,6 +31,9 @@ typedef struct {
   sqObserverDef obs[SQ_SCENE_MAX_OBSERVERS];
   sqEngagementDef *eng;          /* one per body at most */
   double gravity[2];             /* mm/s^2 */
+  int stop_observer, stop_below; /* a limit on an observer that ends the run, or -1 */
+  double stop_at;
+  const char *stop_reason;
   double t_end_s;
   /* storage that must outlive the world definition */
   double *path_block;            /* a table path's t, x, y (one block) */

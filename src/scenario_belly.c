@@ -171,6 +171,12 @@ sqStatus sq__scene_belly(const sqRun *r, sqScene *sc, char *err, size_t err_sz) 
   sc->nobs = 0;
   observe(sc, "t_s", SQ_OBSERVE_TIME, 0);
   observe(sc, "body_x_mm", SQ_OBSERVE_CARRIER_X, 0);
+  if (d->drive_kind == SQ_DRIVE_FORCE) { /* one that has slid this far is not held */
+    sc->stop_observer = 1;
+    sc->stop_below = sc->direction < 0.0;
+    sc->stop_at = x_first + sc->direction * d->drive_slide_limit_mm;
+    sc->stop_reason = "slid";
+  }
   observe(sc, "body_v_mm_s", SQ_OBSERVE_CARRIER_VX, 0);
   /* the surface's contact forces on the scales: against the drive or the
    * load, and away from the surface */
@@ -260,7 +266,7 @@ int sq__belly_result(const sqRun *r, const sqScene *sc, const sqBellyRows *rows,
       if (v[R_T] >= tm && p > reach2) reach2 = p;
     }
     held = last && isfinite(reach1) && isfinite(reach2) &&
-           reach2 <= reach1 + d->drive_hold_tolerance_mm;
+           reach2 <= reach1 + d->drive_hold_tolerance_mm && strcmp(dr->end_reason, "slid") != 0;
   } else {
     held = anchored > 0; /* the drag could not go on */
   }

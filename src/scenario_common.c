@@ -17,6 +17,7 @@ sqStatus sq__scene_init(sqScene *sc, int max_bodies) {
   sc->bent = calloc((size_t)max_bodies, sizeof(int));
   sc->eng = calloc((size_t)max_bodies, sizeof(sqEngagementDef));
   sc->direction = 1.0;
+  sc->stop_observer = -1;
   if (!sc->bodies || !sc->segs || !sc->bent || !sc->eng) {
     sq__scene_free(sc);
     return SQ_ERR_NOMEM;

@@ -759,6 +759,11 @@ typedef struct {
   double rest_rate_rad_s;       /**< > 0: stop ("at_rest") at an output time after rest_after_s
                                      when every flexible segment turns slower than this (rad/s) */
   double rest_after_s;          /**< see rest_rate_rad_s (s) */
+  int stop_observer;            /**< >= 0: stop at an output time once this observer's value
+                                     (scale and offset applied) reaches stop_at; -1 (default) none */
+  double stop_at;               /**< see stop_observer, in the observer's unit */
+  int stop_below;               /**< 1: stop when the value falls to stop_at or below instead */
+  const char *stop_reason;      /**< the end_reason then (default "limit"); copied */
 } sqDriveDef;
 
 SQ_API sqDriveDef sq_default_drive_def(void);
