@@ -166,6 +166,7 @@ add_executable(squama_cli
   cli/plots.c
   cli/plot_sweep.c
   cli/plot_belly.c
+  cli/study_belly.c
   cli/draw.c
   cli/report_html.c
 )

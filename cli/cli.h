@@ -289,6 +289,8 @@ int study_table2(const char *dir, int quick, FILE *md, const Paper *p, int argc,
 int study_table3(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
 int study_fig7(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
 int study_scales(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+int study_belly_wall(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+int study_anisotropy(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
 
 /* DIR/report.html from the markdown text (report_html.c); 0 or -1. */
 int report_html(const char *dir, const char *md_text, size_t len);

@@ -28,7 +28,8 @@ static const CliCommand repro_cmd = {
     "the others still run (exit status 3 then).\n"
     "\n"
     "studies: cantilever (Fig. 3a), glass_arm (Fig. 3b), engagement (Figs. 4, 5),\n"
-    "load_cell (Table 3 at its k), table2, table3 (fits), fig7 (sweep), scales (section 4)\n"
+    "load_cell (Table 3 at its k), table2, table3 (fits), fig7 (sweep), scales (section 4),\n"
+    "belly_wall (section 4 by simulation), anisotropy (a belly's friction both ways)\n"
     "SQUAMA_EXAMPLES names the folder of the example run files and of paper/, the\n"
     "paper's printed numbers (default: the source tree's examples/)\n",
     repro_opts, (int)(sizeof repro_opts / sizeof repro_opts[0]), 0};
@@ -66,6 +67,12 @@ static const Study studies[] = {
       "marks the largest",
       "fig7/surface/fig7|Fig. 7 with bodies of thickness (contact.geometry = surface)"}},
     {"scales", "Scales needed to hold the snake (section 4)", study_scales, {NULL}},
+    {"belly_wall", "Section 4 by simulation: a whole belly on a vertical wall", study_belly_wall,
+     {NULL}},
+    {"anisotropy", "Friction anisotropy of a belly over pillars: backward over forward",
+     study_anisotropy,
+     {"anisotropy/anisotropy|mu_eff backward over forward (log2) over the pillars' pitch and "
+      "height, for active and passive scales; the circle marks the paper's pillars"}},
 };
 
 #define NSTUDIES ((int)(sizeof studies / sizeof studies[0]))

@@ -65,6 +65,7 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->surface_pitch_mm = 10.0;
   d->surface_x0_mm = 0.0;
   d->surface_height_mm = 4.0;
+  d->surface_segment_mm = 0.5; /* the paper's 4 mm pillar in 8 segments */
   d->surface_height_spread_mm = 0.0;
   d->surface_position_spread_mm = 0.0;
   d->surface_seed = 1;

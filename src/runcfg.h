@@ -80,6 +80,7 @@ typedef struct {
   double surface_pitch_mm;    /* their spacing (mm) */
   double surface_x0_mm;       /* the first pillar's x (mm) */
   double surface_height_mm;   /* their free length (mm) */
+  double surface_segment_mm;  /* a pillar's segment length: round(height / this) segments (mm) */
   double surface_height_spread_mm;   /* heights uniform in height +- this (mm) */
   double surface_position_spread_mm; /* positions uniform in x +- this (mm) */
   int surface_seed;           /* of the spreads' random numbers */

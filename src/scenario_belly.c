@@ -11,7 +11,8 @@
  * standing in it at surface.pitch_mm, their heights and positions spread
  * at random (GSL's MT19937 from surface.seed).
  *
- * The run: the belly starts belly.lift_mm above its height, scales
+ * The run: the belly starts belly.lift_mm above its height (higher if its
+ * straight scales would not clear the tallest pillar), scales
  * straight at theta0, and is lowered (a quintic ease, still at both ends)
  * over belly.lower_s with its x held; then the drive starts.  drive.kind =
  * velocity drags the body at drive.speed_mm_s (raised over drive.ramp_s),
@@ -48,8 +49,9 @@ static double ramped_travel(double t, double ramp) {
 /* The carrier's path as a table: y lowered over lower_s; x held, then (a
  * velocity drive) dragged.  Dense where the motion changes, then straight
  * (the Steffen spline is exact on collinear points). */
-static sqStatus carrier_path(const sqRunParams *d, sqScene *sc, double x0, double y0, double v,
+static sqStatus carrier_path(const sqRunParams *d, sqScene *sc, double x0, double lift, double v,
                              sqPathDef *p) {
+  double y0 = d->belly_height_mm + lift;
   enum { NL = 64, NR = 64 };
   double tl = d->belly_lower_s, ramp = d->drive_kind == SQ_DRIVE_VELOCITY ? d->drive_ramp_s : 0.0;
   int n = NL + 1 + (ramp > 0.0 ? NR : 0) + 3;
@@ -60,12 +62,12 @@ static sqStatus carrier_path(const sqRunParams *d, sqScene *sc, double x0, doubl
   for (int i = 0; i <= NL; i++, k++) {
     t[k] = tl * i / NL;
     x[k] = 0.0;
-    y[k] = -d->belly_lift_mm * ease((double)i / NL);
+    y[k] = -lift * ease((double)i / NL);
   }
   for (int i = 1; ramp > 0.0 && i <= NR; i++, k++) {
     t[k] = tl + ramp * i / NR;
     x[k] = v * ramped_travel(t[k] - tl, ramp);
-    y[k] = -d->belly_lift_mm;
+    y[k] = -lift;
   }
   /* then straight on: three more points on the line, so that every piece
    * after the first step past the ramp has the line's slope at both ends
@@ -76,7 +78,7 @@ static sqStatus carrier_path(const sqRunParams *d, sqScene *sc, double x0, doubl
   for (int i = 0; i < 3; i++, k++) {
     t[k] = tail[i];
     x[k] = d->drive_kind == SQ_DRIVE_VELOCITY ? v * ramped_travel(t[k] - tl, ramp) : 0.0;
-    y[k] = -d->belly_lift_mm;
+    y[k] = -lift;
   }
   sc->path_block = blk;
   p->kind = SQ_PATH_TABLE;
@@ -113,6 +115,7 @@ sqStatus sq__scene_belly(const sqRun *r, sqScene *sc, char *err, size_t err_sz) 
   /* the surface: pillars first (their x spread and heights drawn in order) */
   double span_lo = d->surface_x0_mm, span_hi = d->surface_x0_mm + (P > 0 ? (P - 1) * d->surface_pitch_mm : 0.0);
   int first_pillar = -1;
+  double top = 0.0; /* the tallest pillar (mm) */
   if (P > 0) {
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
     if (!rng) return SQ_ERR_NOMEM;
@@ -122,7 +125,14 @@ sqStatus sq__scene_belly(const sqRun *r, sqScene *sc, char *err, size_t err_sz) 
       double x = d->surface_x0_mm + j * d->surface_pitch_mm +
                  d->surface_position_spread_mm * (2.0 * gsl_rng_uniform(rng) - 1.0);
       int ip;
-      st = sq__scene_pillar_length(d, sc, x, h, &ip, err, err_sz);
+      /* segments of surface.segment_mm whatever the height, so that a
+       * shorter pillar is not a chain of shorter, stiffer links */
+      sqRunParams dp = *d;
+      dp.pillar_segments = (int)lround(h / d->surface_segment_mm);
+      if (dp.pillar_segments < 2) dp.pillar_segments = 2;
+      if (dp.pillar_segments > SQ_MAX_SEGMENTS) dp.pillar_segments = SQ_MAX_SEGMENTS;
+      st = sq__scene_pillar_length(&dp, sc, x, h, &ip, err, err_sz);
+      if (h > top) top = h;
       if (j == 0) first_pillar = ip;
     }
     gsl_rng_free(rng);
@@ -151,8 +161,11 @@ sqStatus sq__scene_belly(const sqRun *r, sqScene *sc, char *err, size_t err_sz) 
   c->release_s = d->belly_lower_s;
   c->fx_N = d->drive_kind == SQ_DRIVE_FORCE ? d->drive_pull_N : 0.0;
   c->force_ramp_s = d->drive_ramp_s;
-  if ((st = carrier_path(d, sc, x_first, d->belly_height_mm + d->belly_lift_mm, v, &c->path)) != SQ_OK)
-    return st;
+  /* it starts lift_mm above its height, and at least so high that its
+   * straight scales clear the tallest pillar by the tracking band */
+  double lift = d->belly_lift_mm, clear = top + L * sin(th) + 2.0 * d->band_mm;
+  if (P > 0 && d->belly_height_mm + lift < clear) lift = clear - d->belly_height_mm;
+  if ((st = carrier_path(d, sc, x_first, lift, v, &c->path)) != SQ_OK) return st;
   sc->first_scale = sc->nb;
   sc->nscales = N;
   for (int i = 0; i < N; i++) {

@@ -19,13 +19,16 @@ declare -A table=(
   [table3]='| scale | k paper | k fit |'
   [fig7]='| largest engagement |'
   [scales]='| force (N) | mass (kg) | share of weight |'
+  [belly_wall]='| active scales | held | end | most engaged |'
+  [anisotropy]='| | paper / literature | active | passive |'
 )
 declare -A figs=(
   [cantilever]='cantilever/fig3a' [glass_arm]='glass_arm/fig3b' [engagement]='engagement/fig5 engagement/active/fig4'
   [load_cell]='load_cell/load_cell' [table3]='table3/load_cell' [fig7]='fig7/fig7 fig7/surface/fig7'
+  [anisotropy]='anisotropy/anisotropy'
 )
 if [ "$MODE" = full ]; then
-  studies="cantilever glass_arm engagement load_cell table2 table3 fig7 scales"
+  studies="cantilever glass_arm engagement load_cell table2 table3 fig7 scales belly_wall anisotropy"
   sel=()
 else
   studies="cantilever engagement table2 scales"
