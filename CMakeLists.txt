@@ -152,6 +152,7 @@ add_executable(squama_cli
   cli/main.c
   cli/options.c
   cli/out.c
+  cli/out_text.c
   cli/cmd_describe.c
   cli/cmd_cantilever.c
   cli/cmd_reproduce.c
