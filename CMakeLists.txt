@@ -73,6 +73,7 @@ set(SQUAMA_SOURCES
   src/io_path.c
   src/beam.c
   src/model.c
+  src/model_validate.c
   src/modal.c
   src/state.c
   src/kinematics.c

@@ -1,5 +1,5 @@
 /*
- * model.h: the immutable model (model.c, beam.c, modal.c): bodies with
+ * model.h: the immutable model (model.c, model_validate.c, beam.c, modal.c): bodies with
  * their derived segment properties, the resolved contact parameters of
  * every material pair, dead loads and gravity.  Arrays of a body are
  * indexed by segment 0..n-1 (segment j here is the paper's segment j+1).
@@ -92,6 +92,10 @@ struct sqModel {
 static inline const sqPairParams *sq__pair(const sqModel *m, int a, int b) {
   return &m->pair[m->bodies[a].material * m->material_count + m->bodies[b].material];
 }
+
+/* Every check on a world definition before it is built (model_validate.c):
+ * SQ_OK, or SQ_ERR_INPUT with a message naming what and its value. */
+sqStatus sq__validate_world(const sqWorldDef *def, char *err, size_t err_sz);
 
 /* A prescribed motion at time t: position, velocity, acceleration (model.c). */
 void sq__path_eval(const sqPath *p, double t, double pos[2], double vel[2], double acc[2]);

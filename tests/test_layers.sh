@@ -13,7 +13,7 @@ module_of() {
   case "$1" in
     util|status|digest|io_table) echo core ;;
     io_path) echo io ;;
-    beam|model|modal) echo model ;;
+    beam|model|model_validate|modal) echo model ;;
     state) echo state ;;
     kinematics) echo kinematics ;;
     chain) echo chain ;;
