@@ -97,6 +97,7 @@ set(SQUAMA_SOURCES
   src/scenario_load_cell.c
   src/scenario_belly.c
   src/run_keys.c
+  src/run_validate.c
   src/run_defaults.c
   src/run_file.c
   src/run.c

@@ -1,5 +1,5 @@
 /*
- * runcfg.h: run files (run_keys.c, run_file.c).  One table describes every
+ * runcfg.h: run files (run_keys.c, run_validate.c, run_file.c).  One table describes every
  * key: its section, name, type, unit, range, the kinds it belongs to and
  * its field in the parameters; the INI loader (libinih), sq_run_set and
  * sq_run_get, the resolved run.ini writer, and sweeps and fits (which
@@ -135,6 +135,9 @@ int sq__run_key_index(const void *k);
 int sq__run_key_count(void);
 /* Required key i of a kind ("run.t_end_s"), NULL past the last. */
 const char *sq__run_required(int kind, int i);
+/* The checks that involve more than one key (run_validate.c), after each
+ * key's range: SQ_OK or SQ_ERR_INPUT naming the keys and values. */
+sqStatus sq__run_check(const sqRunParams *d, char *err, size_t err_sz);
 /* A kind's defaults into p (run_defaults.c). */
 void sq__run_defaults(sqRunParams *p, int kind);
 /* Why `key` cannot be set or fitted in run r (unknown, of another kind, or
