@@ -98,6 +98,7 @@ set(SQUAMA_SOURCES
   src/scenario_belly.c
   src/run_keys.c
   src/run_validate.c
+  src/run_items.c
   src/run_defaults.c
   src/run_file.c
   src/run.c

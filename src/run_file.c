@@ -125,6 +125,13 @@ static int handler(void *user, const char *section, const char *name, const char
     if (!c->pend_name || !c->pend_value) return fail(c, "out of memory");
     return 1;
   }
+  char isec[8];
+  int iidx;
+  if (sq__run_item_section(section, isec, sizeof isec, &iidx)) { /* [scale.N], [pillar.N] */
+    if (sq__run_item_set(c->run, isec, iidx, name, value, 0, msg, sizeof msg) != SQ_OK)
+      return fail(c, msg);
+    return 1;
+  }
   const void *k = sq__run_key_lookup(section, name, c->run->p.kind, msg, sizeof msg);
   if (!k) {
     /* a run.ini of an earlier version lists every kind's keys */

@@ -345,6 +345,31 @@ static sqStatus set_key(sqRunParams *d, const Key *k, const char *value, char *e
   return SQ_ERR_INPUT;
 }
 
+sqStatus sq__run_params_set(sqRunParams *p, const void *k, const char *value, char *err,
+                            size_t err_sz) {
+  return set_key(p, k, value, err, err_sz);
+}
+
+sqStatus sq__run_params_get(const sqRunParams *p, const void *key, double *value) {
+  const Key *k = key;
+  switch (k->type) {
+  case K_DOUBLE:
+  case K_ANGLE_OR_INITIAL: *value = get_double(p, k); return SQ_OK;
+  case K_INT:
+  case K_BOOL:
+  case K_ENUM: *value = get_int(p, k); return SQ_OK;
+  default: return SQ_ERR_INPUT;
+  }
+}
+
+const char *sq__run_key_unit(const void *k) { return ((const Key *)k)->unit; }
+const char *sq__run_key_name(const void *k) { return ((const Key *)k)->name; }
+
+int sq__run_key_real(const void *key) {
+  const Key *k = key;
+  return k->type == K_DOUBLE || k->type == K_ANGLE_OR_INITIAL;
+}
+
 /* Set key k (from sq__run_key_lookup) of run r. */
 sqStatus sq__run_key_set(sqRun *r, const void *k, const char *value, char *err, size_t err_sz) {
   return set_key(&r->p, k, value, err, err_sz);
@@ -372,7 +397,27 @@ static const Key *lookup_full(const sqRun *r, const char *key, char *err, size_t
   return sq__run_key_lookup(section, name, r->p.kind, err, err_sz);
 }
 
+/* "scale.3.theta_free_deg": 1 with "scale", 3 and the key's name. */
+static int item_key(const char *key, char *section, size_t ns, int *index, const char **name) {
+  const char *dot = strchr(key, '.');
+  if (!dot || !isdigit((unsigned char)dot[1])) return 0;
+  const char *dot2 = strchr(dot + 1, '.');
+  if (!dot2) return 0;
+  char sec[64];
+  if ((size_t)(dot2 - key) >= sizeof sec) return 0;
+  memcpy(sec, key, (size_t)(dot2 - key));
+  sec[dot2 - key] = '\0';
+  if (!sq__run_item_section(sec, section, ns, index)) return 0;
+  *name = dot2 + 1;
+  return 1;
+}
+
 sqStatus sq_run_set(sqRun *r, const char *key, const char *value, char *err, size_t err_sz) {
+  char isec[8];
+  int idx;
+  const char *iname;
+  if (item_key(key, isec, sizeof isec, &idx, &iname))
+    return sq__run_item_set(r, isec, idx, iname, value, 1, err, err_sz);
   const Key *k = lookup_full(r, key, err, err_sz);
   if (!k) return SQ_ERR_INPUT;
   if (sq__run_key_is_kind(k)) {
@@ -386,24 +431,33 @@ sqStatus sq_run_set(sqRun *r, const char *key, const char *value, char *err, siz
 }
 
 void sq__run_key_hint(const sqRun *r, const char *key, char *hint, size_t n) {
+  char isec[8];
+  int idx;
+  const char *iname;
+  if (item_key(key, isec, sizeof isec, &idx, &iname)) {
+    snprintf(hint, n, "%s is not a real-valued key of [%s.N] (docs/run-files.md)", key, isec);
+    return;
+  }
   if (!lookup_full(r, key, hint, n)) return;
   snprintf(hint, n, "%s is not a real number", key);
 }
 
 sqStatus sq_run_get(const sqRun *r, const char *key, double *value) {
+  char isec[8];
+  int idx;
+  const char *iname;
+  if (item_key(key, isec, sizeof isec, &idx, &iname))
+    return sq__run_item_get(r, isec, idx, iname, value);
   const Key *k = lookup_full(r, key, NULL, 0);
   if (!k) return SQ_ERR_INPUT;
-  switch (k->type) {
-  case K_DOUBLE:
-  case K_ANGLE_OR_INITIAL: *value = get_double(&r->p, k); return SQ_OK;
-  case K_INT:
-  case K_BOOL:
-  case K_ENUM: *value = get_int(&r->p, k); return SQ_OK;
-  default: return SQ_ERR_INPUT;
-  }
+  return sq__run_params_get(&r->p, k, value);
 }
 
 int sq_run_key_is_real(const sqRun *r, const char *key) {
+  char isec[8];
+  int idx;
+  const char *iname;
+  if (item_key(key, isec, sizeof isec, &idx, &iname)) return sq__run_item_real(r, isec, iname);
   const Key *k = lookup_full(r, key, NULL, 0);
   return k && (k->type == K_DOUBLE || k->type == K_ANGLE_OR_INITIAL);
 }
@@ -449,7 +503,8 @@ sqStatus sq_run_validate(const sqRun *r, char *err, size_t err_sz) {
       return SQ_ERR_INPUT;
     }
   }
-  return sq__run_check(d, err, err_sz);
+  sqStatus st = sq__run_check(d, err, err_sz);
+  return st == SQ_OK ? sq__run_items_check(r, err, err_sz) : st;
 }
 
 char *sq_run_to_ini(const sqRun *r) {
@@ -496,6 +551,10 @@ char *sq_run_to_ini(const sqRun *r) {
     }
     memcpy(out + len, line, (size_t)n + 1);
     len += (size_t)n;
+  }
+  if (!sq__run_items_ini(r, &out, &len, &cap)) {
+    free(out);
+    return NULL;
   }
   return out;
 }

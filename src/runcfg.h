@@ -113,9 +113,23 @@ typedef struct {
   double lc_approach_speed_mm_s; /* base speed toward the arm (+x) until the final x */
 } sqRunParams;
 
+/* One value of one scale or pillar of a belly ([scale.N], [pillar.N] in a
+ * run file; run_items.c): a key of [scale] or [pillar], or an item key. */
+enum { SQ_RUN_MAX_ITEMS = 256 };
+enum { SQ_ITEM_POSITION, SQ_ITEM_X, SQ_ITEM_HEIGHT, SQ_ITEM_EXTRAS }; /* the item keys */
+typedef struct {
+  char section[8];  /* "scale" or "pillar" */
+  int index;        /* 1-based: scale 1 is the head-most, pillar 1 the first */
+  const void *key;  /* a key of [section], or NULL: the item key `extra` */
+  int extra;
+  char value[64];   /* as given (a number, a bool, an angle or 'initial') */
+} sqRunItem;
+
 struct sqRun {
   sqRunParams p;
   char base_dir[1024];        /* where relative file names are resolved */
+  int nitems;                 /* per-scale and per-pillar values, in the order given */
+  sqRunItem items[SQ_RUN_MAX_ITEMS];
 };
 
 /* The kind's name ("engagement") and its index by name (-1). */
@@ -135,6 +149,37 @@ int sq__run_key_index(const void *k);
 int sq__run_key_count(void);
 /* Required key i of a kind ("run.t_end_s"), NULL past the last. */
 const char *sq__run_required(int kind, int i);
+/* Key k of params p from text, with its range (run_keys.c); its value as a
+ * number (SQ_ERR_INPUT for text keys); its unit; 1 if it is a real number. */
+sqStatus sq__run_params_set(sqRunParams *p, const void *k, const char *value, char *err,
+                            size_t err_sz);
+sqStatus sq__run_params_get(const sqRunParams *p, const void *k, double *value);
+const char *sq__run_key_unit(const void *k);
+const char *sq__run_key_name(const void *k); /* after its section: "theta_free_deg" */
+int sq__run_key_real(const void *k);
+
+/* Per-scale and per-pillar values (run_items.c).  "scale.N" / "pillar.N":
+ * 1 with its section ("scale") and N, else 0. */
+int sq__run_item_section(const char *name, char *section, size_t n, int *index);
+/* Set key `name` of item (section, index) in r; replace = 0: an error if it
+ * is given already (a file), 1: the new value replaces it (--set). */
+sqStatus sq__run_item_set(sqRun *r, const char *section, int index, const char *name,
+                          const char *value, int replace, char *err, size_t err_sz);
+/* Its value as a number: the item's own, else the whole run's. */
+sqStatus sq__run_item_get(const sqRun *r, const char *section, int index, const char *name,
+                          double *value);
+/* 1 if key `name` of an item section is a real number. */
+int sq__run_item_real(const sqRun *r, const char *section, const char *name);
+/* Item (section, index)'s parameters: r's with its values applied; its item
+ * keys into extra[] (NAN where not given). */
+void sq__run_item_params(const sqRun *r, const char *section, int index, sqRunParams *out,
+                         double extra[SQ_ITEM_EXTRAS]);
+/* Every item within its belly's counts and sound with the whole run. */
+sqStatus sq__run_items_check(const sqRun *r, char *err, size_t err_sz);
+/* The items as run-file sections, appended to *out (malloc'd, grown); 0 on
+ * out of memory. */
+int sq__run_items_ini(const sqRun *r, char **out, size_t *len, size_t *cap);
+
 /* The checks that involve more than one key (run_validate.c), after each
  * key's range: SQ_OK or SQ_ERR_INPUT naming the keys and values. */
 sqStatus sq__run_check(const sqRunParams *d, char *err, size_t err_sz);

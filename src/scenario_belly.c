@@ -125,9 +125,18 @@ sqStatus sq__scene_belly(const sqRun *r, sqScene *sc, char *err, size_t err_sz) 
       double x = d->surface_x0_mm + j * d->surface_pitch_mm +
                  d->surface_position_spread_mm * (2.0 * gsl_rng_uniform(rng) - 1.0);
       int ip;
+      /* its own values ([pillar.N]), its position and height if given
+       * (the spreads are drawn all the same, so a seed names a surface) */
+      sqRunParams dp;
+      double own[SQ_ITEM_EXTRAS];
+      sq__run_item_params(r, "pillar", j + 1, &dp, own);
+      if (!isnan(own[SQ_ITEM_X])) {
+        x = own[SQ_ITEM_X];
+        span_lo = fmin(span_lo, x), span_hi = fmax(span_hi, x);
+      }
+      if (!isnan(own[SQ_ITEM_HEIGHT])) h = own[SQ_ITEM_HEIGHT];
       /* segments of surface.segment_mm whatever the height, so that a
        * shorter pillar is not a chain of shorter, stiffer links */
-      sqRunParams dp = *d;
       dp.pillar_segments = (int)lround(h / d->surface_segment_mm);
       if (dp.pillar_segments < 2) dp.pillar_segments = 2;
       if (dp.pillar_segments > SQ_MAX_SEGMENTS) dp.pillar_segments = SQ_MAX_SEGMENTS;
@@ -139,7 +148,14 @@ sqStatus sq__scene_belly(const sqRun *r, sqScene *sc, char *err, size_t err_sz) 
     if (st != SQ_OK) return st;
   }
   /* the floor, under everything the run can reach */
-  double reach = fabs(v) * d->t_end_s + (N - 1) * d->belly_pitch_mm + 2.0 * L;
+  double body_span = (N - 1) * d->belly_pitch_mm; /* scale 1's base to the last's */
+  for (int i = 0; i < N; i++) {
+    sqRunParams dp;
+    double own[SQ_ITEM_EXTRAS];
+    sq__run_item_params(r, "scale", i + 1, &dp, own);
+    if (!isnan(own[SQ_ITEM_POSITION])) body_span = fmax(body_span, own[SQ_ITEM_POSITION]);
+  }
+  double reach = fabs(v) * d->t_end_s + body_span + 2.0 * L;
   double lo = fmin(span_lo, x_first) - reach - 50.0, hi = fmax(span_hi, x_first) + reach + 50.0;
   if (d->floor) {
     int floor;
@@ -170,7 +186,11 @@ sqStatus sq__scene_belly(const sqRun *r, sqScene *sc, char *err, size_t err_sz) 
   sc->nscales = N;
   for (int i = 0; i < N; i++) {
     int is;
-    if ((st = sq__scene_scale(d, sc, d->theta0_deg, i * d->belly_pitch_mm, 0.0, &is, err, err_sz)) != SQ_OK)
+    sqRunParams dp; /* its own values ([scale.N]), its place on the body */
+    double own[SQ_ITEM_EXTRAS];
+    sq__run_item_params(r, "scale", i + 1, &dp, own);
+    double at = isnan(own[SQ_ITEM_POSITION]) ? i * d->belly_pitch_mm : own[SQ_ITEM_POSITION];
+    if ((st = sq__scene_scale(&dp, sc, dp.theta0_deg, at, 0.0, &is, err, err_sz)) != SQ_OK)
       return st;
     sc->bodies[is].carrier = 0;
   }

@@ -2,7 +2,8 @@
  * hold whatever the details: N independent scale-pillar pairs resist N
  * times one pair; on the bare floor the belly slides at the floor's mu;
  * on a level surface without a pull the body stays put; on a wall a light
- * body holds and a heavy one slides. */
+ * body holds and a heavy one slides; a scale or pillar given its own values
+ * ([scale.N], [pillar.N]) is the single pair with those values. */
 #include "check.h"
 
 #include <squama/squama.h>
@@ -134,8 +135,48 @@ static void test_wall(void) {
   }
 }
 
+/* Four independent pairs, each with its own values: scale 2 opening less
+ * (11 deg) on a stiffer base spring, pillar 3 shorter, scale 4 and pillar 4 moved to 95 mm.
+ * Each scale's row is the single pair with its values (superposition: the
+ * pairs do not interact), and the belly resists the sum of the four. */
+static void test_own_values(void) {
+  static const char *const base[] = {"belly.scales", "1", "surface.pillars", "1",
+                                     "belly.pitch_mm", "30", "surface.pitch_mm", "30",
+                                     "belly.x0_mm", "-0.5", "run.t_end_s", "0.08", NULL};
+  static const char *const own_spring[] = {"belly.scales", "1", "surface.pillars", "1",
+                                        "belly.pitch_mm", "30", "surface.pitch_mm", "30",
+                                        "belly.x0_mm", "-0.5", "run.t_end_s", "0.08",
+                                        "scale.theta_free_deg", "11", "scale.k_base_Nmm_per_rad", "6", NULL};
+  static const char *const short_[] = {"belly.scales", "1", "surface.pillars", "1",
+                                       "belly.pitch_mm", "30", "surface.pitch_mm", "30",
+                                       "belly.x0_mm", "-0.5", "run.t_end_s", "0.08",
+                                       "surface.height_mm", "3", NULL};
+  static const char *const mixed[] = {"belly.scales", "4", "surface.pillars", "4",
+                                      "belly.length_mm", "120",
+                                      "belly.pitch_mm", "30", "surface.pitch_mm", "30",
+                                      "belly.x0_mm", "-0.5", "run.t_end_s", "0.08",
+                                      "scale.2.theta_free_deg", "11", "scale.2.k_base_Nmm_per_rad", "6",
+                                      "pillar.3.height_mm", "3",
+                                      "scale.4.position_mm", "95", "pillar.4.x_mm", "95", NULL};
+  Scales sb, sp, ss, sm;
+  sqRunResult a = run(&sb, base), p = run(&sp, own_spring), h = run(&ss, short_), m = run(&sm, mixed);
+  const Scales *want[4] = {&sb, &sp, &ss, &sb};
+  CHECK(sm.n == 4, "scales.csv rows %d", sm.n);
+  for (int i = 0; i < sm.n && i < 4; i++)
+    for (int k = 1; k < 5; k++)
+      CHECK(fabs(sm.row[i][k] - want[i]->row[0][k]) <= 1e-9 * fabs(want[i]->row[0][k]),
+            "scale %d column %d: %.12g vs its single pair's %.12g", i + 1, k, sm.row[i][k],
+            want[i]->row[0][k]);
+  double sum = 2.0 * sq_result_number(&a, "mean_resisting_F_N") +
+               sq_result_number(&p, "mean_resisting_F_N") + sq_result_number(&h, "mean_resisting_F_N");
+  CHECK_CLOSE(sq_result_number(&m, "mean_resisting_F_N"), sum, 1e-9, "the pairs' mean forces add");
+  CHECK(fabs(sp.row[0][3] - sb.row[0][3]) > 1e-3 * sb.row[0][3], "scale 2 with its own values differs (%g vs %g N)",
+        sp.row[0][3], sb.row[0][3]);
+}
+
 int main(void) {
   test_independent_pairs();
+  test_own_values();
   test_bare_floor();
   test_level_stays();
   test_wall();
