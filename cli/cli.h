@@ -194,6 +194,9 @@ enum {
   FIG_WHITE = 0, FIG_BLACK, FIG_BLUE, FIG_VERMILLION, FIG_GREEN, FIG_PURPLE, FIG_ORANGE, FIG_SKY,
   FIG_GREY, FIG_LIGHTGREY, FIG_NCOLORS
 };
+/* The colours of series 0..FIG_NSERIES-1 in one panel, in order (fig.c). */
+enum { FIG_NSERIES = 8 };
+extern const int fig_series_color[FIG_NSERIES];
 /* legend positions, all outside the data: one row above the viewport, a
  * column to its right, or one row at the top of a viewport of its own */
 enum { FIG_ABOVE = 1, FIG_RIGHT = 2, FIG_STRIP = 3 };

@@ -23,6 +23,9 @@ static int fig_exit_handler(PLCHAR_VECTOR msg) {
   return 0;
 }
 
+const int fig_series_color[FIG_NSERIES] = {FIG_BLUE,   FIG_VERMILLION, FIG_GREEN, FIG_PURPLE,
+                                           FIG_ORANGE, FIG_SKY,        FIG_BLACK, FIG_GREY};
+
 static void fig_palette(void) {
   static const PLINT r[FIG_NCOLORS] = {255, 0, 0, 213, 0, 204, 230, 86, 150, 225};
   static const PLINT g[FIG_NCOLORS] = {255, 0, 114, 94, 158, 121, 159, 180, 150, 225};

@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define BELLY_MAXSER 8
+#define BELLY_MAXSER FIG_NSERIES
 
 typedef struct {
   char label[128];
@@ -99,9 +99,6 @@ static int series_read(const char *dir, const char *label, BellySeries *s, char 
   return 0;
 }
 
-static const int colors[BELLY_MAXSER] = {FIG_BLUE, FIG_VERMILLION, FIG_GREEN, FIG_PURPLE,
-                                         FIG_ORANGE, FIG_SKY, FIG_BLACK, FIG_GREY};
-
 /* The page: a head for title and legend, then two panels. */
 #define HEAD 130
 #define LEFT 100
@@ -135,7 +132,7 @@ static void panel(const BellyFig *f, int which, double top_px) {
           which == 0 ? "force on the scales (N)" : "scales (count)", "");
   for (int i = 0; i < f->ns; i++) {
     const BellySeries *s = &f->s[i];
-    int c = f->ns > 1 ? colors[i] : FIG_BLUE;
+    int c = f->ns > 1 ? fig_series_color[i] : FIG_BLUE;
     if (which == 0) {
       fig_line(s->travel, s->F, s->n, c, 1, 1.5);
       fig_line(s->travel, s->W, s->n, f->ns > 1 ? c : FIG_VERMILLION, 2, 1.0);
@@ -164,7 +161,7 @@ static void draw_belly_page(void *vp) {
   } else {
     for (int i = 0; i < f->ns; i++) {
       text[n] = f->s[i].label;
-      color[n] = colors[i];
+      color[n] = fig_series_color[i];
       style[n++] = 1;
     }
   }

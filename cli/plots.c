@@ -17,7 +17,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#define MAXSER 8
+#define MAXSER FIG_NSERIES
 
 /* Axis labels as a paper prints them: the symbol (PLplot's #d...#u is a
  * subscript) and the unit, for the keys and result columns that figures
@@ -272,9 +272,6 @@ static int series_read(const char *dir, const char *label, Series *s, int *kind,
   return 0;
 }
 
-static const int ser_color[MAXSER] = {FIG_BLUE, FIG_VERMILLION, FIG_GREEN, FIG_PURPLE,
-                                      FIG_ORANGE, FIG_SKY, FIG_BLACK, FIG_GREY};
-
 /* The run figures' page: a 70 px head (title and legend), then n panels
  * stacked, each with room for its axis labels. */
 #define RUN_HEAD 70
@@ -312,12 +309,12 @@ static void run_panel(const RunFig *f, int i_panel, int n_panels, int use_time, 
     const Series *s = &f->s[i];
     const double *x = use_time ? s->t : s->disp;
     const double *ys[4] = {s->F, s->angle, s->overlap, s->tipdx};
-    fig_line(x, ys[which], s->n, ser_color[i], 1, 2.0);
+    fig_line(x, ys[which], s->n, fig_series_color[i], 1, 2.0);
     if (mark_lost && s->lost >= 0) {
-      fig_points(x + s->lost, ys[which] + s->lost, 1, ser_color[i], FIG_CROSS);
+      fig_points(x + s->lost, ys[which] + s->lost, 1, fig_series_color[i], FIG_CROSS);
       any_lost = 1;
     }
-    txt[nl] = s->label, col[nl] = ser_color[i], sty[nl] = 1, sym[nl] = NULL;
+    txt[nl] = s->label, col[nl] = fig_series_color[i], sty[nl] = 1, sym[nl] = NULL;
     nl++;
   }
   if (i_panel > 0) return;
