@@ -37,6 +37,7 @@ static const ItemKey item_keys[] = {
     {"pillar", "height_mm", "mm", "its free length", SQ_ITEM_HEIGHT, 0.5, 100.0},
 };
 enum { NITEMKEYS = sizeof item_keys / sizeof item_keys[0] };
+_Static_assert((int)NITEMKEYS == (int)SQ_ITEM_EXTRAS, "one item key per SQ_ITEM_*, in that order");
 
 int sq__run_item_section(const char *name, char *section, size_t n, int *index) {
   const char *dot = strchr(name, '.');
@@ -232,7 +233,7 @@ static int cmp_items(const void *a, const void *b) {
 
 int sq__run_items_ini(const sqRun *r, char **out, size_t *len, size_t *cap) {
   if (r->nitems == 0) return 1;
-  const sqRunItem *order[SQ_RUN_MAX_ITEMS];
+  const sqRunItem *order[SQ_RUN_MAX_ITEMS] = {NULL};
   for (int i = 0; i < r->nitems; i++) order[i] = &r->items[i];
   qsort(order, (size_t)r->nitems, sizeof order[0], cmp_items);
   for (int i = 0; i < r->nitems; i++) {
@@ -248,9 +249,7 @@ int sq__run_items_ini(const sqRun *r, char **out, size_t *len, size_t *cap) {
       n += snprintf(line + n, sizeof line - (size_t)n, "%s = %s%s%s\n", name, it->value,
                     *unit ? "    ; " : "", unit);
     } else {
-      const ItemKey *ik = NULL;
-      for (int e = 0; e < NITEMKEYS; e++)
-        if (item_keys[e].extra == it->extra) ik = &item_keys[e];
+      const ItemKey *ik = &item_keys[it->extra]; /* the table is in SQ_ITEM_* order */
       n += snprintf(line + n, sizeof line - (size_t)n, "%s = %s    ; %s\n", ik->name, it->value,
                     ik->unit);
     }
