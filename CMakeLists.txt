@@ -46,6 +46,13 @@ pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 # the CLI's figures (cairo driver) and report.html (GitHub-flavoured markdown)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
+# integrator.method = implicit: SUNDIALS ARKODE (Debian's libsundials-dev;
+# libsundials_arkode carries its serial vector, dense matrix and solver)
+find_path(SUNDIALS_INCLUDE_DIR arkode/arkode_arkstep.h REQUIRED)
+find_library(SUNDIALS_ARKODE_LIBRARY sundials_arkode REQUIRED)
+add_library(sundials_arkode INTERFACE)
+target_include_directories(sundials_arkode INTERFACE ${SUNDIALS_INCLUDE_DIR})
+target_link_libraries(sundials_arkode INTERFACE ${SUNDIALS_ARKODE_LIBRARY})
 find_package(OpenMP REQUIRED COMPONENTS C)
 if(SQUAMA_MPI)
   find_package(MPI COMPONENTS C)
@@ -85,6 +92,8 @@ set(SQUAMA_SOURCES
   src/dynamics.c
   src/observe.c
   src/stability.c
+  src/contact_events.c
+  src/implicit.c
   src/integrate.c
   src/driver.c
   src/statics.c
@@ -110,14 +119,14 @@ set_target_properties(squama_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
 target_include_directories(squama_objects
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(squama_objects PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT PkgConfig::NETTLE m)
+target_link_libraries(squama_objects PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT PkgConfig::NETTLE sundials_arkode m)
 
 # libsquama.a: what the CLI, the tests and the benchmarks link (and what
 # tests/test_layers.sh reads per object file).
 add_library(squama STATIC $<TARGET_OBJECTS:squama_objects>)
 target_include_directories(squama PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(squama PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT PkgConfig::NETTLE m)
+target_link_libraries(squama PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT PkgConfig::NETTLE sundials_arkode m)
 
 # libsquama.so.SOVERSION: for programs and the Python package.  The
 # SONAME's number is the ABI's: it goes up whenever a program built against
@@ -132,7 +141,7 @@ if(NOT SQUAMA_FUZZ)
     VERSION ${PROJECT_VERSION} SOVERSION ${SQUAMA_SOVERSION} EXPORT_NAME squama)
   target_include_directories(squama_shared INTERFACE
     $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(squama_shared PRIVATE PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT PkgConfig::NETTLE m)
+  target_link_libraries(squama_shared PRIVATE PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT PkgConfig::NETTLE sundials_arkode m)
   # every symbol resolved at link time: a missing dependency fails the build
   # (not under the sanitizers, whose runtime the executable brings)
   if(NOT SQUAMA_SANITIZE)

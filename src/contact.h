@@ -8,6 +8,8 @@
  *   friction.c     the force law: normal penalty, stick spring, slip cap
  *   contact.c      the tracks (history) and their update after an
  *                  accepted step; the forces inside the right-hand side
+ *   contact_events.c  the implicit method's frozen modes: root functions
+ *                  at every switch of the law, the restick at slip -> stick
  * The pipeline's third stage: it reads kinematics (node positions in the
  * scratch) and the state's tracks, and writes forces into the scratch.
  */
@@ -93,5 +95,23 @@ sqStatus sq__contact_update(const sqModel *m, sqState *s, sqScratch *w);
 
 /* Update the tracks if the state's configuration was set since. */
 sqStatus sq__contact_ensure(const sqModel *m, sqState *s, sqScratch *w);
+
+/* --- contact_events.c: the implicit method's frozen modes and their events --- */
+
+/* Two root functions per track of `hist` at (t, y) into g (2 ncon values):
+ * g[2i] = d_ref - gap (touch, release), g[2i+1] = mu N - |T| (a sticking
+ * track: stick -> slip) or the slip-continuation rate (a slipping one: slip
+ * -> stick), 1 for an open track.  w gets the nodes at (t, y); w2 and y2
+ * (2 dof values) are work space for the rates. */
+void sq__contact_roots(const sqModel *m, double t, const double *y, sqScratch *w, sqScratch *w2,
+                       double *y2, const sqState *hist, double *g);
+/* 1 if some track is in force and slipping. */
+int sq__contact_slipping(const sqState *s);
+/* At a slip -> stick root of track i (nodes current in w): the anchor just
+ * inside the friction cap, so the update after the step finds it sticking. */
+void sq__contact_restick(const sqModel *m, const sqScratch *w, sqState *s, int i);
+/* 1 if two track lists differ in what the frozen law reads: the tracks,
+ * their modes (open, stick, slip and its sign). */
+int sq__contact_modes_differ(const sqContact *a, int na, const sqContact *b, int nb);
 
 #endif

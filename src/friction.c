@@ -8,7 +8,9 @@
  * contact point along it (a material coordinate, continuous across
  * segments) and s0 the anchor (the paper's d_so), capped at mu N (slip,
  * eq. 3); static and kinetic mu are the same (paper).  The parameters are
- * those of the two bodies' material pair.
+ * those of the two bodies' material pair.  With the scratch's `frozen` set
+ * (the implicit method) the mode of the track holds instead
+ * (contact_events.c).
  */
 #include "contact.h"
 
@@ -20,7 +22,9 @@ int sq__contact_force(const sqModel *m, const sqScratch *w, const sqContact *c,
    * the two capsules' radii (docs/model.md#surface-geometry) */
   double d = sq__side_distance(f, c->side, &nx, &ny);
   if (m->surface) d -= m->bodies[c->a].hr[c->node] + f->radius;
-  if (d >= pp->d_ref) return 0;
+  /* frozen modes (the implicit method, contact_events.c): the track's mode
+   * of the last update holds, the law extended past its switches */
+  if (w->frozen ? !c->active || c->dup : d >= pp->d_ref) return 0;
   double N = pp->Kn * (pp->d_ref - d);
   if (pp->damping > 0.0) {
     /* normal dashpot on the approach speed of the node and the contact point */
@@ -42,7 +46,10 @@ int sq__contact_force(const sqModel *m, const sqScratch *w, const sqContact *c,
   }
   double T = -pp->Ks * (f->arc - anchor), cap = pp->mu * N;
   out->slipping = 0;
-  if (T > cap) {
+  if (w->frozen) {
+    out->slipping = c->slipping;
+    if (c->slipping) T = c->ft >= 0.0 ? cap : -cap;
+  } else if (T > cap) {
     T = cap;
     out->slipping = 1;
   } else if (T < -cap) {

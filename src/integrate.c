@@ -9,10 +9,13 @@
  * adaptive reference steppers (rkf45, rk8pd) are GSL's, driven by
  * gsl_odeiv2_evolve with a standard y-control.
  *
- * Both paths leave the state untouched on failure: a step is computed into
+ * The stiff, error-controlled implicit method (SUNDIALS ARKODE, with
+ * frozen contact modes and root-found events) is in implicit.c.
+ *
+ * Every path leaves the state untouched on failure: a step is computed into
  * a buffer, checked for finiteness, and only then accepted.
  */
-#include "dynamics.h"
+#include "implicit.h"
 #include "observe.h"
 
 #include <gsl/gsl_errno.h>
@@ -41,6 +44,7 @@ struct sqIntegrator {
   double stable_dt;      /* the largest stable RK4 step at the last check (s) */
   double min_stable_dt;  /* its smallest value over the checks (s) */
   int e_seen;
+  sqImplicit *imp;       /* integrator.method = implicit */
 };
 
 sqIntegratorDef sq_default_integrator_def(void) {
@@ -55,16 +59,17 @@ sqIntegratorDef sq_default_integrator_def(void) {
   return d;
 }
 
-static const char *const kind_names[] = {"rk4", "rkf45", "rk8pd"};
+static const char *const kind_names[] = {"rk4", "rkf45", "rk8pd", "implicit"};
+#define SQ_KINDS 4
 
 int sq_integrator_kind_from_name(const char *name) {
-  for (int i = 0; i < 3; i++)
+  for (int i = 0; i < SQ_KINDS; i++)
     if (strcmp(name, kind_names[i]) == 0) return i;
   return -1;
 }
 
 const char *sq_integrator_kind_name(sqIntegratorKind k) {
-  return (k >= 0 && (int)k < 3) ? kind_names[k] : "unknown";
+  return (k >= 0 && (int)k < SQ_KINDS) ? kind_names[k] : "unknown";
 }
 
 static int gsl_rhs(double t, const double y[], double dydt[], void *params) {
@@ -78,6 +83,7 @@ static int gsl_rhs(double t, const double y[], double dydt[], void *params) {
 
 void sq_integrator_free(sqIntegrator *in) {
   if (!in) return;
+  sq__implicit_free(in->imp);
   if (in->gev) gsl_odeiv2_evolve_free(in->gev);
   if (in->gctl) gsl_odeiv2_control_free(in->gctl);
   if (in->gstep) gsl_odeiv2_step_free(in->gstep);
@@ -89,8 +95,9 @@ void sq_integrator_free(sqIntegrator *in) {
 sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqIntegrator **out,
                            char *err, size_t err_sz) {
   *out = NULL;
-  if (def->kind < SQ_INTEGRATOR_RK4 || def->kind > SQ_INTEGRATOR_RK8PD) {
-    sq__err(err, err_sz, "integrator: unknown kind %d (rk4, rkf45, rk8pd)", (int)def->kind);
+  if (def->kind < SQ_INTEGRATOR_RK4 || def->kind > SQ_INTEGRATOR_IMPLICIT) {
+    sq__err(err, err_sz, "integrator: unknown kind %d (rk4, rkf45, rk8pd, implicit)",
+            (int)def->kind);
     return SQ_ERR_INPUT;
   }
   if (!isfinite(def->dt_s) || def->dt_s <= 0.0 || def->dt_s > 1.0) {
@@ -142,7 +149,17 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
   in->t_quiet = 0.0;
   for (int l = 0; l < m->load_count; l++)
     if (m->loads[l].ramp_s > in->t_quiet) in->t_quiet = m->loads[l].ramp_s;
-  if (def->kind != SQ_INTEGRATOR_RK4 && in->dim > 0) {
+  if (def->kind == SQ_INTEGRATOR_IMPLICIT && in->dim > 0) {
+    sqStatus st = sq__implicit_new(m, def, &in->imp);
+    if (st != SQ_OK) {
+      if (st == SQ_ERR_INPUT)
+        sq__err(err, err_sz, "integrator: the implicit method refused its settings (tolerances "
+                             "abs %g, rel %g, min_dt %g s)", def->abs_tol, def->rel_tol,
+                def->min_dt_s);
+      sq_integrator_free(in);
+      return st;
+    }
+  } else if (def->kind != SQ_INTEGRATOR_RK4 && in->dim > 0) {
     const gsl_odeiv2_step_type *T =
         def->kind == SQ_INTEGRATOR_RKF45 ? gsl_odeiv2_step_rkf45 : gsl_odeiv2_step_rk8pd;
     in->sys.function = gsl_rhs;
@@ -278,6 +295,14 @@ sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
   if (st != SQ_OK) return st;
   if (!(t_max - s->t > 0.0)) return SQ_OK;
   if ((st = sq__contact_ensure(m, s, &in->w)) != SQ_OK) return st;
+  if (in->imp) {
+    /* the implicit method restarts when the update changes the modes */
+    int n0 = s->ncon;
+    if ((st = sq__implicit_step(in->imp, m, s, t_max)) != SQ_OK) return st;
+    if ((st = sq__contact_update(m, s, &in->w)) == SQ_OK)
+      sq__implicit_tracks_updated(in->imp, s->con_next, n0, s); /* the old tracks, swapped */
+    return st;
+  }
   if ((st = step_once(m, s, in, t_max)) != SQ_OK) return st;
   return sq__contact_update(m, s, &in->w);
 }

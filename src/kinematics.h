@@ -24,6 +24,8 @@ typedef struct {
   double *cs, *sn;         /* cos, sin of segment directions */
   double *nx, *ny;         /* node positions (all bodies) */
   double *nvx, *nvy;       /* node velocities (all bodies) */
+  int frozen;              /* 1: the contact law keeps each track's mode (the implicit method's
+                              right-hand side, contact_events.c); 0: the regular law */
 } sqScratch;
 
 sqStatus sq__scratch_init(sqScratch *w, const sqModel *m);

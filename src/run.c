@@ -4,6 +4,7 @@
  * change.  The only place that knows both run-file keys and the driver.
  */
 #include "scenario.h"
+#include "state.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -186,6 +187,8 @@ static void drive_def_of(const sqRun *r, const sqScene *sc, sqDriveDef *dd) {
   dd->integrator.abs_tol = d->abs_tol;
   dd->integrator.rel_tol = d->rel_tol;
   dd->integrator.check_every = d->check_every;
+  /* the implicit method lands on every output time (its steps are long) */
+  dd->exact_outputs = d->method == SQ_INTEGRATOR_IMPLICIT;
   dd->observer_count = sc->nobs;
   dd->observers = sc->obs;
   dd->engagement_count = sc->neng;
@@ -373,6 +376,12 @@ sqStatus sq_run_execute(const sqRun *r, const sqRunCallbacks *cb, sqRunResult *r
   sq__result_add(res, "dt_s", SQ_VALUE_NUMBER, r->p.dt_s);
   sq__result_add(res, "min_stable_dt_s", SQ_VALUE_NUMBER, dr.min_stable_dt_s);
   sq__result_add(res, "max_overlap_mm", SQ_VALUE_NUMBER, dr.max_overlap_mm);
+  /* the implicit method's work (0 for the others): Jacobians, contact
+   * events, restarts, mode changes no root located */
+  sq__result_add(res, "jac_evals", SQ_VALUE_COUNT, (double)s->work.jac_evals);
+  sq__result_add(res, "events", SQ_VALUE_COUNT, (double)s->work.events);
+  sq__result_add(res, "restarts", SQ_VALUE_COUNT, (double)s->work.restarts);
+  sq__result_add(res, "unlocated_events", SQ_VALUE_COUNT, (double)s->work.unlocated);
   st = dr.status;
 out:
   free(eng);

@@ -27,7 +27,7 @@ typedef struct {
 } Key;
 
 static const char *const kinds[] = {"engagement", "glass_arm", "load_cell", "belly", NULL};
-static const char *const methods[] = {"rk4", "rkf45", "rk8pd", NULL};
+static const char *const methods[] = {"rk4", "rkf45", "rk8pd", "implicit", NULL};
 static const char *const path_kinds[] = {"constant_velocity", "table", NULL};
 static const char *const geometries[] = {"centerline", "surface", NULL};
 static const char *const normals[] = {"held", "free", NULL};
@@ -49,7 +49,7 @@ static const Key keys[] = {
     {"run", "max_steps", K_DOUBLE, F(max_steps), 0, 1e15, "", "step budget (default 1e8; RK4 runs beyond it are refused before they start), 0 = none", NULL, KALL},
     {"run", "replicas", K_INT, F(replicas), 1, 500, "", "engagement: identical scale-pillar pairs", NULL, KE},
     {"run", "replica_spacing_mm", K_DOUBLE, F(replica_spacing_mm), 15, 1e5, "mm", "spacing of the pairs", NULL, KE},
-    {"integrator", "method", K_ENUM, F(method), 0, 0, "", "rk4 (fixed step), rkf45 or rk8pd (adaptive)", methods, KALL},
+    {"integrator", "method", K_ENUM, F(method), 0, 0, "", "rk4 (fixed step), rkf45 or rk8pd (adaptive), implicit (stiff, with contact events)", methods, KALL},
     {"integrator", "dt_s", K_DOUBLE, F(dt_s), 1e-12, 1e-2, "s", "RK4 step, or first adaptive step", NULL, KALL},
     {"integrator", "abs_tol", K_DOUBLE, F(abs_tol), 1e-16, 1, "", "adaptive absolute tolerance (rad, rad/s)", NULL, KALL},
     {"integrator", "rel_tol", K_DOUBLE, F(rel_tol), 0, 1, "", "adaptive relative tolerance", NULL, KALL},

@@ -56,6 +56,7 @@ void sq_state_reset(const sqModel *m, sqState *s) {
       }
   }
   memset(&s->stats, 0, sizeof s->stats);
+  memset(&s->work, 0, sizeof s->work);
   s->ncon = 0;
   s->contacts_dirty = 1;
   s->max_overlap = 0.0;
@@ -88,6 +89,7 @@ sqStatus sq_state_copy(const sqModel *m, sqState *dst, const sqState *src) {
   dst->t = src->t;
   memcpy(dst->y, src->y, sizeof(double) * (size_t)src->dim);
   dst->stats = src->stats;
+  dst->work = src->work;
   dst->ncon = src->ncon;
   memcpy(dst->con, src->con, sizeof(sqContact) * (size_t)src->ncon);
   dst->contacts_dirty = src->contacts_dirty;

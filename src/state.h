@@ -25,11 +25,21 @@ typedef struct {
   double overlap, fn, ft, fx, fy, px, py;
 } sqContact;
 
+/* What the implicit method did to a state (implicit.c), beside sqStats. */
+typedef struct {
+  uint64_t jac_evals;    /* Jacobians (their right-hand sides are in stats.rhs_evals) */
+  uint64_t events;       /* root-found contact events: touch, release, stick <-> slip */
+  uint64_t restarts;     /* events, changes of the track set, time breakpoints */
+  uint64_t unlocated;    /* mode changes the update found with no root in the step */
+  uint64_t newton_iters; /* Newton iterations over every stage */
+} sqSolverWork;
+
 struct sqState {
   double t;
   int dim;          /* 2 * dof */
   double *y;        /* angles (dof) then rates (dof) */
   sqStats stats;
+  sqSolverWork work;
   int ncon, capcon; /* tracked contacts */
   sqContact *con, *con_next;
   int contacts_dirty; /* the configuration was set: rebuild before stepping */

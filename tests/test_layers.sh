@@ -18,10 +18,10 @@ module_of() {
     kinematics) echo kinematics ;;
     chain) echo chain ;;
     passive) echo passive ;;
-    broadphase|narrowphase|friction|contact) echo contact ;;
+    broadphase|narrowphase|friction|contact|contact_events) echo contact ;;
     dynamics|statics|elastica) echo dynamics ;;
     observe|stability) echo observe ;;
-    integrate) echo integrate ;;
+    integrate|implicit) echo integrate ;;
     driver) echo drive ;;
     run_keys|run_defaults|run_file) echo runcfg ;;
     scenario_*) echo scenario ;;

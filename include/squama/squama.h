@@ -563,13 +563,17 @@ SQ_API sqStats sq_state_stats(const sqState *s);
 typedef enum {
   SQ_INTEGRATOR_RK4 = 0,   /**< classical fixed-step RK4 (the paper's) */
   SQ_INTEGRATOR_RKF45 = 1, /**< GSL embedded Runge-Kutta-Fehlberg 4(5), adaptive */
-  SQ_INTEGRATOR_RK8PD = 2  /**< GSL embedded Prince-Dormand 8(9), adaptive */
+  SQ_INTEGRATOR_RK8PD = 2, /**< GSL embedded Prince-Dormand 8(9), adaptive */
+  SQ_INTEGRATOR_IMPLICIT = 3 /**< SUNDIALS ARKODE ESDIRK, error-controlled and stiff, with
+                                  frozen contact modes and events at every contact change */
 } sqIntegratorKind;
 
 typedef struct {
   sqIntegratorKind kind;
-  double dt_s;           /**< fixed step (RK4), or first step (adaptive) (s), e.g. 1e-6 */
-  double abs_tol;        /**< adaptive: absolute tolerance on angles (rad) and rates (rad/s) */
+  double dt_s;           /**< fixed step (RK4), or first step (adaptive, implicit) (s), e.g. 1e-6 */
+  double abs_tol;        /**< adaptive: absolute tolerance on angles (rad) and rates (rad/s);
+                              implicit: on angles (rad) and carrier coordinates (mm), and
+                              1e3 abs_tol on their rates (per s) */
   double rel_tol;        /**< adaptive: relative tolerance */
   double min_dt_s;       /**< adaptive: step below this is a collapse (s) */
   int check_every;       /**< RK4: every this many steps (default 500; 0 = never) check that
@@ -582,7 +586,7 @@ typedef struct {
 } sqIntegratorDef;
 
 SQ_API sqIntegratorDef sq_default_integrator_def(void);
-/** Parse "rk4", "rkf45", "rk8pd". Returns -1 if unknown. */
+/** Parse "rk4", "rkf45", "rk8pd", "implicit". Returns -1 if unknown. */
 SQ_API int sq_integrator_kind_from_name(const char *name);
 SQ_API const char *sq_integrator_kind_name(sqIntegratorKind k);
 
