@@ -24,17 +24,20 @@
  * half [0 I] is set exactly, and the lower half (the accelerations'
  * derivatives) by forward differences of the right-hand side, one per
  * coordinate (2 dof right-hand sides per Jacobian); ARKODE reuses it over
- * many steps.
+ * many steps.  The same structure halves the Newton system (reduced_ls):
+ * with J = [0 I; A B] the matrix I - gamma J is solved through the dof x dof
+ * matrix I - gamma B - gamma^2 A (GSL's LU), 8 times less factorising and
+ * a third of the solving of the full 2 dof system.
  */
 #include "implicit.h"
 
 #include <arkode/arkode_arkstep.h>
+#include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 /* the rates' absolute tolerance per unit of abs_tol (1/s) */
@@ -60,6 +63,10 @@ struct sqImplicit {
   int nbreaks;
   int rhs_status;
   uint64_t newton0;       /* Newton iterations before the last restart */
+  gsl_matrix *R;          /* the reduced Newton matrix, LU-factorised */
+  gsl_permutation *perm;
+  gsl_vector *rv;         /* its right-hand side, then solution */
+  double gamma;           /* of the last factorisation */
 };
 
 static int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
@@ -106,6 +113,80 @@ static int jac_fn(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
   return 0;
 }
 
+/* The Newton system (I - gamma J) x = b with J = [0 I; A B], as ARKODE
+ * forms it (M = I - gamma J: M11 = I, M12 = -gamma I exactly): x1 = b1 +
+ * gamma x2 and (M22 + gamma M21) x2 = b2 - M21 b1, M22 + gamma M21 =
+ * I - gamma B - gamma^2 A. */
+static SUNLinearSolver_Type ls_type(SUNLinearSolver S) {
+  (void)S;
+  return SUNLINEARSOLVER_DIRECT;
+}
+static SUNLinearSolver_ID ls_id(SUNLinearSolver S) {
+  (void)S;
+  return SUNLINEARSOLVER_CUSTOM;
+}
+static int ls_init(SUNLinearSolver S) {
+  (void)S;
+  return SUNLS_SUCCESS;
+}
+static int ls_setup(SUNLinearSolver S, SUNMatrix M) {
+  sqImplicit *im = S->content;
+  int nd = im->dim / 2, sig;
+  double g = -SM_ELEMENT_D(M, 0, nd);
+  for (int j = 0; j < nd; j++) {
+    const double *c21 = SM_COLUMN_D(M, j) + nd, *c22 = SM_COLUMN_D(M, nd + j) + nd;
+    for (int i = 0; i < nd; i++) gsl_matrix_set(im->R, (size_t)i, (size_t)j, c22[i] + g * c21[i]);
+  }
+  im->gamma = g;
+  if (gsl_linalg_LU_decomp(im->R, im->perm, &sig) != GSL_SUCCESS) return SUNLS_LUFACT_FAIL;
+  for (int i = 0; i < nd; i++)
+    if (gsl_matrix_get(im->R, (size_t)i, (size_t)i) == 0.0) return SUNLS_LUFACT_FAIL;
+  return SUNLS_SUCCESS;
+}
+static int ls_solve(SUNLinearSolver S, SUNMatrix M, N_Vector x, N_Vector b, sunrealtype tol) {
+  (void)tol;
+  sqImplicit *im = S->content;
+  int nd = im->dim / 2;
+  const double *bv = N_VGetArrayPointer(b);
+  double *xv = N_VGetArrayPointer(x);
+  for (int i = 0; i < nd; i++) gsl_vector_set(im->rv, (size_t)i, bv[nd + i]);
+  for (int j = 0; j < nd; j++) { /* - M21 b1 */
+    const double *c21 = SM_COLUMN_D(M, j) + nd;
+    double bj = bv[j];
+    if (bj != 0.0)
+      for (int i = 0; i < nd; i++) im->rv->data[i] -= c21[i] * bj;
+  }
+  if (gsl_linalg_LU_svx(im->R, im->perm, im->rv) != GSL_SUCCESS) return SUNLS_PACKAGE_FAIL_UNREC;
+  for (int i = 0; i < nd; i++) {
+    xv[nd + i] = im->rv->data[i];
+    xv[i] = bv[i] + im->gamma * xv[nd + i];
+  }
+  return SUNLS_SUCCESS;
+}
+static sunindextype ls_lastflag(SUNLinearSolver S) {
+  (void)S;
+  return 0;
+}
+static int ls_free(SUNLinearSolver S) {
+  S->content = NULL; /* the integrator's */
+  SUNLinSolFreeEmpty(S);
+  return SUNLS_SUCCESS;
+}
+
+static SUNLinearSolver reduced_ls(sqImplicit *im) {
+  SUNLinearSolver S = SUNLinSolNewEmpty(im->ctx);
+  if (!S) return NULL;
+  S->content = im;
+  S->ops->gettype = ls_type;
+  S->ops->getid = ls_id;
+  S->ops->initialize = ls_init;
+  S->ops->setup = ls_setup;
+  S->ops->solve = ls_solve;
+  S->ops->lastflag = ls_lastflag;
+  S->ops->free = ls_free;
+  return S;
+}
+
 static void silent(int code, const char *mod, const char *fn, char *msg, void *ud) {
   (void)code;
   (void)mod;
@@ -124,6 +205,9 @@ void sq__implicit_free(sqImplicit *im) {
   if (im->mem) ARKStepFree(&im->mem);
   if (im->LS) SUNLinSolFree(im->LS);
   if (im->A) SUNMatDestroy(im->A);
+  if (im->R) gsl_matrix_free(im->R);
+  if (im->perm) gsl_permutation_free(im->perm);
+  if (im->rv) gsl_vector_free(im->rv);
   if (im->y) N_VDestroy(im->y);
   if (im->atol) N_VDestroy(im->atol);
   if (im->ctx) SUNContext_Free(&im->ctx);
@@ -163,8 +247,10 @@ sqStatus sq__implicit_new(const sqModel *m, const sqIntegratorDef *def, sqImplic
   im->atol = N_VNew_Serial(n, im->ctx);
   im->A = SUNDenseMatrix(n, n, im->ctx);
   if (!im->y || !im->atol || !im->A) goto nomem;
-  im->LS = SUNLinSol_Dense(im->y, im->A, im->ctx);
-  if (!im->LS) goto nomem;
+  im->R = gsl_matrix_alloc((size_t)m->dof, (size_t)m->dof);
+  im->perm = gsl_permutation_alloc((size_t)m->dof);
+  im->rv = gsl_vector_alloc((size_t)m->dof);
+  if (!im->R || !im->perm || !im->rv || !(im->LS = reduced_ls(im))) goto nomem;
   double *at = N_VGetArrayPointer(im->atol);
   for (int i = 0; i < n; i++) at[i] = i < m->dof ? def->abs_tol : SQ_RATE_TOL_SCALE * def->abs_tol;
   N_VConst(0.0, im->y);
