@@ -80,6 +80,7 @@ typedef struct {
   double surface_pitch_mm;    /* their spacing (mm) */
   double surface_x0_mm;       /* the first pillar's x (mm) */
   double surface_height_mm;   /* their free length (mm) */
+  double surface_segment_mm;  /* a pillar's segment length: round(height / this) segments (mm) */
   double surface_height_spread_mm;   /* heights uniform in height +- this (mm) */
   double surface_position_spread_mm; /* positions uniform in x +- this (mm) */
   int surface_seed;           /* of the spreads' random numbers */
@@ -92,6 +93,7 @@ typedef struct {
   double drive_ramp_s;        /* the speed or the pull rises over this time (s) */
   double drive_sliding_speed_mm_s; /* force: faster than this the body slides (mm/s) */
   double drive_hold_tolerance_mm;  /* force: held if its reach grows less than this (mm) */
+  double drive_slide_limit_mm;     /* force: the run ends ("slid") after this slide (mm) */
   /* [start] (engagement) */
   double F0_N;                /* first-frame contact force on the pillar (N) */
   double overlap_mm;          /* first-frame depth of the contact below the pillar top (mm) */
