@@ -10,16 +10,21 @@
 static const double L = 4.0;
 static double EI(void) { return 2280.0 * 24.2 * 0.12 * 0.12 * 0.12 / 12.0; }
 
-static sqCantileverResult *run(double P, int n, int dynamic_needed) {
+static sqCantileverResult *run_with(double P, int n, int dynamic_needed, sqIntegratorKind kind) {
   sqCantileverDef d = sq_default_cantilever_def();
   d.load_N = P;
   d.segments = n;
+  d.integrator.kind = kind;
   if (!dynamic_needed) d.t_max_s = 1.0;
   sqCantileverResult *r = NULL;
   char err[512] = "";
   sqStatus st = sq_cantilever_run(&d, &r, err, sizeof err);
   CHECK(st == SQ_OK, "cantilever P=%g n=%d: %s", P, n, err);
   return r;
+}
+
+static sqCantileverResult *run(double P, int n, int dynamic_needed) {
+  return run_with(P, n, dynamic_needed, SQ_INTEGRATOR_RK4);
 }
 
 int main(void) {
@@ -41,6 +46,28 @@ int main(void) {
     double xh;
     CHECK(sq_elastica_x_at_height(L, EI(), p, 2.0, &xh) == SQ_OK, "height");
     CHECK_CLOSE(xh, sq_euler_bernoulli_x(L, EI(), p, 2.0), 1e-5, "elastica at mid-height -> EB");
+  }
+
+  /* The implicit method (SUNDIALS ARKODE, its step set by accuracy, far
+   * beyond RK4's stability limit at rest) relaxes to the same equilibrium
+   * as the direct static solve of the discrete chain: 1 N on 8 and on 64
+   * segments, to 1e-4 (issue 11, item 6). */
+  {
+    int ns[2] = {8, 64};
+    for (int i = 0; i < 2; i++) {
+      sqCantileverResult *r = run_with(1.0, ns[i], 1, SQ_INTEGRATOR_IMPLICIT);
+      const sqCantileverCurve *dy = &r->model[SQ_CANT_DYNAMIC], *st = &r->model[SQ_CANT_DISCRETE_STATIC];
+      CHECK(fabs(dy->tip_dx_mm - st->tip_dx_mm) <= 1e-4 * fabs(st->tip_dx_mm),
+            "implicit, %d segments: tip dx %.9g vs static %.9g", ns[i], dy->tip_dx_mm, st->tip_dx_mm);
+      CHECK(fabs(dy->tip_dy_mm - st->tip_dy_mm) <= 1e-4 * fabs(st->tip_dy_mm),
+            "implicit, %d segments: tip dy %.9g vs static %.9g", ns[i], dy->tip_dy_mm, st->tip_dy_mm);
+      CHECK(r->stats.steps > 0 && r->t_relaxed_s > 0, "implicit, %d segments: relaxed at %g s in %ld steps",
+            ns[i], r->t_relaxed_s, (long)r->stats.steps);
+      printf("implicit cantilever, %d segments: tip dx %.9g (static %.9g), dy %.9g (static %.9g), "
+             "relaxed at %.4g s, %ld steps\n", ns[i], dy->tip_dx_mm, st->tip_dx_mm, dy->tip_dy_mm,
+             st->tip_dy_mm, r->t_relaxed_s, (long)r->stats.steps);
+      sq_free(r);
+    }
   }
 
   /* All four models at 0.01, 0.1 and 1 N on 8 segments. */
