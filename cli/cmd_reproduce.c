@@ -6,6 +6,8 @@
  */
 #include "cli.h"
 
+#include <dirent.h>
+#include <sys/stat.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -106,6 +108,97 @@ static int run_captured(const Study *st, const char *out, int quick, FILE *md, c
     fclose(cap);
   }
   return rc;
+}
+
+/* Which integrator made a study's numbers: the [integrator] sections of the
+ * run files its runs wrote (run.ini, sweep_spec.ini, fit.ini under the
+ * study's folder; the cantilever's [cantilever] integrator and dt_s_at_*),
+ * grouped by setting. */
+typedef struct {
+  char desc[160];
+  char where[400];
+  int count;
+} MethodNote;
+
+static void method_of_file(const char *path, const char *rel, MethodNote *notes, int *nn, int max) {
+  FILE *f = fopen(path, "r");
+  if (!f) return;
+  char line[512], method[40] = "", dt[40] = "", atol[40] = "", rtol[40] = "";
+  int in = 0; /* 1 in [integrator], 2 in [cantilever] */
+  while (fgets(line, sizeof line, f)) {
+    char *p = line;
+    while (*p == ' ' || *p == '\t') p++;
+    if (*p == '[') {
+      in = strncmp(p, "[integrator]", 12) == 0 ? 1 : strncmp(p, "[cantilever]", 12) == 0 ? 2 : 0;
+      continue;
+    }
+    char key[40], val[40];
+    if (!in || sscanf(p, "%39[a-zA-Z0-9_.] = %39s", key, val) != 2) continue;
+    if (strcmp(key, in == 1 ? "method" : "integrator") == 0)
+      snprintf(method, sizeof method, "%s", val);
+    if (in == 2 && strncmp(key, "dt_s_at_", 8) == 0 && !dt[0]) snprintf(dt, sizeof dt, "%s", val);
+    if (strcmp(key, "dt_s") == 0) snprintf(dt, sizeof dt, "%s", val);
+    if (strcmp(key, "abs_tol") == 0) snprintf(atol, sizeof atol, "%s", val);
+    if (strcmp(key, "rel_tol") == 0) snprintf(rtol, sizeof rtol, "%s", val);
+  }
+  fclose(f);
+  if (!method[0]) return;
+  char desc[160];
+  if (strcmp(method, "rk4") == 0)
+    snprintf(desc, sizeof desc, "RK4 at dt = %s s", dt);
+  else if (strcmp(method, "implicit") == 0)
+    snprintf(desc, sizeof desc, "implicit (ARKODE ESDIRK with contact events), abs_tol %s, rel_tol %s",
+             atol, rtol);
+  else
+    snprintf(desc, sizeof desc, "%s, abs_tol %s, rel_tol %s", method, atol, rtol);
+  int k = 0;
+  while (k < *nn && strcmp(notes[k].desc, desc) != 0) k++;
+  if (k == *nn) {
+    if (*nn == max) return;
+    memset(&notes[k], 0, sizeof notes[k]);
+    snprintf(notes[k].desc, sizeof notes[k].desc, "%s", desc);
+    (*nn)++;
+  }
+  size_t used = strlen(notes[k].where);
+  if (notes[k].count < 4 && used + strlen(rel) + 5 < sizeof notes[k].where)
+    snprintf(notes[k].where + used, sizeof notes[k].where - used, "%s`%s`", used ? ", " : "", rel);
+  notes[k].count++;
+}
+
+static void methods_walk(const char *dir, const char *rel, int depth, MethodNote *notes, int *nn,
+                         int max) {
+  struct dirent **list = NULL;
+  int n = depth < 6 ? scandir(dir, &list, NULL, alphasort) : -1; /* sorted: the same report each time */
+  for (int i = 0; i < n; i++) {
+    const char *name = list[i]->d_name;
+    char path[4400], r[1200];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    snprintf(r, sizeof r, "%s%s%s", rel, rel[0] ? "/" : "", name);
+    struct stat sb;
+    if (name[0] == '.')
+      ;
+    else if (strcmp(name, "run.ini") == 0 || strcmp(name, "sweep_spec.ini") == 0 ||
+             strcmp(name, "fit.ini") == 0)
+      method_of_file(path, r, notes, nn, max);
+    else if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode))
+      methods_walk(path, r, depth + 1, notes, nn, max);
+  }
+  for (int i = 0; i < n; i++) free(list[i]);
+  free(list);
+}
+
+static void methods_note(FILE *md, const char *out, const char *study) {
+  MethodNote notes[8];
+  int nn = 0;
+  char dir[4200];
+  snprintf(dir, sizeof dir, "%s/%s", out, study);
+  methods_walk(dir, study, 0, notes, &nn, 8);
+  if (nn == 0) return;
+  fprintf(md, "Integrator%s: ", nn > 1 ? "s" : "");
+  for (int k = 0; k < nn; k++)
+    fprintf(md, "%s%s (%s%s)", k ? "; " : "", notes[k].desc, notes[k].where,
+            notes[k].count > 4 ? ", ..." : "");
+  fprintf(md, ".\n\n");
 }
 
 int cmd_reproduce(int argc, char **argv) {
@@ -209,6 +302,7 @@ int cmd_reproduce(int argc, char **argv) {
     /* each run drew its own figures; add the one of the study's runs together */
     plot_runs_together(sub, 1);
     fprintf(md, "\n");
+    methods_note(md, out, st->name);
     for (int j = 0; j < 4 && st->figs[j]; j++) {
       const char *bar = strchr(st->figs[j], '|');
       char rel[256], png[300];
