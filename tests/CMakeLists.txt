@@ -53,10 +53,11 @@ endif()
 
 # issue 11, item 2: the implicit method against RK4 at a quarter of its
 # largest stable step, on the glass-arm examples (the fast cases that meet
-# every bound; bench/accuracy.py runs all 48 and prints the worst)
+# every bound, at the glass-arm examples' tolerance 1e-6; bench/accuracy.py runs
+# all 48 and prints the worst)
 if(SQUAMA_PYTHON AND TARGET squama_shared AND NOT SQUAMA_SANITIZE)
   add_test(NAME accuracy COMMAND ${SQUAMA_PYTHON} ${CMAKE_SOURCE_DIR}/bench/accuracy.py
-           --candidate implicit:1e-5 --cases glass_arm_a3,glass_arm_a3.5,fig7_20_9)
+           --candidate implicit:1e-6 --cases glass_arm_a3,glass_arm_a3.5,fig7_20_9)
   set_tests_properties(accuracy PROPERTIES ENVIRONMENT
     "SQUAMA_LIBRARY=$<TARGET_FILE:squama_shared>;PYTHONDONTWRITEBYTECODE=1")
 endif()
