@@ -29,10 +29,18 @@ usage: bench/accuracy.py [--candidate implicit:TOL | rk4:FACTOR | rk4:example | 
                  reference's own convergence)
   rk4:example    RK4 at the example's own step
   rk4dt:DT       RK4 at the step DT (s)
-  --check-reference  also run RK4 at half the reference's step and hold the
-                 reference to the same bounds against it: a case whose reference
-                 fails them (column "ref") has bounds below the reference's own
-                 discretisation error there, and its candidate verdict says so
+  --check-reference  also run RK4 at half the reference's step and hold
+                 the reference to the same bounds against it: a case whose
+                 reference fails them (column "ref", CSV ref_converged = 0)
+                 has bounds below the reference's own discretisation error
+                 there, and the last lines list the candidate's failures on
+                 such cases
+Verdicts: ok (every bound), sum (the summary bounds only), FAIL (a summary
+bound), END (end_reason or engaged differ).
+
+Documented run (docs/benchmarks.md#accuracy):
+  SQUAMA_LIBRARY=build/libsquama.so /usr/bin/python3 bench/accuracy.py \
+      --check-reference --cache /tmp/acc --candidate implicit:1e-5
 
 Runs through the Python package (python/squama over build/libsquama.so, or
 SQUAMA_LIBRARY).  Exit status 1 if a case fails a bound.
@@ -278,14 +286,15 @@ def main():
         with open(a.csv, "w") as f:
             f.write("case,pass,dt_ref_s,r_disp,r_peak,r_ts,ts_column,ref_wall_s,cand_wall_s,"
                     "ref_steps,cand_steps,cand_rhs_evals,cand_jac_evals,cand_events,"
-                    "cand_unlocated,onesided_rows\n")
+                    "cand_unlocated,onesided_rows,ref_converged\n")
             for name, ref, cand, c in rows:
                 cv = cand["values"]
-                f.write("%s,%d,%.6g,%.4g,%.4g,%.4g,%s,%.4f,%.4f,%d,%d,%d,%d,%d,%d,%d\n" % (
+                f.write("%s,%d,%.6g,%.4g,%.4g,%.4g,%s,%.4f,%.4f,%d,%d,%d,%d,%d,%d,%d,%s\n" % (
                     name, c["ok"], ref["dt_ref_s"], c["r_disp"], c["r_peak"], c["r_ts"],
                     c["ts_col"], ref["wall_s"], cand["wall_s"], ref["values"]["steps"],
                     cv["steps"], cv["rhs_evals"], cv["jac_evals"] or 0, cv["events"] or 0,
-                    cv["unlocated_events"] or 0, c["onesided"]))
+                    cv["unlocated_events"] or 0, c["onesided"],
+                    ("%d" % c["ref"]["ok"]) if "ref" in c else ""))
     return 0 if ok_all == n else 1
 
 
