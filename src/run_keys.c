@@ -27,7 +27,7 @@ typedef struct {
 } Key;
 
 static const char *const kinds[] = {"engagement", "glass_arm", "load_cell", "belly", NULL};
-static const char *const methods[] = {"rk4", "rkf45", "rk8pd", NULL};
+static const char *const methods[] = {"rk4", "rkf45", "rk8pd", "implicit", NULL};
 static const char *const path_kinds[] = {"constant_velocity", "table", NULL};
 static const char *const geometries[] = {"centerline", "surface", NULL};
 static const char *const normals[] = {"held", "free", NULL};
@@ -49,10 +49,10 @@ static const Key keys[] = {
     {"run", "max_steps", K_DOUBLE, F(max_steps), 0, 1e15, "", "step budget (default 1e8; RK4 runs beyond it are refused before they start), 0 = none", NULL, KALL},
     {"run", "replicas", K_INT, F(replicas), 1, 500, "", "engagement: identical scale-pillar pairs", NULL, KE},
     {"run", "replica_spacing_mm", K_DOUBLE, F(replica_spacing_mm), 15, 1e5, "mm", "spacing of the pairs", NULL, KE},
-    {"integrator", "method", K_ENUM, F(method), 0, 0, "", "rk4 (fixed step), rkf45 or rk8pd (adaptive)", methods, KALL},
-    {"integrator", "dt_s", K_DOUBLE, F(dt_s), 1e-12, 1e-2, "s", "RK4 step, or first adaptive step", NULL, KALL},
-    {"integrator", "abs_tol", K_DOUBLE, F(abs_tol), 1e-16, 1, "", "adaptive absolute tolerance (rad, rad/s)", NULL, KALL},
-    {"integrator", "rel_tol", K_DOUBLE, F(rel_tol), 0, 1, "", "adaptive relative tolerance", NULL, KALL},
+    {"integrator", "method", K_ENUM, F(method), 0, 0, "", "rk4 (fixed step), rkf45 or rk8pd (adaptive), implicit (stiff, with contact events)", methods, KALL},
+    {"integrator", "dt_s", K_DOUBLE, F(dt_s), 1e-12, 1e-2, "s", "RK4 step, or first adaptive or implicit step", NULL, KALL},
+    {"integrator", "abs_tol", K_DOUBLE, F(abs_tol), 1e-16, 1, "", "adaptive absolute tolerance (rad, rad/s); implicit: on angles (rad) and carrier coordinates (mm), 1e3 abs_tol on their rates", NULL, KALL},
+    {"integrator", "rel_tol", K_DOUBLE, F(rel_tol), 0, 1, "", "adaptive and implicit relative tolerance", NULL, KALL},
     {"integrator", "check_every", K_INT, F(check_every), 0, 1e9, "", "RK4 stability and energy checks every N steps, 0 = off", NULL, KALL},
     {"contact", "Kn_N_per_mm", K_DOUBLE, F(Kn_N_per_mm), 1e-6, 1e9, "N/mm", "normal penalty stiffness", NULL, KALL},
     {"contact", "d_ref_mm", K_DOUBLE, F(d_ref_mm), 1e-9, 1, "mm", "distance at which contact begins", NULL, KALL},
