@@ -19,6 +19,14 @@
  * Forward, base to tip, from a = p0'':  alpha = g - v.a / D,  a <- a + ds (alpha n - w^2 e).
  * These are Lagrange's equations M phi'' = Q of docs/model.md, solved
  * without M; tests/test_dynamics.c checks them against that dense form.
+ *
+ * A rigid body (sqBodyDef.rigid) is one link: its segments' masses, moments
+ * about node 0 and forces summed into one segment of mass m, centre of mass
+ * r_c from node 0 and inertia J about node 0, for which the same formulas
+ * hold with m h n -> m k x r_c, m h e -> m r_c and J = J_0:
+ *   D = J_0, v = m k x r_c, g = T_0 / D, A = m I - v v^T / D,
+ *   B = v g - w^2 m r_c - F,   alpha = g - v.a / D for every segment.
+ * Its terms sit in segment 0's place of the work.
  */
 #include "chain.h"
 
@@ -28,9 +36,41 @@
  * per-segment terms into work (4 n values) and the base's articulated
  * inertia A (A00, A01, A11) and bias B: the base exerts A a + B on segment 0
  * when node 0 accelerates at a. */
+static void rigid_backward(const sqBodyModel *bm, const double *om, const double *fx,
+                           const double *fy, const double *T, const double *cs, const double *sn,
+                           double *work, double A[3], double B[2]) {
+  double px = 0.0, py = 0.0, m = 0.0, mx = 0.0, my = 0.0, J = 0.0, Fx = 0.0, Fy = 0.0, T0 = 0.0;
+  for (int j = 0; j < bm->n; j++) {
+    double h = 0.5 * bm->ds[j], rx = px + h * cs[j], ry = py + h * sn[j];
+    m += bm->mass[j];
+    mx += bm->mass[j] * rx;
+    my += bm->mass[j] * ry;
+    J += bm->icm[j] + bm->mass[j] * (rx * rx + ry * ry);
+    Fx += fx[j];
+    Fy += fy[j];
+    T0 += T[j] + px * fy[j] - py * fx[j]; /* about node 0 */
+    px += bm->ds[j] * cs[j];
+    py += bm->ds[j] * sn[j];
+  }
+  double w2 = om ? om[0] * om[0] : 0.0, vx = -my, vy = mx, g = T0 / J;
+  work[0] = J;
+  work[1] = vx;
+  work[2] = vy;
+  work[3] = g;
+  A[0] = m - vx * vx / J;
+  A[1] = -vx * vy / J;
+  A[2] = m - vy * vy / J;
+  B[0] = vx * g - w2 * mx - Fx;
+  B[1] = vy * g - w2 * my - Fy;
+}
+
 static void backward(const sqBodyModel *bm, const double *om, const double *fx, const double *fy,
                      const double *T, const double *cs, const double *sn, double *work,
                      double A[3], double B[2]) {
+  if (bm->rigid) {
+    rigid_backward(bm, om, fx, fy, T, cs, sn, work, A, B);
+    return;
+  }
   int n = bm->n;
   double A00 = 0.0, A01 = 0.0, A11 = 0.0, B0 = 0.0, B1 = 0.0;
   for (int j = n - 1; j >= 0; j--) {
@@ -62,6 +102,12 @@ static void backward(const sqBodyModel *bm, const double *om, const double *fx, 
 /* The forward pass, base to tip, from node 0's acceleration (a0x, a0y). */
 static int forward(const sqBodyModel *bm, const double *om, const double *cs, const double *sn,
                    double a0x, double a0y, const double *work, double *acc) {
+  if (bm->rigid) {
+    double al = work[3] - (work[1] * a0x + work[2] * a0y) / work[0];
+    if (!isfinite(al)) return 1;
+    for (int j = 0; j < bm->n; j++) acc[j] = al;
+    return 0;
+  }
   double ax = a0x, ay = a0y;
   for (int j = 0; j < bm->n; j++) {
     const double *s = work + 4 * j;

@@ -30,6 +30,10 @@ void sq__mass_matrix(const sqBodyModel *bm, const double *cs, const double *sn, 
 
 sqStatus sq__body_frequencies(const sqBodyModel *bm, double *wmin, double *wmax) {
   int n = bm->n;
+  if (bm->rigid) { /* one mode: the body swinging on its base spring */
+    *wmin = *wmax = sqrt(bm->k[0] / bm->J0);
+    return SQ_OK;
+  }
   gsl_matrix *K = gsl_matrix_calloc((size_t)n, (size_t)n);
   gsl_matrix *M = gsl_matrix_alloc((size_t)n, (size_t)n);
   gsl_vector *ev = gsl_vector_alloc((size_t)n);

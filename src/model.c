@@ -225,6 +225,10 @@ static sqStatus validate_body(const sqBodyDef *d, int b, int nmat, int ncar, cha
             d->damping_ratio);
     return SQ_ERR_INPUT;
   }
+  if (d->rigid != 0 && d->rigid != 1) {
+    sq__err(err, err_sz, "body %d (%s): rigid = %d: must be 0 or 1", b, nm, d->rigid);
+    return SQ_ERR_INPUT;
+  }
   if (!d->kinematic) {
     if (d->base_rule == SQ_BASE_SPRING_GIVEN && !positive_finite(d->base_stiffness_Nmm_per_rad)) {
       sq__err(err, err_sz, "body %d (%s): base stiffness = %g N*mm/rad: must be > 0", b, nm,
@@ -392,6 +396,16 @@ static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm, int surface) {
   } else {
     bm->k[0] = d->base_stiffness_Nmm_per_rad;
   }
+  /* a rigid body: its joints after the base locked (no spring, no damper),
+   * its inertia about the base that of the straight chain */
+  bm->rigid = d->rigid && !d->kinematic;
+  bm->J0 = 0.0;
+  for (int j = 0; j < n; j++) {
+    double r = bm->arc0[j] + 0.5 * bm->ds[j];
+    bm->J0 += bm->icm[j] + bm->mass[j] * r * r;
+  }
+  if (bm->rigid)
+    for (int j = 1; j < n; j++) bm->k[j] = 0.0;
   double beyond = 0.0;
   for (int j = n - 1; j >= 0; j--) {
     bm->mu_off[j] = 0.5 * bm->mass[j] + beyond;
@@ -399,7 +413,7 @@ static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm, int surface) {
     beyond += bm->mass[j];
   }
   for (int j = 0; j < n; j++) {
-    double J = bm->icm[j] + 0.25 * bm->mass[j] * bm->ds[j] * bm->ds[j];
+    double J = bm->rigid ? bm->J0 : bm->icm[j] + 0.25 * bm->mass[j] * bm->ds[j] * bm->ds[j];
     bm->c[j] = d->kinematic ? 0.0 : 2.0 * d->damping_ratio * sqrt(bm->k[j] * J);
     bm->props[j].k_joint_Nmm_per_rad = bm->k[j];
     bm->props[j].damping_Nmms_per_rad = bm->c[j];

@@ -35,6 +35,8 @@ typedef struct {
   char name[64];
   int n;            /* segments */
   int kinematic;    /* 1: no degrees of freedom */
+  int rigid;        /* 1: one straight rigid body on its base spring (all angles equal) */
+  double J0;        /* rigid: moment of inertia about node 0, straight (t*mm^2) */
   int dof0;         /* index of this body's first angle in the state vector */
   int seg0;         /* index of this body's first segment in per-segment scratch */
   int group;

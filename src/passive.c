@@ -62,6 +62,16 @@ static void static_loads(const sqModel *m, const double *angles, double load_sca
   sq__external_forces(m, 0.0, load_scale, w);
 }
 
+/* A rigid body's static equations: the sum of its generalised forces (the
+ * moment about its base) in its first row, and its joints held straight,
+ * phi_j - phi_{j-1} = 0, in the others. */
+static void rigid_rows(const sqBodyModel *bm, const double *ang, double *q) {
+  double sum = 0.0;
+  for (int j = 0; j < bm->n; j++) sum += q[j];
+  q[0] = sum;
+  for (int j = 1; j < bm->n; j++) q[j] = ang[j] - ang[j - 1];
+}
+
 void sq__static_forces(const sqModel *m, const double *angles, double load_scale, double *q,
                        sqScratch *w) {
   static_loads(m, angles, load_scale, w);
@@ -69,6 +79,7 @@ void sq__static_forces(const sqModel *m, const double *angles, double load_scale
     const sqBodyModel *bm = &m->bodies[b];
     if (bm->kinematic) continue;
     generalised(bm, angles + bm->dof0, w, q + bm->dof0);
+    if (bm->rigid) rigid_rows(bm, angles + bm->dof0, q + bm->dof0);
   }
 }
 
@@ -97,6 +108,13 @@ void sq__static_jacobian(const sqModel *m, const double *angles, double load_sca
         jac[(o + j) * dof + o + j - 1] += bm->k[j];
         jac[(o + j - 1) * dof + o + j] += bm->k[j];
       }
+    }
+    if (bm->rigid) { /* the rows of rigid_rows: their sum, then the straight joints */
+      for (int j = 1; j < bm->n; j++)
+        for (int i = 0; i < bm->n; i++) {
+          jac[o * dof + o + i] += jac[(o + j) * dof + o + i];
+          jac[(o + j) * dof + o + i] = i == j ? 1.0 : i == j - 1 ? -1.0 : 0.0;
+        }
     }
   }
 }

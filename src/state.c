@@ -122,7 +122,7 @@ sqStatus sq_state_set_angles(const sqModel *m, sqState *s, int body, const doubl
   if (body < 0 || body >= m->body_count || m->bodies[body].kinematic) return SQ_ERR_INPUT;
   const sqBodyModel *bm = &m->bodies[body];
   for (int j = 0; j < bm->n; j++)
-    if (!isfinite(a[j])) return SQ_ERR_INPUT;
+    if (!isfinite(a[j]) || (bm->rigid && a[j] != a[0])) return SQ_ERR_INPUT; /* one angle */
   for (int j = 0; j < bm->n; j++) s->y[bm->dof0 + j] = a[j];
   s->ncon = 0; /* a new configuration: no contact history carries over */
   s->contacts_dirty = 1;

@@ -68,9 +68,11 @@ static double period(const sqModel *m, sqState *s, sqIntegrator *in, double ref,
 static void test_pendulum_on_cart(void) {
   double L = 20.0, rho = 7800e-12, mass = rho * 1.0 * 0.5 * L, h = L / 2;
   double J = mass * L * L / 3.0 + rho * L * (1.0 * 0.125 / 12.0), k = 1e-6;
-  for (int fixed = 0; fixed < 2; fixed++) {
-    sqSegmentDef seg[1];
-    sqBodyDef d = rod(seg, 1, L, -90.0);
+  for (int v = 0; v < 4; v++) { /* held or free cart; one segment, or 8 locked (rigid) */
+    int fixed = v & 1, n = v & 2 ? 8 : 1;
+    sqSegmentDef seg[8];
+    sqBodyDef d = rod(seg, n, L, -90.0);
+    d.rigid = n > 1; /* the same J_O: m L^2/3 + rho L I_A */
     d.initial_direction_deg = -90.3; /* 0.3 deg: finite-amplitude error ~ 2e-6 */
     d.carrier = 0;
     sqCarrierDef c = sq_default_carrier_def();
@@ -84,7 +86,7 @@ static void test_pendulum_on_cart(void) {
     w.carriers = &c;
     w.gravity_mm_s2[1] = -G;
     sqModel *m = build(&w);
-    CHECK(sq_model_dof(m) == 1 + !fixed, "dof %d", sq_model_dof(m));
+    CHECK(sq_model_dof(m) == n + !fixed, "dof %d", sq_model_dof(m));
     sqState *s;
     sq_state_new(m, &s);
     double M = mass;
@@ -92,7 +94,8 @@ static void test_pendulum_on_cart(void) {
     double T = 2 * PI / sqrt(w2);
     sqIntegrator *in = integ(m, T / 4000);
     CHECK_CLOSE(period(m, s, in, -PI / 2, 10 * T), T, 1e-5,
-                fixed ? "pendulum on a held cart" : "pendulum on a free cart");
+                fixed ? (n > 1 ? "rigid 8-segment pendulum on a held cart" : "pendulum on a held cart")
+                      : (n > 1 ? "rigid 8-segment pendulum on a free cart" : "pendulum on a free cart"));
     if (!fixed) { /* the cart moves opposite to the bob, with no net drift of the centre of mass */
       double x, vx;
       sq_state_carrier(m, s, 0, &x, NULL, &vx, NULL);

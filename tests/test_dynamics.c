@@ -1,8 +1,10 @@
 /* test_dynamics.c: the right-hand side and the integrators against
  * independent results: a torsion pendulum's and a compound pendulum's
  * analytic periods, the cantilever's first natural frequency from beam
- * theory, RK4's fourth order, energy conservation without damping, and
- * Galilean invariance of a uniformly moving base. */
+ * theory, RK4's fourth order, energy conservation without damping,
+ * Galilean invariance of a uniformly moving base, and a rigid body
+ * (sqBodyDef.rigid) against the constrained Lagrange equations, its
+ * pendulum frequency and damping, a single segment, and its statics. */
 #include "check.h"
 
 #include <gsl/gsl_interp.h>
@@ -383,17 +385,18 @@ static void test_step_collapse(void) {
 static void test_rhs_vs_lagrange(void) {
   static const double tt[3] = {0.0, 1e-3, 2e-3}, tx[3] = {0.0, 0.01, 0.05}, ty[3] = {0.0, -0.02, 0.01};
   const double g[2] = {2000.0, -9806.65}, t = 0.7e-3;
-  int ns[5] = {8, 8, 16, 32, 64};
+  int ns[6] = {8, 8, 16, 32, 64, 8};
   srand(7);
-  for (int c = 0; c < 5; c++) {
-    int n = ns[c];
+  for (int c = 0; c < 6; c++) {
+    int n = ns[c], rigid = c == 5; /* the last: the scale as one rigid body */
     sqBodyDef d;
     sqSegmentDef seg[SQ_MAX_SEGMENTS];
     char err[256];
-    if (c == 0)
+    if (c == 0 || rigid)
       sq_scale_def(&d, seg, n, 5.0, 4.0, err, sizeof err);
     else
       sq_pillar_def(&d, seg, n, 0.0, err, sizeof err);
+    d.rigid = rigid;
     d.path.kind = SQ_PATH_TABLE;
     d.path.table = (sqPathTable){3, tt, tx, ty};
     sqWorldDef w = sq_default_world_def();
@@ -406,10 +409,11 @@ static void test_rhs_vs_lagrange(void) {
     sq_state_new(m, &s);
     sqIntegrator *in = integ(m, SQ_INTEGRATOR_RK4, 1e-7);
     double y[2 * SQ_MAX_SEGMENTS], dy[2 * SQ_MAX_SEGMENTS], phi = d.initial_direction_deg * PI / 180;
+    double om0 = 200.0 * (rand() / (double)RAND_MAX - 0.5);
     for (int j = 0; j < n; j++) {
-      phi += 0.3 * (rand() / (double)RAND_MAX - 0.5);
+      if (!rigid) phi += 0.3 * (rand() / (double)RAND_MAX - 0.5);
       y[j] = phi;
-      y[n + j] = 200.0 * (rand() / (double)RAND_MAX - 0.5);
+      y[n + j] = rigid ? om0 : 200.0 * (rand() / (double)RAND_MAX - 0.5);
     }
     CHECK(sq_state_set(m, s, t, y) == SQ_OK, "set");
     CHECK(sq_eval_rhs(m, s, in, dy) == SQ_OK, "rhs");
@@ -457,14 +461,26 @@ static void test_rhs_vs_lagrange(void) {
       }
       gsl_vector_set(Q, (size_t)i, Qi);
     }
-    int sign;
-    gsl_linalg_LU_decomp(M, perm, &sign);
-    gsl_linalg_LU_solve(M, perm, Q, acc);
+    if (rigid) {
+      /* locked joints, phi_j = psi for all j: (1^T M 1) psi'' = 1^T Q, the
+       * springs and dampers of the locked joints absent (their k and c are 0) */
+      double sM = 0.0, sQ = 0.0;
+      for (int i = 0; i < n; i++) {
+        CHECK(i == 0 || (k[i] == 0.0 && cdamp[i] == 0.0), "rigid: joint %d locked", i + 1);
+        sQ += gsl_vector_get(Q, (size_t)i);
+        for (int j = 0; j < n; j++) sM += gsl_matrix_get(M, (size_t)i, (size_t)j);
+      }
+      gsl_vector_set_all(acc, sQ / sM);
+    } else {
+      int sign;
+      gsl_linalg_LU_decomp(M, perm, &sign);
+      gsl_linalg_LU_solve(M, perm, Q, acc);
+    }
     double worst = 0.0, scale = 0.0;
     for (int j = 0; j < n; j++) scale = fmax(scale, fabs(gsl_vector_get(acc, (size_t)j)));
     for (int j = 0; j < n; j++) worst = fmax(worst, fabs(dy[n + j] - gsl_vector_get(acc, (size_t)j)));
     CHECK(worst <= 1e-9 * scale, "%s of %d segments: accelerations %.3g off Lagrange's (of %.3g)",
-          c == 0 ? "scale" : "pillar", n, worst, scale);
+          rigid ? "rigid scale" : c == 0 ? "scale" : "pillar", n, worst, scale);
     for (int j = 0; j < n; j++) CHECK(dy[j] == y[n + j], "the rates are the angles' derivatives");
     gsl_permutation_free(perm);
     gsl_vector_free(acc);
@@ -476,7 +492,153 @@ static void test_rhs_vs_lagrange(void) {
   }
 }
 
+/* The rigid scale's moment of inertia about its base, by hand from its
+ * segments: J = sum_j I_j + m_j (s_j + ds_j/2)^2 (t mm^2), and its mass. */
+static double rigid_J(const sqModel *m, int body, double *mass) {
+  double J = 0.0, s0 = 0.0;
+  *mass = 0.0;
+  for (int j = 1; j <= sq_model_segment_count(m, body); j++) {
+    sqSegmentProps p;
+    sq_model_segment(m, body, j, &p);
+    double mj = 1e-3 * p.mass_kg, r = s0 + 0.5 * p.length_mm;
+    J += 1e-3 * p.inertia_kg_mm2 + mj * r * r;
+    *mass += mj;
+    s0 += p.length_mm;
+  }
+  return J;
+}
+
+/* A rigid scale (8 tapered segments) on its base spring: it swings at
+ * w = sqrt(k/J) as one body, its segments stay aligned, its damping ratio
+ * is the body's (log decrement), and the model's frequency is that w. */
+static void test_rigid_pendulum(void) {
+  for (int damped = 0; damped < 2; damped++) {
+    sqBodyDef d;
+    sqSegmentDef seg[SQ_MAX_SEGMENTS];
+    char err[256];
+    CHECK(sq_scale_def(&d, seg, 8, 20.0, 8.0, err, sizeof err) == SQ_OK, "scale: %s", err);
+    d.rigid = 1;
+    d.damping_ratio = damped ? 0.05 : 0.0;
+    d.initial_direction_deg = -21.0; /* 1 deg from its rest at -20 */
+    sqWorldDef w = sq_default_world_def();
+    w.body_count = 1;
+    w.bodies = &d;
+    sqModel *m = build(&w);
+    sqState *s;
+    sq_state_new(m, &s);
+    double mass, J = rigid_J(m, 0, &mass), wn = sqrt(8.0 / J), T = 2 * PI / wn, wmax;
+    CHECK(sq_model_max_frequency(m, &wmax) == SQ_OK, "frequency");
+    CHECK_CLOSE(wmax, wn, 1e-12, "rigid body's natural frequency sqrt(k/J)");
+    sqIntegrator *in = integ(m, SQ_INTEGRATOR_RK4, T / 2000);
+    if (!damped) {
+      CHECK_CLOSE(period(m, s, in, -20.0 * PI / 180, 10 * T), T, 1e-6, "rigid scale period");
+      double spread = 0.0;
+      for (int j = 2; j <= 8; j++)
+        spread = fmax(spread, fabs(sq_state_angle_rad(m, s, 0, j) - sq_state_angle_rad(m, s, 0, 1)));
+      CHECK(spread == 0.0, "the segments stay aligned: %.3g rad apart", spread);
+    } else { /* two successive maxima: ln(a0/a1) = 2 pi zeta / sqrt(1 - zeta^2) */
+      double rest = -20.0 * PI / 180, peaks[3], prev = -1.0, cur;
+      int np = 0, rising = 0;
+      while (np < 3 && sq_state_time_s(s) < 10 * T) {
+        CHECK(sq_step(m, s, in, 1e9) == SQ_OK, "step");
+        cur = fabs(sq_state_angle_rad(m, s, 0, 1) - rest);
+        if (rising && cur < prev) peaks[np++] = prev;
+        rising = cur > prev;
+        prev = cur;
+      }
+      CHECK(np == 3, "found %d peaks", np);
+      /* |angle| peaks twice a cycle: the decrement over half a cycle */
+      double zeta = 0.05, dec = log(peaks[0] / peaks[2]);
+      CHECK_CLOSE(dec, 2 * PI * zeta / sqrt(1 - zeta * zeta), 2e-3, "rigid damping: log decrement");
+    }
+    sq_integrator_free(in);
+    sq_state_free(s);
+    sq_model_free(m);
+  }
+}
+
+/* A uniform chain of 8 segments made rigid moves as one segment of the same
+ * length and section (their mass and inertia about the base agree:
+ * m L^2/3 + rho L I_A), under a tip load, gravity and a moving base. */
+static void test_rigid_as_one_segment(void) {
+  static const double tt[3] = {0.0, 2e-3, 4e-3}, tx[3] = {0.0, 0.3, 0.2}, ty[3] = {0.0, -0.1, 0.4};
+  double tip[2][2];
+  for (int c = 0; c < 2; c++) {
+    int n = c ? 8 : 1;
+    sqSegmentDef seg[8];
+    for (int j = 0; j < n; j++) seg[j] = (sqSegmentDef){10.0 / n, 0.3, 5.0, 0.0, SQ_SECTION_RECT};
+    sqBodyDef d = sq_default_body_def();
+    d.segment_count = n;
+    d.segments = seg;
+    d.youngs_modulus_MPa = 400;
+    d.density_kg_m3 = 4900;
+    d.base_stiffness_Nmm_per_rad = 5.0;
+    d.rest_direction_deg = -30;
+    d.initial_direction_deg = -40;
+    d.damping_ratio = 0.02;
+    d.rigid = c;
+    d.path.kind = SQ_PATH_TABLE;
+    d.path.table = (sqPathTable){3, tt, tx, ty};
+    sqLoadDef ld = {0, n, 10.0 / n, 0.3, -0.2, 1e-3};
+    sqWorldDef w = sq_default_world_def();
+    w.body_count = 1;
+    w.bodies = &d;
+    w.load_count = 1;
+    w.loads = &ld;
+    w.gravity_mm_s2[1] = -9806.65;
+    sqModel *m = build(&w);
+    sqState *s;
+    sq_state_new(m, &s);
+    sqIntegrator *in = integ(m, SQ_INTEGRATOR_RK4, 1e-6);
+    while (sq_state_time_s(s) < 5e-3 - 1e-12) CHECK(sq_step(m, s, in, 5e-3) == SQ_OK, "step");
+    double a = sq_state_angle_rad(m, s, 0, 1);
+    tip[c][0] = 10.0 * cos(a);
+    tip[c][1] = 10.0 * sin(a);
+    CHECK(fabs(a - (-40.0 * PI / 180)) > 0.05, "it moved: %.4g rad", a);
+    sq_integrator_free(in);
+    sq_state_free(s);
+    sq_model_free(m);
+  }
+  CHECK(hypot(tip[1][0] - tip[0][0], tip[1][1] - tip[0][1]) < 1e-10,
+        "rigid 8-segment chain vs one segment: tips %.3g mm apart",
+        hypot(tip[1][0] - tip[0][0], tip[1][1] - tip[0][1]));
+}
+
+/* Statics of a rigid scale under a tip dead load: k (phi - rest) equals the
+ * load's moment about the base, L (cos phi Fy - sin phi Fx), and the
+ * segments stay aligned. */
+static void test_rigid_static(void) {
+  sqBodyDef d;
+  sqSegmentDef seg[SQ_MAX_SEGMENTS];
+  char err[256];
+  sq_scale_def(&d, seg, 8, 30.0, 8.0, err, sizeof err);
+  d.rigid = 1;
+  sqLoadDef ld = {0, 8, seg[7].length_mm, -0.4, 0.9, 0.0};
+  sqWorldDef w = sq_default_world_def();
+  w.body_count = 1;
+  w.bodies = &d;
+  w.load_count = 1;
+  w.loads = &ld;
+  sqModel *m = build(&w);
+  sqState *s;
+  sq_state_new(m, &s);
+  CHECK(sq_static_solve(m, s, 1e-12, 500) == SQ_OK, "rigid static solve");
+  double phi = sq_state_angle_rad(m, s, 0, 1), L = 9.4, rest = -30.0 * PI / 180;
+  double lhs = 8.0 * (phi - rest), rhs = L * (cos(phi) * 0.9 - sin(phi) * -0.4);
+  CHECK(fabs(lhs - rhs) < 1e-9, "k (phi - rest) = %.12g, moment %.12g", lhs, rhs);
+  CHECK(fabs(phi - rest) > 0.3, "it turned: %.4g rad", phi - rest);
+  for (int j = 2; j <= 8; j++)
+    CHECK(fabs(sq_state_angle_rad(m, s, 0, j) - phi) < 1e-12, "segment %d aligned", j);
+  double a[8] = {0, 0, 0, 0, 0, 0, 0, 0.1};
+  CHECK(sq_state_set_angles(m, s, 0, a) == SQ_ERR_INPUT, "a rigid body refuses a bent shape");
+  sq_state_free(s);
+  sq_model_free(m);
+}
+
 int main(void) {
+  test_rigid_pendulum();
+  test_rigid_as_one_segment();
+  test_rigid_static();
   test_rhs_vs_lagrange();
   test_torsion_pendulum();
   test_compound_pendulum();

@@ -19,7 +19,7 @@
  * pressed 2 um into its pillar's face 0.3 mm below the top; on a carrier
  * of mass carrier_kg (free in x and y) if > 0, else each scale on its own
  * fixed base. */
-static sqModel *pairs_world(int pairs, double carrier_kg) {
+static sqModel *pairs_world(int pairs, double carrier_kg, int rigid) {
   static sqSegmentDef seg[96][SQ_MAX_SEGMENTS];
   static sqBodyDef b[96];
   char err[256];
@@ -31,6 +31,7 @@ static sqModel *pairs_world(int pairs, double carrier_kg) {
     /* the tip at x = -(d_ref - press) from the pillar's line, 3.7 mm up */
     double tipx = 30.0 * k - (dref - press), tipy = 3.7;
     b[2 * k + 1].rest_direction_deg = -5.0 - 3.0; /* pressing down a little */
+    b[2 * k + 1].rigid = rigid;
     b[2 * k + 1].path.x0_mm = tipx - L * cos(th);
     b[2 * k + 1].path.y0_mm = tipy + L * sin(th);
     if (carrier_kg > 0) {
@@ -54,7 +55,20 @@ static sqModel *pairs_world(int pairs, double carrier_kg) {
 /* sqrt of the largest |eigenvalue| of -d(acc)/d(q) at the state, the
  * rates zero and the contact history held. */
 static double true_omega(const sqModel *m, sqState *s) {
-  int n = m->dof, dim = 2 * n;
+  int dof = m->dof, dim = 2 * dof, n = 0;
+  /* the coordinates: a rigid body's angles move together, as one */
+  int *first = malloc(sizeof(int) * (size_t)(dof + 1)), *count = malloc(sizeof(int) * (size_t)(dof + 1));
+  for (int b = 0, i = 0; b < m->body_count; b++) {
+    if (m->bodies[b].kinematic) continue;
+    int nb = m->bodies[b].n;
+    if (m->bodies[b].rigid) {
+      first[n] = i, count[n++] = nb;
+    } else {
+      for (int j = 0; j < nb; j++) first[n] = i + j, count[n++] = 1;
+    }
+    i += nb;
+  }
+  for (int i = m->angle_dof; i < dof; i++) first[n] = i, count[n++] = 1;
   sqScratch w;
   sq__scratch_init(&w, m);
   double *y = malloc(sizeof(double) * (size_t)dim), *f1 = malloc(sizeof(double) * (size_t)dim),
@@ -62,13 +76,14 @@ static double true_omega(const sqModel *m, sqState *s) {
   gsl_matrix *J = gsl_matrix_alloc((size_t)n, (size_t)n);
   for (int j = 0; j < n; j++) {
     memcpy(y, s->y, sizeof(double) * (size_t)dim);
-    for (int i = n; i < dim; i++) y[i] = 0.0;
+    for (int i = dof; i < dim; i++) y[i] = 0.0;
     double h = 1e-7;
-    y[j] += h;
+    for (int q = 0; q < count[j]; q++) y[first[j] + q] += h;
     sq__rhs(m, s->t, y, f1, &w, s);
-    y[j] -= 2 * h;
+    for (int q = 0; q < count[j]; q++) y[first[j] + q] -= 2 * h;
     sq__rhs(m, s->t, y, f2, &w, s);
-    for (int i = 0; i < n; i++) gsl_matrix_set(J, (size_t)i, (size_t)j, -(f1[n + i] - f2[n + i]) / (2 * h));
+    for (int i = 0; i < n; i++)
+      gsl_matrix_set(J, (size_t)i, (size_t)j, -(f1[dof + first[i]] - f2[dof + first[i]]) / (2 * h));
   }
   gsl_vector_complex *ev = gsl_vector_complex_alloc((size_t)n);
   gsl_eigen_nonsymm_workspace *ws = gsl_eigen_nonsymm_alloc((size_t)n);
@@ -85,6 +100,8 @@ static double true_omega(const sqModel *m, sqState *s) {
   free(y);
   free(f1);
   free(f2);
+  free(first);
+  free(count);
   sq__scratch_free(&w);
   return sqrt(best);
 }
@@ -96,10 +113,10 @@ static int active(const sqState *s) {
 }
 
 static void test_bound_is_a_bound(void) {
-  const double carriers[3] = {0.0, 1e-4, 0.05};
-  const int npairs[3] = {1, 3, 3};
-  for (int c = 0; c < 3; c++) {
-    sqModel *m = pairs_world(npairs[c], carriers[c]);
+  const double carriers[5] = {0.0, 1e-4, 0.05, 0.0, 1e-4};
+  const int npairs[5] = {1, 3, 3, 1, 3}, rigid[5] = {0, 0, 0, 1, 1};
+  for (int c = 0; c < 5; c++) {
+    sqModel *m = pairs_world(npairs[c], carriers[c], rigid[c]);
     sqState *s;
     sq_state_new(m, &s);
     CHECK(sq_state_refresh_contacts(m, s) == SQ_OK, "contacts");
@@ -107,8 +124,8 @@ static void test_bound_is_a_bound(void) {
     sqScratch w;
     sq__scratch_init(&w, m);
     double bound = sq__omega_bound(m, s, &w), truth = true_omega(m, s);
-    printf("pairs %d, carrier %g kg: bound %.6g rad/s, true %.6g rad/s (ratio %.3f)\n", npairs[c],
-           carriers[c], bound, truth, bound / truth);
+    printf("pairs %d, carrier %g kg%s: bound %.6g rad/s, true %.6g rad/s (ratio %.3f)\n",
+           npairs[c], carriers[c], rigid[c] ? ", rigid scales" : "", bound, truth, bound / truth);
     CHECK(bound >= truth, "the bound %.6g is below the true highest frequency %.6g", bound, truth);
     CHECK(bound <= 1.6 * truth, "the bound %.6g is loose: %.3f x the truth %.6g", bound,
           bound / truth, truth);
@@ -123,7 +140,7 @@ static void test_independent_pairs(void) {
   double one = 0.0;
   for (int carrier = 0; carrier < 2; carrier++)
     for (int n = 1; n <= 40; n *= 40) {
-      sqModel *m = pairs_world(n, carrier ? 0.5 : 0.0);
+      sqModel *m = pairs_world(n, carrier ? 0.5 : 0.0, 0);
       sqState *s;
       sq_state_new(m, &s);
       sq_state_refresh_contacts(m, s);

@@ -255,6 +255,11 @@ typedef struct {
                                     carrier k, at (path.x0_mm, path.y0_mm) from its reference
                                     point (path.kind must be SQ_PATH_FIXED) */
   sqPathDef path;
+  int rigid;                   /**< 1: the joints after the base are locked: the chain turns as
+                                    one straight rigid body (its mass and moment of inertia about
+                                    the base) on its base spring, with one angle (every segment's,
+                                    in the state); its contact geometry is still its n segments.
+                                    Damping: c = 2 zeta sqrt(k_base J_base). 0 (default): flexible */
 } sqBodyDef;
 
 /** Defaults: an empty flexible body at the origin pointing up, clamped,
@@ -499,7 +504,9 @@ SQ_API void sq_state_get(const sqModel *m, const sqState *s, double *y);
  * before the next step. */
 SQ_API sqStatus sq_state_set(const sqModel *m, sqState *s, double t_s, const double *y);
 /** Set a body's segment directions (rad, CCW from +x), n values; clears
- * the contact history. */
+ * the contact history.  A rigid body has one angle: all n must be equal
+ * (SQ_ERR_INPUT otherwise).  sq_state_set leaves that to its caller: a rigid
+ * body's angles and rates must be equal among its segments. */
 SQ_API sqStatus sq_state_set_angles(const sqModel *m, sqState *s, int body,
                                     const double *angles_rad);
 /** Segment direction (rad, CCW from +x), seg 1..n. */
