@@ -67,7 +67,8 @@ static int numbers(const char *value, double *out, char *err, size_t err_sz) {
 static int is_target(const sqRun *run, const char *name) {
   static const char *const known[] = {"first_contact_t_s", "lost_contact_t_s",
                                       "max_horizontal_disp_mm", "peak_F_N", "min_contact_s_mm",
-                                      "final_opening_deg", "final_F_N", "final_contact_s_mm",
+                                      "final_opening_deg", "final_F_N", "final_W_N",
+                                      "final_contact_s_mm",
                                       "steps", "rhs_evals", NULL};
   (void)run; /* every kind of the paper reports the same values */
   const char *v = target_value_name(name);

@@ -3,6 +3,7 @@
  * sq_drive -> the run's result (named values) and, for a failure, what to
  * change.  The only place that knows both run-file keys and the driver.
  */
+#include "observe.h"
 #include "scenario.h"
 
 #include <math.h>
@@ -23,6 +24,14 @@ static const char *const sweep_cols[] = {"engaged", "max_horizontal_disp_mm", "p
                                          "min_contact_s_mm", "first_contact_t_s",
                                          "lost_contact_t_s", "final_opening_deg", "final_F_N",
                                          "end_reason", "steps", NULL};
+/* The load cell's: the final state is the measurement (Table 3). */
+static const char *const lc_summary_cols[] = {
+    "engaged", "first_contact_t_s", "lost_contact_t_s", "max_horizontal_disp_mm", "peak_F_N",
+    "min_contact_s_mm", "final_opening_deg", "final_F_N", "final_W_N", "final_contact_s_mm",
+    "end_reason", "steps", "rhs_evals", NULL};
+static const char *const lc_sweep_cols[] = {
+    "engaged", "final_opening_deg", "final_F_N", "final_W_N", "final_contact_s_mm", "peak_F_N",
+    "min_contact_s_mm", "lost_contact_t_s", "end_reason", "steps", NULL};
 /* The belly's (docs/formats.md#belly). */
 static const char *const belly_summary_cols[] = {"held", "mu_eff", "peak_resisting_F_N",
                                                  "max_engaged_scales", "slide_mm", "end_reason",
@@ -40,7 +49,7 @@ typedef struct {
 static const KindDef kinds[SQ_KIND_COUNT] = {
     {sq__scene_engagement, summary_cols, sweep_cols},
     {sq__scene_glass_arm, summary_cols, sweep_cols},
-    {sq__scene_load_cell, summary_cols, sweep_cols},
+    {sq__scene_load_cell, lc_summary_cols, lc_sweep_cols},
     {sq__scene_belly, belly_summary_cols, belly_sweep_cols},
 };
 
@@ -250,6 +259,11 @@ static void engagement_result(const sqRun *r, const sqScene *sc, const sqModel *
     opening = -sq_state_angle_rad(m, s, sc->scale, 1) / SQ_DEG + r->p.belly_angle_deg;
   sq__result_add(res, "final_opening_deg", SQ_VALUE_NUMBER, opening);
   sq__result_add(res, "final_F_N", SQ_VALUE_NUMBER, e->final_F_N);
+  /* the vertical force the driver exerts on the target at the end (the W_N
+   * column's sign: on the load-cell arm, + up), for eq. 8's W */
+  sqPairSum ps;
+  sq__pair_sum(m, s, sc->eng[0].driver, sc->eng[0].target, &ps);
+  sq__result_add(res, "final_W_N", SQ_VALUE_NUMBER, ps.any ? ps.fy : 0.0);
   sq__result_add(res, "final_contact_s_mm", SQ_VALUE_NUMBER, e->final_contact_s_mm);
   /* anchoring (docs/model.md#anchoring): when, where along the target, the force */
   sq__result_add(res, "anchor_t_s", SQ_VALUE_NUMBER, e->anchor_t_s);

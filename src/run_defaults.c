@@ -95,6 +95,9 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->lc_scale_base_y_mm = 36.0;
   d->lc_initial_opening_deg = 10.0;
   d->lc_approach_speed_mm_s = 20.0;
+  d->lc_approach = SQ_LC_APPROACH_LINE;
+  d->lc_approach_angle_deg = 0.0;
+  d->lc_settle_s = 0.0;
   if (kind == SQ_KIND_GLASS_ARM) {
     d->t_end_s = 0.3;
     d->output_interval_s = 5e-4;

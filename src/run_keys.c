@@ -33,6 +33,8 @@ static const char *const geometries[] = {"centerline", "surface", NULL};
 static const char *const normals[] = {"held", "free", NULL};
 static const char *const drive_kinds[] = {"velocity", "force", NULL};
 static const char *const directions[] = {"backward", "forward", NULL};
+static const char *const approaches[] = {"line", "pivot", "x_then_y", "y_then_x", NULL};
+static const char *const lc_starts[] = {"touch", "balanced", NULL};
 
 #define F(field) offsetof(sqRunParams, field)
 static const Key keys[] = {
@@ -76,6 +78,7 @@ static const Key keys[] = {
     {"scale", "youngs_modulus_MPa", K_DOUBLE, F(scale_E_MPa), 1e-3, 1e6, "MPa", "scale modulus", NULL, KE | KL | KB},
     {"scale", "density_kg_m3", K_DOUBLE, F(scale_density_kg_m3), 1, 1e5, "kg/m^3", "scale density", NULL, KE | KL | KB},
     {"scale", "damping_ratio", K_DOUBLE, F(scale_damping_ratio), 0, 10, "", "scale joints' damping ratio", NULL, KE | KL | KB},
+    {"scale", "rigid", K_BOOL, F(scale_rigid), 0, 1, "", "one rigid body on its base spring (the chain's mass and inertia; its joints locked)", NULL, KE | KL | KB},
     {"scale", "walled_length_mm", K_DOUBLE, F(scale_shape.walled_length_mm), 0.01, 1000, "mm", "length of the walled (U-section) part", NULL, KE | KL | KB},
     {"scale", "tip_length_mm", K_DOUBLE, F(scale_shape.tip_length_mm), 0.01, 1000, "mm", "length of the flat tip part", NULL, KE | KL | KB},
     {"scale", "width_mm", K_DOUBLE, F(scale_shape.width_mm), 0.01, 1000, "mm", "scale width", NULL, KE | KL | KB},
@@ -110,7 +113,11 @@ static const Key keys[] = {
     {"load_cell", "scale_base_x_mm", K_DOUBLE, F(lc_scale_base_x_mm), -9.39, -0.01, "mm", "final scale base x from the arm's base", NULL, KL},
     {"load_cell", "scale_base_y_mm", K_DOUBLE, F(lc_scale_base_y_mm), 0, 1000, "mm", "scale base y from the arm's base", NULL, KL},
     {"load_cell", "initial_opening_deg", K_DOUBLE, F(lc_initial_opening_deg), 0, 80, "deg", "opening when the tip first touches the arm", NULL, KL},
-    {"load_cell", "approach_speed_mm_s", K_DOUBLE, F(lc_approach_speed_mm_s), 1e-3, 1e4, "mm/s", "base speed toward the arm", NULL, KL},
+    {"load_cell", "approach_speed_mm_s", K_DOUBLE, F(lc_approach_speed_mm_s), 1e-3, 1e4, "mm/s", "base speed along its approach path", NULL, KL},
+    {"load_cell", "approach", K_ENUM, F(lc_approach), 0, 0, "", "the base's path from first touch: line, pivot (about the final contact point), x_then_y or y_then_x", approaches, KL},
+    {"load_cell", "approach_angle_deg", K_DOUBLE, F(lc_approach_angle_deg), -80, 80, "deg", "direction of the line from first touch: 0 toward the arm, + rising", NULL, KL},
+    {"load_cell", "start", K_ENUM, F(lc_start), 0, 0, "", "first touch: touch (the arm unloaded, a step load) or balanced (the arm turned by the force that holds a straight frictionless scale at the initial opening)", lc_starts, KL},
+    {"load_cell", "settle_s", K_DOUBLE, F(lc_settle_s), 0, 10, "s", "the base is held at its final position this long before the end", NULL, KL},
     {"belly", "mass_kg", K_DOUBLE, F(belly_mass_kg), 1e-6, 1000, "kg", "the rigid body the scales ride", NULL, KB},
     {"belly", "length_mm", K_DOUBLE, F(belly_length_mm), 1, 1e5, "mm", "its length: the scales must fit", NULL, KB},
     {"belly", "scales", K_INT, F(belly_scales), 1, 2000, "", "how many scales, head to tail", NULL, KB},

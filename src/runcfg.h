@@ -60,6 +60,7 @@ typedef struct {
   int theta_free_initial;     /* 1: theta_free = the initial opening (a passive scale) */
   double belly_angle_deg;     /* theta_b: belly line, + when the head side is lower */
   double scale_E_MPa, scale_density_kg_m3, scale_damping_ratio;
+  int scale_rigid;            /* 1: one rigid body on its base spring (sqBodyDef.rigid) */
   sqScaleShape scale_shape;   /* walled and tip lengths, width, wall height, thicknesses (mm) */
   /* [pillar] */
   int pillar_segments;
@@ -108,8 +109,18 @@ typedef struct {
   double lc_k_Nmm_per_rad, lc_length_mm, lc_width_mm, lc_thickness_mm, lc_density_kg_m3;
   double lc_scale_base_x_mm, lc_scale_base_y_mm; /* final scale base, from the arm's base (mm) */
   double lc_initial_opening_deg; /* opening theta_o at which the tip first touches the arm */
-  double lc_approach_speed_mm_s; /* base speed toward the arm (+x) until the final x */
+  double lc_approach_speed_mm_s; /* base speed along its approach path (mm/s) */
+  int lc_approach;               /* SQ_LC_APPROACH_*: the path from first touch to the final base */
+  double lc_approach_angle_deg;  /* the line's direction: 0 toward the arm, + rising (deg) */
+  double lc_settle_s;            /* held at the final base this long before the end (s) */
+  int lc_start;                  /* SQ_LC_START_*: the arm unloaded at first touch, or balanced */
 } sqRunParams;
+
+/* load_cell.approach: how the base is brought from first touch to its final
+ * position (docs/run-files.md#load_cell). */
+enum { SQ_LC_APPROACH_LINE, SQ_LC_APPROACH_PIVOT, SQ_LC_APPROACH_X_THEN_Y, SQ_LC_APPROACH_Y_THEN_X };
+/* load_cell.start: the arm at first touch. */
+enum { SQ_LC_START_TOUCH, SQ_LC_START_BALANCED };
 
 struct sqRun {
   sqRunParams p;

@@ -34,7 +34,6 @@ typedef struct {
   double t_end_s;
   /* storage that must outlive the world definition */
   double *path_block;            /* a table path's t, x, y (one block) */
-  double lc_path[3][2];          /* the load cell's two-point approach */
   /* for the result */
   int scale;                     /* the scale's body, or -1 */
   int first_scale, nscales;      /* belly: the scales' bodies, consecutive */

@@ -122,6 +122,7 @@ sqStatus sq__scene_scale(const sqRunParams *p, sqScene *sc, double theta_deg, do
   b->youngs_modulus_MPa = p->scale_E_MPa;
   b->density_kg_m3 = p->scale_density_kg_m3;
   b->damping_ratio = p->scale_damping_ratio;
+  b->rigid = p->scale_rigid;
   /* opening theta_o = theta + theta_b; the spring rests at theta_o = theta_free */
   double free_open = p->theta_free_initial ? theta_deg + p->belly_angle_deg : p->theta_free_deg;
   b->rest_direction_deg = p->belly_angle_deg - free_open;
