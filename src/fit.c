@@ -1,17 +1,20 @@
 #define _POSIX_C_SOURCE 200809L /* open_memstream */
 /*
  * fit.c: fitting run parameters to measured targets with NLopt's
- * derivative-free local methods (paper 3.8, Table 3).
+ * derivative-free methods (paper 3.8, Table 3).
  *
  * The objective is sum_i ((simulated_i - measured_i) / tolerance_i)^2 over
  * the targets, each a number read off a run's summary.  Parameters are
- * scaled to the unit box, so one initial step suits all of them.  Several
- * starts share the evaluation budget: the first at the file's start (or the
- * box's centre), the others at Halton points of the box, so a fit is the
- * same every time it is run.  A run that fails numerically scores 1e12 and
- * the search goes on.
+ * scaled to the unit box, so one initial step suits all of them.  A local
+ * method runs from several starts that share the evaluation budget: the
+ * first at the file's start (or the box's centre), the others at Halton
+ * points of the box.  A global method searches the whole box (DIRECT,
+ * DIRECT-L and MLSL-LDS are deterministic, CRS2 and ISRES run from a fixed
+ * seed), then a
+ * local method polishes its best point.  A fit is the same every time it is
+ * run.  A run that fails numerically scores 1e12 and the search goes on.
  */
-#include "runcfg.h"
+#include "fit.h"
 
 #include <gsl/gsl_qrng.h>
 #include <math.h>
@@ -20,7 +23,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const algo_names[] = {"sbplx", "neldermead", "bobyqa", "cobyla", NULL};
+static const char *const algo_names[] = {"sbplx",  "neldermead", "bobyqa", "cobyla", "direct",
+                                         "direct_l", "crs2",     "isres",  "mlsl",   NULL};
 
 /* The final state's names for the load-cell measurement (Table 3). */
 static const char *const aliases[3][2] = {{"opening_deg", "final_opening_deg"},
@@ -42,7 +46,7 @@ double sq_fit_target_value(const char *target, const sqRunResult *r) {
 
 typedef struct {
   sqFitDef *f;
-  int seen[11];
+  int seen[13];
   int nlower, nupper, nstart, nmeasured, ntol;
 } FitCtx;
 
@@ -81,16 +85,17 @@ static sqStatus fit_key(void *user, const sqRun *run, const char *key, const cha
                         char *err, size_t err_sz) {
   FitCtx *c = user;
   sqFitDef *f = c->f;
-  static const char *const keys[] = {"parameters", "lower", "upper", "start", "targets",
-                                     "measured", "tolerance", "algorithm", "starts", "xtol_rel",
-                                     "max_evals"};
+  static const char *const keys[] = {"parameters", "lower",     "upper",    "start",
+                                     "targets",    "measured",  "tolerance", "algorithm",
+                                     "starts",     "xtol_rel",  "max_evals", "local",
+                                     "local_evals"};
   int k = -1;
-  for (int i = 0; i < 11; i++)
+  for (int i = 0; i < 13; i++)
     if (!strcmp(key, keys[i])) k = i;
   if (k < 0) {
     sq__err(err, err_sz,
             "unknown key; the [fit] keys are parameters, lower, upper, start, targets, measured, "
-            "tolerance, algorithm, starts, xtol_rel, max_evals");
+            "tolerance, algorithm, starts, xtol_rel, max_evals, local, local_evals");
     return SQ_ERR_INPUT;
   }
   if (c->seen[k]++) {
@@ -156,7 +161,19 @@ static sqStatus fit_key(void *user, const sqRun *run, const char *key, const cha
         f->algorithm = i;
         return SQ_OK;
       }
-    sq__err(err, err_sz, "'%s' is not one of sbplx, neldermead, bobyqa, cobyla", value);
+    sq__err(err, err_sz,
+            "'%s' is not one of sbplx, neldermead, bobyqa, cobyla (local), direct, direct_l, crs2, "
+            "isres, mlsl (global)",
+            value);
+    return SQ_ERR_INPUT;
+  case 11:
+    for (int i = 0; i < 4; i++)
+      if (!strcmp(value, algo_names[i])) {
+        f->local = i;
+        return SQ_OK;
+      }
+    sq__err(err, err_sz, "'%s' is not one of the local methods sbplx, neldermead, bobyqa, cobyla",
+            value);
     return SQ_ERR_INPUT;
   default:
     if (!sq_parse_number(value, &x)) {
@@ -175,12 +192,18 @@ static sqStatus fit_key(void *user, const sqRun *run, const char *key, const cha
         return SQ_ERR_INPUT;
       }
       f->xtol_rel = x;
-    } else {
+    } else if (k == 10) {
       if (x != floor(x) || x < 1 || x > 1e7) {
         sq__err(err, err_sz, "%s must be a whole number from 1 to 1e7", value);
         return SQ_ERR_INPUT;
       }
       f->max_evals = (int)x;
+    } else {
+      if (x != floor(x) || x < 0 || x > 1e7) {
+        sq__err(err, err_sz, "%s must be a whole number from 0 to 1e7", value);
+        return SQ_ERR_INPUT;
+      }
+      f->local_evals = (int)x;
     }
     return SQ_OK;
   }
@@ -208,6 +231,11 @@ sqStatus sq_fit_load(const char *path, sqRun **base, sqFitDef *f, char *err, siz
   if (c.nlower != f->nparam || c.nupper != f->nparam || (f->have_start && c.nstart != f->nparam)) {
     sq__err(err, err_sz, "%s: [fit]: lower, upper (and start) need one value per parameter (%d)",
             path, f->nparam);
+    goto fail;
+  }
+  if (f->local_evals >= f->max_evals) {
+    sq__err(err, err_sz, "%s: [fit]: local_evals = %d must be below max_evals = %d", path,
+            f->local_evals, f->max_evals);
     goto fail;
   }
   if (c.nmeasured != f->ntarget) {
@@ -285,6 +313,7 @@ char *sq_fit_to_ini(const sqFitDef *f) {
   sq__format_exact(x, sizeof x, f->xtol_rel);
   fprintf(m, "algorithm = %s\nstarts = %d\nxtol_rel = %s\nmax_evals = %d\n",
           algo_names[f->algorithm], f->starts, x, f->max_evals);
+  if (f->algorithm >= 4) fprintf(m, "local = %s\nlocal_evals = %d\n", algo_names[f->local], f->local_evals);
   if (fclose(m) != 0) {
     free(buf);
     return NULL;
@@ -294,20 +323,139 @@ char *sq_fit_to_ini(const sqFitDef *f) {
 
 /* --- the search ------------------------------------------------------- */
 
+/* The NLopt algorithm of each name, in algo_names' order. */
+static const nlopt_algorithm algos[] = {NLOPT_LN_SBPLX, NLOPT_LN_NELDERMEAD, NLOPT_LN_BOBYQA,
+                                        NLOPT_LN_COBYLA, NLOPT_GN_DIRECT,   NLOPT_GN_DIRECT_L,
+                                        NLOPT_GN_CRS2_LM, NLOPT_GN_ISRES,   NLOPT_G_MLSL_LDS};
+#define FIT_LOCAL_ALGOS 4
+/* the seed of the stochastic global methods (crs2, isres): a fit is the
+ * same every time */
+#define FIT_SEED 20240601UL
+
+typedef struct {
+  const sqFitDef *f;
+  sqSearchFn fn;
+  void *user;
+  volatile int *interrupt;
+  sqSearchResult *res;
+  nlopt_opt opt; /* the optimiser running (to stop it) */
+} SearchCtx;
+
+static void to_real(const sqFitDef *f, const double *u, double *x) {
+  for (int i = 0; i < f->nparam; i++) x[i] = f->lower[i] + u[i] * (f->upper[i] - f->lower[i]);
+}
+
+static double search_objective(unsigned n, const double *u, double *grad, void *data) {
+  (void)n;
+  (void)grad;
+  SearchCtx *c = data;
+  sqSearchResult *r = c->res;
+  if (r->stopped || (c->interrupt && *c->interrupt)) {
+    r->stopped = 1;
+    nlopt_force_stop(c->opt);
+    return HUGE_VAL;
+  }
+  double x[SQ_FIT_MAX];
+  to_real(c->f, u, x);
+  double obj = c->fn(c->user, x, r->evals + 1);
+  r->evals++;
+  if (obj < r->best_f) {
+    r->best_f = obj;
+    memcpy(r->best_u, u, sizeof(double) * (size_t)c->f->nparam);
+  }
+  return obj;
+}
+
+/* One NLopt run of algorithm a from u (unit box), at most `budget`
+ * evaluations, first steps `step`; mlsl's local searches use `local`. */
+static sqStatus search_once(SearchCtx *c, int a, double *u, int budget, double step, char *err,
+                            size_t err_sz) {
+  int n = c->f->nparam;
+  double lo[SQ_FIT_MAX], hi[SQ_FIT_MAX], st[SQ_FIT_MAX], val;
+  for (int i = 0; i < n; i++) lo[i] = 0.0, hi[i] = 1.0, st[i] = step;
+  nlopt_opt opt = nlopt_create(algos[a], (unsigned)n), loc = NULL;
+  if (!opt) {
+    sq__err(err, err_sz, "NLopt could not create the optimiser");
+    return SQ_ERR_NOMEM;
+  }
+  nlopt_set_lower_bounds(opt, lo);
+  nlopt_set_upper_bounds(opt, hi);
+  nlopt_set_min_objective(opt, search_objective, c);
+  nlopt_set_xtol_rel(opt, c->f->xtol_rel);
+  nlopt_set_initial_step(opt, st);
+  nlopt_set_maxeval(opt, budget);
+  if (algos[a] == NLOPT_GN_CRS2_LM || algos[a] == NLOPT_GN_ISRES) nlopt_srand(FIT_SEED);
+  if (algos[a] == NLOPT_G_MLSL_LDS) {
+    if (!(loc = nlopt_create(algos[c->f->local], (unsigned)n))) {
+      nlopt_destroy(opt);
+      sq__err(err, err_sz, "NLopt could not create the local optimiser");
+      return SQ_ERR_NOMEM;
+    }
+    nlopt_set_xtol_rel(loc, c->f->xtol_rel);
+    nlopt_set_initial_step(loc, st);
+    nlopt_set_local_optimizer(opt, loc);
+  }
+  c->opt = opt;
+  nlopt_result r = nlopt_optimize(opt, u, &val);
+  c->res->nlopt_result = (int)r;
+  c->res->starts_done++;
+  c->opt = NULL;
+  nlopt_destroy(loc);
+  nlopt_destroy(opt);
+  return SQ_OK;
+}
+
+sqStatus sq__search(const sqFitDef *f, sqSearchFn fn, void *user, volatile int *interrupt,
+                    sqSearchResult *res, char *err, size_t err_sz) {
+  memset(res, 0, sizeof *res);
+  res->best_f = HUGE_VAL;
+  int n = f->nparam;
+  SearchCtx c = {f, fn, user, interrupt, res, NULL};
+  double u[SQ_FIT_MAX];
+  for (int i = 0; i < n; i++)
+    u[i] = f->have_start ? (f->start[i] - f->lower[i]) / (f->upper[i] - f->lower[i]) : 0.5;
+  sqStatus st = SQ_OK;
+  if (f->algorithm >= FIT_LOCAL_ALGOS) { /* the box, then a polish of the best point */
+    int polish = f->local_evals < f->max_evals ? f->local_evals : f->max_evals - 1;
+    st = search_once(&c, f->algorithm, u, f->max_evals - polish, 0.1, err, err_sz);
+    if (st == SQ_OK && polish > 0 && !res->stopped && isfinite(res->best_f) &&
+        res->evals < f->max_evals) {
+      memcpy(u, res->best_u, sizeof(double) * (size_t)n);
+      st = search_once(&c, f->local, u, f->max_evals - res->evals, 0.02, err, err_sz);
+    }
+  } else { /* several starts: the file's (or the centre), then Halton points of the box (GSL) */
+    gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_halton, (unsigned)n);
+    if (!q) {
+      sq__err(err, err_sz, "out of memory for the Halton sequence");
+      return SQ_ERR_NOMEM;
+    }
+    int per = f->max_evals / f->starts;
+    if (per < 2 * n + 2) per = 2 * n + 2;
+    for (int s = 0; s < f->starts && res->evals < f->max_evals && !res->stopped && st == SQ_OK;
+         s++) {
+      double h[SQ_FIT_MAX];
+      if (s > 0) {
+        gsl_qrng_get(q, h);
+        for (int i = 0; i < n; i++) u[i] = 0.1 + 0.8 * h[i];
+      }
+      int left = f->max_evals - res->evals;
+      st = search_once(&c, f->algorithm, u, per < left ? per : left, 0.1, err, err_sz);
+    }
+    gsl_qrng_free(q);
+  }
+  to_real(f, res->best_u, res->best_x);
+  return st;
+}
+
+/* --- fitting a run ---------------------------------------------------- */
+
 typedef struct {
   const sqFitDef *f;
   const sqRun *base;
   sqFitResult *res;
   sqFitProgress progress;
   void *user;
-  int budget;
-  volatile int *interrupt;
-  nlopt_opt opt;
-} Ctx;
-
-static void to_real(const sqFitDef *f, const double *u, double *x) {
-  for (int i = 0; i < f->nparam; i++) x[i] = f->lower[i] + u[i] * (f->upper[i] - f->lower[i]);
-}
+} FitRunCtx;
 
 sqStatus sq_fit_apply(const sqFitDef *f, const double *x, sqRun *run, char *err, size_t err_sz) {
   for (int i = 0; i < f->nparam; i++) {
@@ -336,30 +484,22 @@ double sq_fit_objective(const sqFitDef *f, const sqRun *base, const double *x, d
   return obj;
 }
 
-static double objective(unsigned n, const double *u, double *grad, void *data) {
-  (void)n;
-  (void)grad;
-  Ctx *c = data;
+static double fit_eval(void *user, const double *x, int eval) {
+  FitRunCtx *c = user;
   sqFitResult *r = c->res;
-  if (c->interrupt && *c->interrupt) {
-    r->interrupted = 1;
-    nlopt_force_stop(c->opt);
-    return HUGE_VAL;
-  }
-  double x[SQ_FIT_MAX], sim[SQ_FIT_MAX];
-  to_real(c->f, u, x);
+  double sim[SQ_FIT_MAX];
   sqRunResult run;
   sqStatus st;
   double obj = sq_fit_objective(c->f, c->base, x, sim, &run, &st);
-  r->evals++;
+  r->evals = eval;
   if (st != SQ_OK) r->failed_evals++;
   if (obj < r->objective) {
     r->objective = obj;
-    memcpy(r->x, x, sizeof x);
+    memcpy(r->x, x, sizeof(double) * SQ_FIT_MAX);
     memcpy(r->simulated, sim, sizeof sim);
     r->best = run;
   }
-  if (c->progress) c->progress(c->user, r->evals, c->budget, obj, r->objective, x);
+  if (c->progress) c->progress(c->user, eval, c->f->max_evals, obj, r->objective, x);
   return obj;
 }
 
@@ -367,51 +507,13 @@ sqStatus sq_fit_run(const sqFitDef *f, const sqRun *base, sqFitProgress progress
                     volatile int *interrupt, sqFitResult *res, char *err, size_t err_sz) {
   memset(res, 0, sizeof *res);
   res->objective = HUGE_VAL;
-  static const nlopt_algorithm algos[] = {NLOPT_LN_SBPLX, NLOPT_LN_NELDERMEAD, NLOPT_LN_BOBYQA,
-                                          NLOPT_LN_COBYLA};
-  int n = f->nparam;
-  Ctx c = {f, base, res, progress, user, f->max_evals, interrupt, NULL};
-  /* the later starts: Halton points of the box (GSL), the same every time */
-  gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_halton, (unsigned)n);
-  if (!q) {
-    sq__err(err, err_sz, "out of memory for the Halton sequence");
-    return SQ_ERR_NOMEM;
-  }
-  int per = f->max_evals / f->starts;
-  if (per < 2 * n + 2) per = 2 * n + 2;
-  sqStatus st = SQ_OK;
-  for (int s = 0; s < f->starts && res->evals < f->max_evals && !res->interrupted; s++) {
-    double lo[SQ_FIT_MAX], hi[SQ_FIT_MAX], u[SQ_FIT_MAX], step[SQ_FIT_MAX], h[SQ_FIT_MAX], val;
-    if (s > 0) gsl_qrng_get(q, h);
-    for (int i = 0; i < n; i++) {
-      lo[i] = 0.0;
-      hi[i] = 1.0;
-      step[i] = 0.1;
-      if (s == 0)
-        u[i] = f->have_start ? (f->start[i] - f->lower[i]) / (f->upper[i] - f->lower[i]) : 0.5;
-      else
-        u[i] = 0.1 + 0.8 * h[i];
-    }
-    nlopt_opt opt = nlopt_create(algos[f->algorithm], (unsigned)n);
-    if (!opt) {
-      sq__err(err, err_sz, "NLopt could not create the optimiser");
-      st = SQ_ERR_NOMEM;
-      break;
-    }
-    c.opt = opt;
-    int left = f->max_evals - res->evals;
-    nlopt_set_lower_bounds(opt, lo);
-    nlopt_set_upper_bounds(opt, hi);
-    nlopt_set_min_objective(opt, objective, &c);
-    nlopt_set_xtol_rel(opt, f->xtol_rel);
-    nlopt_set_initial_step(opt, step);
-    nlopt_set_maxeval(opt, per < left ? per : left);
-    nlopt_result r = nlopt_optimize(opt, u, &val);
-    res->nlopt_result = (int)r;
-    res->starts_done++;
-    nlopt_destroy(opt);
-  }
-  gsl_qrng_free(q);
+  FitRunCtx c = {f, base, res, progress, user};
+  sqSearchResult sr;
+  sqStatus st = sq__search(f, fit_eval, &c, interrupt, &sr, err, err_sz);
+  res->evals = sr.evals;
+  res->starts_done = sr.starts_done;
+  res->nlopt_result = sr.nlopt_result;
+  res->interrupted = sr.stopped;
   if (st != SQ_OK) return st;
   if (res->interrupted) return SQ_ERR_INTERRUPTED;
   if (!isfinite(res->objective) || res->objective >= 1e12) {

@@ -1166,10 +1166,17 @@ typedef struct {
   char target[SQ_FIT_MAX][48];     /**< result value names, or opening_deg, F_N, contact_height_mm */
   double measured[SQ_FIT_MAX];
   double tolerance[SQ_FIT_MAX];    /**< residual scale, in the target's unit */
-  int algorithm;                   /**< 0 sbplx, 1 neldermead, 2 bobyqa, 3 cobyla (NLopt LN_*) */
-  int starts;                      /**< starts sharing the budget (first: start or centre) */
+  int algorithm;                   /**< local, multi-start: 0 sbplx, 1 neldermead, 2 bobyqa,
+                                        3 cobyla (NLopt LN_*); global over the box: 4 direct
+                                        (GN_DIRECT), 5 direct_l (GN_DIRECT_L), 6 crs2
+                                        (GN_CRS2_LM, fixed seed), 7 isres (GN_ISRES, fixed
+                                        seed), 8 mlsl (G_MLSL_LDS with `local`) */
+  int starts;                      /**< local: starts sharing the budget (first: start or centre) */
   double xtol_rel;                 /**< NLopt relative tolerance on the (unit-box) parameters */
-  int max_evals;                   /**< total run budget */
+  int max_evals;                   /**< total run budget (a global search's polish included) */
+  int local;                       /**< 0..3: the local method of mlsl and of the polish */
+  int local_evals;                 /**< global: of max_evals, this many polish the best point
+                                        with `local` (0: no polish) */
 } sqFitDef;
 
 typedef struct {
@@ -1197,7 +1204,9 @@ SQ_API sqStatus sq_fit_apply(const sqFitDef *fit, const double *x, sqRun *run, c
 /** One evaluation: run base with parameters x; returns the objective. */
 SQ_API double sq_fit_objective(const sqFitDef *fit, const sqRun *base, const double *x, double *sim,
                                sqRunResult *res, sqStatus *st);
-/** Search: NLopt within the bounds, several deterministic starts. */
+/** Search: NLopt within the bounds: several deterministic starts of a local
+ * method, or a global search of the box (then a local polish); the same
+ * answer every time. */
 SQ_API sqStatus sq_fit_run(const sqFitDef *fit, const sqRun *base, sqFitProgress progress,
                            void *user, volatile int *interrupt, sqFitResult *res, char *err,
                            size_t err_sz);
