@@ -58,7 +58,8 @@ sqStatus sq__scene_load_cell(const sqRun *r, sqScene *sc, char *err, size_t err_
     gap += sq__contact_radius(&sc->bodies[arm], 0) + sq__contact_radius(sb, sb->segment_count);
   }
   /* a balanced start: the arm turned by the moment of the force F_i that holds a straight,
-   * frictionless scale at the initial opening (eq. 8 with W = 0: k theta_o = F_i L sin theta) */
+   * frictionless scale at the initial opening (eq. 8 with W = 0: k theta_o = F_i L sin theta),
+   * the tip pressed into its face by the overlap that carries F_i */
   double Fi = 0.0, phi = 0.0, k_arm = d->lc_k_Nmm_per_rad;
   if (d->lc_start == SQ_LC_START_BALANCED) {
     if (!(sin(thi) > 1e-3)) {
@@ -69,6 +70,7 @@ sqStatus sq__scene_load_cell(const sqRun *r, sqScene *sc, char *err, size_t err_
       return SQ_ERR_INPUT;
     }
     Fi = d->k_base_Nmm_per_rad * d->lc_initial_opening_deg * SQ_DEG / (L * sin(thi));
+    gap -= Fi / d->Kn_N_per_mm; /* the tip pressed in to carry F_i at t = 0 */
   }
   int kind = d->lc_approach;
   double beta = d->lc_approach_angle_deg * SQ_DEG, x0, y0, thf, yc = 0.0, cx = -gap;
