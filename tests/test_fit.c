@@ -5,10 +5,18 @@
  *   a fit started elsewhere in the box must find (3.2, 2000) again.
  * - Table 2: eq. 8 on examples/paper/table2.csv gives the eight printed k within
  *   rounding, and the interval 7.21-8.36 N*mm/rad.
- * - Section 4: 0.5 N on a 0.73 kg snake is 7 % of its weight: 15 scales. */
+ * - Section 4: 0.5 N on a 0.73 kg snake is 7 % of its weight: 15 scales.
+ * - Table 3, the reproducing reading (examples/table3_scaleN_rigid_frictionless.ini):
+ *   at the shipped fit every row is within 0.5 mm of the 30 mm contact, 1 deg
+ *   of theta_o and 5 % of F; and the settled run is the statics of a rigid
+ *   scale on frictionless glass, which the dynamics does not assume: the
+ *   force on the tilted arm is normal to it (W = -F tan phi, phi = F h /
+ *   k_arm) and the base spring balances its moment (eq. 8: k theta_o =
+ *   F d2 + W d1, d2 = y - h, d1 = h tan phi - d_ref - x). */
 #include "check.h"
 
 #include <squama/squama.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -175,7 +183,43 @@ static void test_bad_tables(void) {
   rmdir(dir);
 }
 
+static void test_table3_reproducing(void) {
+  static const double paper[4][3] = {{30, 45.5, 1.13}, {30, 62.8, 1.02}, {30, 63.3, 1.34},
+                                     {30, 53.9, 1.19}}; /* Table 3: height, theta_o, F */
+  for (int i = 0; i < 4; i++) {
+    char path[1024], err[1024] = "";
+    snprintf(path, sizeof path, "%s/examples/table3_scale%d_rigid_frictionless.ini",
+             SQUAMA_SOURCE_DIR, i + 1);
+    sqRun *base;
+    sqFitDef f;
+    CHECK(sq_fit_load(path, &base, &f, err, sizeof err) == SQ_OK, "%s", err);
+    double sim[SQ_FIT_MAX];
+    sqRunResult res;
+    sqStatus st;
+    sq_fit_objective(&f, base, f.start, sim, &res, &st);
+    CHECK(st == SQ_OK, "scale %d: %s", i + 1, sq_status_name(st));
+    CHECK(fabs(sim[0] - paper[i][0]) <= 0.5, "scale %d: contact %.3f mm", i + 1, sim[0]);
+    CHECK(fabs(sim[1] - paper[i][1]) <= 1.0, "scale %d: theta_o %.3f deg", i + 1, sim[1]);
+    CHECK(fabs(sim[2] - paper[i][2]) <= 0.05 * paper[i][2], "scale %d: F %.4f N", i + 1, sim[2]);
+    double x, y, k, ka, dref;
+    sq_run_get(base, "load_cell.scale_base_x_mm", &x);
+    sq_run_get(base, "load_cell.scale_base_y_mm", &y);
+    sq_run_get(base, "scale.k_base_Nmm_per_rad", &k);
+    sq_run_get(base, "load_cell.k_Nmm_per_rad", &ka);
+    sq_run_get(base, "contact.d_ref_mm", &dref);
+    double F = sim[2], h = sim[0], th = sim[1] * 3.14159265358979323846 / 180.0;
+    double W = sq_result_number(&res, "final_W_N"), phi = F * h / ka;
+    CHECK(fabs(W + F * tan(phi)) <= 0.02 * F * tan(phi), "scale %d: W %.5f N, not -F tan phi = %.5f",
+          i + 1, W, -F * tan(phi));
+    double M = F * (y - h) + W * (h * tan(phi) - dref - x);
+    CHECK(fabs(k * th - M) <= 0.01 * M, "scale %d: k theta_o %.4f against the tip's moment %.4f",
+          i + 1, k * th, M);
+    sq_run_free(base);
+  }
+}
+
 int main(void) {
+  test_table3_reproducing();
   test_table2();
   test_scales_needed();
   test_bad_tables();
