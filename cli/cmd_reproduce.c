@@ -56,11 +56,17 @@ static const Study studies[] = {
       "scale, with the contact force on the pillar",
       "engagement/passive/fig4|Fig. 4, passive: the same three moments"}},
     {"load_cell", "Load-cell engagement (paper 3.8, Table 3, at Table 3's k)", study_load_cell,
-     {"load_cell/load_cell|Force on the load-cell arm and base angle against time, scales 1-4",
-      "load_cell/scale1/fig4|Scale 1 on the load-cell arm: first contact, lowest contact, end"}},
+     {"load_cell/load_cell|Force on the load-cell arm and base angle against time, scales 1-4, "
+      "rigid frictionless scale at the reproducing reading's fitted base and Table 3's k",
+      "load_cell/scale1/fig4|Scale 1 on the load-cell arm (rigid, frictionless): first contact, "
+      "lowest contact, end",
+      "load_cell_faithful/load_cell|The same bases and k, the faithful reading (flexible scale, "
+      "mu = 0.29)"}},
     {"table2", "Base stiffness from load-cell data (paper 3.7, Table 2)", study_table2, {NULL}},
     {"table3", "Fitting the load-cell engagement (paper 3.8, Table 3)", study_table3,
-     {"table3/load_cell|The best-fit runs of scales 1-4"}},
+     {"table3/load_cell|The best-fit runs of scales 1-4, reproducing reading (rigid, frictionless)",
+      "table3_faithful/load_cell|The best-fit runs of scales 1-4, faithful reading (flexible, mu = "
+      "0.29)"}},
     {"fig7", "Free angle x base stiffness sweep (Fig. 7)", study_fig7,
      {"fig7/fig7|Fig. 7: base travel while engaged over the free angle and the base stiffness "
       "(centre lines, the paper's rule); black cells with o anchored, grey cells with x failed, + "

@@ -16,7 +16,7 @@ declare -A table=(
   [engagement]='| active: base travel while engaged |'
   [load_cell]='| scale | k (N mm/rad) | theta_o exp. / paper sim. (deg) |'
   [table2]='| scale | k up, paper | k up, squama |'
-  [table3]='| scale | k paper | k fit |'
+  [table3]='| scale | reading | k (N mm/rad) |'
   [fig7]='| largest engagement |'
   [scales]='| force (N) | mass (kg) | share of weight |'
   [belly_wall]='| active scales | held | end | most engaged |'
@@ -24,7 +24,7 @@ declare -A table=(
 )
 declare -A figs=(
   [cantilever]='cantilever/fig3a' [glass_arm]='glass_arm/fig3b' [engagement]='engagement/fig5 engagement/active/fig4'
-  [load_cell]='load_cell/load_cell' [table3]='table3/load_cell' [fig7]='fig7/fig7 fig7/surface/fig7'
+  [load_cell]='load_cell/load_cell load_cell_faithful/load_cell' [table3]='table3/load_cell table3_faithful/load_cell' [fig7]='fig7/fig7 fig7/surface/fig7'
   [anisotropy]='anisotropy/anisotropy'
 )
 if [ "$MODE" = full ]; then
