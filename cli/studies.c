@@ -296,7 +296,7 @@ int study_load_cell(const char *dir, int quick, FILE *md, const Paper *paper, in
   plot_runs_together(fdir, 1);
   fprintf(md, "\nDifference: at the reproducing reading's base positions and Table 3's k the rigid "
               "frictionless scale lands near the paper's simulated row (its k differs from the "
-              "fitted one by up to 0.5 N mm/rad, so its opening and force move with it), with the "
+              "fitted one by up to 0.64 N mm/rad, so its opening and force move with it), with the "
               "contact at 30 mm. The faithful scale at the same bases does not: friction and the "
               "compliant tip let it close (docs/model.md, *Table 3*). Files: `load_cell/scaleN/` "
               "(rigid frictionless), `load_cell_faithful/scaleN/`.\n");
