@@ -23,6 +23,14 @@ static sqModel *build(const sqWorldDef *w) {
   return m;
 }
 
+/* A world of the one body d, no loads, no gravity. */
+static sqModel *build_one(const sqBodyDef *d) {
+  sqWorldDef w = sq_default_world_def();
+  w.body_count = 1;
+  w.bodies = d;
+  return build(&w);
+}
+
 static sqIntegrator *integ(const sqModel *m, sqIntegratorKind k, double dt) {
   sqIntegratorDef id = sq_default_integrator_def();
   id.kind = k;
@@ -59,10 +67,7 @@ static void test_torsion_pendulum(void) {
   d.base_stiffness_Nmm_per_rad = 50.0;
   d.rest_direction_deg = 90;
   d.initial_direction_deg = 90.5;
-  sqWorldDef w = sq_default_world_def();
-  w.body_count = 1;
-  w.bodies = &d;
-  sqModel *m = build(&w);
+  sqModel *m = build_one(&d);
   sqState *s;
   sq_state_new(m, &s);
   /* by hand, tonne and mm: m = rho b t L; J = m L^2/3 + rho L (b t^3/12) */
@@ -112,10 +117,7 @@ static sqModel *pillar(int n, double zeta) {
   char err[256];
   sq_pillar_def(&d, seg, n, 0.0, err, sizeof err);
   d.damping_ratio = zeta;
-  sqWorldDef w = sq_default_world_def();
-  w.body_count = 1;
-  w.bodies = &d;
-  return build(&w);
+  return build_one(&d);
 }
 
 /* The discrete chain's first natural frequency converges to the clamped
@@ -251,10 +253,7 @@ static void test_galilean(void) {
   sq_pillar_def(&d, seg, 8, 0.0, err, sizeof err);
   d.path.kind = SQ_PATH_CONSTANT_VELOCITY;
   d.path.vx_mm_s = 26.2;
-  sqWorldDef w = sq_default_world_def();
-  w.body_count = 1;
-  w.bodies = &d;
-  sqModel *m = build(&w);
+  sqModel *m = build_one(&d);
   sqState *s;
   sq_state_new(m, &s);
   sqIntegrator *in = integ(m, SQ_INTEGRATOR_RK4, 1e-6);
@@ -520,10 +519,7 @@ static void test_rigid_pendulum(void) {
     d.rigid = 1;
     d.damping_ratio = damped ? 0.05 : 0.0;
     d.initial_direction_deg = -21.0; /* 1 deg from its rest at -20 */
-    sqWorldDef w = sq_default_world_def();
-    w.body_count = 1;
-    w.bodies = &d;
-    sqModel *m = build(&w);
+    sqModel *m = build_one(&d);
     sqState *s;
     sq_state_new(m, &s);
     double mass, J = rigid_J(m, 0, &mass), wn = sqrt(8.0 / J), T = 2 * PI / wn, wmax;
