@@ -169,6 +169,10 @@ static sqStatus validate_body(const sqBodyDef *d, int b, int nmat, int ncar, cha
             d->damping_ratio);
     return SQ_ERR_INPUT;
   }
+  if (d->rigid != 0 && d->rigid != 1) {
+    sq__err(err, err_sz, "body %d (%s): rigid = %d: must be 0 or 1", b, nm, d->rigid);
+    return SQ_ERR_INPUT;
+  }
   if (!d->kinematic) {
     if (d->base_rule == SQ_BASE_SPRING_GIVEN && !positive_finite(d->base_stiffness_Nmm_per_rad)) {
       sq__err(err, err_sz, "body %d (%s): base stiffness = %g N*mm/rad: must be > 0", b, nm,

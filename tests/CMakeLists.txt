@@ -12,6 +12,11 @@ add_executable(test_stability test_stability.c)
 target_link_libraries(test_stability PRIVATE squama)
 target_include_directories(test_stability PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/src)
 add_test(NAME test_stability COMMAND test_stability)
+# white-box: the fit's search on problems with known answers
+add_executable(test_search test_search.c)
+target_link_libraries(test_search PRIVATE squama)
+target_include_directories(test_search PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/src)
+add_test(NAME test_search COMMAND test_search)
 add_executable(compare_csv compare_csv.c)
 target_link_libraries(compare_csv PRIVATE squama)
 

@@ -255,6 +255,11 @@ typedef struct {
                                     carrier k, at (path.x0_mm, path.y0_mm) from its reference
                                     point (path.kind must be SQ_PATH_FIXED) */
   sqPathDef path;
+  int rigid;                   /**< 1: the joints after the base are locked: the chain turns as
+                                    one straight rigid body (its mass and moment of inertia about
+                                    the base) on its base spring, with one angle (every segment's,
+                                    in the state); its contact geometry is still its n segments.
+                                    Damping: c = 2 zeta sqrt(k_base J_base). 0 (default): flexible */
 } sqBodyDef;
 
 /** Defaults: an empty flexible body at the origin pointing up, clamped,
@@ -499,7 +504,9 @@ SQ_API void sq_state_get(const sqModel *m, const sqState *s, double *y);
  * before the next step. */
 SQ_API sqStatus sq_state_set(const sqModel *m, sqState *s, double t_s, const double *y);
 /** Set a body's segment directions (rad, CCW from +x), n values; clears
- * the contact history. */
+ * the contact history.  A rigid body has one angle: all n must be equal
+ * (SQ_ERR_INPUT otherwise).  sq_state_set leaves that to its caller: a rigid
+ * body's angles and rates must be equal among its segments. */
 SQ_API sqStatus sq_state_set_angles(const sqModel *m, sqState *s, int body,
                                     const double *angles_rad);
 /** Segment direction (rad, CCW from +x), seg 1..n. */
@@ -1168,10 +1175,17 @@ typedef struct {
   char target[SQ_FIT_MAX][48];     /**< result value names, or opening_deg, F_N, contact_height_mm */
   double measured[SQ_FIT_MAX];
   double tolerance[SQ_FIT_MAX];    /**< residual scale, in the target's unit */
-  int algorithm;                   /**< 0 sbplx, 1 neldermead, 2 bobyqa, 3 cobyla (NLopt LN_*) */
-  int starts;                      /**< starts sharing the budget (first: start or centre) */
+  int algorithm;                   /**< local, multi-start: 0 sbplx, 1 neldermead, 2 bobyqa,
+                                        3 cobyla (NLopt LN_*); global over the box: 4 direct
+                                        (GN_DIRECT), 5 direct_l (GN_DIRECT_L), 6 crs2
+                                        (GN_CRS2_LM, fixed seed), 7 isres (GN_ISRES, fixed
+                                        seed), 8 mlsl (G_MLSL_LDS with `local`) */
+  int starts;                      /**< local: starts sharing the budget (first: start or centre) */
   double xtol_rel;                 /**< NLopt relative tolerance on the (unit-box) parameters */
-  int max_evals;                   /**< total run budget */
+  int max_evals;                   /**< total run budget (a global search's polish included) */
+  int local;                       /**< 0..3: the local method of mlsl and of the polish */
+  int local_evals;                 /**< global: of max_evals, this many polish the best point
+                                        with `local` (0: no polish) */
 } sqFitDef;
 
 typedef struct {
@@ -1199,7 +1213,9 @@ SQ_API sqStatus sq_fit_apply(const sqFitDef *fit, const double *x, sqRun *run, c
 /** One evaluation: run base with parameters x; returns the objective. */
 SQ_API double sq_fit_objective(const sqFitDef *fit, const sqRun *base, const double *x, double *sim,
                                sqRunResult *res, sqStatus *st);
-/** Search: NLopt within the bounds, several deterministic starts. */
+/** Search: NLopt within the bounds: several deterministic starts of a local
+ * method, or a global search of the box (then a local polish); the same
+ * answer every time. */
 SQ_API sqStatus sq_fit_run(const sqFitDef *fit, const sqRun *base, sqFitProgress progress,
                            void *user, volatile int *interrupt, sqFitResult *res, char *err,
                            size_t err_sz);
