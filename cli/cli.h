@@ -155,6 +155,35 @@ int cmd_scales_needed(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
 
+/* ---- the runner of sweeps and sensitivity designs (cmd_sweep.c) ---- */
+/* MPI under a launcher (mpirun, srun): 1 if it was started; rank and size. */
+int cli_mpi_begin(int *argc, char ***argv, int *rank, int *size);
+void cli_mpi_end(int mpi);
+/* The text of a folder's spec: provenance, the resolved run, then `grid`
+ * (an extra section's text, which it frees with sq_free); NULL if out of
+ * memory. */
+char *sweep_spec_text(const sqRun *base, char *grid);
+typedef struct {
+  const char *cmd;       /* "sweep": in messages */
+  const char *what;      /* "sweep": "holds a different sweep" */
+  const char *file;      /* the user's file, in messages */
+  const char *out;       /* the folder */
+  sqSweep *sw;           /* its points (refined level by level) */
+  const sqRun *base;
+  const char *spec_name; /* "sweep_spec.ini": the folder's spec file */
+  const char *spec;      /* its text (sweep_spec_text) */
+  int threads, quiet;
+  int rank, size, mpi;   /* cli_mpi_begin's */
+  /* rank 0, once every point has its row: write the results from the
+   * header and the rows in index order; an exit status */
+  int (*finish)(void *user, const char *header, char **rows, long n);
+  void *user;
+} SweepJob;
+/* Run every point (docs/robustness.md: logs, resume, lock, levels) into
+ * j->out, then j->finish on rank 0; an exit status, the same on every
+ * rank. */
+int sweep_run(const SweepJob *j);
+
 /* Apply --set overrides (section.key=value) to a run; prints the error. */
 int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd);
 /* Load a run file and apply --set overrides; prints the error itself. */

@@ -1,20 +1,27 @@
 /*
  * cmd_sweep.c: `squama sweep FILE.ini --out DIR [--threads N]`, and under
- * `mpirun -n P squama sweep ...` across processes and machines.
+ * `mpirun -n P squama sweep ...` across processes and machines; and the
+ * runner of points that `squama sensitivity` shares (sweep_run).
  *
  * How it works.  Point i belongs to rank i mod P; each rank runs its
  * points with OpenMP threads (dynamic schedule) and appends each finished
  * row, whole, with one write(2) to DIR/points.RANK.log, as a record that
  * checks itself: ROW, a tab, and 16 hex digits of ROW's SHA-256.  A row
  * depends only on its inputs, so the schedule never shows in the results.
+ * - Levels: a refined sweep (refine_levels) runs its grid, then, once
+ *   every rank has finished and every rank has read every log, the points
+ *   that sq_sweep_refine adds from those rows, and so on; the points of a
+ *   level and their indexes depend only on the rows before them, so they
+ *   are the same at any thread or process count.
  * - Resume: at start every rank reads all DIR/points.*.log files through
  *   the table reader (bounded lines) and keeps the records up to the first
  *   that is not whole (cut without its newline by a full disk or a kill,
  *   or failing its checksum); each rank cuts its own log back to there
  *   before it appends, so a torn record is never joined to the next one.
- *   The points not kept are run again, so a sweep killed at any moment and
- *   started again, with any number of processes or threads, gives the
- *   same sweep.csv.
+ *   The points not kept are run again (levels already done are rebuilt
+ *   from their rows without running anything), so a sweep killed at any
+ *   moment and started again, with any number of processes or threads,
+ *   gives the same sweep.csv.
  * - One sweep at a time: rank 0 holds a lock (flock) on DIR/sweep.lock
  *   while it runs; a second sweep into DIR fails at once.  The lock dies
  *   with the process: a killed sweep never leaves the folder locked.
@@ -22,7 +29,8 @@
  *   revision, the resolved run and grid; a different sweep (or another
  *   squama) in the same DIR is refused.
  * - At the end rank 0 merges the logs into DIR/sweep.csv sorted by index
- *   (written to a temporary name and renamed).
+ *   (written to a temporary name and renamed), and the crests of its rows
+ *   into DIR/crest.csv.
  * - SIGINT/SIGTERM: no new points start; points in flight stop and are
  *   not recorded; what finished stays in the logs.
  */
@@ -61,19 +69,37 @@ static const CliCommand sweep_cmd = {
     "FILE.ini is a run file with a [sweep] section (docs/run-files.md#sweeps):\n"
     "  param1 = scale.theta_free_deg   from1 = 0   to1 = 30   count1 = 16\n"
     "  param2 = scale.k_base_Nmm_per_rad   values2 = 1, 2, 4, 8, 12\n"
-    "Writes DIR/sweep.csv: index, the parameters, status, then the run's result\n"
-    "values (engaged, max_horizontal_disp_mm, peak_F_N, ...), one row per point, the\n"
-    "same bytes at any thread or process count. Killed and started again with the\n"
+    "With refine_levels = L and refine_tol_mm, cells whose corners differ are split,\n"
+    "level by level (an adaptive map that finds its own crests).\n"
+    "Writes DIR/sweep.csv: index, the parameters, status, level, then the run's\n"
+    "result values (engaged, max_horizontal_disp_mm, peak_F_N, ...), one row per\n"
+    "point, the same bytes at any thread or process count; DIR/crest.csv: along\n"
+    "param1, the largest engagement of every row. Killed and started again with the\n"
     "same arguments, it finishes the remaining points.\n",
     sweep_opts, (int)(sizeof sweep_opts / sizeof sweep_opts[0]), 1};
 
 /* --- the logs ---------------------------------------------------------- */
 
 typedef struct {
-  long npoints;
+  long cap;    /* rows has room for this many points */
   char **rows; /* rows[i]: the finished row of point i (with its newline), or NULL */
-  long done;
 } Results;
+
+/* The most points a sweep has (sweep.c's limit), refined levels included. */
+#define MAX_POINTS 10000000L
+
+/* Room for point i; 0 or -1 (out of memory). */
+static int results_room(Results *r, long i) {
+  if (i < r->cap) return 0;
+  long cap = r->cap ? r->cap : 1024;
+  while (cap <= i) cap *= 2;
+  char **p = realloc(r->rows, sizeof(char *) * (size_t)cap);
+  if (!p) return -1;
+  memset(p + r->cap, 0, sizeof(char *) * (size_t)(cap - r->cap));
+  r->rows = p;
+  r->cap = cap;
+  return 0;
+}
 
 static int field_count(const char *s) {
   int n = 1;
@@ -97,8 +123,9 @@ typedef struct {
   long long good_end; /* where the last whole record ends */
 } LogCtx;
 
-/* A record: ROW<TAB>CHECK, a newline after it, the checksum right, the
- * index in the grid and the field count of the header.  The first record
+/* A record: ROW<TAB>CHECK, a newline after it, the checksum right, an
+ * index below the sweep limit and the field count of the header (a point
+ * of a level not yet reached waits in memory until its level comes).  The first record
  * that is not ends the log: it and all after it are run again. */
 static int log_record(void *user, const sqTableLine *L, char *err, size_t err_sz) {
   (void)err;
@@ -112,8 +139,8 @@ static int log_record(void *user, const sqTableLine *L, char *err, size_t err_sz
   char *end;
   errno = 0;
   long i = strtol(row, &end, 10);
-  if (end == row || *end != ',' || errno || i < 0 || i >= c->r->npoints ||
-      field_count(row) != c->fields)
+  if (end == row || *end != ',' || errno || i < 0 || i >= MAX_POINTS ||
+      field_count(row) != c->fields || results_room(c->r, i) != 0)
     return 1;
   c->good_end = L->offset + (long long)L->length + 1;
   if (c->r->rows[i]) return 0; /* the first of duplicates wins */
@@ -123,7 +150,6 @@ static int log_record(void *user, const sqTableLine *L, char *err, size_t err_sz
   memcpy(copy, row, n);
   memcpy(copy + n, "\n", 2);
   c->r->rows[i] = copy;
-  c->r->done++;
   return 0;
 }
 
@@ -158,10 +184,8 @@ static void read_logs(const char *dir, Results *r, int fields, int own, long lon
   }
 }
 
-/* The resolved spec as text: who made it, the run, then the grid (where
- * the file sits is not part of it). */
-static char *spec_text(const sqRun *base, const sqSweep *sw) {
-  char *run = sq_run_to_ini(base), *grid = sq_sweep_to_ini(sw), *buf = NULL;
+char *sweep_spec_text(const sqRun *base, char *grid) {
+  char *run = sq_run_to_ini(base), *buf = NULL;
   if (run && grid) {
     const char *fmt = "[provenance]\nsquama_version = %s\ngit_revision = %s\n\n%s%s";
     int n = snprintf(NULL, 0, fmt, sq_version(), sq_git_revision(), run, grid);
@@ -191,12 +215,12 @@ static size_t spec_body(const char *s) {
 }
 
 /* Take the folder's lock; -1 after a message if another sweep holds it. */
-static int lock_folder(const char *dir) {
+static int lock_folder(const char *dir, const char *cmd) {
   char path[4200];
   snprintf(path, sizeof path, "%s/sweep.lock", dir);
   int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) {
-    fprintf(stderr, "squama sweep: cannot write %s: %s\n", path, strerror(errno));
+    fprintf(stderr, "squama %s: cannot write %s: %s\n", cmd, path, strerror(errno));
     return -1;
   }
   if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
@@ -205,9 +229,9 @@ static int lock_folder(const char *dir) {
     pid[n > 0 ? n : 0] = '\0';
     pid[strcspn(pid, "\n")] = '\0';
     fprintf(stderr,
-            "squama sweep: %s is in use by another sweep%s%s%s; wait for it to end, or use "
+            "squama %s: %s is in use by another sweep%s%s%s; wait for it to end, or use "
             "another --out folder\n",
-            dir, pid[0] ? " (process " : "", pid, pid[0] ? ")" : "");
+            cmd, dir, pid[0] ? " (process " : "", pid, pid[0] ? ")" : "");
     close(fd);
     return -2;
   }
@@ -238,6 +262,360 @@ static void progress(long done, long total, double t0, int tty, double *last) {
   }
 }
 
+/* --- MPI --------------------------------------------------------------- */
+
+int cli_mpi_begin(int *argc, char ***argv, int *rank, int *size) {
+  *rank = 0;
+  *size = 1;
+#ifdef SQUAMA_HAVE_MPI
+  /* MPI only under a launcher (mpirun, srun): its start-up costs half a
+   * second, and a lone process is one rank anyway */
+  int mpi = getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMI_RANK") ||
+            getenv("PMIX_RANK") || getenv("MPI_LOCALNRANKS");
+  if (mpi) {
+    MPI_Init(argc, argv);
+    MPI_Comm_rank(MPI_COMM_WORLD, rank);
+    MPI_Comm_size(MPI_COMM_WORLD, size);
+  }
+  return mpi;
+#else
+  (void)argc;
+  (void)argv;
+  return 0;
+#endif
+}
+
+void cli_mpi_end(int mpi) {
+#ifdef SQUAMA_HAVE_MPI
+  if (mpi) MPI_Finalize();
+#else
+  (void)mpi;
+#endif
+}
+
+/* rank 0's exit status to every rank */
+static int share_rc(const SweepJob *j, int rc) {
+#ifdef SQUAMA_HAVE_MPI
+  if (j->mpi) MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
+#else
+  (void)j;
+#endif
+  return rc;
+}
+
+/* the largest of every rank's flag */
+static int any_rank(const SweepJob *j, int flag) {
+#ifdef SQUAMA_HAVE_MPI
+  int all = flag;
+  if (j->mpi) MPI_Allreduce(&flag, &all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return all;
+#else
+  (void)j;
+  return flag;
+#endif
+}
+
+static void barrier(const SweepJob *j) {
+#ifdef SQUAMA_HAVE_MPI
+  if (j->mpi) MPI_Barrier(MPI_COMM_WORLD);
+#else
+  (void)j;
+#endif
+}
+
+/* --- the runner ---------------------------------------------------------- */
+
+/* Rank 0: the folder made, locked, its spec checked or written; an exit
+ * status (and *lock). */
+static int prepare_folder(const SweepJob *j, int *lock) {
+  const char *out = j->out;
+  char spec_path[4200];
+  snprintf(spec_path, sizeof spec_path, "%s/%s", out, j->spec_name);
+  if (out_refuse_file(out, j->cmd)) return EXIT_INPUT;
+  if (out_mkdir_p(out) != 0) {
+    fprintf(stderr, "squama %s: cannot create folder %s: %s\n", j->cmd, out, out_reason());
+    return EXIT_RUNTIME;
+  }
+  if ((*lock = lock_folder(out, j->cmd)) < 0) return EXIT_RUNTIME;
+  out_clean_stale(out); /* temporary files of killed sweeps */
+  int rc = EXIT_OK;
+  size_t n = strlen(j->spec);
+  char *old = read_at_most(spec_path, n + 1);
+  if (old && strcmp(old, j->spec) != 0) {
+    if (strcmp(old + spec_body(old), j->spec + spec_body(j->spec)) == 0)
+      fprintf(stderr,
+              "squama %s: %s was started by another squama (its %s names the version and "
+              "revision), and one folder holds the rows of one squama only; use another "
+              "--out folder, or delete it to start over\n",
+              j->cmd, out, spec_path);
+    else
+      fprintf(stderr,
+              "squama %s: %s holds a different %s (%s differs from %s); use another "
+              "--out folder, or delete it to start over\n",
+              j->cmd, out, j->what, spec_path, j->file);
+    rc = EXIT_INPUT;
+  } else if (!old) {
+    OutFile o;
+    if (out_open(&o, out, j->spec_name) != 0) {
+      rc = EXIT_RUNTIME;
+    } else {
+      fputs(j->spec, o.f);
+      if (out_commit(&o) != 0) rc = EXIT_RUNTIME;
+    }
+  }
+  free(old);
+  return rc;
+}
+
+int sweep_run(const SweepJob *j) {
+  const char *out = j->out;
+  sqSweep *sw = j->sw;
+  int rank = j->rank, size = j->size, lock = -1;
+  char header[4096];
+  sq_sweep_header(sw, j->base, header, sizeof header);
+  int fields = field_count(header);
+  int rc = rank == 0 ? prepare_folder(j, &lock) : EXIT_OK;
+  if ((rc = share_rc(j, rc)) != EXIT_OK) {
+    if (lock >= 0) close(lock);
+    return rc;
+  }
+  Results res = {0, NULL};
+  long *todo = NULL;
+  if (results_room(&res, sq_sweep_points(sw)) != 0) {
+    fprintf(stderr, "squama %s: out of memory for %ld points\n", j->cmd, sq_sweep_points(sw));
+    if (lock >= 0) close(lock);
+    return EXIT_RUNTIME;
+  }
+  long long log_size; /* this rank's log: cut back to its last whole record, then appended to */
+  read_logs(out, &res, fields, rank, &log_size);
+  char log_path[4200];
+  snprintf(log_path, sizeof log_path, "%s/points.%d.log", out, rank);
+  int fd = open(log_path, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0 || ftruncate(fd, (off_t)log_size) != 0) {
+    fprintf(stderr, "squama %s: cannot write %s: %s\n", j->cmd, log_path, strerror(errno));
+    if (fd >= 0) close(fd);
+    rc = EXIT_RUNTIME;
+    goto done;
+  }
+  cli_signals_catch();
+#ifdef _OPENMP
+  if (j->threads > 0) omp_set_num_threads(j->threads);
+#endif
+  int tty = isatty(2) && !j->quiet, show = rank == 0 && !j->quiet, levels = sq_sweep_refine_levels(sw);
+  int write_failed = 0, write_errno = 0, interrupted = 0, complete = 0;
+  long n_refused = 0, first_refused = -1; /* points whose run is bad input (grids past 100 000) */
+  char refused_why[1024] = "";
+  for (int level = 0;; level++) {
+    long npoints = sq_sweep_points(sw), ntodo = 0, before = 0;
+    long *t = realloc(todo, sizeof(long) * (size_t)(npoints + 1));
+    if (!t || results_room(&res, npoints) != 0) {
+      fprintf(stderr, "squama %s: out of memory for %ld points\n", j->cmd, npoints);
+      rc = EXIT_RUNTIME;
+      break;
+    }
+    todo = t;
+    for (long i = 0; i < npoints; i++) before += res.rows[i] != NULL;
+    for (long i = rank; i < npoints; i += size)
+      if (!res.rows[i]) todo[ntodo++] = i;
+    long mine_done = 0;
+    double t0 = now_s(), last = 0;
+    if (show && (level == 0 || before < npoints)) {
+      if (levels > 0)
+        fprintf(stderr, "%s: level %d of %d: %ld points, %ld done before, %ld to run here (%d process%s)\n",
+                j->cmd, level, levels, npoints, before, ntodo, size, size > 1 ? "es" : "");
+      else
+        fprintf(stderr, "%s: %ld points, %ld done before, %ld to run here (%d process%s)\n", j->cmd,
+                npoints, before, ntodo, size, size > 1 ? "es" : "");
+    }
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long k = 0; k < ntodo; k++) {
+      int stop;
+#pragma omp atomic read
+      stop = write_failed;
+      if (cli_interrupted || stop) continue;
+      long i = todo[k];
+      sqRun *def = NULL;
+      char perr[1024], row[8192], rec[8192 + CHECK_HEX + 2];
+      sqRunResult sum;
+      memset(&sum, 0, sizeof sum);
+      sqStatus pst = sq_sweep_point(sw, j->base, i, &def, perr, sizeof perr);
+      if (pst == SQ_OK) {
+        sqRunCallbacks cb;
+        memset(&cb, 0, sizeof cb);
+        cb.interrupt = &cli_interrupted;
+        pst = sq_run_execute(def, &cb, &sum, perr, sizeof perr);
+      }
+      sq_run_free(def);
+      if (pst == SQ_ERR_INTERRUPTED) continue; /* not a result: run again on resume */
+      if (pst == SQ_ERR_INPUT) {
+#pragma omp critical(sweep_refused)
+        {
+          if (n_refused++ == 0 || i < first_refused) {
+            first_refused = i;
+            snprintf(refused_why, sizeof refused_why, "%s", perr);
+          }
+        }
+      }
+      sq_sweep_row(sw, j->base, i, pst, &sum, row, sizeof row);
+      size_t n = strcspn(row, "\n");
+      char check[CHECK_HEX + 1];
+      row_check(row, n, check);
+      int len = snprintf(rec, sizeof rec, "%.*s\t%s\n", (int)n, row, check);
+#pragma omp critical(sweep_log)
+      {
+        if (!write_failed) {
+          if (out_write_all(fd, rec, (size_t)len) != 0) {
+            write_errno = errno;
+            /* no torn record stays behind to be joined to the next one */
+            if (ftruncate(fd, (off_t)log_size) != 0) { /* resume cuts it then */
+            }
+#pragma omp atomic write
+            write_failed = 1;
+          } else {
+            log_size += len;
+            mine_done++;
+            if (show) progress(mine_done, ntodo, t0, tty, &last);
+          }
+        }
+      }
+    }
+    cli_progress_done();
+    interrupted = any_rank(j, cli_interrupted);
+    write_failed = any_rank(j, write_failed);
+    barrier(j);
+    if (interrupted || write_failed) break;
+    read_logs(out, &res, fields, -1, NULL); /* every rank's rows of this level */
+    long have = 0;
+    for (long i = 0; i < npoints; i++) have += res.rows[i] != NULL;
+    if (have < npoints) break; /* incomplete: said below */
+    if (level >= levels) {
+      complete = 1;
+      break;
+    }
+    long added = 0;
+    char err[1024];
+    if (sq_sweep_refine(sw, j->base, (const char *const *)res.rows, &added, err, sizeof err) != SQ_OK) {
+      if (rank == 0) fprintf(stderr, "squama %s: %s\n", j->cmd, err);
+      rc = EXIT_RUNTIME;
+      break;
+    }
+    if (added == 0) {
+      complete = 1;
+      break;
+    }
+  }
+  close(fd);
+  cli_signals_release();
+  cli_progress_done();
+  if (n_refused > 0) /* the status column says SQ_ERR_INPUT; here is why (each rank its own) */
+    fprintf(stderr, "squama %s: %ld point%s refused as bad input; point %ld: %s\n", j->cmd,
+            n_refused, n_refused == 1 ? "" : "s", first_refused, refused_why);
+  if (write_failed) {
+    if (rank == 0)
+      fprintf(stderr,
+              "squama %s: cannot write %s: %s; the points done are kept: run the same command "
+              "again to finish\n",
+              j->cmd, log_path, strerror(write_errno ? write_errno : EIO));
+    rc = EXIT_RUNTIME;
+  }
+  if (rank == 0 && rc == EXIT_OK) {
+    if (!complete) read_logs(out, &res, fields, -1, NULL); /* what every rank finished */
+    long npoints = sq_sweep_points(sw), have = 0;
+    for (long i = 0; i < npoints; i++) have += res.rows[i] != NULL;
+    if (complete && have == npoints) {
+      rc = j->finish(j->user, header, res.rows, npoints);
+    } else {
+      fprintf(stderr,
+              "squama %s: %s: %ld of %ld points%s done; run the same command again to finish\n",
+              j->cmd, interrupted ? "interrupted" : "incomplete", have, npoints,
+              levels > 0 ? " (of the levels reached so far)" : "");
+      rc = EXIT_RUNTIME;
+    }
+  }
+done:
+  rc = share_rc(j, rc);
+  if (lock >= 0) close(lock);
+  for (long i = 0; i < res.cap; i++) free(res.rows[i]);
+  free(res.rows);
+  free(todo);
+  return rc;
+}
+
+/* --- squama sweep ---------------------------------------------------------- */
+
+typedef struct {
+  const char *out;
+  sqSweep *sw;
+  const sqRun *base;
+  int quiet, figures;
+} SweepOut;
+
+/* DIR/crest.csv from the rows; 0 or -1 after a message. */
+static int write_crests(const SweepOut *s, char **rows) {
+  long nr = 1;
+  for (int d = 1; d < sq_sweep_dims(s->sw); d++) nr *= sq_sweep_count(s->sw, d);
+  sqSweepCrest *c = malloc(sizeof *c * (size_t)nr);
+  char err[1024], hdr[1024];
+  if (!c || sq_sweep_crests(s->sw, s->base, (const char *const *)rows, c, nr, err, sizeof err) < 0) {
+    fprintf(stderr, "squama sweep: crest.csv: %s\n", c ? err : "out of memory");
+    free(c);
+    return -1;
+  }
+  sq_sweep_crest_header(s->sw, s->base, hdr, sizeof hdr);
+  OutFile o;
+  if (out_open(&o, s->out, "crest.csv") != 0) {
+    free(c);
+    return -1;
+  }
+  fprintf(o.f, "%s\n", hdr);
+  for (long r = 0; r < nr; r++) {
+    for (int d = 1; d < sq_sweep_dims(s->sw); d++) {
+      csv_num(o.f, c[r].at[d]);
+      fputc(',', o.f);
+    }
+    csv_num(o.f, c[r].crest);
+    fputc(',', o.f);
+    csv_num(o.f, c[r].value_mm);
+    fputc(',', o.f);
+    csv_num(o.f, c[r].step);
+    if (c[r].index >= 0)
+      fprintf(o.f, ",%ld,%ld,", c[r].index, c[r].anchored);
+    else
+      fprintf(o.f, ",,%ld,", c[r].anchored);
+    csv_num(o.f, c[r].anchored_from);
+    fputc(',', o.f);
+    csv_num(o.f, c[r].anchored_to);
+    fputc('\n', o.f);
+  }
+  free(c);
+  return out_commit(&o);
+}
+
+static int sweep_finish(void *user, const char *header, char **rows, long n) {
+  SweepOut *s = user;
+  OutFile o;
+  if (out_open(&o, s->out, "sweep.csv") != 0) return EXIT_RUNTIME;
+  fprintf(o.f, "%s\n", header);
+  long nfail = 0;
+  for (long i = 0; i < n; i++) {
+    fputs(rows[i], o.f);
+    nfail += strstr(rows[i], ",ok,") == NULL;
+  }
+  if (out_commit(&o) != 0) return EXIT_RUNTIME;
+  if (write_crests(s, rows) != 0) return EXIT_RUNTIME;
+  if (!s->quiet) {
+    int lv = sq_sweep_refine_levels(s->sw);
+    char refined[128] = "";
+    if (lv > 0)
+      snprintf(refined, sizeof refined, " (%ld on the grid, %ld from refinement)",
+               sq_sweep_grid_points(s->sw), n - sq_sweep_grid_points(s->sw));
+    fprintf(stderr, "sweep: %s/sweep.csv: %ld points%s, %ld failed (their status is in the file); %s/crest.csv\n",
+            s->out, n, refined, nfail, s->out);
+  }
+  if (s->figures) figures_for(s->out, 0, s->quiet);
+  return EXIT_OK;
+}
+
 int cmd_sweep(int argc, char **argv) {
   CliArgs a;
   int rc = cli_parse(&sweep_cmd, argc, argv, &a);
@@ -258,28 +636,15 @@ int cmd_sweep(int argc, char **argv) {
     return EXIT_INPUT;
   }
   const char **sets = cli_opts(&sweep_cmd, &a, "set", &nsets);
-  int rank = 0, size = 1;
-#ifdef SQUAMA_HAVE_MPI
-  /* MPI only under a launcher (mpirun, srun): its start-up costs half a
-   * second, and a lone process is one rank anyway */
-  int mpi = getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMI_RANK") ||
-            getenv("PMIX_RANK") || getenv("MPI_LOCALNRANKS");
-  if (mpi) {
-    MPI_Init(&argc, &argv);
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &size);
-  }
-#define SQ_FINISH(rc) do { int rc_ = (rc); cli_args_free(&a); if (mpi) MPI_Finalize(); return rc_; } while (0)
-#else
-#define SQ_FINISH(rc) do { int rc_ = (rc); cli_args_free(&a); return rc_; } while (0)
-#endif
+  int rank, size, mpi = cli_mpi_begin(&argc, &argv, &rank, &size);
   sqSweep *sw = NULL;
   sqRun *base = NULL;
   char err[1024] = "";
   sqStatus st = sq_sweep_load(file, &base, &sw, err, sizeof err);
   if (st != SQ_OK) {
     if (rank == 0) fprintf(stderr, "squama sweep: %s\n", err);
-    SQ_FINISH(st == SQ_ERR_NOMEM ? EXIT_RUNTIME : EXIT_INPUT);
+    rc = st == SQ_ERR_NOMEM ? EXIT_RUNTIME : EXIT_INPUT;
+    goto done;
   }
   if (nsets > 0) { /* --set: on the run, then every point checked again */
     for (int i = 0; i < nsets && rc == EXIT_OK; i++)
@@ -297,213 +662,22 @@ int cmd_sweep(int argc, char **argv) {
       if (rank == 0) fprintf(stderr, "squama sweep: %s\n", err);
       rc = EXIT_INPUT;
     }
-    if (rc != EXIT_OK) {
-      sq_sweep_free(sw);
-      sq_run_free(base);
-      SQ_FINISH(rc);
-    }
+    if (rc != EXIT_OK) goto done;
   }
-  char *spec = spec_text(base, sw);
-  char header[4096];
-  sq_sweep_header(sw, base, header, sizeof header);
-  int fields = field_count(header), lock = -1;
-  char spec_path[4200];
-  snprintf(spec_path, sizeof spec_path, "%s/sweep_spec.ini", out);
-  rc = spec ? EXIT_OK : EXIT_RUNTIME;
-  if (rank == 0 && rc == EXIT_OK) {
-    if (out_refuse_file(out, "sweep")) {
-      rc = EXIT_INPUT;
-    } else if (out_mkdir_p(out) != 0) {
-      fprintf(stderr, "squama sweep: cannot create folder %s: %s\n", out, out_reason());
-      rc = EXIT_RUNTIME;
-    } else if ((lock = lock_folder(out)) < 0) {
-      rc = EXIT_RUNTIME;
-    } else {
-      out_clean_stale(out); /* temporary files of killed sweeps */
-      size_t n = strlen(spec);
-      char *old = read_at_most(spec_path, n + 1);
-      if (old && strcmp(old, spec) != 0) {
-        if (strcmp(old + spec_body(old), spec + spec_body(spec)) == 0)
-          fprintf(stderr,
-                  "squama sweep: %s was started by another squama (its %s names the version and "
-                  "revision), and one sweep.csv holds the rows of one squama only; use another "
-                  "--out folder, or delete it to start over\n",
-                  out, spec_path);
-        else
-          fprintf(stderr,
-                  "squama sweep: %s holds a different sweep (%s differs from %s); use another "
-                  "--out folder, or delete it to start over\n",
-                  out, spec_path, file);
-        rc = EXIT_INPUT;
-      } else if (!old) {
-        OutFile o;
-        if (out_open(&o, out, "sweep_spec.ini") != 0) {
-          rc = EXIT_RUNTIME;
-        } else {
-          fputs(spec, o.f);
-          if (out_commit(&o) != 0) rc = EXIT_RUNTIME;
-        }
-      }
-      free(old);
-    }
-  }
-#ifdef SQUAMA_HAVE_MPI
-  if (mpi) MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
-#endif
-  free(spec);
-  if (rc != EXIT_OK) {
-    if (lock >= 0) close(lock);
-    sq_sweep_free(sw);
-    sq_run_free(base);
-    SQ_FINISH(rc);
-  }
-
-  Results res = {sq_sweep_points(sw), NULL, 0};
-  res.rows = calloc((size_t)res.npoints, sizeof(char *));
-  long *todo = malloc(sizeof(long) * (size_t)(res.npoints + 1)), ntodo = 0;
-  if (!res.rows || !todo) {
-    fprintf(stderr, "squama sweep: out of memory for %ld points\n", res.npoints);
-    SQ_FINISH(EXIT_RUNTIME);
-  }
-  long long log_size; /* this rank's log: cut back to its last whole record, then appended to */
-  read_logs(out, &res, fields, rank, &log_size);
-  char log_path[4200];
-  snprintf(log_path, sizeof log_path, "%s/points.%d.log", out, rank);
-  int fd = open(log_path, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd < 0 || ftruncate(fd, (off_t)log_size) != 0) {
-    fprintf(stderr, "squama sweep: cannot write %s: %s\n", log_path, strerror(errno));
-    SQ_FINISH(EXIT_RUNTIME);
-  }
-  for (long i = rank; i < res.npoints; i += size)
-    if (!res.rows[i]) todo[ntodo++] = i;
-  cli_signals_catch();
-#ifdef _OPENMP
-  if (threads > 0) omp_set_num_threads(threads);
-#else
-  (void)threads;
-#endif
-  int tty = isatty(2) && !quiet, show = rank == 0 && !quiet;
-  long mine_done = 0;
-  double t0 = now_s(), last = 0;
-  if (show)
-    fprintf(stderr, "sweep: %ld points, %ld done before, %ld to run here (%d process%s)\n",
-            res.npoints, res.done, ntodo, size, size > 1 ? "es" : "");
-  int write_failed = 0, write_errno = 0;
-  long n_refused = 0, first_refused = -1; /* points whose run is bad input (grids past 100 000) */
-  char refused_why[1024] = "";
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long k = 0; k < ntodo; k++) {
-    int stop;
-#pragma omp atomic read
-    stop = write_failed;
-    if (cli_interrupted || stop) continue;
-    long i = todo[k];
-    sqRun *def = NULL;
-    char perr[1024], row[8192], rec[8192 + CHECK_HEX + 2];
-    sqRunResult sum;
-    memset(&sum, 0, sizeof sum);
-    sqStatus pst = sq_sweep_point(sw, base, i, &def, perr, sizeof perr);
-    if (pst == SQ_OK) {
-      sqRunCallbacks cb;
-      memset(&cb, 0, sizeof cb);
-      cb.interrupt = &cli_interrupted;
-      pst = sq_run_execute(def, &cb, &sum, perr, sizeof perr);
-    }
-    sq_run_free(def);
-    if (pst == SQ_ERR_INTERRUPTED) continue; /* not a result: run again on resume */
-    if (pst == SQ_ERR_INPUT) {
-#pragma omp critical(sweep_refused)
-      {
-        if (n_refused++ == 0 || i < first_refused) {
-          first_refused = i;
-          snprintf(refused_why, sizeof refused_why, "%s", perr);
-        }
-      }
-    }
-    sq_sweep_row(sw, base, i, pst, &sum, row, sizeof row);
-    size_t n = strcspn(row, "\n");
-    char check[CHECK_HEX + 1];
-    row_check(row, n, check);
-    int len = snprintf(rec, sizeof rec, "%.*s\t%s\n", (int)n, row, check);
-#pragma omp critical(sweep_log)
-    {
-      if (!write_failed) {
-        if (out_write_all(fd, rec, (size_t)len) != 0) {
-          write_errno = errno;
-          /* no torn record stays behind to be joined to the next one */
-          if (ftruncate(fd, (off_t)log_size) != 0) { /* resume cuts it then */
-          }
-#pragma omp atomic write
-          write_failed = 1;
-        } else {
-          log_size += len;
-          mine_done++;
-          if (show) progress(mine_done, ntodo, t0, tty, &last);
-        }
-      }
-    }
-  }
-  close(fd);
-  cli_signals_release();
-  cli_progress_done();
-  int interrupted = cli_interrupted;
-#ifdef SQUAMA_HAVE_MPI
-  int any_int = interrupted, any_wf = write_failed;
-  if (mpi) {
-    MPI_Allreduce(&interrupted, &any_int, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    MPI_Allreduce(&write_failed, &any_wf, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    MPI_Barrier(MPI_COMM_WORLD);
-  }
-  interrupted = any_int;
-  write_failed = any_wf;
-#endif
-  if (n_refused > 0) /* the status column says SQ_ERR_INPUT; here is why */
-    fprintf(stderr, "squama sweep: %ld point%s refused as bad input; point %ld: %s\n", n_refused,
-            n_refused == 1 ? "" : "s", first_refused, refused_why);
-  if (write_failed) {
-    if (rank == 0)
-      fprintf(stderr,
-              "squama sweep: cannot write %s: %s; the points done are kept: run the same command "
-              "again to finish\n",
-              log_path, strerror(write_errno ? write_errno : EIO));
+  char *spec = sweep_spec_text(base, sq_sweep_to_ini(sw));
+  if (!spec) {
     rc = EXIT_RUNTIME;
+    goto done;
   }
-  if (rank == 0 && rc == EXIT_OK) {
-    for (long i = 0; i < res.npoints; i++) free(res.rows[i]), res.rows[i] = NULL;
-    res.done = 0;
-    read_logs(out, &res, fields, -1, NULL);
-    if (res.done == res.npoints) {
-      OutFile o;
-      if (out_open(&o, out, "sweep.csv") != 0) {
-        rc = EXIT_RUNTIME;
-      } else {
-        fprintf(o.f, "%s\n", header);
-        long nfail = 0;
-        for (long i = 0; i < res.npoints; i++) {
-          fputs(res.rows[i], o.f);
-          nfail += strstr(res.rows[i], ",ok,") == NULL;
-        }
-        if (out_commit(&o) != 0) rc = EXIT_RUNTIME;
-        if (!quiet && rc == EXIT_OK)
-          fprintf(stderr, "sweep: %s/sweep.csv: %ld points, %ld failed (their status is in the file)\n",
-                  out, res.npoints, nfail);
-        if (rc == EXIT_OK && figures) figures_for(out, 0, quiet);
-      }
-    } else {
-      fprintf(stderr,
-              "squama sweep: %s: %ld of %ld points done; run the same command again to finish\n",
-              interrupted ? "interrupted" : "incomplete", res.done, res.npoints);
-      rc = EXIT_RUNTIME;
-    }
-  }
-#ifdef SQUAMA_HAVE_MPI
-  if (mpi) MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
-#endif
-  if (lock >= 0) close(lock);
-  for (long i = 0; i < res.npoints; i++) free(res.rows[i]);
-  free(res.rows);
-  free(todo);
+  SweepOut so = {out, sw, base, quiet, figures};
+  SweepJob job = {"sweep", "sweep", file, out, sw, base, "sweep_spec.ini", spec, threads, quiet,
+                  rank, size, mpi, sweep_finish, &so};
+  rc = sweep_run(&job);
+  free(spec);
+done:
   sq_sweep_free(sw);
   sq_run_free(base);
-  SQ_FINISH(rc);
+  cli_args_free(&a);
+  cli_mpi_end(mpi);
+  return rc;
 }

@@ -1,7 +1,8 @@
 /*
  * plot_sweep.c: Fig. 7 from a sweep.csv: a heat map of a two-parameter
- * sweep (cells at their own size, colour bar, anchored points black with a
- * circle, failed points grey and crossed, the largest value marked), or a
+ * sweep (cells at their own size, those of a refined sweep too; colour bar,
+ * anchored points black with a circle, failed points grey and crossed, the
+ * largest value marked, the crests of crest.csv as a white line), or a
  * line for one parameter.
  */
 #include "cli.h"
@@ -19,8 +20,11 @@ typedef struct {
   double *ux, *uy;
   int nx, ny;
   double lo, hi;
-  long nfail, nanch;
+  long nfail, nanch, nrefined;
   char fail_status[64];
+  int c_level, refined[2];   /* refined[k]: param k+1 has points off the grid */
+  double *crest_x, *crest_y; /* crest.csv's crests, if the folder has one */
+  int ncrest;
 } Fig7;
 
 /* What became of point r: 0 it ended normally (its value is on the colour
@@ -57,9 +61,140 @@ static double edge(const double *u, int n, int i) { /* lower edge of cell i (i =
   return 0.5 * (u[i - 1] + u[i]);
 }
 
+/* --- the cells of a refined map ----------------------------------------
+ * A refined sweep's points sit on the corners of cells: the grid's, and
+ * the halves of those that were split (docs/run-files.md#sweeps).  A cell
+ * was split if the point at its centre exists; each leaf cell is drawn as
+ * its corners' quarters, each in its corner's colour, so every point owns
+ * the area nearer to it than to the other corners of its cells (on a plain
+ * grid: a rectangle from midpoint to midpoint, as the cells of Fig. 7). */
+
+typedef struct {
+  double x, y;
+  int r;
+} Pt;
+
+typedef struct {
+  double x0, x1, y0, y1;
+} Rect;
+
+static int cmp_pt(const void *a, const void *b) {
+  const Pt *p = a, *q = b;
+  if (p->x != q->x) return (p->x > q->x) - (p->x < q->x);
+  return (p->y > q->y) - (p->y < q->y);
+}
+
+typedef struct {
+  Fig7 *f;
+  Pt *pts;
+  int n;
+  double tx, ty;       /* how near a point must be to count as at a place */
+  int ref[2];          /* parameter k is refined */
+  Rect *q;             /* the quarters, per point: q[k] of point qi[k] */
+  int *qi, nq, capq;
+} Cells;
+
+static int pt_at(const Cells *c, double x, double y) {
+  int lo = 0, hi = c->n;
+  while (lo < hi) { /* the first with x >= x - tx */
+    int m = (lo + hi) / 2;
+    if (c->pts[m].x < x - c->tx) lo = m + 1;
+    else hi = m;
+  }
+  for (int i = lo; i < c->n && c->pts[i].x <= x + c->tx; i++)
+    if (fabs(c->pts[i].y - y) <= c->ty) return c->pts[i].r;
+  return -1;
+}
+
+static void add_quarter(Cells *c, int r, double x0, double x1, double y0, double y1) {
+  if (r < 0) return;
+  if (c->nq == c->capq) {
+    int cap = c->capq ? 2 * c->capq : 1024;
+    Rect *q = realloc(c->q, sizeof *q * (size_t)cap);
+    int *qi = q ? realloc(c->qi, sizeof *qi * (size_t)cap) : NULL;
+    if (q) c->q = q;
+    if (!q || !qi) return;
+    c->qi = qi;
+    c->capq = cap;
+  }
+  c->q[c->nq] = (Rect){fmin(x0, x1), fmax(x0, x1), fmin(y0, y1), fmax(y0, y1)};
+  c->qi[c->nq++] = r;
+}
+
+/* A cell: along a refined parameter from a to b, along another at a (b
+ * unused); ex, ey: its extent along an unrefined one (the grid cell), and
+ * where the outer quarters reach at the map's edges. */
+static void cell(Cells *c, double xa, double xb, double ya, double yb, const double *ex,
+                 const double *ey, int depth) {
+  double xm = c->ref[0] ? 0.5 * (xa + xb) : xa, ym = c->ref[1] ? 0.5 * (ya + yb) : ya;
+  if (depth < 30 && pt_at(c, xm, ym) >= 0) {
+    int nx = c->ref[0] ? 2 : 1, ny = c->ref[1] ? 2 : 1;
+    for (int i = 0; i < nx; i++)
+      for (int j = 0; j < ny; j++) {
+        double e[2][2] = {{ex[0], ex[1]}, {ey[0], ey[1]}};
+        /* a half keeps the map's edge only on its own side */
+        if (c->ref[0]) e[0][1 - i] = NAN;
+        if (c->ref[1]) e[1][1 - j] = NAN;
+        cell(c, i ? xm : xa, i ? xb : xm, j ? ym : ya, j ? yb : ym, e[0], e[1], depth + 1);
+      }
+    return;
+  }
+  int nx = c->ref[0] ? 2 : 1, ny = c->ref[1] ? 2 : 1;
+  for (int i = 0; i < nx; i++)
+    for (int j = 0; j < ny; j++) {
+      double px = i ? xb : xa, py = j ? yb : ya, x0, x1, y0, y1;
+      if (c->ref[0]) {
+        x0 = xm;
+        x1 = isfinite(ex[i]) ? ex[i] : px; /* the map's edge, or the corner */
+      } else {
+        x0 = ex[0], x1 = ex[1];
+      }
+      if (c->ref[1]) {
+        y0 = ym;
+        y1 = isfinite(ey[j]) ? ey[j] : py;
+      } else {
+        y0 = ey[0], y1 = ey[1];
+      }
+      add_quarter(c, pt_at(c, px, py), x0, x1, y0, y1);
+    }
+}
+
+typedef struct {
+  int r, k; /* point, quarter */
+} QOrder;
+
+static int cmp_qorder(const void *a, const void *b) {
+  const QOrder *p = a, *q = b;
+  if (p->r != q->r) return (p->r > q->r) - (p->r < q->r);
+  return (p->k > q->k) - (p->k < q->k);
+}
+
+/* The smallest positive gap between sorted values, or 1. */
+static double min_gap(double *v, int n) {
+  double g = INFINITY;
+  for (int i = 1; i < n; i++)
+    if (v[i] > v[i - 1] && v[i] - v[i - 1] < g) g = v[i] - v[i - 1];
+  return isfinite(g) ? g : 1.0;
+}
+
+/* The colour of point r's area. */
+static void fill_point(Fig7 *f, int r, const Rect *q, double span, long *best_r, double *best) {
+  double v = sq_table_value(f->t, r, f->c_metric);
+  int oc = outcome(f, r);
+  if (oc == 1) { /* anchored: the scale holds, off the colour scale */
+    fig_fill_rect(q->x0, q->x1, q->y0, q->y1, 0, FIG_BLACK);
+  } else if (oc == 0 && isfinite(v)) {
+    fig_fill_rect(q->x0, q->x1, q->y0, q->y1, (v - f->lo) / span, -1);
+    if (v > *best) *best = v, *best_r = r;
+  } else {
+    fig_fill_rect(q->x0, q->x1, q->y0, q->y1, 0, FIG_LIGHTGREY);
+  }
+}
+
 static void draw_fig7(void *vp) {
   Fig7 *f = vp;
   fig_next(0);
+  int nrows = sq_table_rows(f->t);
   if (f->np == 1) {
     double x0 = f->ux[0], x1 = f->ux[f->nx - 1], y0 = f->lo, y1 = f->hi;
     fig_pad(&x0, &x1, 0.03);
@@ -67,30 +202,30 @@ static void draw_fig7(void *vp) {
     fig_viewport(0.12, 0.95, 0.12, 0.9);
     fig_window(x0, x1, y0, y1);
     fig_box(f->plab[0], f->mlab, "Parameter sweep");
-    double *x = malloc(sizeof(double) * (size_t)sq_table_rows(f->t)), *y = malloc(sizeof(double) * (size_t)sq_table_rows(f->t));
-    if (!x || !y) {
-      free(x);
-      free(y);
+    Pt *p = malloc(sizeof *p * (size_t)(nrows + 1));
+    double *x = malloc(sizeof(double) * (size_t)(nrows + 1)), *y = malloc(sizeof(double) * (size_t)(nrows + 1));
+    if (!x || !y || !p) {
+      free(x), free(y), free(p);
       return;
     }
-    int n = 0;
-    for (int r = 0; r < sq_table_rows(f->t); r++) {
-      x[n] = sq_table_value(f->t, r, f->c_p[0]);
-      y[n] = outcome(f, r) == 0 ? sq_table_value(f->t, r, f->c_metric) : NAN;
-      n++;
+    for (int r = 0; r < nrows; r++) p[r] = (Pt){sq_table_value(f->t, r, f->c_p[0]), 0, r};
+    qsort(p, (size_t)nrows, sizeof *p, cmp_pt); /* refined points follow the grid's */
+    for (int k = 0; k < nrows; k++) {
+      int r = p[k].r;
+      x[k] = p[k].x;
+      y[k] = outcome(f, r) == 0 ? sq_table_value(f->t, r, f->c_metric) : NAN;
     }
-    fig_line(x, y, n, FIG_BLUE, 1, 2.0);
-    fig_points(x, y, n, FIG_BLUE, FIG_CIRCLE);
-    for (int r = 0; r < n; r++)
-      if (outcome(f, r) != 0) { /* anchored: a black dot; failed: a cross, at the foot */
+    fig_line(x, y, nrows, FIG_BLUE, 1, 2.0);
+    fig_points(x, y, nrows, FIG_BLUE, FIG_CIRCLE);
+    for (int k = 0; k < nrows; k++)
+      if (outcome(f, p[k].r) != 0) { /* anchored: a black dot; failed: a cross, at the foot */
         double yy = y0 + 0.05 * (y1 - y0);
-        if (outcome(f, r) == 1)
-          fig_points(x + r, &yy, 1, FIG_BLACK, FIG_DOT);
+        if (outcome(f, p[k].r) == 1)
+          fig_points(x + k, &yy, 1, FIG_BLACK, FIG_DOT);
         else
-          fig_points(x + r, &yy, 1, FIG_VERMILLION, FIG_CROSS);
+          fig_points(x + k, &yy, 1, FIG_VERMILLION, FIG_CROSS);
       }
-    free(x);
-    free(y);
+    free(x), free(y), free(p);
     return;
   }
   double x0 = edge(f->ux, f->nx, 0), x1 = edge(f->ux, f->nx, f->nx);
@@ -100,41 +235,105 @@ static void draw_fig7(void *vp) {
   double span = f->hi > f->lo ? f->hi - f->lo : 1.0;
   long best_r = -1;
   double best = -INFINITY;
-  for (int r = 0; r < sq_table_rows(f->t); r++) {
-    int ix = find(f->ux, f->nx, sq_table_value(f->t, r, f->c_p[0]));
-    int iy = find(f->uy, f->ny, sq_table_value(f->t, r, f->c_p[1]));
-    if (ix < 0 || iy < 0) continue;
-    double v = sq_table_value(f->t, r, f->c_metric);
+  Cells c;
+  memset(&c, 0, sizeof c);
+  c.f = f;
+  c.ref[0] = f->refined[0], c.ref[1] = f->refined[1];
+  c.pts = malloc(sizeof *c.pts * (size_t)(nrows + 1));
+  double *all = malloc(sizeof(double) * (size_t)(nrows + 1));
+  if (!c.pts || !all) {
+    free(c.pts), free(all);
+    return;
+  }
+  for (int r = 0; r < nrows; r++) {
+    double x = sq_table_value(f->t, r, f->c_p[0]), y = sq_table_value(f->t, r, f->c_p[1]);
+    if (isfinite(x) && isfinite(y)) c.pts[c.n++] = (Pt){x, y, r};
+  }
+  for (int k = 0; k < 2; k++) {
+    for (int i = 0; i < c.n; i++) all[i] = k ? c.pts[i].y : c.pts[i].x;
+    qsort(all, (size_t)c.n, sizeof *all, cmp_d);
+    (k ? &c.ty : &c.tx)[0] = 0.25 * min_gap(all, c.n); /* nearer than any two points */
+  }
+  free(all);
+  qsort(c.pts, (size_t)c.n, sizeof *c.pts, cmp_pt);
+  /* the grid's cells, each split where refined */
+  int cx = c.ref[0] ? f->nx - 1 : f->nx, cy = c.ref[1] ? f->ny - 1 : f->ny;
+  for (int i = 0; i < cx; i++)
+    for (int j = 0; j < cy; j++) {
+      double xa = f->ux[i], xb = c.ref[0] ? f->ux[i + 1] : xa;
+      double ya = f->uy[j], yb = c.ref[1] ? f->uy[j + 1] : ya;
+      double ex[2], ey[2];
+      if (c.ref[0]) {
+        ex[0] = i == 0 ? x0 : NAN;
+        ex[1] = i == cx - 1 ? x1 : NAN;
+      } else {
+        ex[0] = edge(f->ux, f->nx, i), ex[1] = edge(f->ux, f->nx, i + 1);
+      }
+      if (c.ref[1]) {
+        ey[0] = j == 0 ? y0 : NAN;
+        ey[1] = j == cy - 1 ? y1 : NAN;
+      } else {
+        ey[0] = edge(f->uy, f->ny, j), ey[1] = edge(f->uy, f->ny, j + 1);
+      }
+      cell(&c, xa, xb, ya, yb, ex, ey, 0);
+    }
+  /* each point's quarters: one rectangle where they make one */
+  QOrder *order = malloc(sizeof *order * (size_t)(c.nq + 1));
+  for (int k = 0; order && k < c.nq; k++) order[k] = (QOrder){c.qi[k], k};
+  if (order) qsort(order, (size_t)c.nq, sizeof *order, cmp_qorder);
+  for (int a = 0, b; order && a < c.nq; a = b) {
+    int r = order[a].r;
+    Rect box = c.q[order[a].k];
+    double area = 0;
+    for (b = a; b < c.nq && order[b].r == r; b++) {
+      const Rect *q = &c.q[order[b].k];
+      area += (q->x1 - q->x0) * (q->y1 - q->y0);
+      box.x0 = fmin(box.x0, q->x0), box.x1 = fmax(box.x1, q->x1);
+      box.y0 = fmin(box.y0, q->y0), box.y1 = fmax(box.y1, q->y1);
+    }
+    double whole = (box.x1 - box.x0) * (box.y1 - box.y0);
+    if (fabs(whole - area) <= 1e-9 * whole)
+      fill_point(f, r, &box, span, &best_r, &best);
+    else
+      for (int k = a; k < b; k++) fill_point(f, r, &c.q[order[k].k], span, &best_r, &best);
     int oc = outcome(f, r);
-    double cx0 = edge(f->ux, f->nx, ix), cx1 = edge(f->ux, f->nx, ix + 1);
-    double cy0 = edge(f->uy, f->ny, iy), cy1 = edge(f->uy, f->ny, iy + 1);
-    if (oc == 1) { /* anchored: the scale holds, off the colour scale */
-      fig_fill_rect(cx0, cx1, cy0, cy1, 0, FIG_BLACK);
-      double cx = 0.5 * (cx0 + cx1), cy = 0.5 * (cy0 + cy1);
-      fig_points(&cx, &cy, 1, FIG_WHITE, FIG_CIRCLE);
-    } else if (oc == 0 && isfinite(v)) {
-      fig_fill_rect(cx0, cx1, cy0, cy1, (v - f->lo) / span, -1);
-      if (v > best) best = v, best_r = r;
-    } else {
-      fig_fill_rect(cx0, cx1, cy0, cy1, 0, FIG_LIGHTGREY);
-      double cx = 0.5 * (cx0 + cx1), cy = 0.5 * (cy0 + cy1);
-      fig_points(&cx, &cy, 1, FIG_BLACK, FIG_CROSS);
+    if (oc != 0 || !isfinite(sq_table_value(f->t, r, f->c_metric))) { /* its mark, at the point */
+      double px = sq_table_value(f->t, r, f->c_p[0]), py = sq_table_value(f->t, r, f->c_p[1]);
+      if (!c.ref[0]) px = 0.5 * (box.x0 + box.x1);
+      if (!c.ref[1]) py = 0.5 * (box.y0 + box.y1);
+      if (f->nrefined) fig_char_scale(0.55); /* cells of a refined map can be narrow */
+      fig_points(&px, &py, 1, oc == 1 ? FIG_WHITE : FIG_BLACK, oc == 1 ? FIG_CIRCLE : FIG_CROSS);
+      fig_char_scale(1.0);
     }
   }
+  free(order);
+  free(c.q);
+  free(c.qi);
+  free(c.pts);
   fig_box(f->plab[0], f->plab[1], "Engagement over the sweep (Fig. 7)");
+  if (f->ncrest > 0) { /* crest.csv: the largest engagement along param1, per row */
+    fig_line(f->crest_x, f->crest_y, f->ncrest, FIG_WHITE, 1, 1.5);
+    fig_points(f->crest_x, f->crest_y, f->ncrest, FIG_WHITE, FIG_DOT);
+  }
   if (best_r >= 0) {
     double bx = sq_table_value(f->t, (int)best_r, f->c_p[0]), by = sq_table_value(f->t, (int)best_r, f->c_p[1]);
     fig_points(&bx, &by, 1, FIG_WHITE, FIG_PLUS);
   }
-  char note[256], anote[96] = "";
+  char note[384], anote[96] = "", cnote[64] = "";
   if (f->nanch) snprintf(anote, sizeof anote, "black, o: %ld anchored points;  ", f->nanch);
+  if (f->ncrest) snprintf(cnote, sizeof cnote, "white line: the crest of each row;  ");
   if (f->nfail)
-    snprintf(note, sizeof note, "%sgrey, x: %ld failed points (%s);  +: the largest value", anote,
-             f->nfail, f->fail_status);
+    snprintf(note, sizeof note, "%sgrey, x: %ld failed points (%s);  %s+: the largest value", anote,
+             f->nfail, f->fail_status, cnote);
   else
-    snprintf(note, sizeof note, "%s+: the largest value", anote);
+    snprintf(note, sizeof note, "%s%s+: the largest value", anote, cnote);
   fig_char_scale(0.85);
   fig_mtex("b", 5.6, 0.0, 0.0, note);
+  if (f->nrefined) {
+    snprintf(note, sizeof note, "refined: %ld of the %d points were added where the map changes; "
+             "cells at their own size", f->nrefined, nrows);
+    fig_mtex("b", 7.0, 0.0, 0.0, note);
+  }
   fig_char_scale(1.0);
   fig_colorbar(f->lo, f->hi, f->mlab);
 }
@@ -177,9 +376,16 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
     goto fail;
   }
   f.lo = INFINITY, f.hi = -INFINITY;
+  f.c_level = sq_table_column(f.t, "level");
+  int ng = 0; /* the grid's points: their values are the cells' edges */
   for (int r = 0; r < sq_table_rows(f.t); r++) {
-    f.ux[r] = sq_table_value(f.t, r, f.c_p[0]);
-    f.uy[r] = f.np > 1 ? sq_table_value(f.t, r, f.c_p[1]) : 0;
+    int lev = f.c_level >= 0 ? (int)sq_table_value(f.t, r, f.c_level) : 0;
+    if (lev > 0) {
+      f.nrefined++;
+    } else {
+      f.ux[ng] = sq_table_value(f.t, r, f.c_p[0]);
+      f.uy[ng++] = f.np > 1 ? sq_table_value(f.t, r, f.c_p[1]) : 0;
+    }
     int oc = outcome(&f, r);
     if (oc == 0) {
       double v = sq_table_value(f.t, r, f.c_metric);
@@ -191,11 +397,32 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
       snprintf(f.fail_status, sizeof f.fail_status, "%s", sq_table_text(f.t, r, f.c_status));
     }
   }
-  f.nx = uniq(f.ux, sq_table_rows(f.t));
-  f.ny = uniq(f.uy, sq_table_rows(f.t));
+  f.nx = uniq(f.ux, ng);
+  f.ny = uniq(f.uy, ng);
   if (f.nx == 0 || f.ny == 0) {
     snprintf(err, sizeof err, "%s: no points", path);
     goto fail;
+  }
+  for (int r = 0; r < sq_table_rows(f.t) && f.nrefined; r++) { /* which parameters were refined */
+    if (find(f.ux, f.nx, sq_table_value(f.t, r, f.c_p[0])) < 0) f.refined[0] = 1;
+    if (f.np > 1 && find(f.uy, f.ny, sq_table_value(f.t, r, f.c_p[1])) < 0) f.refined[1] = 1;
+  }
+  if (f.np == 2 && !f.refined[0] && !f.refined[1]) /* a plain grid: cells between its values */
+    f.refined[0] = f.nx > 1, f.refined[1] = f.ny > 1;
+  if (f.np == 2 && out_exists(dir, "crest.csv")) { /* the crests, drawn over the map */
+    char cp[4200], cerr[1024];
+    sqTable *ct;
+    snprintf(cp, sizeof cp, "%s/crest.csv", dir);
+    if (cli_table_read(cp, &ct, cerr, sizeof cerr) == 0) {
+      int nr = sq_table_rows(ct);
+      f.crest_x = malloc(sizeof(double) * (size_t)(nr + 1));
+      f.crest_y = malloc(sizeof(double) * (size_t)(nr + 1));
+      for (int r = 0; f.crest_x && f.crest_y && r < nr && sq_table_columns(ct) > 2; r++) {
+        double k = sq_table_value(ct, r, 0), th = sq_table_value(ct, r, 1);
+        if (isfinite(k) && isfinite(th)) f.crest_x[f.ncrest] = th, f.crest_y[f.ncrest++] = k;
+      }
+      sq_table_free(ct);
+    }
   }
   if (!isfinite(f.lo)) f.lo = 0, f.hi = 1;
   if (fig_write(dir, "fig7", 1000, 720, draw_fig7, &f, err, sizeof err) != 0) goto fail;
@@ -207,6 +434,8 @@ fail:
 out:
   free(f.ux);
   free(f.uy);
+  free(f.crest_x);
+  free(f.crest_y);
   sq_table_free(f.t);
   return rc;
 }

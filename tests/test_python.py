@@ -202,6 +202,21 @@ class Sweeps(unittest.TestCase):
             # one thread gives the same file
             self.assertEqual(squama.sweep(ini, threads=1).csv, s.csv)
 
+    def test_refined_sweep_as_the_cli(self):
+        with tempfile.TemporaryDirectory() as d:
+            ini = os.path.join(d, "sw.ini")
+            with open(os.path.join(EX, "fig7_sweep_quick.ini")) as f, open(ini, "w") as g:
+                g.write(f.read().replace("t_end_s = 0.2", "t_end_s = 0.02")
+                        .replace("count1 = 7", "count1 = 3").replace("count2 = 6", "count2 = 2")
+                        + "refine_levels = 2\nrefine_tol_mm = 0.02\nrefine_params = scale.theta_free_deg\n")
+            rc, err = cli("sweep", ini, "--out", os.path.join(d, "sw"), "--quiet", "--threads", "2")
+            self.assertEqual(rc, 0, err)
+            s = squama.sweep(ini, threads=2)
+            self.assertEqual(s.csv, read(os.path.join(d, "sw", "sweep.csv")))
+            lv = s.columns["level"]
+            self.assertTrue(np.all(lv[:6] == 0) and lv.max() == 2)  # the grid, then the levels
+            self.assertEqual(s.grid("level").shape, (3, 2))
+
 
 class Worlds(unittest.TestCase):
     def test_pillar_as_the_c_example(self):

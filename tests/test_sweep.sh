@@ -3,6 +3,8 @@
 # a sweep killed at any moment finishes on resume with the same file, a
 # different sweep in the same folder is refused, bad sweep files name
 # file:line:key, and a failing point is recorded and the sweep goes on.
+# Refined sweeps: the same at any thread or process count and after kills,
+# levels that split where corners differ, crests at the finest step.
 set -u
 SQ="$1"; EX="$2"
 . "$(dirname "$0")/lib.sh"
@@ -14,7 +16,7 @@ sed -e 's/^t_end_s = 0.2/t_end_s = 0.03/' -e 's/^count1 = 7/count1 = 3/' -e 's/^
 "$SQ" sweep "$T/small.ini" --out "$T/t1" --threads 1 --quiet || bad "1 thread"
 "$SQ" sweep "$T/small.ini" --out "$T/t2" --threads 2 --quiet || bad "2 threads"
 [ "$(grep -c . "$T/t1/sweep.csv")" = 13 ] && ok || bad "header + 12 rows"
-head -1 "$T/t1/sweep.csv" | grep -q '^index,scale.theta_free_deg,scale.k_base_Nmm_per_rad,status,engaged,max_horizontal_disp_mm,peak_F_N,' && ok || bad "sweep.csv header"
+head -1 "$T/t1/sweep.csv" | grep -q '^index,scale.theta_free_deg,scale.k_base_Nmm_per_rad,status,level,engaged,max_horizontal_disp_mm,peak_F_N,' && ok || bad "sweep.csv header"
 cmp -s "$T/t1/sweep.csv" "$T/t2/sweep.csv" && ok || bad "1 and 2 threads give the same bytes"
 awk -F, 'NR>1 && $1 != NR-2 {exit 1}' "$T/t1/sweep.csv" && ok || bad "rows sorted by index"
 
@@ -103,7 +105,7 @@ awk -F, '$1 == 0 || ($1 >= 2 && $1 <= 30)' "$LOG" > "$T/tc/points.0.log"; printf
 "${TS[@]}" --out "$T/tc" && "${TS[@]}" --out "$T/tc" && cmp -s "$T/tc/sweep.csv" "$T/tr/sweep.csv" && ok || bad "a log cut inside an index resumes to the same sweep.csv"
 # a record changed inside (one digit), or a block of NUL bytes after a crash: detected, run again
 rm -rf "$T/tk"; mkdir "$T/tk"; cp "$T/tr/sweep_spec.ini" "$T/tk/"
-awk 'NR == 20 {sub(/,ok,true,0\./, ",ok,true,1.")} {print}' "$LOG" > "$T/tk/points.0.log"
+awk 'NR == 20 {sub(/,ok,0,true,0\./, ",ok,0,true,1.")} {print}' "$LOG" > "$T/tk/points.0.log"
 cmp -s "$LOG" "$T/tk/points.0.log" && bad "the test changed no record"
 "${TS[@]}" --out "$T/tk" && cmp -s "$T/tk/sweep.csv" "$T/tr/sweep.csv" && ok || bad "a changed record is run again"
 rm -rf "$T/tn"; mkdir "$T/tn"; cp "$T/tr/sweep_spec.ini" "$T/tn/"
@@ -137,6 +139,91 @@ sed -e 's/^param2 = .*/param2 = scale.segments/' -e 's/^values2 = .*/values2 = 3
 : > "$T/afile"
 "${TS[@]}" --out "$T/afile" 2>"$T/err"; rc=$?
 [ "$rc" = 2 ] && grep -q "is a file, not a folder" "$T/err" && ok || bad "--out on a file (rc $rc): $(cat "$T/err")"
+
+
+# --- refined sweeps -------------------------------------------------------------
+# 4 free angles x 2 stiffnesses, refined 3 levels along the free angle (10 deg -> 1.25 deg)
+sed -e 's/^t_end_s = 0.2/t_end_s = 0.03/' -e 's/^count1 = 7/count1 = 4/' -e 's/^from2 = 1/values2 = 2, 8/' \
+  -e '/^to2 = /d' -e '/^count2 = /d' "$EX/fig7_sweep_quick.ini" > "$T/ref.ini"
+printf 'refine_levels = 3\nrefine_tol_mm = 0.05\nrefine_params = scale.theta_free_deg\n' >> "$T/ref.ini"
+RS=("$SQ" sweep "$T/ref.ini" --quiet --no-figures)
+"${RS[@]}" --out "$T/r1" --threads 1 || bad "refined sweep, 1 thread"
+"${RS[@]}" --out "$T/r2" --threads 2 || bad "refined sweep, 2 threads"
+cmp -s "$T/r1/sweep.csv" "$T/r2/sweep.csv" && cmp -s "$T/r1/crest.csv" "$T/r2/crest.csv" && ok || bad "refined: 1 and 2 threads give the same sweep.csv and crest.csv"
+awk -F, 'NR>1 && $1 != NR-2 {exit 1}' "$T/r1/sweep.csv" && ok || bad "refined: rows sorted by index"
+# the grid first (level 0, 8 points), then levels 1, 2, 3 in order
+awk -F, 'NR>1 {if ($5 < last || (NR<=9) != ($5==0)) bad=1; last=$5} END {exit bad}' "$T/r1/sweep.csv" && ok || bad "refined: the grid's 8 points, then the levels in order"
+[ "$(awk -F, 'NR>1 && $5==3' "$T/r1/sweep.csv" | wc -l)" -gt 0 ] && ok || bad "refined: points of level 3"
+# every new point halves a cell of the level before: its free angle is an odd multiple of 10/2^level
+awk -F, 'NR>1 && $5>0 {s=10/2^$5; q=$2/s; if (q != int(q) || int(q)%2 != 1) bad=1} END {exit bad}' "$T/r1/sweep.csv" && ok || bad "refined: new points at the midpoints of split cells"
+# a split happens where corners differ: between two neighbours on a row that differ by more than
+# the tolerance (or end differently) there is no gap wider than the finest step unless ... none
+python3 - "$T/r1/sweep.csv" <<'PY' && ok || bad "refined: a gap wider than 1.25 deg only between like neighbours"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+bad = 0
+for k in {r['scale.k_base_Nmm_per_rad'] for r in rows}:
+    rr = sorted((r for r in rows if r['scale.k_base_Nmm_per_rad'] == k), key=lambda r: float(r['scale.theta_free_deg']))
+    for a, b in zip(rr, rr[1:]):
+        gap = float(b['scale.theta_free_deg']) - float(a['scale.theta_free_deg'])
+        da, db = float(a['max_horizontal_disp_mm']), float(b['max_horizontal_disp_mm'])
+        if gap > 1.25 + 1e-9 and (abs(da - db) > 0.05 or a['end_reason'] != b['end_reason']):
+            print("unsplit cell", k, a['scale.theta_free_deg'], b['scale.theta_free_deg'], da, db, file=sys.stderr); bad = 1
+sys.exit(bad)
+PY
+head -1 "$T/r1/crest.csv" | grep -q '^k_base_Nmm_per_rad,theta_crest_deg,max_horizontal_disp_mm,' && ok || bad "crest.csv header: $(head -1 "$T/r1/crest.csv")"
+[ "$(grep -c . "$T/r1/crest.csv")" = 3 ] && ok || bad "crest.csv: a row per stiffness"
+# the crest is the largest normal engagement of its row, located to the finest step (1.25 deg)
+python3 - "$T/r1/sweep.csv" "$T/r1/crest.csv" <<'PY' && ok || bad "crest.csv: the row's maximum, within 1.25 deg"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+bad = 0
+for c in csv.DictReader(open(sys.argv[2])):
+    rr = [r for r in rows if float(r['scale.k_base_Nmm_per_rad']) == float(c['k_base_Nmm_per_rad'])
+          and r['status'] == 'ok' and r['end_reason'] != 'anchored']
+    best = max(float(r['max_horizontal_disp_mm']) for r in rr)
+    if abs(best - float(c['max_horizontal_disp_mm'])) > 1e-12 or float(c['theta_step_deg']) > 1.25 + 1e-9:
+        print("crest", c, best, file=sys.stderr); bad = 1
+sys.exit(bad)
+PY
+grep -q '^refine_levels = 3$' "$T/r1/sweep_spec.ini" && grep -q '^refine_params = scale.theta_free_deg$' "$T/r1/sweep_spec.ini" && ok || bad "sweep_spec.ini records the refinement"
+"$SQ" sweep "$T/r1/sweep_spec.ini" --out "$T/r1" --quiet --no-figures 2>"$T/err" && cmp -s "$T/r1/sweep.csv" "$T/r2/sweep.csv" && ok || bad "sweep_spec.ini is the same sweep: $(cat "$T/err")"
+if "$SQ" version | grep -q ' mpi'; then
+  mpirun -n 2 "${RS[@]}" --out "$T/rm2" --threads 1 >"$T/mpi.log" 2>&1 || bad "refined, mpirun -n 2: $(tail -3 "$T/mpi.log")"
+  cmp -s "$T/r1/sweep.csv" "$T/rm2/sweep.csv" && cmp -s "$T/r1/crest.csv" "$T/rm2/crest.csv" && ok || bad "refined: 1 and 2 MPI processes give the same files"
+  [ -s "$T/rm2/points.1.log" ] && awk -F, '$5 > 0' "$T/rm2/points.1.log" | grep -q . && ok || bad "refined: rank 1 ran points of the refined levels"
+fi
+# killed at any moment (SIGKILL), on any level, resumed with another thread count
+for delay in 0.8 1.2 1.2 1.2 1.2 1.2 1.2 1.2; do
+  { timeout -s KILL "$delay" "${RS[@]}" --out "$T/rk" --threads 2; } 2>/dev/null
+  [ -e "$T/rk/sweep.csv" ] && break
+  echo "test_sweep: refined: killed with $(cat "$T"/rk/points.*.log 2>/dev/null | grep -c .) points done, up to level $(cut -f1 "$T"/rk/points.*.log 2>/dev/null | awk -F, '$5 > m {m = $5} END {print m + 0}')"
+done
+echo "test_sweep: refined: $(cat "$T"/rk/points.*.log 2>/dev/null | grep -c .) of $(($(grep -c . "$T/r1/sweep.csv") - 1)) points were done when the last kill came"
+"${RS[@]}" --out "$T/rk" --threads 1 || bad "refined: resume"
+cmp -s "$T/r1/sweep.csv" "$T/rk/sweep.csv" && cmp -s "$T/r1/crest.csv" "$T/rk/crest.csv" && ok || bad "refined: resume after kills equals the uninterrupted files"
+rows=$(cat "$T"/rk/points.*.log | awk -F, '{print $1}' | sort -n | uniq -d | wc -l)
+[ "$rows" = 0 ] && ok || bad "refined: no point run twice ($rows repeated)"
+# a log cut in the middle of level 2: the resume rebuilds levels 0-1 from their rows and goes on
+rm -rf "$T/rc"; mkdir "$T/rc"; cp "$T/r1/sweep_spec.ini" "$T/rc/"
+n2=$(awk -F, 'NR>1 && $5 < 2' "$T/r1/sweep.csv" | wc -l)
+cut -f1 "$T/r1/points.0.log" | awk -F, -v n="$n2" '$1 < n + 3' | while IFS= read -r row; do
+  printf '%s\t%s\n' "$row" "$(printf '%s' "$row" | sha256sum | cut -c1-16)"; done > "$T/rc/points.0.log"
+"${RS[@]}" --out "$T/rc" --threads 2 && cmp -s "$T/rc/sweep.csv" "$T/r1/sweep.csv" && ok || bad "refined: resumed inside level 2"
+# bad refinement settings
+for bad_case in "refine_levels = 2|needs refine_tol_mm" "refine_tol_mm = 0.1|need refine_levels" \
+                "refine_levels = 2;refine_tol_mm = 0.1;refine_params = scale.theta0_deg|not one of the swept keys" \
+                "refine_levels = 13;refine_tol_mm = 0.1|from 0 to 12" \
+                "refine_levels = 2;refine_tol_mm = -1|>= 0"; do
+  body=${bad_case%%|*}; want=${bad_case#*|}
+  { grep -v '^refine_' "$T/ref.ini"; printf '%s\n' "$body" | tr ';' '\n'; } > "$T/rb.ini"
+  "$SQ" sweep "$T/rb.ini" --out "$T/rb" --quiet 2>"$T/err"; rc=$?
+  [ "$rc" = 2 ] && grep -q -- "$want" "$T/err" && [ ! -e "$T/rb" ] && ok || bad "bad refinement '$body' (rc $rc): $(cat "$T/err")"
+done
+{ grep -v '^refine_' "$T/ref.ini" | sed 's/^param2 = .*/param2 = scale.segments/; s/^values2 = .*/values2 = 8, 10/'
+  printf 'refine_levels = 2\nrefine_tol_mm = 0.1\n'; } > "$T/rb.ini"
+"$SQ" sweep "$T/rb.ini" --out "$T/rb" --quiet 2>"$T/err"; rc=$?
+[ "$rc" = 2 ] && grep -q "scale.segments cannot be refined" "$T/err" && ok || bad "refining a whole-number key (rc $rc): $(cat "$T/err")"
 
 echo "sweep: $((n-fail)) passed, $fail failed"
 [ "$fail" = 0 ]

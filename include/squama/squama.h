@@ -1123,13 +1123,56 @@ SQ_API int sq_sweep_dims(const sqSweep *sw);
 SQ_API const char *sq_sweep_param(const sqSweep *sw, int d);
 SQ_API int sq_sweep_count(const sqSweep *sw, int d);
 SQ_API double sq_sweep_value(const sqSweep *sw, int d, int i);
-/** Number of grid points; the last dimension varies fastest. */
+/** Number of points so far: the grid's (the last dimension varies
+ * fastest), then those that sq_sweep_refine added, level by level. */
 SQ_API long sq_sweep_points(const sqSweep *sw);
+/** The grid's points (level 0). */
+SQ_API long sq_sweep_grid_points(const sqSweep *sw);
+/** refine_levels (0: a plain grid). */
+SQ_API int sq_sweep_refine_levels(const sqSweep *sw);
+/** 1 if parameter d is refined (refine_params). */
+SQ_API int sq_sweep_refined(const sqSweep *sw, int d);
+/** The refinement level of point `index` (0: the grid's). */
+SQ_API int sq_sweep_level(const sqSweep *sw, long index);
+/**
+ * Add the points of the next refinement level (docs/run-files.md#sweeps),
+ * once every point so far has its row: rows[i] is point i's row as
+ * sq_sweep_row wrote it.  A cell of the last level is split when its
+ * corners' end_reason or status differ, their max_horizontal_disp_mm
+ * differ by more than refine_tol_mm, or one of them is the crest of its
+ * row; the new points follow the old ones in lattice order.  *added gets
+ * their count: 0 when the last level is done or nothing was split.
+ */
+SQ_API sqStatus sq_sweep_refine(sqSweep *sw, const sqRun *base, const char *const *rows,
+                                long *added, char *err, size_t err_sz);
+
+/** The crest of one row of a sweep: along param1, at grid values of the
+ * other parameters, the point with the largest max_horizontal_disp_mm
+ * among those that ended normally (status ok, not anchored). */
+typedef struct {
+  double at[SQ_SWEEP_MAX_DIMS]; /**< the row: at[d] is param d+1's value (d >= 1; at[0] NaN) */
+  long index;                   /**< the crest point's index, -1 if no point of the row ended normally */
+  double crest;                 /**< param1 at the crest (NaN if none) */
+  double value_mm;              /**< max_horizontal_disp_mm there */
+  double step;                  /**< param1's distance to the farther of the crest's neighbours on
+                                     the row: the crest is located within it */
+  long anchored;                /**< points of the row that anchored */
+  double anchored_from, anchored_to; /**< the least and largest param1 among them (NaN if none) */
+} sqSweepCrest;
+/** The crest of every row (up to max of them, in the order of the grid);
+ * returns the number of rows, or -1 with err. */
+SQ_API long sq_sweep_crests(const sqSweep *sw, const sqRun *base, const char *const *rows,
+                            sqSweepCrest *out, long max, char *err, size_t err_sz);
+/** crest.csv's header: the other parameters' key names, then
+ * WORD_crest_UNIT of param1 (theta_crest_deg for scale.theta_free_deg),
+ * max_horizontal_disp_mm, WORD_step_UNIT, index, anchored_points,
+ * anchored_from_UNIT, anchored_to_UNIT. */
+SQ_API void sq_sweep_crest_header(const sqSweep *sw, const sqRun *base, char *buf, size_t n);
 /** The run of point `index`: a copy of base with the point's values set. */
 SQ_API sqStatus sq_sweep_point(const sqSweep *sw, const sqRun *base, long index, sqRun **out,
                                char *err, size_t err_sz);
-/** The sweep.csv header: index, the parameters, status, then the run's
- * values marked SQ_SHOW_SWEEP (of base's kind). */
+/** The sweep.csv header: index, the parameters, status, level, then the
+ * run's values marked SQ_SHOW_SWEEP (of base's kind). */
 SQ_API void sq_sweep_header(const sqSweep *sw, const sqRun *base, char *buf, size_t n);
 /** One sweep.csv row (with its newline) for a point's outcome; res may be
  * NULL when st is SQ_ERR_INPUT (nothing was simulated). */

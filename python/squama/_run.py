@@ -394,9 +394,9 @@ class SweepResult:
 
     params   the swept keys, in order
     csv      sweep.csv's text, byte for byte what `squama sweep` writes
-    columns  column name -> numpy array: index, the parameters, status, then
-             the run kind's sweep values (float64 with NaN where empty;
-             int64, bool or str where every point has one)
+    columns  column name -> numpy array: index, the parameters, status,
+             level, then the run kind's sweep values (float64 with NaN where
+             empty; int64, bool or str where every point has one)
     """
 
     def frame(self):
@@ -404,9 +404,11 @@ class SweepResult:
         return pd.DataFrame(self.columns)
 
     def grid(self, column):
-        """A column as an array shaped like the grid (counts of the
+        """A column's grid points (level 0; a refined sweep's other points
+        follow them) as an array shaped like the grid (counts of the
         parameters in order; the last varies fastest)."""
-        return np.asarray(self.columns[column]).reshape(self.shape)
+        n = int(np.prod(self.shape))
+        return np.asarray(self.columns[column])[:n].reshape(self.shape)
 
     def __repr__(self):
         return "<squama.SweepResult %s over %s>" % ("x".join(map(str, self.shape)), self.params)
@@ -415,8 +417,10 @@ class SweepResult:
 def sweep(path, threads=None, progress=None):
     """Run every point of a sweep file (a run file with a [sweep] section),
     as `squama sweep FILE` does, on `threads` threads (default: every
-    core): a SweepResult whose .csv equals the command's sweep.csv.
-    progress(done, total) is called as points finish."""
+    core): a SweepResult whose .csv equals the command's sweep.csv.  A
+    refined sweep (refine_levels) runs level by level, as the command does.
+    progress(done, total) is called as points finish (total grows with the
+    levels)."""
     err = ffi.new("char[]", _ERR)
     pbase = ffi.new("sqRun **")
     psw = ffi.new("sqSweep **")
@@ -428,7 +432,6 @@ def sweep(path, threads=None, progress=None):
     dims = lib.sq_sweep_dims(sw)
     params = [_s(lib.sq_sweep_param(sw, d)) for d in range(dims)]
     shape = tuple(lib.sq_sweep_count(sw, d) for d in range(dims))
-    npts = lib.sq_sweep_points(sw)
     hdr = ffi.new("char[]", 8192)
     lib.sq_sweep_header(sw, base, hdr, 8192)
     header = _s(hdr).split(",")
@@ -436,11 +439,13 @@ def sweep(path, threads=None, progress=None):
     nm = lib.sq_run_columns(base, 2, ffi.cast("const char *const **", names))
     metrics = [_s(names[0][i]) for i in range(nm)]
     stop = ffi.new("int *")
-    rows = [None] * npts
-    values = [None] * npts
+    rows = []
+    crows = []  # the rows as C strings, for sq_sweep_refine
+    values = []
     kinds = {}
     lock = threading.Lock()
     done = [0]
+    npts = [lib.sq_sweep_points(sw)]
 
     def point(i):
         if stop[0]:
@@ -468,33 +473,59 @@ def sweep(path, threads=None, progress=None):
                         kinds[m] = v.kind
         with lock:
             rows[i] = _s(row)
+            crows[i] = row
             values[i] = (status_name(pst) if pst != lib.SQ_OK else "ok", got)
             done[0] += 1
             if progress is not None:
-                progress(done[0], npts)
+                progress(done[0], npts[0])
 
     workers = threads or os.cpu_count() or 1
-    try:
-        with ThreadPoolExecutor(max_workers=workers) as ex:
-            for f in [ex.submit(point, i) for i in range(npts)]:
-                f.result()
-    except BaseException:
-        stop[0] = 1  # points in flight stop at their next step
-        raise
+    first = 0
+    while True:
+        n = lib.sq_sweep_points(sw)
+        npts[0] = n
+        rows.extend([None] * (n - first))
+        crows.extend([None] * (n - first))
+        values.extend([None] * (n - first))
+        try:
+            with ThreadPoolExecutor(max_workers=workers) as ex:
+                for f in [ex.submit(point, i) for i in range(first, n)]:
+                    f.result()
+        except BaseException:
+            stop[0] = 1  # points in flight stop at their next step
+            raise
+        first = n
+        if lib.sq_sweep_refine_levels(sw) == 0:
+            break
+        added = ffi.new("long *")
+        carr = ffi.new("char *[]", crows)
+        st = lib.sq_sweep_refine(sw, base, ffi.cast("const char *const *", carr), added, err, _ERR)
+        if st != lib.SQ_OK:
+            _raise(st, err)
+        if added[0] == 0:
+            break
+    npts = npts[0]
     r = SweepResult()
     r.params = params
     r.shape = shape
     r.csv = ",".join(header) + "\n" + "".join(rows)
     cols = {"index": np.arange(npts, dtype=np.int64)}
     pv = [[] for _ in range(dims)]
+    ngrid = lib.sq_sweep_grid_points(sw)
     for i in range(npts):
-        j = i
-        for d in reversed(range(dims)):
-            pv[d].append(lib.sq_sweep_value(sw, d, j % shape[d]))
-            j //= shape[d]
+        if i < ngrid:  # the grid's values, exactly
+            j = i
+            for d in reversed(range(dims)):
+                pv[d].append(lib.sq_sweep_value(sw, d, j % shape[d]))
+                j //= shape[d]
+        else:  # a refined point's, as its row prints them
+            f = rows[i].split(",")
+            for d in range(dims):
+                pv[d].append(float(f[1 + d]) if f[1 + d] else math.nan)
     for d in range(dims):
         cols[params[d]] = np.array(pv[d], dtype=np.float64)
     cols["status"] = np.array([v[0] for v in values], dtype=str)
+    cols["level"] = np.array([lib.sq_sweep_level(sw, i) for i in range(npts)], dtype=np.int64)
     for m in metrics:
         col = [v[1].get(m) for v in values]
         k = kinds.get(m, VALUE_NUMBER)
