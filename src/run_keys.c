@@ -82,7 +82,7 @@ static const Key keys[] = {
     {"scale", "wall_height_mm", K_DOUBLE, F(scale_shape.wall_height_mm), 0.001, 100, "mm", "wall height at the base", NULL, KE | KL | KB},
     {"scale", "base_thickness_mm", K_DOUBLE, F(scale_shape.base_thickness_mm), 0.001, 100, "mm", "thickness at the base", NULL, KE | KL | KB},
     {"scale", "tip_thickness_mm", K_DOUBLE, F(scale_shape.tip_thickness_mm), 0.001, 100, "mm", "thickness at the tip", NULL, KE | KL | KB},
-    {"pillar", "segments", K_INT, F(pillar_segments), 2, 256, "", "pillar segments", NULL, KE | KG | KB},
+    {"pillar", "segments", K_INT, F(pillar_segments), 2, 256, "", "pillar segments", NULL, KE | KG},
     {"pillar", "youngs_modulus_MPa", K_DOUBLE, F(pillar_E_MPa), 1e-3, 1e6, "MPa", "pillar modulus", NULL, KE | KG | KB},
     {"pillar", "density_kg_m3", K_DOUBLE, F(pillar_density_kg_m3), 1, 1e5, "kg/m^3", "pillar density", NULL, KE | KG | KB},
     {"pillar", "damping_ratio", K_DOUBLE, F(pillar_damping_ratio), 0, 10, "", "pillar joints' damping ratio", NULL, KE | KG | KB},
@@ -124,6 +124,7 @@ static const Key keys[] = {
     {"surface", "pitch_mm", K_DOUBLE, F(surface_pitch_mm), 0.1, 1000, "mm", "their spacing", NULL, KB},
     {"surface", "x0_mm", K_DOUBLE, F(surface_x0_mm), -1e5, 1e5, "mm", "the first pillar's x", NULL, KB},
     {"surface", "height_mm", K_DOUBLE, F(surface_height_mm), 0.5, 1000, "mm", "the pillars' free length", NULL, KB},
+    {"surface", "segment_mm", K_DOUBLE, F(surface_segment_mm), 0.01, 100, "mm", "pillars' segment length: round(height / this) segments each", NULL, KB},
     {"surface", "height_spread_mm", K_DOUBLE, F(surface_height_spread_mm), 0, 1000, "mm", "heights uniform in height +- this", NULL, KB},
     {"surface", "position_spread_mm", K_DOUBLE, F(surface_position_spread_mm), 0, 1000, "mm", "positions uniform in x +- this", NULL, KB},
     {"surface", "seed", K_INT, F(surface_seed), 0, 2147483647, "", "seed of the spreads' random numbers", NULL, KB},
@@ -134,6 +135,7 @@ static const Key keys[] = {
     {"drive", "pull_N", K_DOUBLE, F(drive_pull_N), -1e4, 1e4, "N", "force: a pull on the body along +x (tail-ward)", NULL, KB},
     {"drive", "ramp_s", K_DOUBLE, F(drive_ramp_s), 0, 100, "s", "the speed or the pull rises over this time", NULL, KB},
     {"drive", "sliding_speed_mm_s", K_DOUBLE, F(drive_sliding_speed_mm_s), 1e-9, 1e4, "mm/s", "force: rows this fast count as sliding (mu_eff)", NULL, KB},
+    {"drive", "slide_limit_mm", K_DOUBLE, F(drive_slide_limit_mm), 0.01, 1e6, "mm", "force: the run ends (slid, not held) once the body has slid this far", NULL, KB},
     {"drive", "hold_tolerance_mm", K_DOUBLE, F(drive_hold_tolerance_mm), 0, 1e4, "mm", "force: held if its reach in the second half grows less than this", NULL, KB},
 };
 #undef F
