@@ -102,6 +102,7 @@ set(SQUAMA_SOURCES
   src/analysis.c
   src/sweep.c
   src/fit.c
+  src/sensitivity.c
 )
 add_library(squama_objects OBJECT ${SQUAMA_SOURCES})
 add_dependencies(squama_objects squama_revision)
@@ -159,12 +160,14 @@ add_executable(squama_cli
   cli/cmd_analysis.c
   cli/cmd_sweep.c
   cli/cmd_fit.c
+  cli/cmd_sensitivity.c
   cli/cmd_plot.c
   cli/paper.c
   cli/studies.c
   cli/fig.c
   cli/plots.c
   cli/plot_sweep.c
+  cli/plot_sobol.c
   cli/plot_belly.c
   cli/study_belly.c
   cli/draw.c

@@ -154,6 +154,7 @@ int cmd_estimate_k(int argc, char **argv);
 int cmd_scales_needed(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
+int cmd_sensitivity(int argc, char **argv);
 
 /* ---- the runner of sweeps and sensitivity designs (cmd_sweep.c) ---- */
 /* MPI under a launcher (mpirun, srun): 1 if it was started; rank and size. */
@@ -255,6 +256,8 @@ void fig_viewport(double x0, double x1, double y0, double y1);
 void fig_window(double x0, double x1, double y0, double y1);
 /* Axes with as many tick labels as fit, and their labels. */
 void fig_box(const char *xlab, const char *ylab, const char *title);
+/* The same without numbers on the x side (categories). */
+void fig_box_y(const char *ylab, const char *title);
 /* A title disp character heights above the viewport. */
 void fig_title(const char *title, double disp);
 /* color0 >= 0: that palette colour; else cmap1 at cmap1_value in [0, 1] */
@@ -277,6 +280,8 @@ int plot_runs_together(const char *dir, int quiet);
 void label_of(const char *name, char *out, size_t sz);
 /* Fig. 7 of DIR/sweep.csv (plot_sweep.c): 1 drawn, 0 nothing to draw, -1 error. */
 int plot_sweep(const char *dir, const char *metric, int quiet);
+/* The Sobol indices' bars of DIR/sobol.csv (plot_sobol.c): 1 drawn, 0 nothing, -1 error. */
+int plot_sobol(const char *dir, int quiet);
 /* Fig. 4: the bodies at times t (n of them; n = 0: first contact, deepest
  * engagement, last contact; n < 0: the same, and nothing if the bodies never
  * touch) into DIR/NAME.png/.svg. */

@@ -23,6 +23,7 @@ static const CliCommand plot_cmd = {
     "  load-cell run folders             load_cell: force and opening vs time\n"
     "  sweep.csv                         fig7: heat map of a 2-parameter sweep (a line\n"
     "                                    for 1), colour bar, failed points grey with x\n"
+    "  sobol.csv                         sobol: Sobol indices S1 and ST with intervals\n"
     "A folder whose sub-folders hold runs of one kind gets one figure of them all.\n",
     plot_opts, (int)(sizeof plot_opts / sizeof plot_opts[0]), 1};
 
@@ -91,7 +92,7 @@ int cmd_plot(int argc, char **argv) {
   if (n < 0) rc = EXIT_INPUT;
   if (n == 0) {
     fprintf(stderr, "squama plot: %s holds no results squama can draw (cantilever_profile.csv, "
-                    "sweep.csv, or run folders with timeseries.csv and run.ini)\n", dir);
+                    "sweep.csv, sobol.csv, or run folders with timeseries.csv and run.ini)\n", dir);
     rc = EXIT_INPUT;
   }
   cli_args_free(&a);

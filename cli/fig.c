@@ -281,6 +281,19 @@ void fig_box(const char *xlab, const char *ylab, const char *title) {
   pllab(xlab, ylab, title);
 }
 
+/* Axes whose x side has no numbers (categories: fig_mtex names them). */
+void fig_box_y(const char *ylab, const char *title) {
+  PLFLT wx0, wx1, wy0, wy1, vx0, vx1, vy0, vy1, sx0, sx1, sy0, sy1, def, ht;
+  plgvpw(&wx0, &wx1, &wy0, &wy1);
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  plgspa(&sx0, &sx1, &sy0, &sy1);
+  plgchr(&def, &ht);
+  double yt = tick_step(wy0, wy1, (vy1 - vy0) * (sy1 - sy0), ht, 0);
+  plcol0(FIG_BLACK);
+  plbox("bc", 0, 0, "bcnstfv", yt, 0);
+  pllab("", ylab, title);
+}
+
 void fig_title(const char *title, double disp) {
   plcol0(FIG_BLACK);
   plmtex("t", disp, 0.5, 0.5, title);

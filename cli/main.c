@@ -18,6 +18,7 @@ static const char usage[] =
     "  scales-needed  engaged scales that hold a snake (section 4)\n"
     "  sweep       a grid of runs over 1-3 parameters, threads and MPI (Fig. 7)\n"
     "  fit         fit run parameters to measured targets, NLopt (Table 3)\n"
+    "  sensitivity Sobol indices of the engagement over a parameter box, threads and MPI\n"
     "  plot        draw the paper's figures from an earlier result folder (PNG, SVG, PDF)\n"
     "  draw        the bodies of a run at chosen times, with the contact force (Fig. 4)\n"
     "  animate     the whole run as an MP4 or GIF animation (ffmpeg)\n"
@@ -36,7 +37,7 @@ static const Command commands[] = {
     {"describe", cmd_describe},   {"cantilever", cmd_cantilever}, {"reproduce", cmd_reproduce},
     {"run", cmd_run},             {"estimate-k", cmd_estimate_k}, {"scales-needed", cmd_scales_needed},
     {"sweep", cmd_sweep},         {"fit", cmd_fit},               {"plot", cmd_plot},
-    {"draw", cmd_draw},           {"animate", cmd_animate},
+    {"draw", cmd_draw},           {"animate", cmd_animate},       {"sensitivity", cmd_sensitivity},
 };
 #define NCOMMANDS ((int)(sizeof commands / sizeof commands[0]))
 

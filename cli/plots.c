@@ -426,6 +426,10 @@ static int plot_walk(const char *dir, const char *metric, int quiet, int depth, 
     if ((r = plot_sweep(dir, metric, quiet)) < 0) return -1;
     count += r;
   }
+  if (own && out_exists(dir, "sobol.csv")) {
+    if ((r = plot_sobol(dir, quiet)) < 0) return -1;
+    count += r;
+  }
   if (own && out_exists(dir, "timeseries.csv") && out_exists(dir, "run.ini")) {
     char lab[1][128], p[1][4096];
     const char *b = strrchr(dir, '/');

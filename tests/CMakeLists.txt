@@ -1,5 +1,5 @@
 # One test executable per concern; all register with ctest.
-set(SQ_TESTS test_beam test_dynamics test_carrier test_belly test_cantilever test_status test_contact test_contact_geometry test_engagement test_run_config test_fit)
+set(SQ_TESTS test_beam test_dynamics test_carrier test_belly test_cantilever test_status test_contact test_contact_geometry test_engagement test_run_config test_fit test_sensitivity)
 foreach(t ${SQ_TESTS})
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE squama)
@@ -19,6 +19,7 @@ add_test(NAME docs COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_docs.sh $<TARGET_
 add_test(NAME layers COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_layers.sh $<TARGET_FILE:squama>)
 add_test(NAME cli COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_cli.sh $<TARGET_FILE:squama_cli>)
 add_test(NAME sweep COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_sweep.sh $<TARGET_FILE:squama_cli> ${CMAKE_SOURCE_DIR}/examples)
+add_test(NAME sensitivity_cli COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_sensitivity.sh $<TARGET_FILE:squama_cli> ${CMAKE_SOURCE_DIR}/examples)
 add_test(NAME faults COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_faults.sh $<TARGET_FILE:squama_cli> ${CMAKE_SOURCE_DIR}/examples)
 add_test(NAME figures COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_figures.sh $<TARGET_FILE:squama_cli> ${CMAKE_SOURCE_DIR}/examples)
 if(SQUAMA_SANITIZE)

@@ -1193,6 +1193,87 @@ SQ_API sqStatus sq_sweep_check(const sqSweep *sw, const sqRun *base, const char 
 
 /** @} */
 
+/** @defgroup sensitivity Global sensitivity: Sobol indices over a parameter box @{ */
+
+/** The most parameters of a sensitivity design (GSL's Sobol sequence has
+ * 40 dimensions; the design takes two per parameter). */
+#define SQ_SOBOL_MAX_PARAMS 20
+
+/**
+ * Saltelli's design in the unit cube on GSL's Sobol sequence (gsl_qrng_sobol
+ * in 2k dimensions; its first point, the origin, passed over): n base
+ * samples, k + 2 runs each.  Run r of base sample j is row j*(k+2)+r of x
+ * (k values a row, n*(k+2)*k in all): r = 0 is A_j (the point's first k
+ * coordinates), r = 1 is B_j (its last k), r = 2+i is A_j with coordinate
+ * i taken from B_j.
+ */
+SQ_API sqStatus sq_sobol_design(int k, long n, double *x, char *err, size_t err_sz);
+
+/** One parameter's Sobol indices of one output, with bootstrap intervals. */
+typedef struct {
+  double S1, S1_lo, S1_hi; /**< first order (Saltelli 2010) and its interval */
+  double ST, ST_lo, ST_hi; /**< total (Jansen 1999) and its interval */
+} sqSobolIndex;
+
+/**
+ * The first-order and total indices of k parameters from y, the outputs
+ * of sq_sobol_design's runs in its order (n*(k+2) values).  A base sample
+ * with a non-finite output among its k + 2 is left out; *used gets how
+ * many were kept.  Intervals: nboot bootstrap resamples of the base
+ * samples (0: none; a fixed seed, so the same every time), percentile at
+ * confidence conf (0.95).  Indices are NaN when the output does not vary.
+ */
+SQ_API sqStatus sq_sobol_indices(int k, long n, const double *y, int nboot, double conf,
+                                 sqSobolIndex *out, long *used, char *err, size_t err_sz);
+
+typedef struct sqSensitivity sqSensitivity;
+
+/**
+ * Read a sensitivity file: a run file with a [sensitivity] section
+ * (docs/run-files.md#sensitivity): `parameters` (real-valued keys),
+ * `lower`, `upper` (their ranges, in the keys' units), `samples` (base
+ * samples n: n (k + 2) runs), `bootstrap` (default 200), `confidence`
+ * (default 0.95).  Both bounds and every point of the design are checked
+ * against the keys' ranges and the run's rules.
+ */
+SQ_API sqStatus sq_sensitivity_load(const char *path, sqRun **base, sqSensitivity **out, char *err,
+                                    size_t err_sz);
+SQ_API void sq_sensitivity_free(sqSensitivity *s);
+/** Check the design against base again (after base changed, e.g. --set). */
+SQ_API sqStatus sq_sensitivity_check(const sqSensitivity *s, const sqRun *base, const char *path,
+                                     char *err, size_t err_sz);
+SQ_API int sq_sensitivity_params(const sqSensitivity *s);
+SQ_API const char *sq_sensitivity_param(const sqSensitivity *s, int i);
+/** The base samples n. */
+SQ_API long sq_sensitivity_samples(const sqSensitivity *s);
+/** The design's n (k + 2) runs as a sweep over a list of points (run them
+ * as a sweep's: sq_sweep_point, sq_sweep_row; sq_sweep_free); NULL if out
+ * of memory. */
+SQ_API sqSweep *sq_sensitivity_points(const sqSensitivity *s);
+/** The [sensitivity] section that sq_sensitivity_load reads (sq_free). */
+SQ_API char *sq_sensitivity_to_ini(const sqSensitivity *s);
+/** The outputs a run of base's kind has, of max_horizontal_disp_mm,
+ * peak_F_N and engaged (1 if the run engaged, else 0: its mean is the
+ * share of runs that engage); returns their count. */
+SQ_API int sq_sensitivity_outputs(const sqRun *base, const char **names, int max);
+
+/** What an output did over the design. */
+typedef struct {
+  long runs;       /**< the design's runs */
+  long finite;     /**< runs that ended ok with a value */
+  long used;       /**< base samples kept by the estimator */
+  double mean, min, max; /**< over the runs with a value (output's unit) */
+} sqSensitivityStats;
+
+/** The indices (out: one per parameter) of `output` from the rows of the
+ * design's points (rows[p]: point p's sweep row, sq_sweep_row's). */
+SQ_API sqStatus sq_sensitivity_analyse(const sqSensitivity *s, const sqSweep *points,
+                                       const sqRun *base, const char *const *rows,
+                                       const char *output, sqSobolIndex *out,
+                                       sqSensitivityStats *stats, char *err, size_t err_sz);
+
+/** @} */
+
 /** @defgroup fit Fitting run parameters to measurements (Table 3) @{ */
 
 #define SQ_FIT_MAX 8
