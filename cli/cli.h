@@ -325,6 +325,11 @@ int study_fig7(const char *dir, int quick, FILE *md, const Paper *p, int argc, c
 int study_scales(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
 int study_belly_wall(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
 int study_anisotropy(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+int study_fig7_refined(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+int study_unprinted(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+/* Run `squama av[1] ...` (av[0] the program, NULL-ended) as a child
+ * process and wait for it; its exit status. */
+int study_spawn(char *const *av);
 
 /* DIR/report.html from the markdown text (report_html.c); 0 or -1. */
 int report_html(const char *dir, const char *md_text, size_t len);

@@ -29,7 +29,9 @@ static const CliCommand repro_cmd = {
     "\n"
     "studies: cantilever (Fig. 3a), glass_arm (Fig. 3b), engagement (Figs. 4, 5),\n"
     "load_cell (Table 3 at its k), table2, table3 (fits), fig7 (sweep), scales (section 4),\n"
-    "belly_wall (section 4 by simulation), anisotropy (a belly's friction both ways)\n"
+    "belly_wall (section 4 by simulation), anisotropy (a belly's friction both ways),\n"
+    "fig7_refined (Fig. 7 refined at its crests), unprinted (the claims over a box of\n"
+    "the parameters the paper does not print: Sobol indices)\n"
     "SQUAMA_EXAMPLES names the folder of the example run files and of paper/, the\n"
     "paper's printed numbers (default: the source tree's examples/)\n",
     repro_opts, (int)(sizeof repro_opts / sizeof repro_opts[0]), 0};
@@ -73,6 +75,14 @@ static const Study studies[] = {
      study_anisotropy,
      {"anisotropy/anisotropy|mu_eff backward over forward (log2) over the pillars' pitch and "
       "height, for active and passive scales; the circle marks the paper's pillars"}},
+    {"fig7_refined", "Fig. 7 refined at its crests: the best free angle of every k",
+     study_fig7_refined,
+     {"fig7_refined/fig7|Fig. 7 refined where the map changes (cells at their own size); the white "
+      "line joins the crests of crest.csv"}},
+    {"unprinted", "What survives the unprinted parameters", study_unprinted,
+     {"unprinted/active/sobol|Sobol indices of the active scale's engagement, peak force and "
+      "engagement over the box",
+      "unprinted/passive/sobol|The same for the passive scale"}},
 };
 
 #define NSTUDIES ((int)(sizeof studies / sizeof studies[0]))

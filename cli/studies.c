@@ -465,12 +465,16 @@ static int fig7_sweep(const char *file, const char *dir, const char *sub, char *
   char out[4200];
   snprintf(out, sizeof out, "%s/%s", dir, sub);
   char *av[] = {argv[0], "sweep", (char *)file, "--out", out, "--quiet", NULL};
+  return study_spawn(av);
+}
+
+int study_spawn(char *const *av) {
   fflush(stdout);
   fflush(stderr);
   pid_t pid;
   int status;
-  if (posix_spawnp(&pid, argv[0], NULL, NULL, av, environ) != 0) {
-    fprintf(stderr, "squama reproduce: cannot start %s sweep\n", argv[0]);
+  if (posix_spawnp(&pid, av[0], NULL, NULL, av, environ) != 0) {
+    fprintf(stderr, "squama reproduce: cannot start %s %s\n", av[0], av[1]);
     return EXIT_RUNTIME;
   }
   while (waitpid(pid, &status, 0) < 0)

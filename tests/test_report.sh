@@ -21,14 +21,17 @@ declare -A table=(
   [scales]='| force (N) | mass (kg) | share of weight |'
   [belly_wall]='| active scales | held | end | most engaged |'
   [anisotropy]='| | paper / literature | active | passive |'
+  [fig7_refined]='| k (N mm/rad) | crest free angle (deg) | engagement there (mm) | located to (deg) |'
+  [unprinted]="| the paper's claim | over the box | driven by (ST) | survives? |"
 )
 declare -A figs=(
   [cantilever]='cantilever/fig3a' [glass_arm]='glass_arm/fig3b' [engagement]='engagement/fig5 engagement/active/fig4'
   [load_cell]='load_cell/load_cell' [table3]='table3/load_cell' [fig7]='fig7/fig7 fig7/surface/fig7'
-  [anisotropy]='anisotropy/anisotropy'
+  [anisotropy]='anisotropy/anisotropy' [fig7_refined]='fig7_refined/fig7'
+  [unprinted]='unprinted/active/sobol unprinted/passive/sobol'
 )
 if [ "$MODE" = full ]; then
-  studies="cantilever glass_arm engagement load_cell table2 table3 fig7 scales belly_wall anisotropy"
+  studies="cantilever glass_arm engagement load_cell table2 table3 fig7 scales belly_wall anisotropy fig7_refined unprinted"
   sel=()
 else
   studies="cantilever engagement table2 scales"
