@@ -231,6 +231,16 @@ static double share_below(const SensRun *s, const char *col, double x, long *n) 
   return *n ? (double)below / (double)*n : NAN;
 }
 
+/* Whether a claim that holds at a share of the box's points survives. */
+static const char *verdict(double share, char *buf, size_t n) {
+  if (!isfinite(share)) return "-";
+  if (share == 1) return "yes, everywhere";
+  snprintf(buf, n, "%s (%.0f %% of the box)",
+           share >= 0.9 ? "yes, nearly everywhere" : share >= 0.5 ? "in most of the box" : share > 0 ? "only in part of the box" : "no",
+           100 * share);
+  return buf;
+}
+
 int study_unprinted(const char *dir, int quick, FILE *md, const Paper *paper, int argc,
                     char **argv) {
   (void)argc;
@@ -319,12 +329,12 @@ int study_unprinted(const char *dir, int quick, FILE *md, const Paper *paper, in
   double dummy[3];
   drivers(&p, "peak_F_N", NULL, dpf, sizeof dpf, dummy);
   drivers(&a, "peak_F_N", NULL, daf, sizeof daf, dummy);
+  char vp[64], va[64];
   fprintf(md, "| the paper's claim | over the box | driven by (ST) | survives? |\n|---|---|---|---|\n");
   fprintf(md,
           "| the passive scale leaves early: before %g mm of base travel | passive engagement "
           "%.3f-%.3f mm (mean %.3f); %.0f %% of %ld runs below %g mm | %s | %s |\n",
-          pmax, plo, phi, pm, 100 * early, np, pmax, dp,
-          early > 0.9 ? "yes" : early > 0.5 ? "mostly" : early > 0.1 ? "in part of the box" : "no");
+          pmax, plo, phi, pm, 100 * early, np, pmax, dp, verdict(early, vp, sizeof vp));
   fprintf(md,
           "| ... and independently of k | ST of k_base for the passive engagement %.3f [%.3f, "
           "%.3f] | | %s |\n",
@@ -336,7 +346,7 @@ int study_unprinted(const char *dir, int quick, FILE *md, const Paper *paper, in
           "| the active scale engages longer | active %.3f-%.3f mm (mean %.3f); longer than the "
           "passive at %ld of %ld points | %s | %s |\n",
           alo, ahi, am, longer, pairs, da,
-          pairs && longer == pairs ? "yes, everywhere" : pairs && longer > 0.8 * pairs ? "mostly" : "no");
+          verdict(pairs ? (double)longer / (double)pairs : NAN, va, sizeof va));
   fprintf(md, "| (the share of runs that engage) | active %.2f, passive %.2f | | |\n", ae, pe);
   fprintf(md, "| (peak force) | | active: %s; passive: %s | |\n\n", daf, dpf);
   fprintf(md,
