@@ -1,8 +1,9 @@
-/* fuzz_spec.c: the [sweep] and [fit] sections behind a fixed, valid run, so
- * every input reaches the spec readers (fuzz_run_file mostly stops at the
- * run part).  The first byte picks the section.  A spec that loads is
- * written back (sq_sweep_to_ini, sq_fit_to_ini) and must load again to the
- * same grid or fit. */
+/* fuzz_spec.c: the [sweep], [fit] and [sensitivity] sections behind a
+ * fixed, valid run, so every input reaches the spec readers (fuzz_run_file
+ * mostly stops at the run part).  The first byte picks the section (mod 3).
+ * A spec that loads is written back (sq_sweep_to_ini, sq_fit_to_ini,
+ * sq_sensitivity_to_ini) and must load again to the same grid, fit or
+ * design. */
 #include "fuzz_common.h"
 
 #include <squama/squama.h>
@@ -25,11 +26,36 @@ static const char *spec_file(const char *section, const uint8_t *body, size_t n,
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (size < 1) return 0;
-  int fit = data[0] & 1;
-  const char *p = spec_file(fit ? "[fit]\n" : "[sweep]\n", data + 1, size - 1, NULL);
+  int fit = data[0] % 3 == 1, sens = data[0] % 3 == 2;
+  const char *p = spec_file(sens ? "[sensitivity]\n" : fit ? "[fit]\n" : "[sweep]\n", data + 1,
+                            size - 1, NULL);
   char err[1024];
   sqRun *base = NULL;
-  if (!fit) {
+  if (sens) {
+    sqSensitivity *s = NULL, *s2 = NULL;
+    if (sq_sensitivity_load(p, &base, &s, err, sizeof err) != SQ_OK) return 0;
+    sqSweep *pts = sq_sensitivity_points(s);
+    if (!pts || sq_sweep_points(pts) != sq_sensitivity_samples(s) * (sq_sensitivity_params(s) + 2)) abort();
+    char *text = sq_sensitivity_to_ini(s);
+    if (!text) abort();
+    const char *q = spec_file("", (const uint8_t *)text, strlen(text), NULL);
+    sq_free(text);
+    sqRun *b2 = NULL;
+    if (sq_sensitivity_load(q, &b2, &s2, err, sizeof err) != SQ_OK) abort(); /* what it writes, it reads */
+    sqSweep *pts2 = sq_sensitivity_points(s2);
+    if (!pts2 || sq_sweep_points(pts2) != sq_sweep_points(pts)) abort();
+    char r1[8192], r2[8192];
+    for (long i = 0; i < sq_sweep_points(pts) && i < 8; i++) { /* the same design */
+      sq_sweep_row(pts, base, i, SQ_ERR_INPUT, NULL, r1, sizeof r1);
+      sq_sweep_row(pts2, b2, i, SQ_ERR_INPUT, NULL, r2, sizeof r2);
+      if (strcmp(r1, r2) != 0) abort();
+    }
+    sq_sweep_free(pts);
+    sq_sweep_free(pts2);
+    sq_sensitivity_free(s);
+    sq_sensitivity_free(s2);
+    sq_run_free(b2);
+  } else if (!fit) {
     sqSweep *sw = NULL;
     if (sq_sweep_load(p, &base, &sw, err, sizeof err) != SQ_OK) return 0;
     long n = sq_sweep_points(sw);

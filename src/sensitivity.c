@@ -33,6 +33,8 @@
 #define MAXK SQ_SOBOL_MAX_PARAMS
 #define MAX_BASE 1000000L
 #define MAX_BOOT 100000
+#define MAX_RUNS 1000000L /* the design: runs x parameters doubles, 160 MB at most */
+#define CHECK_RUNS 100000L /* designs up to this many runs are checked run by run */
 
 sqStatus sq_sobol_design(int k, long n, double *x, char *err, size_t err_sz) {
   if (k < 1 || k > MAXK || n < 2 || n > MAX_BASE) {
@@ -260,6 +262,7 @@ sqStatus sq_sensitivity_check(const sqSensitivity *s, const sqRun *base, const c
                               char *err, size_t err_sz) {
   char msg[512];
   long np = s->n * (s->k + 2);
+  if (np > CHECK_RUNS) np = 0; /* the bounds only; a bad run is refused when it comes (SQ_ERR_INPUT) */
   double v[MAXK];
   for (long p = -2; p < np; p++) {
     sqRun *r = sq_run_copy(base);
@@ -343,8 +346,8 @@ sqStatus sq_sensitivity_load(const char *path, sqRun **base, sqSensitivity **out
               s->lo[i], s->hi[i]);
       goto fail;
     }
-  if (s->n * (long)(k + 2) > 10000000L) {
-    sq__err(err, err_sz, "%s: sensitivity: %ld x %d runs is more than 10 million", path, s->n, k + 2);
+  if (s->n * (long)(k + 2) > MAX_RUNS) {
+    sq__err(err, err_sz, "%s: sensitivity: %ld x %d runs is more than a million", path, s->n, k + 2);
     goto fail;
   }
   s->unit = malloc(sizeof(double) * (size_t)s->n * (size_t)(k + 2) * (size_t)k);

@@ -1233,8 +1233,9 @@ typedef struct sqSensitivity sqSensitivity;
  * (docs/run-files.md#sensitivity): `parameters` (real-valued keys),
  * `lower`, `upper` (their ranges, in the keys' units), `samples` (base
  * samples n: n (k + 2) runs), `bootstrap` (default 200), `confidence`
- * (default 0.95).  Both bounds and every point of the design are checked
- * against the keys' ranges and the run's rules.
+ * (default 0.95); at most a million runs.  Both bounds, and every run of a
+ * design of up to 100 000 runs, are checked against the keys' ranges and
+ * the run's rules.
  */
 SQ_API sqStatus sq_sensitivity_load(const char *path, sqRun **base, sqSensitivity **out, char *err,
                                     size_t err_sz);
