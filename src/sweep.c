@@ -786,7 +786,7 @@ sqStatus sq_sweep_refine(sqSweep *sw, const sqRun *base, const char *const *rows
   long nr = row_count(sw), ncell = cell_count(sw);
   long *best = malloc(sizeof *best * (size_t)nr);
   unsigned char *crest = calloc((size_t)sw->npoints, 1);
-  int R = 0, rd[MAXD];
+  int R = 0, rd[MAXD] = {0}; /* R >= 1: a refined sweep refines at least one key (setup_refinement) */
   for (int d = 0; d < sw->dims; d++)
     if (refined(sw, d)) rd[R++] = d;
   int ncorner = 1 << R, nsub = 1;
