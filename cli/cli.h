@@ -154,6 +154,36 @@ int cmd_estimate_k(int argc, char **argv);
 int cmd_scales_needed(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
+int cmd_sensitivity(int argc, char **argv);
+
+/* ---- the runner of sweeps and sensitivity designs (cmd_sweep.c) ---- */
+/* MPI under a launcher (mpirun, srun): 1 if it was started; rank and size. */
+int cli_mpi_begin(int *argc, char ***argv, int *rank, int *size);
+void cli_mpi_end(int mpi);
+/* The text of a folder's spec: provenance, the resolved run, then `grid`
+ * (an extra section's text, which it frees with sq_free); NULL if out of
+ * memory. */
+char *sweep_spec_text(const sqRun *base, char *grid);
+typedef struct {
+  const char *cmd;       /* "sweep": in messages */
+  const char *what;      /* "sweep": "holds a different sweep" */
+  const char *file;      /* the user's file, in messages */
+  const char *out;       /* the folder */
+  sqSweep *sw;           /* its points (refined level by level) */
+  const sqRun *base;
+  const char *spec_name; /* "sweep_spec.ini": the folder's spec file */
+  const char *spec;      /* its text (sweep_spec_text) */
+  int threads, quiet;
+  int rank, size, mpi;   /* cli_mpi_begin's */
+  /* rank 0, once every point has its row: write the results from the
+   * header and the rows in index order; an exit status */
+  int (*finish)(void *user, const char *header, char **rows, long n);
+  void *user;
+} SweepJob;
+/* Run every point (docs/robustness.md: logs, resume, lock, levels) into
+ * j->out, then j->finish on rank 0; an exit status, the same on every
+ * rank. */
+int sweep_run(const SweepJob *j);
 
 /* Apply --set overrides (section.key=value) to a run; prints the error. */
 int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd);
@@ -229,6 +259,8 @@ void fig_viewport(double x0, double x1, double y0, double y1);
 void fig_window(double x0, double x1, double y0, double y1);
 /* Axes with as many tick labels as fit, and their labels. */
 void fig_box(const char *xlab, const char *ylab, const char *title);
+/* The same without numbers on the x side (categories). */
+void fig_box_y(const char *ylab, const char *title);
 /* A title disp character heights above the viewport. */
 void fig_title(const char *title, double disp);
 /* color0 >= 0: that palette colour; else cmap1 at cmap1_value in [0, 1] */
@@ -251,6 +283,8 @@ int plot_runs_together(const char *dir, int quiet);
 void label_of(const char *name, char *out, size_t sz);
 /* Fig. 7 of DIR/sweep.csv (plot_sweep.c): 1 drawn, 0 nothing to draw, -1 error. */
 int plot_sweep(const char *dir, const char *metric, int quiet);
+/* The Sobol indices' bars of DIR/sobol.csv (plot_sobol.c): 1 drawn, 0 nothing, -1 error. */
+int plot_sobol(const char *dir, int quiet);
 /* Fig. 4: the bodies at times t (n of them; n = 0: first contact, deepest
  * engagement, last contact; n < 0: the same, and nothing if the bodies never
  * touch) into DIR/NAME.png/.svg. */
@@ -294,6 +328,11 @@ int study_fig7(const char *dir, int quick, FILE *md, const Paper *p, int argc, c
 int study_scales(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
 int study_belly_wall(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
 int study_anisotropy(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+int study_fig7_refined(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+int study_unprinted(const char *dir, int quick, FILE *md, const Paper *p, int argc, char **argv);
+/* Run `squama av[1] ...` (av[0] the program, NULL-ended) as a child
+ * process and wait for it; its exit status. */
+int study_spawn(char *const *av);
 
 /* DIR/report.html from the markdown text (report_html.c); 0 or -1. */
 int report_html(const char *dir, const char *md_text, size_t len);

@@ -1139,13 +1139,56 @@ SQ_API int sq_sweep_dims(const sqSweep *sw);
 SQ_API const char *sq_sweep_param(const sqSweep *sw, int d);
 SQ_API int sq_sweep_count(const sqSweep *sw, int d);
 SQ_API double sq_sweep_value(const sqSweep *sw, int d, int i);
-/** Number of grid points; the last dimension varies fastest. */
+/** Number of points so far: the grid's (the last dimension varies
+ * fastest), then those that sq_sweep_refine added, level by level. */
 SQ_API long sq_sweep_points(const sqSweep *sw);
+/** The grid's points (level 0). */
+SQ_API long sq_sweep_grid_points(const sqSweep *sw);
+/** refine_levels (0: a plain grid). */
+SQ_API int sq_sweep_refine_levels(const sqSweep *sw);
+/** 1 if parameter d is refined (refine_params). */
+SQ_API int sq_sweep_refined(const sqSweep *sw, int d);
+/** The refinement level of point `index` (0: the grid's). */
+SQ_API int sq_sweep_level(const sqSweep *sw, long index);
+/**
+ * Add the points of the next refinement level (docs/run-files.md#sweeps),
+ * once every point so far has its row: rows[i] is point i's row as
+ * sq_sweep_row wrote it.  A cell of the last level is split when its
+ * corners' end_reason or status differ, their max_horizontal_disp_mm
+ * differ by more than refine_tol_mm, or one of them is the crest of its
+ * row; the new points follow the old ones in lattice order.  *added gets
+ * their count: 0 when the last level is done or nothing was split.
+ */
+SQ_API sqStatus sq_sweep_refine(sqSweep *sw, const sqRun *base, const char *const *rows,
+                                long *added, char *err, size_t err_sz);
+
+/** The crest of one row of a sweep: along param1, at grid values of the
+ * other parameters, the point with the largest max_horizontal_disp_mm
+ * among those that ended normally (status ok, not anchored). */
+typedef struct {
+  double at[SQ_SWEEP_MAX_DIMS]; /**< the row: at[d] is param d+1's value (d >= 1; at[0] NaN) */
+  long index;                   /**< the crest point's index, -1 if no point of the row ended normally */
+  double crest;                 /**< param1 at the crest (NaN if none) */
+  double value_mm;              /**< max_horizontal_disp_mm there */
+  double step;                  /**< param1's distance to the farther of the crest's neighbours on
+                                     the row: the crest is located within it */
+  long anchored;                /**< points of the row that anchored */
+  double anchored_from, anchored_to; /**< the least and largest param1 among them (NaN if none) */
+} sqSweepCrest;
+/** The crest of every row (up to max of them, in the order of the grid);
+ * returns the number of rows, or -1 with err. */
+SQ_API long sq_sweep_crests(const sqSweep *sw, const sqRun *base, const char *const *rows,
+                            sqSweepCrest *out, long max, char *err, size_t err_sz);
+/** crest.csv's header: the other parameters' key names, then
+ * WORD_crest_UNIT of param1 (theta_crest_deg for scale.theta_free_deg),
+ * max_horizontal_disp_mm, WORD_step_UNIT, index, anchored_points,
+ * anchored_from_UNIT, anchored_to_UNIT. */
+SQ_API void sq_sweep_crest_header(const sqSweep *sw, const sqRun *base, char *buf, size_t n);
 /** The run of point `index`: a copy of base with the point's values set. */
 SQ_API sqStatus sq_sweep_point(const sqSweep *sw, const sqRun *base, long index, sqRun **out,
                                char *err, size_t err_sz);
-/** The sweep.csv header: index, the parameters, status, then the run's
- * values marked SQ_SHOW_SWEEP (of base's kind). */
+/** The sweep.csv header: index, the parameters, status, level, then the
+ * run's values marked SQ_SHOW_SWEEP (of base's kind). */
 SQ_API void sq_sweep_header(const sqSweep *sw, const sqRun *base, char *buf, size_t n);
 /** One sweep.csv row (with its newline) for a point's outcome; res may be
  * NULL when st is SQ_ERR_INPUT (nothing was simulated). */
@@ -1158,6 +1201,88 @@ SQ_API char *sq_sweep_to_ini(const sqSweep *sw);
  * e.g. by --set); err names `path`. */
 SQ_API sqStatus sq_sweep_check(const sqSweep *sw, const sqRun *base, const char *path, char *err,
                         size_t err_sz);
+
+/** @} */
+
+/** @defgroup sensitivity Global sensitivity: Sobol indices over a parameter box @{ */
+
+/** The most parameters of a sensitivity design (GSL's Sobol sequence has
+ * 40 dimensions; the design takes two per parameter). */
+#define SQ_SOBOL_MAX_PARAMS 20
+
+/**
+ * Saltelli's design in the unit cube on GSL's Sobol sequence (gsl_qrng_sobol
+ * in 2k dimensions; its first point, the origin, passed over): n base
+ * samples, k + 2 runs each.  Run r of base sample j is row j*(k+2)+r of x
+ * (k values a row, n*(k+2)*k in all): r = 0 is A_j (the point's first k
+ * coordinates), r = 1 is B_j (its last k), r = 2+i is A_j with coordinate
+ * i taken from B_j.
+ */
+SQ_API sqStatus sq_sobol_design(int k, long n, double *x, char *err, size_t err_sz);
+
+/** One parameter's Sobol indices of one output, with bootstrap intervals. */
+typedef struct {
+  double S1, S1_lo, S1_hi; /**< first order (Saltelli 2010) and its interval */
+  double ST, ST_lo, ST_hi; /**< total (Jansen 1999) and its interval */
+} sqSobolIndex;
+
+/**
+ * The first-order and total indices of k parameters from y, the outputs
+ * of sq_sobol_design's runs in its order (n*(k+2) values).  A base sample
+ * with a non-finite output among its k + 2 is left out; *used gets how
+ * many were kept.  Intervals: nboot bootstrap resamples of the base
+ * samples (0: none; a fixed seed, so the same every time), percentile at
+ * confidence conf (0.95).  Indices are NaN when the output does not vary.
+ */
+SQ_API sqStatus sq_sobol_indices(int k, long n, const double *y, int nboot, double conf,
+                                 sqSobolIndex *out, long *used, char *err, size_t err_sz);
+
+typedef struct sqSensitivity sqSensitivity;
+
+/**
+ * Read a sensitivity file: a run file with a [sensitivity] section
+ * (docs/run-files.md#sensitivity): `parameters` (real-valued keys),
+ * `lower`, `upper` (their ranges, in the keys' units), `samples` (base
+ * samples n: n (k + 2) runs), `bootstrap` (default 200), `confidence`
+ * (default 0.95); at most a million runs.  Both bounds, and every run of a
+ * design of up to 100 000 runs, are checked against the keys' ranges and
+ * the run's rules.
+ */
+SQ_API sqStatus sq_sensitivity_load(const char *path, sqRun **base, sqSensitivity **out, char *err,
+                                    size_t err_sz);
+SQ_API void sq_sensitivity_free(sqSensitivity *s);
+/** Check the design against base again (after base changed, e.g. --set). */
+SQ_API sqStatus sq_sensitivity_check(const sqSensitivity *s, const sqRun *base, const char *path,
+                                     char *err, size_t err_sz);
+SQ_API int sq_sensitivity_params(const sqSensitivity *s);
+SQ_API const char *sq_sensitivity_param(const sqSensitivity *s, int i);
+/** The base samples n. */
+SQ_API long sq_sensitivity_samples(const sqSensitivity *s);
+/** The design's n (k + 2) runs as a sweep over a list of points (run them
+ * as a sweep's: sq_sweep_point, sq_sweep_row; sq_sweep_free); NULL if out
+ * of memory. */
+SQ_API sqSweep *sq_sensitivity_points(const sqSensitivity *s);
+/** The [sensitivity] section that sq_sensitivity_load reads (sq_free). */
+SQ_API char *sq_sensitivity_to_ini(const sqSensitivity *s);
+/** The outputs a run of base's kind has, of max_horizontal_disp_mm,
+ * peak_F_N and engaged (1 if the run engaged, else 0: its mean is the
+ * share of runs that engage); returns their count. */
+SQ_API int sq_sensitivity_outputs(const sqRun *base, const char **names, int max);
+
+/** What an output did over the design. */
+typedef struct {
+  long runs;       /**< the design's runs */
+  long finite;     /**< runs that ended ok with a value */
+  long used;       /**< base samples kept by the estimator */
+  double mean, min, max; /**< over the runs with a value (output's unit) */
+} sqSensitivityStats;
+
+/** The indices (out: one per parameter) of `output` from the rows of the
+ * design's points (rows[p]: point p's sweep row, sq_sweep_row's). */
+SQ_API sqStatus sq_sensitivity_analyse(const sqSensitivity *s, const sqSweep *points,
+                                       const sqRun *base, const char *const *rows,
+                                       const char *output, sqSobolIndex *out,
+                                       sqSensitivityStats *stats, char *err, size_t err_sz);
 
 /** @} */
 
