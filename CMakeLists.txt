@@ -113,6 +113,8 @@ set(SQUAMA_SOURCES
   src/run.c
   src/analysis.c
   src/sweep.c
+  src/sweep_refine.c
+  src/sweep_rows.c
   src/fit.c
   src/sensitivity.c
 )

@@ -26,7 +26,7 @@ module_of() {
     run_keys|run_validate|run_items|run_defaults|run_file) echo runcfg ;;
     scenario_*) echo scenario ;;
     run) echo run ;;
-    sweep|fit|analysis|sensitivity) echo studies ;;
+    sweep|sweep_refine|sweep_rows|fit|analysis|sensitivity) echo studies ;;
     *) echo none ;;
   esac
 }
