@@ -185,6 +185,7 @@ add_executable(squama_cli
   cli/plot_sobol.c
   cli/plot_belly.c
   cli/study_belly.c
+  cli/study_load_cell.c
   cli/study_sensitivity.c
   cli/draw.c
   cli/report_html.c
