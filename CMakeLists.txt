@@ -174,6 +174,7 @@ add_executable(squama_cli
   cli/cmd_run.c
   cli/cmd_analysis.c
   cli/cmd_sweep.c
+  cli/sweep_run.c
   cli/cmd_fit.c
   cli/cmd_sensitivity.c
   cli/cmd_plot.c
