@@ -106,6 +106,7 @@ set(SQUAMA_SOURCES
   src/scenario_load_cell.c
   src/scenario_belly.c
   src/run_keys.c
+  src/run_key_table.c
   src/run_validate.c
   src/run_items.c
   src/run_defaults.c

@@ -1,6 +1,6 @@
 /*
- * run_keys.c: the table of run-file keys, the kinds' defaults, and setting,
- * reading, checking and writing a run's keys.
+ * run_keys.c: setting, reading, checking and writing a run's keys, by the
+ * table of run_key_table.c.
  */
 #include "runcfg.h"
 
@@ -10,143 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef enum { K_DOUBLE, K_INT, K_BOOL, K_ENUM, K_STRING, K_ANGLE_OR_INITIAL, K_SHA256 } KeyType;
+#include "run_key_table.h"
 
-enum { KE = 1 << SQ_KIND_ENGAGEMENT, KG = 1 << SQ_KIND_GLASS_ARM, KL = 1 << SQ_KIND_LOAD_CELL,
-       KB = 1 << SQ_KIND_BELLY, KALL = KE | KG | KL | KB };
-
-typedef struct {
-  const char *section, *name;
-  KeyType type;
-  size_t off;
-  double lo, hi;      /* inclusive range for numbers */
-  const char *unit;
-  const char *doc;
-  const char *const *choices; /* K_ENUM: NULL-terminated names, value = index */
-  unsigned kinds;     /* the kinds that have this key */
-} Key;
-
-static const char *const kinds[] = {"engagement", "glass_arm", "load_cell", "belly", NULL};
-static const char *const methods[] = {"rk4", "rkf45", "rk8pd", "implicit", NULL};
-static const char *const path_kinds[] = {"constant_velocity", "table", NULL};
-static const char *const geometries[] = {"centerline", "surface", NULL};
-static const char *const normals[] = {"held", "free", NULL};
-static const char *const drive_kinds[] = {"velocity", "force", NULL};
-static const char *const directions[] = {"backward", "forward", NULL};
-static const char *const approaches[] = {"line", "pivot", "x_then_y", "y_then_x", NULL};
-static const char *const lc_starts[] = {"touch", "balanced", NULL};
-
-#define F(field) offsetof(sqRunParams, field)
-static const Key keys[] = {
-    {"run", "kind", K_ENUM, F(kind), 0, 0, "", "engagement, glass_arm, load_cell or belly", kinds, KALL},
-    {"run", "t_end_s", K_DOUBLE, F(t_end_s), 1e-9, 100, "s", "simulated time limit", NULL, KALL},
-    {"run", "output_interval_s", K_DOUBLE, F(output_interval_s), 1e-9, 100, "s", "timeseries row interval", NULL, KALL},
-    {"run", "frame_interval_s", K_DOUBLE, F(frame_interval_s), 1e-9, 100, "s", "frames.csv interval", NULL, KALL},
-    {"run", "stop_on_lost_contact", K_BOOL, F(stop_on_lost_contact), 0, 1, "", "end when the engagement is over", NULL, KE | KG | KL},
-    {"run", "lost_contact_hold_s", K_DOUBLE, F(lost_contact_hold_s), 0, 10, "s", "contact must stay lost this long", NULL, KALL},
-    {"run", "anchor_force_N", K_DOUBLE, F(anchor_force_N), 0, 1e3, "N", "anchored: force held throughout the window, 0 = off", NULL, KALL},
-    {"run", "anchor_travel_mm", K_DOUBLE, F(anchor_travel_mm), 1e-6, 100, "mm", "anchored: base travel of the window", NULL, KALL},
-    {"run", "anchor_slide_mm", K_DOUBLE, F(anchor_slide_mm), 0, 100, "mm", "anchored: the contact moved at most this along the target", NULL, KALL},
-    {"run", "max_wall_s", K_DOUBLE, F(max_wall_s), 0, 1e7, "s", "wall-time budget, 0 = none", NULL, KALL},
-    {"run", "max_steps", K_DOUBLE, F(max_steps), 0, 1e15, "", "step budget (default 1e8; RK4 runs beyond it are refused before they start), 0 = none", NULL, KALL},
-    {"run", "replicas", K_INT, F(replicas), 1, 500, "", "engagement: identical scale-pillar pairs", NULL, KE},
-    {"run", "replica_spacing_mm", K_DOUBLE, F(replica_spacing_mm), 15, 1e5, "mm", "spacing of the pairs", NULL, KE},
-    {"integrator", "method", K_ENUM, F(method), 0, 0, "", "rk4 (fixed step), rkf45 or rk8pd (adaptive), implicit (stiff, with contact events)", methods, KALL},
-    {"integrator", "dt_s", K_DOUBLE, F(dt_s), 1e-12, 1e-2, "s", "RK4 step, or first adaptive or implicit step", NULL, KALL},
-    {"integrator", "abs_tol", K_DOUBLE, F(abs_tol), 1e-16, 1, "", "adaptive absolute tolerance (rad, rad/s); implicit: on angles (rad) and carrier coordinates (mm), 1e3 abs_tol on their rates", NULL, KALL},
-    {"integrator", "rel_tol", K_DOUBLE, F(rel_tol), 0, 1, "", "adaptive and implicit relative tolerance", NULL, KALL},
-    {"integrator", "check_every", K_INT, F(check_every), 0, 1e9, "", "RK4 stability and energy checks every N steps, 0 = off", NULL, KALL},
-    {"contact", "Kn_N_per_mm", K_DOUBLE, F(Kn_N_per_mm), 1e-6, 1e9, "N/mm", "normal penalty stiffness", NULL, KALL},
-    {"contact", "d_ref_mm", K_DOUBLE, F(d_ref_mm), 1e-9, 1, "mm", "distance at which contact begins", NULL, KALL},
-    {"contact", "Ks_N_per_mm", K_DOUBLE, F(Ks_N_per_mm), 0, 1e9, "N/mm", "tangential stick stiffness", NULL, KALL},
-    {"contact", "damping_Ns_per_mm", K_DOUBLE, F(damping_Ns_per_mm), 0, 1e3, "N*s/mm", "optional normal dashpot", NULL, KALL},
-    {"contact", "band_mm", K_DOUBLE, F(band_mm), 1e-9, 10, "mm", "tracking band (side memory)", NULL, KALL},
-    {"contact", "penetration_limit_mm", K_DOUBLE, F(penetration_limit_mm), 1e-9, 10, "mm", "overlap that fails a run", NULL, KALL},
-    {"contact", "mu_scale_plastic", K_DOUBLE, F(mu_scale_plastic), 0, 10, "", "friction, scale on pillar", NULL, KE | KB},
-    {"contact", "mu_scale_glass", K_DOUBLE, F(mu_scale_glass), 0, 10, "", "friction, scale on glass", NULL, KL},
-    {"contact", "mu_glass_plastic", K_DOUBLE, F(mu_glass_plastic), 0, 10, "", "friction, glass on pillar", NULL, KG},
-    {"contact", "mu_scale_wood", K_DOUBLE, F(mu_scale_wood), 0, 10, "", "friction, scale on the floor", NULL, KE | KB},
-    {"contact", "floor", K_BOOL, F(floor), 0, 1, "", "the block the pillars stand in, at y = 0", NULL, KE | KB},
-    {"contact", "end_caps", K_BOOL, F(end_caps), 0, 1, "", "rounded body ends of radius d_ref", NULL, KALL},
-    {"contact", "geometry", K_ENUM, F(contact_geometry), 0, 0, "", "centerline (the paper's rule) or surface (capsules of half the thickness)", geometries, KALL},
-    {"contact", "joint_radius_mm", K_DOUBLE, F(joint_radius_mm), 0, 10, "mm", "rounded joints: arc radius, 0 = sharp", NULL, KALL},
-    {"scale", "segments", K_INT, F(scale_segments), 2, 256, "", "even: half walled, half tip", NULL, KE | KL | KB},
-    {"scale", "k_base_Nmm_per_rad", K_DOUBLE, F(k_base_Nmm_per_rad), 1e-6, 1e6, "N*mm/rad", "base spring", NULL, KE | KL | KB},
-    {"scale", "theta0_deg", K_DOUBLE, F(theta0_deg), -60, 85, "deg", "initial base angle below the horizontal", NULL, KE | KB},
-    {"scale", "theta_free_deg", K_ANGLE_OR_INITIAL, F(theta_free_deg), -60, 89, "deg", "free opening angle from the belly, or 'initial'", NULL, KE | KL | KB},
-    {"scale", "belly_angle_deg", K_DOUBLE, F(belly_angle_deg), -45, 45, "deg", "belly line, + head side lower", NULL, KE | KL},
-    {"scale", "youngs_modulus_MPa", K_DOUBLE, F(scale_E_MPa), 1e-3, 1e6, "MPa", "scale modulus", NULL, KE | KL | KB},
-    {"scale", "density_kg_m3", K_DOUBLE, F(scale_density_kg_m3), 1, 1e5, "kg/m^3", "scale density", NULL, KE | KL | KB},
-    {"scale", "damping_ratio", K_DOUBLE, F(scale_damping_ratio), 0, 10, "", "scale joints' damping ratio", NULL, KE | KL | KB},
-    {"scale", "rigid", K_BOOL, F(scale_rigid), 0, 1, "", "one rigid body on its base spring (the chain's mass and inertia; its joints locked)", NULL, KE | KL | KB},
-    {"scale", "walled_length_mm", K_DOUBLE, F(scale_shape.walled_length_mm), 0.01, 1000, "mm", "length of the walled (U-section) part", NULL, KE | KL | KB},
-    {"scale", "tip_length_mm", K_DOUBLE, F(scale_shape.tip_length_mm), 0.01, 1000, "mm", "length of the flat tip part", NULL, KE | KL | KB},
-    {"scale", "width_mm", K_DOUBLE, F(scale_shape.width_mm), 0.01, 1000, "mm", "scale width", NULL, KE | KL | KB},
-    {"scale", "wall_height_mm", K_DOUBLE, F(scale_shape.wall_height_mm), 0.001, 100, "mm", "wall height at the base", NULL, KE | KL | KB},
-    {"scale", "base_thickness_mm", K_DOUBLE, F(scale_shape.base_thickness_mm), 0.001, 100, "mm", "thickness at the base", NULL, KE | KL | KB},
-    {"scale", "tip_thickness_mm", K_DOUBLE, F(scale_shape.tip_thickness_mm), 0.001, 100, "mm", "thickness at the tip", NULL, KE | KL | KB},
-    {"pillar", "segments", K_INT, F(pillar_segments), 2, 256, "", "pillar segments", NULL, KE | KG},
-    {"pillar", "youngs_modulus_MPa", K_DOUBLE, F(pillar_E_MPa), 1e-3, 1e6, "MPa", "pillar modulus", NULL, KE | KG | KB},
-    {"pillar", "density_kg_m3", K_DOUBLE, F(pillar_density_kg_m3), 1, 1e5, "kg/m^3", "pillar density", NULL, KE | KG | KB},
-    {"pillar", "damping_ratio", K_DOUBLE, F(pillar_damping_ratio), 0, 10, "", "pillar joints' damping ratio", NULL, KE | KG | KB},
-    {"pillar", "length_mm", K_DOUBLE, F(pillar_shape.length_mm), 0.5, 1000, "mm", "free length (height)", NULL, KE | KG},
-    {"pillar", "width_mm", K_DOUBLE, F(pillar_shape.width_mm), 0.01, 1000, "mm", "pillar width", NULL, KE | KG | KB},
-    {"pillar", "thickness_mm", K_DOUBLE, F(pillar_shape.thickness_mm), 0.001, 100, "mm", "pillar thickness", NULL, KE | KG | KB},
-    {"start", "F0_N", K_DOUBLE, F(F0_N), 0, 10, "N", "first-frame contact force", NULL, KE},
-    {"start", "overlap_mm", K_DOUBLE, F(overlap_mm), 0, 3.9, "mm", "first-frame contact depth below the pillar top", NULL, KE},
-    {"path", "kind", K_ENUM, F(path_kind), 0, 0, "", "constant_velocity or table", path_kinds, KE},
-    {"path", "vx_mm_s", K_DOUBLE, F(vx_mm_s), -1e4, 1e4, "mm/s", "base velocity, x", NULL, KE},
-    {"path", "vy_mm_s", K_DOUBLE, F(vy_mm_s), -1e4, 1e4, "mm/s", "base velocity, y", NULL, KE},
-    {"path", "file", K_STRING, F(path_file), 0, 0, "", "t x y table or Tracker export", NULL, KE},
-    {"path", "sha256", K_SHA256, F(path_sha256), 0, 0, "", "SHA-256 the file must have (squama's run.ini), empty = any", NULL, KE},
-    {"path", "time_unit_s", K_DOUBLE, F(path_time_unit_s), 0, 1e3, "s", "seconds per time unit of the file; 0: its header's (t (ms)), else s", NULL, KE},
-    {"path", "length_unit_mm", K_DOUBLE, F(path_length_unit_mm), 0, 1e6, "mm", "mm per length unit of the file; 0: its header's (x (m)), else mm", NULL, KE},
-    {"glass_arm", "contact_height_mm", K_DOUBLE, F(arm_contact_height_mm), 0.05, 3.99, "mm", "height a of the arm's tip", NULL, KG},
-    {"glass_arm", "speed_mm_s", K_DOUBLE, F(arm_speed_mm_s), 1e-6, 1e4, "mm/s", "arm speed, +x", NULL, KG},
-    {"glass_arm", "gap_mm", K_DOUBLE, F(arm_gap_mm), 0, 10, "mm", "initial gap to the pillar face", NULL, KG},
-    {"glass_arm", "length_mm", K_DOUBLE, F(arm_length_mm), 0.1, 100, "mm", "arm length above its tip", NULL, KG},
-    {"load_cell", "k_Nmm_per_rad", K_DOUBLE, F(lc_k_Nmm_per_rad), 1e-3, 1e9, "N*mm/rad", "arm base spring", NULL, KL},
-    {"load_cell", "length_mm", K_DOUBLE, F(lc_length_mm), 1, 1000, "mm", "arm length", NULL, KL},
-    {"load_cell", "width_mm", K_DOUBLE, F(lc_width_mm), 0.01, 100, "mm", "arm width", NULL, KL},
-    {"load_cell", "thickness_mm", K_DOUBLE, F(lc_thickness_mm), 0.01, 100, "mm", "arm thickness", NULL, KL},
-    {"load_cell", "density_kg_m3", K_DOUBLE, F(lc_density_kg_m3), 1, 1e5, "kg/m^3", "arm density", NULL, KL},
-    {"load_cell", "scale_base_x_mm", K_DOUBLE, F(lc_scale_base_x_mm), -9.39, -0.01, "mm", "final scale base x from the arm's base", NULL, KL},
-    {"load_cell", "scale_base_y_mm", K_DOUBLE, F(lc_scale_base_y_mm), 0, 1000, "mm", "scale base y from the arm's base", NULL, KL},
-    {"load_cell", "initial_opening_deg", K_DOUBLE, F(lc_initial_opening_deg), 0, 80, "deg", "opening when the tip first touches the arm", NULL, KL},
-    {"load_cell", "approach_speed_mm_s", K_DOUBLE, F(lc_approach_speed_mm_s), 1e-3, 1e4, "mm/s", "base speed along its approach path", NULL, KL},
-    {"load_cell", "approach", K_ENUM, F(lc_approach), 0, 0, "", "the base's path from first touch: line, pivot (about the final contact point), x_then_y or y_then_x", approaches, KL},
-    {"load_cell", "approach_angle_deg", K_DOUBLE, F(lc_approach_angle_deg), -80, 80, "deg", "direction of the line from first touch: 0 toward the arm, + rising", NULL, KL},
-    {"load_cell", "start", K_ENUM, F(lc_start), 0, 0, "", "first touch: touch (the arm unloaded, a step load) or balanced (the arm turned by the force that holds a straight frictionless scale at the initial opening)", lc_starts, KL},
-    {"load_cell", "settle_s", K_DOUBLE, F(lc_settle_s), 0, 10, "s", "the base is held at its final position this long before the end", NULL, KL},
-    {"belly", "mass_kg", K_DOUBLE, F(belly_mass_kg), 1e-6, 1000, "kg", "the rigid body the scales ride", NULL, KB},
-    {"belly", "length_mm", K_DOUBLE, F(belly_length_mm), 1, 1e5, "mm", "its length: the scales must fit", NULL, KB},
-    {"belly", "scales", K_INT, F(belly_scales), 1, 2000, "", "how many scales, head to tail", NULL, KB},
-    {"belly", "pitch_mm", K_DOUBLE, F(belly_pitch_mm), 0.1, 1000, "mm", "their spacing along the body", NULL, KB},
-    {"belly", "x0_mm", K_DOUBLE, F(belly_x0_mm), -1e5, 1e5, "mm", "head-most scale's tip x at the start (straight, at theta0)", NULL, KB},
-    {"belly", "height_mm", K_DOUBLE, F(belly_height_mm), 0.01, 1000, "mm", "the belly line's height above the surface", NULL, KB},
-    {"belly", "lift_mm", K_DOUBLE, F(belly_lift_mm), 0, 1000, "mm", "it starts this much higher and is lowered", NULL, KB},
-    {"belly", "lower_s", K_DOUBLE, F(belly_lower_s), 1e-6, 100, "s", "the lowering's time, before the drive", NULL, KB},
-    {"belly", "normal", K_ENUM, F(belly_normal), 0, 0, "", "held at its height, or free under its weight", normals, KB},
-    {"surface", "pillars", K_INT, F(surface_pillars), 0, 20000, "", "how many pillars", NULL, KB},
-    {"surface", "pitch_mm", K_DOUBLE, F(surface_pitch_mm), 0.1, 1000, "mm", "their spacing", NULL, KB},
-    {"surface", "x0_mm", K_DOUBLE, F(surface_x0_mm), -1e5, 1e5, "mm", "the first pillar's x", NULL, KB},
-    {"surface", "height_mm", K_DOUBLE, F(surface_height_mm), 0.5, 1000, "mm", "the pillars' free length", NULL, KB},
-    {"surface", "segment_mm", K_DOUBLE, F(surface_segment_mm), 0.01, 100, "mm", "pillars' segment length: round(height / this) segments each", NULL, KB},
-    {"surface", "height_spread_mm", K_DOUBLE, F(surface_height_spread_mm), 0, 1000, "mm", "heights uniform in height +- this", NULL, KB},
-    {"surface", "position_spread_mm", K_DOUBLE, F(surface_position_spread_mm), 0, 1000, "mm", "positions uniform in x +- this", NULL, KB},
-    {"surface", "seed", K_INT, F(surface_seed), 0, 2147483647, "", "seed of the spreads' random numbers", NULL, KB},
-    {"surface", "incline_deg", K_DOUBLE, F(surface_incline_deg), -90, 90, "deg", "surface angle: 0 level, 90 a vertical wall (tail down)", NULL, KB},
-    {"drive", "kind", K_ENUM, F(drive_kind), 0, 0, "", "velocity (dragged) or force (free under gravity and pull)", drive_kinds, KB},
-    {"drive", "direction", K_ENUM, F(drive_direction), 0, 0, "", "velocity: backward (tail first, +x) or forward", directions, KB},
-    {"drive", "speed_mm_s", K_DOUBLE, F(drive_speed_mm_s), 1e-6, 1e4, "mm/s", "velocity: the body's speed", NULL, KB},
-    {"drive", "pull_N", K_DOUBLE, F(drive_pull_N), -1e4, 1e4, "N", "force: a pull on the body along +x (tail-ward)", NULL, KB},
-    {"drive", "ramp_s", K_DOUBLE, F(drive_ramp_s), 0, 100, "s", "the speed or the pull rises over this time", NULL, KB},
-    {"drive", "sliding_speed_mm_s", K_DOUBLE, F(drive_sliding_speed_mm_s), 1e-9, 1e4, "mm/s", "force: rows this fast count as sliding (mu_eff)", NULL, KB},
-    {"drive", "slide_limit_mm", K_DOUBLE, F(drive_slide_limit_mm), 0.01, 1e6, "mm", "force: the run ends (slid, not held) once the body has slid this far", NULL, KB},
-    {"drive", "hold_tolerance_mm", K_DOUBLE, F(drive_hold_tolerance_mm), 0, 1e4, "mm", "force: held if its reach in the second half grows less than this", NULL, KB},
-};
-#undef F
-#define NKEYS ((int)(sizeof keys / sizeof keys[0]))
+#define keys sq__run_keys
+#define NKEYS sq__run_nkeys
 
 /* Keys a file must give, per kind: the ones that define the experiment. */
 static const char *const required_common[] = {"run.kind", "run.t_end_s", "integrator.dt_s", NULL};
@@ -158,12 +25,12 @@ static const char *const required_kind[SQ_KIND_COUNT][5] = {
     {"belly.scales", "surface.pillars", "drive.kind", NULL}};
 
 const char *sq__kind_name(int kind) {
-  return kind >= 0 && kind < SQ_KIND_COUNT ? kinds[kind] : "unknown";
+  return kind >= 0 && kind < SQ_KIND_COUNT ? sq__run_kinds[kind] : "unknown";
 }
 
 int sq__kind_index(const char *name) {
-  for (int i = 0; kinds[i]; i++)
-    if (strcmp(kinds[i], name) == 0) return i;
+  for (int i = 0; sq__run_kinds[i]; i++)
+    if (strcmp(sq__run_kinds[i], name) == 0) return i;
   return -1;
 }
 
@@ -239,9 +106,9 @@ static void suggest(const char *section, const char *name, int kind, char *out, 
 /* The kinds a key belongs to, as text ("glass_arm"). */
 static void kinds_of(const Key *k, char *out, size_t n) {
   out[0] = '\0';
-  for (int i = 0; kinds[i]; i++)
+  for (int i = 0; sq__run_kinds[i]; i++)
     if (applies(k, i))
-      snprintf(out + strlen(out), n - strlen(out), "%s%s", out[0] ? ", " : "", kinds[i]);
+      snprintf(out + strlen(out), n - strlen(out), "%s%s", out[0] ? ", " : "", sq__run_kinds[i]);
 }
 
 /* The key a "section.key" name means for a run of `kind`; NULL with err
@@ -259,7 +126,7 @@ const void *sq__run_key_lookup(const char *section, const char *name, int kind, 
     char list[64];
     kinds_of(k, list, sizeof list);
     sq__err(err, err_sz, "%s.%s: not a key of kind %s (it belongs to %s)", section, name,
-            kinds[kind], list);
+            sq__run_kinds[kind], list);
     return NULL;
   }
   return k;

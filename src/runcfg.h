@@ -1,5 +1,5 @@
 /*
- * runcfg.h: run files (run_keys.c, run_validate.c, run_file.c).  One table describes every
+ * runcfg.h: run files (run_key_table.c, run_keys.c, run_items.c, run_validate.c, run_file.c).  One table describes every
  * key: its section, name, type, unit, range, the kinds it belongs to and
  * its field in the parameters; the INI loader (libinih), sq_run_set and
  * sq_run_get, the resolved run.ini writer, and sweeps and fits (which

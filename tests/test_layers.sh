@@ -23,7 +23,7 @@ module_of() {
     observe|stability) echo observe ;;
     integrate|implicit) echo integrate ;;
     driver) echo drive ;;
-    run_keys|run_validate|run_items|run_defaults|run_file) echo runcfg ;;
+    run_keys|run_key_table|run_validate|run_items|run_defaults|run_file) echo runcfg ;;
     scenario_*) echo scenario ;;
     run) echo run ;;
     sweep|sweep_refine|sweep_rows|fit|analysis|sensitivity) echo studies ;;
