@@ -5,23 +5,9 @@
  */
 #include "cli.h"
 
-#include <errno.h>
-#include <fcntl.h>
-#include <limits.h>
 #include <math.h>
-#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/file.h>
-#include <sys/stat.h>
-#include <time.h>
-#include <unistd.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-#ifdef SQUAMA_HAVE_MPI
-#include <mpi.h>
-#endif
 
 static const CliOption sweep_opts[] = {
     {"out", "DIR", "output folder (created; a rerun with the same arguments resumes it)", 0},

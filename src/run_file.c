@@ -155,7 +155,7 @@ static int handler(void *user, const char *section, const char *name, const char
     c->seen_kind = 1;
     return 1;
   }
-  if (sq__run_key_set(c->run, k, value, msg, sizeof msg) != SQ_OK) return fail(c, msg);
+  if (sq__run_params_set(&c->run->p, k, value, msg, sizeof msg) != SQ_OK) return fail(c, msg);
   return 1;
 }
 

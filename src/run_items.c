@@ -168,18 +168,28 @@ void sq__run_item_params(const sqRun *r, const char *section, int index, sqRunPa
   }
 }
 
+double sq__run_item_extra(const sqRun *r, const char *section, int index, int extra) {
+  for (int i = 0; i < r->nitems; i++) { /* one entry per key: a new value replaces it */
+    const sqRunItem *it = &r->items[i];
+    if (!it->key && it->extra == extra && it->index == index && strcmp(it->section, section) == 0)
+      return strtod(it->value, NULL);
+  }
+  return NAN;
+}
+
 sqStatus sq__run_item_get(const sqRun *r, const char *section, int index, const char *name,
                           double *value) {
   const void *k;
   const ItemKey *ik;
   if (resolve(r, section, index, name, &k, &ik, NULL, 0) != SQ_OK) return SQ_ERR_INPUT;
+  if (!k) {
+    *value = sq__run_item_extra(r, section, index, ik->extra);
+    return isnan(*value) ? SQ_ERR_INPUT : SQ_OK; /* its default is drawn with the scene */
+  }
   sqRunParams p;
   double extra[SQ_ITEM_EXTRAS];
   sq__run_item_params(r, section, index, &p, extra);
-  if (k) return sq__run_params_get(&p, k, value);
-  if (isnan(extra[ik->extra])) return SQ_ERR_INPUT; /* its default is drawn with the scene */
-  *value = extra[ik->extra];
-  return SQ_OK;
+  return sq__run_params_get(&p, k, value);
 }
 
 int sq__run_item_real(const sqRun *r, const char *section, const char *name) {
@@ -193,6 +203,10 @@ sqStatus sq__run_items_check(const sqRun *r, char *err, size_t err_sz) {
   const sqRunParams *d = &r->p;
   for (int i = 0; i < r->nitems; i++) {
     const sqRunItem *it = &r->items[i];
+    int first = 1; /* each item once, at its first value */
+    for (int j = 0; j < i && first; j++)
+      first = !(r->items[j].index == it->index && strcmp(r->items[j].section, it->section) == 0);
+    if (!first) continue;
     int scale = strcmp(it->section, "scale") == 0;
     int count = scale ? d->belly_scales : d->surface_pillars;
     if (d->kind != SQ_KIND_BELLY || it->index > count) {

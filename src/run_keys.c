@@ -244,11 +244,6 @@ int sq__run_key_real(const void *key) {
   return k->type == K_DOUBLE || k->type == K_ANGLE_OR_INITIAL;
 }
 
-/* Set key k (from sq__run_key_lookup) of run r. */
-sqStatus sq__run_key_set(sqRun *r, const void *k, const char *value, char *err, size_t err_sz) {
-  return set_key(&r->p, k, value, err, err_sz);
-}
-
 /* 1 if key k is run.kind. */
 int sq__run_key_is_kind(const void *k) { return ((const Key *)k)->off == offsetof(sqRunParams, kind); }
 
@@ -333,7 +328,7 @@ int sq_run_key_is_real(const sqRun *r, const char *key) {
   const char *iname;
   if (item_key(key, isec, sizeof isec, &idx, &iname)) return sq__run_item_real(r, isec, iname);
   const Key *k = lookup_full(r, key, NULL, 0);
-  return k && (k->type == K_DOUBLE || k->type == K_ANGLE_OR_INITIAL);
+  return k && sq__run_key_real(k);
 }
 
 int sq_run_key(const char *kind, int i, char *name, size_t name_sz, const char **unit,

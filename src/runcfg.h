@@ -151,8 +151,6 @@ int sq__kind_index(const char *name);
  * with err: unknown (with a suggestion), or a key of another kind. */
 const void *sq__run_key_lookup(const char *section, const char *name, int kind, char *err,
                                size_t err_sz);
-/* Set key k of run r from text, with validation. */
-sqStatus sq__run_key_set(sqRun *r, const void *k, const char *value, char *err, size_t err_sz);
 /* 1 if key k is run.kind. */
 int sq__run_key_is_kind(const void *k);
 /* Index of key k in the table, and the number of keys (the loader's flags). */
@@ -185,6 +183,8 @@ int sq__run_item_real(const sqRun *r, const char *section, const char *name);
  * keys into extra[] (NAN where not given). */
 void sq__run_item_params(const sqRun *r, const char *section, int index, sqRunParams *out,
                          double extra[SQ_ITEM_EXTRAS]);
+/* Item key `extra` (SQ_ITEM_*) of item (section, index), NAN if not given. */
+double sq__run_item_extra(const sqRun *r, const char *section, int index, int extra);
 /* Every item within its belly's counts and sound with the whole run. */
 sqStatus sq__run_items_check(const sqRun *r, char *err, size_t err_sz);
 /* The items as run-file sections, appended to *out (malloc'd, grown); 0 on

@@ -149,11 +149,9 @@ sqStatus sq__scene_belly(const sqRun *r, sqScene *sc, char *err, size_t err_sz) 
   }
   /* the floor, under everything the run can reach */
   double body_span = (N - 1) * d->belly_pitch_mm; /* scale 1's base to the last's */
-  for (int i = 0; i < N; i++) {
-    sqRunParams dp;
-    double own[SQ_ITEM_EXTRAS];
-    sq__run_item_params(r, "scale", i + 1, &dp, own);
-    if (!isnan(own[SQ_ITEM_POSITION])) body_span = fmax(body_span, own[SQ_ITEM_POSITION]);
+  for (int i = 0; i < N && r->nitems > 0; i++) {
+    double at = sq__run_item_extra(r, "scale", i + 1, SQ_ITEM_POSITION);
+    if (!isnan(at)) body_span = fmax(body_span, at);
   }
   double reach = fabs(v) * d->t_end_s + body_span + 2.0 * L;
   double lo = fmin(span_lo, x_first) - reach - 50.0, hi = fmax(span_hi, x_first) + reach + 50.0;
