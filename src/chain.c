@@ -64,6 +64,46 @@ static void rigid_backward(const sqBodyModel *bm, const double *om, const double
   B[1] = vy * g - w2 * my - Fy;
 }
 
+/* The articulated inertia A (A00, A01, A11) and bias B of the part of a
+ * chain beyond the segment being added, carried tip to base. */
+typedef struct {
+  double A00, A01, A11, B0, B1;
+} Articulated;
+
+/* Segment j of the backward pass: its terms into work[4 j..], r from the
+ * segments beyond it to the segments from j on. */
+static inline void backward_segment(const sqBodyModel *bm, int j, const double *om,
+                                    const double *fx, const double *fy, const double *T,
+                                    const double *cs, const double *sn, double *work,
+                                    Articulated *r) {
+  double A00 = r->A00, A01 = r->A01, A11 = r->A11, B0 = r->B0, B1 = r->B1;
+  double ex = cs[j], ey = sn[j], nx = -ey, ny = ex;
+  double m = bm->mass[j], ds = bm->ds[j], h = 0.5 * ds, w2 = om ? om[j] * om[j] : 0.0;
+  double Anx = A00 * nx + A01 * ny, Any = A01 * nx + A11 * ny;
+  double Aex = A00 * ex + A01 * ey, Aey = A01 * ex + A11 * ey;
+  double D = bm->icm[j] + m * h * h + ds * ds * (nx * Anx + ny * Any);
+  double vx = m * h * nx + ds * Anx, vy = m * h * ny + ds * Any;
+  double g = (T[j] - ds * (nx * B0 + ny * B1) + ds * ds * w2 * (nx * Aex + ny * Aey)) / D;
+  double *s = work + 4 * j;
+  s[0] = D;
+  s[1] = vx;
+  s[2] = vy;
+  s[3] = g;
+  r->B0 = B0 + (vx * g - w2 * (m * h * ex + ds * Aex) - fx[j]);
+  r->B1 = B1 + (vy * g - w2 * (m * h * ey + ds * Aey) - fy[j]);
+  r->A00 = A00 + (m - vx * vx / D);
+  r->A01 = A01 - vx * vy / D;
+  r->A11 = A11 + (m - vy * vy / D);
+}
+
+static void articulated_out(const Articulated *r, double A[3], double B[2]) {
+  A[0] = r->A00;
+  A[1] = r->A01;
+  A[2] = r->A11;
+  B[0] = r->B0;
+  B[1] = r->B1;
+}
+
 static void backward(const sqBodyModel *bm, const double *om, const double *fx, const double *fy,
                      const double *T, const double *cs, const double *sn, double *work,
                      double A[3], double B[2]) {
@@ -71,32 +111,25 @@ static void backward(const sqBodyModel *bm, const double *om, const double *fx, 
     rigid_backward(bm, om, fx, fy, T, cs, sn, work, A, B);
     return;
   }
-  int n = bm->n;
-  double A00 = 0.0, A01 = 0.0, A11 = 0.0, B0 = 0.0, B1 = 0.0;
-  for (int j = n - 1; j >= 0; j--) {
-    double ex = cs[j], ey = sn[j], nx = -ey, ny = ex;
-    double m = bm->mass[j], ds = bm->ds[j], h = 0.5 * ds, w2 = om ? om[j] * om[j] : 0.0;
-    double Anx = A00 * nx + A01 * ny, Any = A01 * nx + A11 * ny;
-    double Aex = A00 * ex + A01 * ey, Aey = A01 * ex + A11 * ey;
-    double D = bm->icm[j] + m * h * h + ds * ds * (nx * Anx + ny * Any);
-    double vx = m * h * nx + ds * Anx, vy = m * h * ny + ds * Any;
-    double g = (T[j] - ds * (nx * B0 + ny * B1) + ds * ds * w2 * (nx * Aex + ny * Aey)) / D;
-    double *s = work + 4 * j;
-    s[0] = D;
-    s[1] = vx;
-    s[2] = vy;
-    s[3] = g;
-    B0 += vx * g - w2 * (m * h * ex + ds * Aex) - fx[j];
-    B1 += vy * g - w2 * (m * h * ey + ds * Aey) - fy[j];
-    A00 += m - vx * vx / D;
-    A01 -= vx * vy / D;
-    A11 += m - vy * vy / D;
-  }
-  A[0] = A00;
-  A[1] = A01;
-  A[2] = A11;
-  B[0] = B0;
-  B[1] = B1;
+  Articulated r = {0.0, 0.0, 0.0, 0.0, 0.0};
+  for (int j = bm->n - 1; j >= 0; j--) backward_segment(bm, j, om, fx, fy, T, cs, sn, work, &r);
+  articulated_out(&r, A, B);
+}
+
+/* Segment j of the forward pass: its angular acceleration into acc[j] and
+ * (ax, ay) from node j's acceleration to node j+1's.  Returns 1 if it is
+ * not finite. */
+static inline int forward_segment(const sqBodyModel *bm, int j, const double *om,
+                                  const double *cs, const double *sn, const double *work,
+                                  double *ax, double *ay, double *acc) {
+  const double *s = work + 4 * j;
+  double al = s[3] - (s[1] * *ax + s[2] * *ay) / s[0];
+  if (!isfinite(al)) return 1;
+  acc[j] = al;
+  double w2 = om ? om[j] * om[j] : 0.0;
+  *ax += bm->ds[j] * (-al * sn[j] - w2 * cs[j]);
+  *ay += bm->ds[j] * (al * cs[j] - w2 * sn[j]);
+  return 0;
 }
 
 /* The forward pass, base to tip, from node 0's acceleration (a0x, a0y). */
@@ -109,15 +142,8 @@ static int forward(const sqBodyModel *bm, const double *om, const double *cs, co
     return 0;
   }
   double ax = a0x, ay = a0y;
-  for (int j = 0; j < bm->n; j++) {
-    const double *s = work + 4 * j;
-    double al = s[3] - (s[1] * ax + s[2] * ay) / s[0];
-    if (!isfinite(al)) return 1;
-    acc[j] = al;
-    double w2 = om ? om[j] * om[j] : 0.0;
-    ax += bm->ds[j] * (-al * sn[j] - w2 * cs[j]);
-    ay += bm->ds[j] * (al * cs[j] - w2 * sn[j]);
-  }
+  for (int j = 0; j < bm->n; j++)
+    if (forward_segment(bm, j, om, cs, sn, work, &ax, &ay, acc)) return 1;
   return 0;
 }
 
@@ -152,6 +178,45 @@ int sq__chain_accelerations(const sqBodyModel *bm, double t, const double *ang, 
   sq__chain_backward(bm, ang, om, w, A, B);
   sq__path_eval(&bm->path, t, p, v, a);
   return sq__chain_forward(bm, om, w, a[0], a[1], acc);
+}
+
+int sq__chain_accelerations2(const sqBodyModel *b0, const sqBodyModel *b1, double t,
+                             const double *ang0, const double *om0, const double *ang1,
+                             const double *om1, sqScratch *w, double *acc0, double *acc1) {
+  if (b0->rigid || b1->rigid)
+    return sq__chain_accelerations(b0, t, ang0, om0, w, acc0) ||
+           sq__chain_accelerations(b1, t, ang1, om1, w, acc1);
+  /* the same operations as one chain at a time, in the same order for
+   * each chain, so the same bits; the two recursions are independent
+   * chains of dependent divisions, which the processor overlaps */
+  const int g0 = b0->seg0, g1 = b1->seg0;
+  const double *cs0 = w->cs + g0, *sn0 = w->sn + g0, *cs1 = w->cs + g1, *sn1 = w->sn + g1;
+  double *T0 = w->q, *T1 = w->q + w->max_n, *work0 = w->M + 4 * g0, *work1 = w->M + 4 * g1;
+  moments(b0, ang0, om0, w, T0);
+  moments(b1, ang1, om1, w, T1);
+  Articulated r0 = {0.0, 0.0, 0.0, 0.0, 0.0}, r1 = r0;
+  int i0 = b0->n - 1, i1 = b1->n - 1;
+  for (; i0 > i1; i0--)
+    backward_segment(b0, i0, om0, w->fx + g0, w->fy + g0, T0, cs0, sn0, work0, &r0);
+  for (; i1 > i0; i1--)
+    backward_segment(b1, i1, om1, w->fx + g1, w->fy + g1, T1, cs1, sn1, work1, &r1);
+  for (; i0 >= 0; i0--, i1--) {
+    backward_segment(b0, i0, om0, w->fx + g0, w->fy + g0, T0, cs0, sn0, work0, &r0);
+    backward_segment(b1, i1, om1, w->fx + g1, w->fy + g1, T1, cs1, sn1, work1, &r1);
+  }
+  double p[2], v[2], a0[2], a1[2];
+  sq__path_eval(&b0->path, t, p, v, a0);
+  sq__path_eval(&b1->path, t, p, v, a1);
+  int n = b0->n < b1->n ? b0->n : b1->n, j = 0;
+  for (; j < n; j++)
+    if (forward_segment(b0, j, om0, cs0, sn0, work0, &a0[0], &a0[1], acc0) ||
+        forward_segment(b1, j, om1, cs1, sn1, work1, &a1[0], &a1[1], acc1))
+      return 1;
+  for (int k = j; k < b0->n; k++)
+    if (forward_segment(b0, k, om0, cs0, sn0, work0, &a0[0], &a0[1], acc0)) return 1;
+  for (int k = j; k < b1->n; k++)
+    if (forward_segment(b1, k, om1, cs1, sn1, work1, &a1[0], &a1[1], acc1)) return 1;
+  return 0;
 }
 
 double sq__inverse_mass(const sqBodyModel *bm, int j, double r, double ux, double uy,

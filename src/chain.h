@@ -20,6 +20,13 @@
 int sq__chain_accelerations(const sqBodyModel *bm, double t, const double *ang, const double *om,
                             sqScratch *w, double *acc);
 
+/* The same for two chains at once, with bit for bit the results of two
+ * calls of sq__chain_accelerations, in about the time of one: the two
+ * recursions are interleaved (w->q holds both chains' moments). */
+int sq__chain_accelerations2(const sqBodyModel *b0, const sqBodyModel *b1, double t,
+                             const double *ang0, const double *om0, const double *ang1,
+                             const double *om1, sqScratch *w, double *acc0, double *acc1);
+
 /* The two passes of that recursion, for a chain whose base acceleration is
  * not known beforehand (a chain riding a free carrier): the backward pass
  * stores its per-segment terms in w (at the body's segments) and returns

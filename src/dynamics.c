@@ -84,13 +84,32 @@ int sq__rhs(const sqModel *m, double t, const double *y, double *dydt, sqScratch
   sq__nodes(m, t, y, w);
   sq__external_forces(m, t, -1.0, w);
   if (hist && hist->ncon > 0) sq__contact_forces(m, w, hist);
+  /* the chains on their own paths, two at a time (chain.c) */
+  int pending = -1;
+  for (int b = 0; b < m->body_count; b++) {
+    const sqBodyModel *bm = &m->bodies[b];
+    if (bm->kinematic || bm->carrier >= 0) continue;
+    if (pending < 0) {
+      pending = b;
+      continue;
+    }
+    const sqBodyModel *bp = &m->bodies[pending];
+    if (sq__chain_accelerations2(bp, bm, t, y + bp->dof0, rates + bp->dof0, y + bm->dof0,
+                                 rates + bm->dof0, w, dydt + m->dof + bp->dof0,
+                                 dydt + m->dof + bm->dof0) != 0)
+      return 1;
+    pending = -1;
+  }
+  if (pending >= 0) {
+    const sqBodyModel *bp = &m->bodies[pending];
+    if (sq__chain_accelerations(bp, t, y + bp->dof0, rates + bp->dof0, w,
+                                dydt + m->dof + bp->dof0) != 0)
+      return 1;
+  }
   for (int b = 0; b < m->body_count; b++) {
     const sqBodyModel *bm = &m->bodies[b];
     if (bm->kinematic) continue;
     const double *om = rates + bm->dof0;
-    if (bm->carrier < 0 &&
-        sq__chain_accelerations(bm, t, y + bm->dof0, om, w, dydt + m->dof + bm->dof0) != 0)
-      return 1;
     for (int j = 0; j < bm->n; j++) {
       if (!isfinite(om[j])) return 1;
       dydt[bm->dof0 + j] = om[j];

@@ -13,7 +13,8 @@ sqStatus sq__scratch_init(sqScratch *w, const sqModel *m) {
   w->total_segments = ns;
   int nn = m->total_nodes > 0 ? m->total_nodes : 1, nc = m->carrier_count;
   /* M: 4 per segment for the chain recursion; acc: 4 per segment for the inverse mass */
-  w->fx = calloc((size_t)(7 * ns + 4 * ns + 5 * n + 4 * nn + 4 * nc), sizeof(double));
+  w->key_dim = 2 * m->dof;
+  w->fx = calloc((size_t)(7 * ns + 4 * ns + 6 * n + 4 * nn + 4 * nc + w->key_dim), sizeof(double));
   if (!w->fx) return SQ_ERR_NOMEM;
   w->fy = w->fx + ns;
   w->tau = w->fy + ns;
@@ -23,13 +24,14 @@ sqStatus sq__scratch_init(sqScratch *w, const sqModel *m) {
   w->sn = w->cs + ns;
   w->M = w->sn + ns;
   w->q = w->M + 4 * ns;
-  w->acc = w->q + n;
+  w->acc = w->q + 2 * n;
   w->nx = w->acc + 4 * n;
   w->ny = w->nx + nn;
   w->nvx = w->ny + nn;
   w->nvy = w->nvx + nn;
   w->cf = w->nvy + nn;
   w->cext = w->cf + 2 * nc;
+  w->key_y = w->cext + 2 * nc;
   w->ncarriers = nc;
   return SQ_OK;
 }
@@ -75,6 +77,7 @@ double sq__angle(const sqModel *m, const double *y, int b, int j) {
 }
 
 void sq__trig(const sqModel *m, const double *y, sqScratch *w) {
+  w->key_valid = 0;
   for (int b = 0; b < m->body_count; b++) {
     const sqBodyModel *bm = &m->bodies[b];
     for (int j = 0; j < bm->n; j++) {
@@ -107,6 +110,10 @@ static void body_nodes(const sqBodyModel *bm, int n, const double p[2], const do
 }
 
 void sq__nodes(const sqModel *m, double t, const double *y, sqScratch *w) {
+  size_t ysz = sizeof(double) * (size_t)(2 * m->dof);
+  if (w->key_valid && w->key_model == m && w->key_t == t && 2 * m->dof <= w->key_dim &&
+      memcmp(w->key_y, y, ysz) == 0)
+    return;
   sq__trig(m, y, w);
   for (int b = 0; b < m->body_count; b++) {
     const sqBodyModel *bm = &m->bodies[b];
@@ -115,6 +122,12 @@ void sq__nodes(const sqModel *m, double t, const double *y, sqScratch *w) {
     int k = bm->node0, g = bm->seg0;
     body_nodes(bm, bm->n, p, v, bm->kinematic ? NULL : y + m->dof + bm->dof0, w->cs + g, w->sn + g,
                w->nx + k, w->ny + k, w->nvx + k, w->nvy + k);
+  }
+  if (2 * m->dof <= w->key_dim) {
+    memcpy(w->key_y, y, ysz);
+    w->key_model = m;
+    w->key_t = t;
+    w->key_valid = 1;
   }
 }
 

@@ -19,13 +19,21 @@ typedef struct {
   double *cf;              /* per carrier: the force its riders exert on it (N), 2 values */
   double *cext;            /* per carrier: contact forces on its kinematic riders and on its
                               riders' base nodes, which act on it directly (N), 2 values */
-  double *q;               /* moments per segment (max_n) */
+  double *q;               /* moments per segment (2 max_n: two chains at once) */
   double *acc;             /* 4 x max_n: the inverse mass's unit load and result */
   double *cs, *sn;         /* cos, sin of segment directions */
   double *nx, *ny;         /* node positions (all bodies) */
   double *nvx, *nvy;       /* node velocities (all bodies) */
   int frozen;              /* 1: the contact law keeps each track's mode (the implicit method's
                               right-hand side, contact_events.c); 0: the regular law */
+  /* The state the directions and nodes above were computed at (sq__nodes):
+   * a call at the same model, time and state bits reuses them.  RK4 takes
+   * its first stage at the state the last contact update saw, so this
+   * saves one of every five passes.  sq__trig alone clears it. */
+  const sqModel *key_model;
+  double key_t;
+  double *key_y;           /* 2 dof values */
+  int key_dim, key_valid;
 } sqScratch;
 
 sqStatus sq__scratch_init(sqScratch *w, const sqModel *m);
