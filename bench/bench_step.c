@@ -38,17 +38,29 @@ static int bench(FILE *out, const char *name, const sqBodyDef *bodies, int nb, l
   sq_integrator_new(m, &id, &in, err, sizeof err);
   int segs = 0;
   for (int b = 0; b < nb; b++) segs += bodies[b].segment_count;
-  double t0 = now(), wall;
+  double t0 = now(), wall = 0.0;
   if (steps > 0) {
     for (long k = 0; k < steps; k++) sq_step(m, s, in, 1e9);
-  } else { /* right-hand sides alone, at a bent state */
-    double y[2 * SQ_MAX_SEGMENTS * 2], dy[2 * SQ_MAX_SEGMENTS * 2];
-    sq_state_get(m, s, y);
-    for (int j = 0; j < sq_model_dof(m); j++) y[j] += 0.01 * j, y[sq_model_dof(m) + j] = 1.0;
-    sq_state_set(m, s, 0.0, y);
-    for (long k = 0; k < 1000000 / segs; k++) sq_eval_rhs(m, s, in, dy);
+  } else {
+    /* right-hand sides alone, at two bent states in turn: the library
+     * reuses the directions and nodes of a state it has just seen, so the
+     * same state twice would not measure them; the cost of setting the
+     * state, timed alone, is taken off */
+    double y[2][2 * SQ_MAX_SEGMENTS * 2], dy[2 * SQ_MAX_SEGMENTS * 2];
+    int dof = sq_model_dof(m);
+    long reps = 1000000 / segs;
+    sq_state_get(m, s, y[0]);
+    for (int j = 0; j < dof; j++) y[0][j] += 0.01 * j, y[0][dof + j] = 1.0;
+    for (int j = 0; j < 2 * dof; j++) y[1][j] = y[0][j] + (j < dof ? 1e-3 : 0.0);
+    for (long k = 0; k < reps; k++) {
+      sq_state_set(m, s, 0.0, y[k & 1]);
+      sq_eval_rhs(m, s, in, dy);
+    }
+    double t1 = now();
+    for (long k = 0; k < reps; k++) sq_state_set(m, s, 0.0, y[k & 1]);
+    wall = (t1 - t0) - (now() - t1);
   }
-  wall = now() - t0;
+  if (steps > 0) wall = now() - t0;
   sqStats st = sq_state_stats(s);
   fprintf(out, "%s,%d,%d,%.3g,%llu,%.4f,%.0f,%llu,%.1f\n", name, segs, sq_model_dof(m), id.dt_s,
           (unsigned long long)st.steps, wall, st.steps / wall, (unsigned long long)st.rhs_evals,
