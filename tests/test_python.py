@@ -218,6 +218,53 @@ class Sweeps(unittest.TestCase):
             self.assertEqual(s.grid("level").shape, (3, 2))
 
 
+class Sensitivity(unittest.TestCase):
+    INI = """
+[sensitivity]
+parameters = start.F0_N, scale.k_base_Nmm_per_rad
+lower = 0.05, 2
+upper = 0.3, 12
+samples = 4
+bootstrap = 20
+"""
+
+    def test_sensitivity_as_the_cli(self):
+        with tempfile.TemporaryDirectory() as d:
+            ini = os.path.join(d, "s.ini")
+            with open(os.path.join(EX, "engagement_active.ini")) as f, open(ini, "w") as g:
+                g.write(f.read().replace("t_end_s = 0.3", "t_end_s = 0.02") + self.INI)
+            rc, err = cli("sensitivity", ini, "--out", os.path.join(d, "s"), "--quiet",
+                          "--threads", "2", "--no-figures")
+            self.assertEqual(rc, 0, err)
+            done = []
+            z = squama.sensitivity(ini, threads=2, progress=lambda k, n: done.append((k, n)))
+            for name, text in (("sobol.csv", z.sobol_csv), ("outputs.csv", z.outputs_csv),
+                               ("samples.csv", z.samples_csv)):
+                self.assertEqual(text, read(os.path.join(d, "s", name)), name)
+            self.assertEqual(done[-1], (16, 16))  # 4 samples x (2 + 2) runs
+            self.assertEqual(z.params, ["start.F0_N", "scale.k_base_Nmm_per_rad"])
+            self.assertEqual(z.outputs, ["max_horizontal_disp_mm", "peak_F_N", "engaged"])
+            self.assertEqual(list(z.columns["matrix"][:4]), ["A", "B", "AB1", "AB2"])
+            # AB1 takes parameter 1 from B and the rest from A, exactly
+            c = z.columns
+            self.assertEqual(c["start.F0_N"][2], c["start.F0_N"][1])
+            self.assertEqual(c["scale.k_base_Nmm_per_rad"][2], c["scale.k_base_Nmm_per_rad"][0])
+            self.assertTrue(np.all((c["start.F0_N"] >= 0.05) & (c["start.F0_N"] <= 0.3)))
+            self.assertEqual(z.stats["engaged"]["runs"], 16)
+            v = z.indices["max_horizontal_disp_mm"]["start.F0_N"]
+            self.assertEqual(sorted(v), sorted(["S1", "S1_lo", "S1_hi", "ST", "ST_lo", "ST_hi"]))
+            self.assertEqual(squama.sensitivity(ini, threads=1).sobol_csv, z.sobol_csv)
+
+    def test_bad_sensitivity_file(self):
+        with tempfile.TemporaryDirectory() as d:
+            ini = os.path.join(d, "s.ini")
+            with open(os.path.join(EX, "engagement_active.ini")) as f, open(ini, "w") as g:
+                g.write(f.read() + self.INI.replace("upper = 0.3, 12", "upper = 0.3"))
+            with self.assertRaises(squama.InputError) as e:
+                squama.sensitivity(ini)
+            self.assertIn("s.ini", str(e.exception))
+
+
 class Worlds(unittest.TestCase):
     def test_pillar_as_the_c_example(self):
         # examples/c/pillar.c, from Python: the same numbers

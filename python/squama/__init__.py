@@ -7,6 +7,7 @@ flexible pillar (Marvi, Cook, Streator, Hu), over libsquama (cffi).
     r.timeseries["base_angle_deg"]           # the columns of timeseries.csv, numpy arrays
     r.frame()                                # the same as a pandas DataFrame
     s = squama.sweep("examples/fig7_sweep_quick.ini")   # s.csv is sweep.csv; s.columns, s.grid()
+    z = squama.sensitivity("examples/sensitivity_active.ini")  # z.indices, z.sobol_csv
 
 Runs happen in this process, by the library the squama command uses: the
 same inputs give the command's numbers.  World, Model, State and Integrator
@@ -15,9 +16,11 @@ build and step any world without a run file.  docs/python.md has the rest.
 from ._lib import ffi, lib, library as _library
 from ._run import (Error, InputError, NumericalError, Result, Run, SweepResult, keys, run,
                    status_name, sweep)
+from ._sensitivity import SensitivityResult, sensitivity
 from ._world import MATERIALS, Integrator, Model, State, StepError, World
 
-__all__ = ["run", "sweep", "keys", "Run", "Result", "SweepResult", "World", "Model", "State",
+__all__ = ["run", "sweep", "sensitivity", "keys", "Run", "Result", "SweepResult",
+           "SensitivityResult", "World", "Model", "State",
            "Integrator", "Error", "InputError", "NumericalError", "StepError", "version",
            "git_revision", "library_path", "MATERIALS"]
 

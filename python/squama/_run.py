@@ -414,6 +414,110 @@ class SweepResult:
         return "<squama.SweepResult %s over %s>" % ("x".join(map(str, self.shape)), self.params)
 
 
+class _Points:
+    """The points of a sweep (or of a sensitivity design, a sweep over a
+    list), run as `squama sweep` runs them: each point's sweep row (text,
+    byte for byte the command's), its status and its typed result values."""
+
+    def __init__(self, sw, base, progress, record=()):
+        self.sw, self.base, self.progress = sw, base, progress
+        self.record = [k.encode() for k in record]  # keys whose values each point keeps
+        self.at = []
+        names = ffi.new("char ***")
+        nm = lib.sq_run_columns(base, 2, ffi.cast("const char *const **", names))
+        self.metrics = [_s(names[0][i]) for i in range(nm)]
+        hdr = ffi.new("char[]", 8192)
+        lib.sq_sweep_header(sw, base, hdr, 8192)
+        self.header = _s(hdr)
+        self.stop = ffi.new("int *")
+        self.rows, self.crows, self.values, self.kinds = [], [], [], {}
+        self.lock = threading.Lock()
+        self.done = 0
+        self.total = 0
+
+    def _point(self, i):
+        if self.stop[0]:
+            return
+        perr = ffi.new("char[]", _ERR)
+        pdef = ffi.new("sqRun **")
+        res = ffi.new("sqRunResult *")
+        pst = lib.sq_sweep_point(self.sw, self.base, i, pdef, perr, _ERR)
+        at = []
+        for key in self.record:
+            v = ffi.new("double *", math.nan)
+            if pst == lib.SQ_OK:
+                lib.sq_run_get(pdef[0], key, v)
+            at.append(v[0])
+        if pst == lib.SQ_OK:
+            cb = ffi.new("sqRunCallbacks *")
+            cb.interrupt = ffi.cast("volatile int *", self.stop)
+            pst = lib.sq_run_execute(pdef[0], cb, res, perr, _ERR)
+        lib.sq_run_free(pdef[0])
+        if pst == lib.SQ_ERR_INTERRUPTED:
+            return
+        row = ffi.new("char[]", 8192)
+        lib.sq_sweep_row(self.sw, self.base, i, pst, res, row, 8192)
+        got = {}
+        if pst != lib.SQ_ERR_INPUT:
+            for m in self.metrics:
+                v = lib.sq_result_find(res, m.encode())
+                if v != ffi.NULL:
+                    got[m] = _typed(v)
+                    with self.lock:
+                        self.kinds[m] = v.kind
+        with self.lock:
+            self.rows[i] = _s(row)
+            self.crows[i] = row
+            self.values[i] = (status_name(pst) if pst != lib.SQ_OK else "ok", got)
+            self.at[i] = at
+            self.done += 1
+            if self.progress is not None:
+                self.progress(self.done, self.total)
+
+    def run(self, first, n, workers):
+        """Points first..n-1, on `workers` threads."""
+        self.total = n
+        grow = n - len(self.rows)
+        for lst in (self.rows, self.crows, self.values, self.at):
+            lst.extend([None] * grow)
+        try:
+            with ThreadPoolExecutor(max_workers=workers) as ex:
+                for f in [ex.submit(self._point, i) for i in range(first, n)]:
+                    f.result()
+        except BaseException:
+            self.stop[0] = 1  # points in flight stop at their next step
+            raise
+
+    def column(self, m):
+        """Result value m of every point as a numpy array (float64 with NaN
+        where empty; int64, bool or str where every point has one)."""
+        col = [v[1].get(m) for v in self.values]
+        k = self.kinds.get(m, VALUE_NUMBER)
+        if k == VALUE_TEXT:
+            return np.array(["" if x is None else x for x in col], dtype=str)
+        if k == VALUE_BOOL and None not in col:
+            return np.array(col, dtype=bool)
+        if k == VALUE_COUNT and None not in col:
+            return np.array(col, dtype=np.int64)
+        return np.array([math.nan if x is None else float(x) for x in col])
+
+
+def _load_with(loader, path, ctype, free):
+    """A run file's base run and the object its section describes (a sweep,
+    a sensitivity design), by loader (sq_sweep_load, sq_sensitivity_load)."""
+    err = ffi.new("char[]", _ERR)
+    pbase = ffi.new("sqRun **")
+    pobj = ffi.new(ctype + " **")
+    st = loader(os.fsencode(path), pbase, pobj, err, _ERR)
+    if st != lib.SQ_OK:
+        _raise(st, err)
+    return ffi.gc(pbase[0], lib.sq_run_free), ffi.gc(pobj[0], free)
+
+
+def _workers(threads):
+    return threads or os.cpu_count() or 1
+
+
 def sweep(path, threads=None, progress=None):
     """Run every point of a sweep file (a run file with a [sweep] section),
     as `squama sweep FILE` does, on `threads` threads (default: every
@@ -421,94 +525,32 @@ def sweep(path, threads=None, progress=None):
     refined sweep (refine_levels) runs level by level, as the command does.
     progress(done, total) is called as points finish (total grows with the
     levels)."""
+    base, sw = _load_with(lib.sq_sweep_load, path, "sqSweep", lib.sq_sweep_free)
     err = ffi.new("char[]", _ERR)
-    pbase = ffi.new("sqRun **")
-    psw = ffi.new("sqSweep **")
-    st = lib.sq_sweep_load(os.fsencode(path), pbase, psw, err, _ERR)
-    if st != lib.SQ_OK:
-        _raise(st, err)
-    base = ffi.gc(pbase[0], lib.sq_run_free)
-    sw = ffi.gc(psw[0], lib.sq_sweep_free)
     dims = lib.sq_sweep_dims(sw)
     params = [_s(lib.sq_sweep_param(sw, d)) for d in range(dims)]
     shape = tuple(lib.sq_sweep_count(sw, d) for d in range(dims))
-    hdr = ffi.new("char[]", 8192)
-    lib.sq_sweep_header(sw, base, hdr, 8192)
-    header = _s(hdr).split(",")
-    names = ffi.new("char ***")
-    nm = lib.sq_run_columns(base, 2, ffi.cast("const char *const **", names))
-    metrics = [_s(names[0][i]) for i in range(nm)]
-    stop = ffi.new("int *")
-    rows = []
-    crows = []  # the rows as C strings, for sq_sweep_refine
-    values = []
-    kinds = {}
-    lock = threading.Lock()
-    done = [0]
-    npts = [lib.sq_sweep_points(sw)]
-
-    def point(i):
-        if stop[0]:
-            return
-        perr = ffi.new("char[]", _ERR)
-        pdef = ffi.new("sqRun **")
-        res = ffi.new("sqRunResult *")
-        pst = lib.sq_sweep_point(sw, base, i, pdef, perr, _ERR)
-        if pst == lib.SQ_OK:
-            cb = ffi.new("sqRunCallbacks *")
-            cb.interrupt = ffi.cast("volatile int *", stop)
-            pst = lib.sq_run_execute(pdef[0], cb, res, perr, _ERR)
-        lib.sq_run_free(pdef[0])
-        if pst == lib.SQ_ERR_INTERRUPTED:
-            return
-        row = ffi.new("char[]", 8192)
-        lib.sq_sweep_row(sw, base, i, pst, res, row, 8192)
-        got = {}
-        if pst != lib.SQ_ERR_INPUT:
-            for m in metrics:
-                v = lib.sq_result_find(res, m.encode())
-                if v != ffi.NULL:
-                    got[m] = _typed(v)
-                    with lock:
-                        kinds[m] = v.kind
-        with lock:
-            rows[i] = _s(row)
-            crows[i] = row
-            values[i] = (status_name(pst) if pst != lib.SQ_OK else "ok", got)
-            done[0] += 1
-            if progress is not None:
-                progress(done[0], npts[0])
-
-    workers = threads or os.cpu_count() or 1
+    pts = _Points(sw, base, progress)
     first = 0
     while True:
         n = lib.sq_sweep_points(sw)
-        npts[0] = n
-        rows.extend([None] * (n - first))
-        crows.extend([None] * (n - first))
-        values.extend([None] * (n - first))
-        try:
-            with ThreadPoolExecutor(max_workers=workers) as ex:
-                for f in [ex.submit(point, i) for i in range(first, n)]:
-                    f.result()
-        except BaseException:
-            stop[0] = 1  # points in flight stop at their next step
-            raise
+        pts.run(first, n, _workers(threads))
         first = n
         if lib.sq_sweep_refine_levels(sw) == 0:
             break
         added = ffi.new("long *")
-        carr = ffi.new("char *[]", crows)
+        carr = ffi.new("char *[]", pts.crows)
         st = lib.sq_sweep_refine(sw, base, ffi.cast("const char *const *", carr), added, err, _ERR)
         if st != lib.SQ_OK:
             _raise(st, err)
         if added[0] == 0:
             break
-    npts = npts[0]
+    npts = first
+    rows, values = pts.rows, pts.values
     r = SweepResult()
     r.params = params
     r.shape = shape
-    r.csv = ",".join(header) + "\n" + "".join(rows)
+    r.csv = pts.header + "\n" + "".join(rows)
     cols = {"index": np.arange(npts, dtype=np.int64)}
     pv = [[] for _ in range(dims)]
     ngrid = lib.sq_sweep_grid_points(sw)
@@ -526,16 +568,7 @@ def sweep(path, threads=None, progress=None):
         cols[params[d]] = np.array(pv[d], dtype=np.float64)
     cols["status"] = np.array([v[0] for v in values], dtype=str)
     cols["level"] = np.array([lib.sq_sweep_level(sw, i) for i in range(npts)], dtype=np.int64)
-    for m in metrics:
-        col = [v[1].get(m) for v in values]
-        k = kinds.get(m, VALUE_NUMBER)
-        if k == VALUE_TEXT:
-            cols[m] = np.array(["" if x is None else x for x in col], dtype=str)
-        elif k == VALUE_BOOL and None not in col:
-            cols[m] = np.array(col, dtype=bool)
-        elif k == VALUE_COUNT and None not in col:
-            cols[m] = np.array(col, dtype=np.int64)
-        else:
-            cols[m] = np.array([math.nan if x is None else float(x) for x in col])
+    for m in pts.metrics:
+        cols[m] = pts.column(m)
     r.columns = cols
     return r
