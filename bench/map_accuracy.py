@@ -7,7 +7,7 @@ their time series, this holds every point of a sweep (e.g. the 1681 of
 examples/fig7_sweep_41.ini) to the summary bounds.
 
 usage: bench/map_accuracy.py REF/sweep.csv CAND/sweep.csv [CAND2/sweep.csv ...]
-                             [--check FINER/sweep.csv] [--list N]
+                             [--check FINER/sweep.csv] [--list N] [--values NAME,...]
   REF      the reference map (e.g. RK4 at a quarter of the largest stable
            step: squama sweep MAP.ini --set integrator.dt_s=2.5e-7)
   CAND     candidate maps of the same grid (other steps or methods)
@@ -15,6 +15,8 @@ usage: bench/map_accuracy.py REF/sweep.csv CAND/sweep.csv [CAND2/sweep.csv ...]
            it beyond the bounds is not converged there, and the candidates'
            failures at such points are counted apart
   --list   print up to N failing points per candidate (default 10)
+  --values the values held to their bounds (default
+           max_horizontal_disp_mm,peak_F_N; the outcome always is)
 
 Prints, per candidate, the points that differ in outcome (status, end or
 engaged), those beyond the displacement bound and those beyond the peak-force
@@ -46,11 +48,19 @@ def number(r, key):
         return math.nan
 
 
+BOUNDS = {"max_horizontal_disp_mm": (0.005, 0.002), "peak_F_N": (0.02, 0.0)}
+HELD = set(BOUNDS)
+
+
 def judge(ref, cand):
-    """(outcome differs, displacement ratio, peak-force ratio); ratio <= 1 passes."""
+    """(outcome differs, displacement ratio, peak-force ratio); ratio <= 1
+    passes, and a value not held (--values) has ratio 0."""
     same = all(ref.get(k) == cand.get(k) for k in ("status", "end_reason", "engaged"))
     out = []
-    for key, rel, floor in (("max_horizontal_disp_mm", 0.005, 0.002), ("peak_F_N", 0.02, 0.0)):
+    for key, (rel, floor) in BOUNDS.items():
+        if key not in HELD:
+            out.append(0.0)
+            continue
         a, b = number(ref, key), number(cand, key)
         if math.isnan(a) and math.isnan(b):
             out.append(0.0)
@@ -73,7 +83,13 @@ def main():
     ap.add_argument("cand", nargs="+")
     ap.add_argument("--check")
     ap.add_argument("--list", type=int, default=10)
+    ap.add_argument("--values", default=",".join(BOUNDS))
     a = ap.parse_args()
+    HELD.clear()
+    for v in a.values.split(","):
+        if v not in BOUNDS:
+            raise SystemExit("map_accuracy.py: --values: %r is not one of %s" % (v, ", ".join(BOUNDS)))
+        HELD.add(v)
     ref, params = load(a.ref)
     finer = load(a.check)[0] if a.check else None
     unconverged = set()

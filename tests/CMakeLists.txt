@@ -57,6 +57,16 @@ if(SQUAMA_PYTHON AND TARGET squama_shared AND NOT SQUAMA_SANITIZE)
     "SQUAMA_LIBRARY=$<TARGET_FILE:squama_shared>;SQUAMA_CLI=$<TARGET_FILE:squama_cli>;SQUAMA_EXAMPLE_C=$<TARGET_FILE:example_pillar>;PYTHONDONTWRITEBYTECODE=1")
 endif()
 
+# the Fig. 7 map's step against half of it (bench/map_accuracy.py, plain
+# python3); not under the sanitizers, where the 126 engagements take minutes
+if(NOT SQUAMA_SANITIZE)
+  find_program(SQUAMA_PLAIN_PYTHON NAMES python3)
+  if(SQUAMA_PLAIN_PYTHON)
+    add_test(NAME map_convergence COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_map_convergence.sh
+             $<TARGET_FILE:squama_cli> ${CMAKE_SOURCE_DIR}/examples ${SQUAMA_PLAIN_PYTHON})
+  endif()
+endif()
+
 # issue 11, item 2: the implicit method against RK4 at a quarter of its
 # largest stable step, on the glass-arm examples (the fast cases that meet
 # every bound, at the glass-arm examples' tolerance 1e-6; bench/accuracy.py runs
