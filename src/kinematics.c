@@ -80,8 +80,15 @@ void sq__trig(const sqModel *m, const double *y, sqScratch *w) {
   w->key_valid = 0;
   for (int b = 0; b < m->body_count; b++) {
     const sqBodyModel *bm = &m->bodies[b];
+    if (bm->kinematic) { /* a fixed direction: its cosine and sine, computed once */
+      for (int j = 0; j < bm->n; j++) {
+        w->cs[bm->seg0 + j] = bm->init_cos;
+        w->sn[bm->seg0 + j] = bm->init_sin;
+      }
+      continue;
+    }
     for (int j = 0; j < bm->n; j++) {
-      double a = sq__angle(m, y, b, j);
+      double a = y[bm->dof0 + j];
       w->cs[bm->seg0 + j] = cos(a);
       w->sn[bm->seg0 + j] = sin(a);
     }

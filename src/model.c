@@ -160,6 +160,8 @@ static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm, int surface) {
   if (st != SQ_OK) return st;
   bm->rest0 = d->rest_direction_deg * SQ_DEG;
   bm->init_dir = d->initial_direction_deg * SQ_DEG;
+  bm->init_cos = cos(bm->init_dir);
+  bm->init_sin = sin(bm->init_dir);
   double rho = d->density_kg_m3 * SQ_KGM3_TO_TMM3, E = d->youngs_modulus_MPa;
   bm->length = 0.0;
   for (int j = 0; j < n; j++) {

@@ -47,6 +47,7 @@ typedef struct {
   sqPath path;
   double rest0;     /* rest direction of segment 0 (rad) */
   double init_dir;  /* initial direction (rad) */
+  double init_cos, init_sin; /* its cosine and sine: a kinematic body's, for every evaluation */
   double length;    /* total length (mm) */
   double *ds;       /* segment length (mm) */
   double *arc0;     /* arc length of node j from the base (mm), n + 1 values */
