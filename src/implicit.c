@@ -272,7 +272,11 @@ sqStatus sq__implicit_new(const sqModel *m, const sqIntegratorDef *def, sqImplic
       /* each stage's Newton iteration starts from ARKODE's bootstrap
        * predictor (a quadratic Hermite interpolant through y_n, f(y_n) and
        * the latest stage with c_i > 0) rather than from y_n: 13-64 % fewer
-       * right-hand sides on the engagement and glass-arm examples */
+       * right-hand sides on the engagement and glass-arm examples, 10-20x
+       * fewer steps on the load cells.  SUNDIALS 6.4.1 (Debian 12) accepts
+       * it but reports it deprecated (to the silent handler above); if a
+       * later SUNDIALS drops it, the implicit method refuses its settings
+       * (SQ_ERR_INPUT) rather than run with another predictor unnoticed */
       ARKStepSetPredictorMethod(im->mem, 4) != ARK_SUCCESS) {
     sq__implicit_free(im);
     return SQ_ERR_INPUT;
@@ -338,6 +342,7 @@ static sqStatus fail_status(const sqImplicit *im, int flag) {
 }
 
 sqStatus sq__implicit_step(sqImplicit *im, const sqModel *m, sqState *s, double t_max) {
+  if (m != im->m) im->w.key_valid = im->wr.key_valid = im->wr2.key_valid = 0; /* another model */
   im->m = m;
   im->s = s;
   /* a state set from outside since the last step: start again there */

@@ -154,7 +154,8 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
     if (st != SQ_OK) {
       if (st == SQ_ERR_INPUT)
         sq__err(err, err_sz, "integrator: the implicit method refused its settings (tolerances "
-                             "abs %g, rel %g, min_dt %g s)", def->abs_tol, def->rel_tol,
+                             "abs %g, rel %g, min_dt %g s; or this SUNDIALS lacks ARKODE's "
+                             "bootstrap predictor, docs/model.md)", def->abs_tol, def->rel_tol,
                 def->min_dt_s);
       sq_integrator_free(in);
       return st;
@@ -283,6 +284,7 @@ static sqStatus bind(const sqModel *m, sqState *s, sqIntegrator *in) {
   if (s->dim != in->dim || 2 * m->dof != in->dim || m->total_segments > in->w.total_segments ||
       m->max_n > in->w.max_n)
     return SQ_ERR_INPUT;
+  if (m != in->m) in->w.key_valid = 0; /* another model: its nodes are not the scratch's */
   in->m = m;
   in->cur = s;
   return SQ_OK;

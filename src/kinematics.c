@@ -118,8 +118,8 @@ static void body_nodes(const sqBodyModel *bm, int n, const double p[2], const do
 
 void sq__nodes(const sqModel *m, double t, const double *y, sqScratch *w) {
   size_t ysz = sizeof(double) * (size_t)(2 * m->dof);
-  if (w->key_valid && w->key_model == m && w->key_t == t && 2 * m->dof <= w->key_dim &&
-      memcmp(w->key_y, y, ysz) == 0)
+  if (w->key_valid && w->key_model == m && memcmp(&w->key_t, &t, sizeof t) == 0 &&
+      2 * m->dof <= w->key_dim && memcmp(w->key_y, y, ysz) == 0)
     return;
   sq__trig(m, y, w);
   for (int b = 0; b < m->body_count; b++) {

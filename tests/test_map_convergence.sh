@@ -23,7 +23,7 @@ map half --set integrator.dt_s=2.5e-7
 map F0 --set start.F0_N=0.165
 "$PY" "$MA" "$T/half/sweep.csv" "$T/shipped/sweep.csv" --values max_horizontal_disp_mm \
   --list 20 >"$T/out" 2>&1 && ok || bad "the map at 0.5 us is not converged: $(cat "$T/out")"
-grep -q "0 of 42 points fail" "$T/out" && ok || bad "42 points compared: $(cat "$T/out")"
+grep -q ": 0 of 42 points fail" "$T/out" && ok || bad "42 points compared: $(cat "$T/out")"
 "$PY" "$MA" "$T/shipped/sweep.csv" "$T/F0/sweep.csv" --values max_horizontal_disp_mm \
   >"$T/F0out" 2>&1 && bad "F0 3 % higher passed the check: $(cat "$T/F0out")" || ok
 k=$(sed -n 's/^.*: \([0-9]*\) of 42 points fail.*$/\1/p' "$T/F0out")

@@ -202,6 +202,23 @@ class Sweeps(unittest.TestCase):
             # one thread gives the same file
             self.assertEqual(squama.sweep(ini, threads=1).csv, s.csv)
 
+    def test_sweep_stops_when_progress_raises(self):
+        # an exception from the progress callback (or Ctrl-C) stops the
+        # sweep: the queued points do not run
+        with tempfile.TemporaryDirectory() as d:
+            ini = os.path.join(d, "sw.ini")
+            with open(os.path.join(EX, "fig7_sweep_quick.ini")) as f, open(ini, "w") as g:
+                g.write(f.read().replace("t_end_s = 0.2", "t_end_s = 0.02"))
+            calls = []
+
+            def progress(k, n):
+                calls.append(k)
+                raise KeyboardInterrupt
+
+            with self.assertRaises(KeyboardInterrupt):
+                squama.sweep(ini, threads=2, progress=progress)
+            self.assertLess(len(calls), 10)  # of 42: at most the points already started
+
     def test_refined_sweep_as_the_cli(self):
         with tempfile.TemporaryDirectory() as d:
             ini = os.path.join(d, "sw.ini")

@@ -480,13 +480,17 @@ class _Points:
         grow = n - len(self.rows)
         for lst in (self.rows, self.crows, self.values, self.at):
             lst.extend([None] * grow)
+        ex = ThreadPoolExecutor(max_workers=workers)
         try:
-            with ThreadPoolExecutor(max_workers=workers) as ex:
-                for f in [ex.submit(self._point, i) for i in range(first, n)]:
-                    f.result()
+            for f in [ex.submit(self._point, i) for i in range(first, n)]:
+                f.result()
         except BaseException:
-            self.stop[0] = 1  # points in flight stop at their next step
+            # an interrupt or a failing progress callback: points in flight
+            # stop at their next step, the queued ones do not start
+            self.stop[0] = 1
+            ex.shutdown(wait=True, cancel_futures=True)
             raise
+        ex.shutdown(wait=True)
 
     def column(self, m):
         """Result value m of every point as a numpy array (float64 with NaN

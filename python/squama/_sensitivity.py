@@ -96,12 +96,13 @@ def sensitivity(path, threads=None, progress=None):
             r.indices[o][p] = v
             sobol.append("%s,%s%s\n" % (o, p, "".join(cell(v[name]) for name in _INDEX)))
     r.sobol_csv, r.outputs_csv = "".join(sobol), "".join(outs)
-    head, _, rest = pts.header.partition(",")
-    lines = ["index,sample,matrix%s\n" % ("," + rest if rest else "")]
+    def after_index(text, none):  # from the first comma on, as strchr gives it
+        i = text.find(",")
+        return text[i:] if i >= 0 else none
+    lines = ["index,sample,matrix%s\n" % after_index(pts.header, "")]
     for p, row in enumerate(pts.rows):
         j, m = divmod(p, k + 2)
-        _, _, tail = row.partition(",")
-        lines.append("%d,%d,%s%s" % (p, j, _matrix(m, k), "," + tail if tail else "\n"))
+        lines.append("%d,%d,%s%s" % (p, j, _matrix(m, k), after_index(row, "\n")))
     r.samples_csv = "".join(lines)
     cols = {"index": np.arange(n, dtype=np.int64),
             "sample": np.arange(n, dtype=np.int64) // (k + 2),
