@@ -631,6 +631,69 @@ static void test_rigid_static(void) {
   sq_model_free(m);
 }
 
+/* Two chains in one world run their recursions interleaved
+ * (sq__chain_accelerations2), one chain alone its own: the same operations
+ * in the same order, so the right-hand side of a scale and a pillar far
+ * apart is, bit for bit, that of each alone; with chains of different
+ * lengths (6 and 8 segments), and a rigid scale (the one-at-a-time path). */
+static void test_paired_chains(void) {
+  for (int rigid = 0; rigid < 2; rigid++) {
+    sqBodyDef b[2];
+    sqSegmentDef s0[SQ_MAX_SEGMENTS], s1[SQ_MAX_SEGMENTS];
+    char err[256];
+    CHECK(sq_scale_def(&b[0], s0, 6, 5.0, 4.0, err, sizeof err) == SQ_OK, "scale: %s", err);
+    CHECK(sq_pillar_def(&b[1], s1, 8, 500.0, err, sizeof err) == SQ_OK, "pillar: %s", err);
+    b[0].rigid = rigid;
+    sqWorldDef w = sq_default_world_def();
+    w.body_count = 2;
+    w.bodies = b;
+    sqModel *both = build(&w), *one[2] = {build_one(&b[0]), build_one(&b[1])};
+    if (!both || !one[0] || !one[1]) return;
+    int n[2] = {sq_model_dof(one[0]), sq_model_dof(one[1])}, nd = sq_model_dof(both);
+    CHECK(nd == n[0] + n[1], "dof %d = %d + %d", nd, n[0], n[1]);
+    double y[64], dy[64], yo[2][32], dyo[2][32];
+    sqState *s = NULL;
+    sqIntegrator *in = integ(both, SQ_INTEGRATOR_RK4, 1e-7);
+    sq_state_new(both, &s);
+    sq_state_get(both, s, y);
+    for (int j = 0; j < nd; j++) { /* bent and turning; a rigid body's angles stay equal */
+      int b1 = j >= n[0], k = b1 ? j - n[0] : j;
+      double bend = rigid && !b1 ? 0.3 : 0.3 + 0.05 * k;
+      y[j] += bend * (b1 ? -1.0 : 1.0);
+      y[nd + j] = (rigid && !b1 ? 2.0 : 2.0 + 0.7 * k) * (b1 ? 1.5 : -1.0);
+    }
+    CHECK(sq_state_set(both, s, 1e-3, y) == SQ_OK, "set the pair");
+    CHECK(sq_eval_rhs(both, s, in, dy) == SQ_OK, "rhs of the pair");
+    for (int i = 0; i < 2; i++) {
+      int off = i ? n[0] : 0;
+      for (int j = 0; j < n[i]; j++) {
+        yo[i][j] = y[off + j];
+        yo[i][n[i] + j] = y[nd + off + j];
+      }
+      sqState *so = NULL;
+      sqIntegrator *io = integ(one[i], SQ_INTEGRATOR_RK4, 1e-7);
+      sq_state_new(one[i], &so);
+      CHECK(sq_state_set(one[i], so, 1e-3, yo[i]) == SQ_OK, "set body %d", i);
+      CHECK(sq_eval_rhs(one[i], so, io, dyo[i]) == SQ_OK, "rhs of body %d", i);
+      int same = 1;
+      for (int j = 0; j < n[i]; j++)
+        same &= memcmp(&dy[nd + off + j], &dyo[i][n[i] + j], sizeof(double)) == 0 &&
+                memcmp(&dy[off + j], &dyo[i][j], sizeof(double)) == 0;
+      CHECK(same, "%s: body %d's accelerations in the pair are not the same bits as alone "
+                  "(first: %.17g vs %.17g)", rigid ? "rigid scale" : "flexible scale", i,
+            dy[nd + off], dyo[i][n[i]]);
+      CHECK(fabs(dyo[i][n[i]]) > 0.0, "body %d accelerates", i);
+      sq_integrator_free(io);
+      sq_state_free(so);
+    }
+    sq_integrator_free(in);
+    sq_state_free(s);
+    sq_model_free(both);
+    sq_model_free(one[0]);
+    sq_model_free(one[1]);
+  }
+}
+
 int main(void) {
   test_rigid_pendulum();
   test_rigid_as_one_segment();
@@ -645,5 +708,6 @@ int main(void) {
   test_adaptive();
   test_bad_integrator();
   test_step_collapse();
+  test_paired_chains();
   return check_done("test_dynamics");
 }
