@@ -71,27 +71,26 @@ void sq__base_eval(const sqModel *m, int b, double t, const double *y, double po
   pos[1] += bm->path.def.y0_mm;
 }
 
-double sq__angle(const sqModel *m, const double *y, int b, int j) {
-  const sqBodyModel *bm = &m->bodies[b];
-  return bm->kinematic ? bm->init_dir : y[bm->dof0 + j];
+/* The cosines and sines of body bm's first n segment directions: a
+ * kinematic body's fixed ones (computed at model build), or the state's. */
+static void directions(const sqBodyModel *bm, const double *y, int n, double *cs, double *sn) {
+  for (int j = 0; j < n; j++) {
+    if (bm->kinematic) {
+      cs[j] = bm->init_cos;
+      sn[j] = bm->init_sin;
+    } else {
+      double a = y[bm->dof0 + j];
+      cs[j] = cos(a);
+      sn[j] = sin(a);
+    }
+  }
 }
 
 void sq__trig(const sqModel *m, const double *y, sqScratch *w) {
   w->key_valid = 0;
   for (int b = 0; b < m->body_count; b++) {
     const sqBodyModel *bm = &m->bodies[b];
-    if (bm->kinematic) { /* a fixed direction: its cosine and sine, computed once */
-      for (int j = 0; j < bm->n; j++) {
-        w->cs[bm->seg0 + j] = bm->init_cos;
-        w->sn[bm->seg0 + j] = bm->init_sin;
-      }
-      continue;
-    }
-    for (int j = 0; j < bm->n; j++) {
-      double a = y[bm->dof0 + j];
-      w->cs[bm->seg0 + j] = cos(a);
-      w->sn[bm->seg0 + j] = sin(a);
-    }
+    directions(bm, y, bm->n, w->cs + bm->seg0, w->sn + bm->seg0);
   }
 }
 
@@ -118,8 +117,9 @@ static void body_nodes(const sqBodyModel *bm, int n, const double p[2], const do
 
 void sq__nodes(const sqModel *m, double t, const double *y, sqScratch *w) {
   size_t ysz = sizeof(double) * (size_t)(2 * m->dof);
-  if (w->key_valid && w->key_model == m && memcmp(&w->key_t, &t, sizeof t) == 0 &&
-      2 * m->dof <= w->key_dim && memcmp(w->key_y, y, ysz) == 0)
+  int keyed = 2 * m->dof <= w->key_dim; /* the key has room for this model's state */
+  if (keyed && w->key_valid && w->key_model == m && memcmp(&w->key_t, &t, sizeof t) == 0 &&
+      memcmp(w->key_y, y, ysz) == 0)
     return;
   sq__trig(m, y, w);
   for (int b = 0; b < m->body_count; b++) {
@@ -130,7 +130,7 @@ void sq__nodes(const sqModel *m, double t, const double *y, sqScratch *w) {
     body_nodes(bm, bm->n, p, v, bm->kinematic ? NULL : y + m->dof + bm->dof0, w->cs + g, w->sn + g,
                w->nx + k, w->ny + k, w->nvx + k, w->nvy + k);
   }
-  if (2 * m->dof <= w->key_dim) {
+  if (keyed) {
     memcpy(w->key_y, y, ysz);
     w->key_model = m;
     w->key_t = t;
@@ -146,11 +146,7 @@ void sq__node(const sqModel *m, const double *y, double t, int b, int node, doub
   sq__base_eval(m, b, t, y, p, v, a);
   if (node < 0) node = 0;
   if (node > bm->n) node = bm->n;
-  for (int j = 0; j < node; j++) {
-    double ang = sq__angle(m, y, b, j);
-    cs[j] = cos(ang);
-    sn[j] = sin(ang);
-  }
+  directions(bm, y, node, cs, sn);
   body_nodes(bm, node, p, v, NULL, cs, sn, nx, ny, NULL, NULL); /* up to the node asked for */
   *x = nx[node];
   *yy = ny[node];

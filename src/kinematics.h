@@ -50,9 +50,6 @@ void sq__carrier_eval(const sqModel *m, int c, double t, const double *y, double
 void sq__base_eval(const sqModel *m, int b, double t, const double *y, double pos[2],
                    double vel[2], double acc[2]);
 
-/* Angle of segment j (0-based) of body b in a state vector. */
-double sq__angle(const sqModel *m, const double *y, int b, int j);
-
 /* Cosines and sines of every segment's direction into w. */
 void sq__trig(const sqModel *m, const double *y, sqScratch *w);
 

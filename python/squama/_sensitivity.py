@@ -40,7 +40,8 @@ class SensitivityResult:
             len(self.params), self.samples, ", ".join(self.outputs))
 
 
-def _matrix(r, k):
+def _matrix(r):
+    """The design matrix of run r of a base sample: A, B, AB1..ABk."""
     return "A" if r == 0 else "B" if r == 1 else "AB%d" % (r - 1)
 
 
@@ -102,11 +103,11 @@ def sensitivity(path, threads=None, progress=None):
     lines = ["index,sample,matrix%s\n" % after_index(pts.header, "")]
     for p, row in enumerate(pts.rows):
         j, m = divmod(p, k + 2)
-        lines.append("%d,%d,%s%s" % (p, j, _matrix(m, k), after_index(row, "\n")))
+        lines.append("%d,%d,%s%s" % (p, j, _matrix(m), after_index(row, "\n")))
     r.samples_csv = "".join(lines)
     cols = {"index": np.arange(n, dtype=np.int64),
             "sample": np.arange(n, dtype=np.int64) // (k + 2),
-            "matrix": np.array([_matrix(p % (k + 2), k) for p in range(n)], dtype=str)}
+            "matrix": np.array([_matrix(p % (k + 2)) for p in range(n)], dtype=str)}
     for d, name in enumerate(params):  # each run's value, exactly
         cols[name] = np.array([pts.at[p][d] for p in range(n)], dtype=np.float64)
     cols["status"] = np.array([v[0] for v in pts.values], dtype=str)
