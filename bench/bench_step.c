@@ -38,9 +38,10 @@ static int bench(FILE *out, const char *name, const sqBodyDef *bodies, int nb, l
   sq_integrator_new(m, &id, &in, err, sizeof err);
   int segs = 0;
   for (int b = 0; b < nb; b++) segs += bodies[b].segment_count;
-  double t0 = now(), wall = 0.0;
+  double t0 = now(), wall;
   if (steps > 0) {
     for (long k = 0; k < steps; k++) sq_step(m, s, in, 1e9);
+    wall = now() - t0;
   } else {
     /* right-hand sides alone, at two bent states in turn: the library
      * reuses the directions and nodes of a state it has just seen, so the
@@ -60,7 +61,6 @@ static int bench(FILE *out, const char *name, const sqBodyDef *bodies, int nb, l
     for (long k = 0; k < reps; k++) sq_state_set(m, s, 0.0, y[k & 1]);
     wall = (t1 - t0) - (now() - t1);
   }
-  if (steps > 0) wall = now() - t0;
   sqStats st = sq_state_stats(s);
   fprintf(out, "%s,%d,%d,%.3g,%llu,%.4f,%.0f,%llu,%.1f\n", name, segs, sq_model_dof(m), id.dt_s,
           (unsigned long long)st.steps, wall, st.steps / wall, (unsigned long long)st.rhs_evals,

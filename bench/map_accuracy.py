@@ -49,16 +49,15 @@ def number(r, key):
 
 
 BOUNDS = {"max_horizontal_disp_mm": (0.005, 0.002), "peak_F_N": (0.02, 0.0)}
-HELD = set(BOUNDS)
 
 
-def judge(ref, cand):
+def judge(ref, cand, held=BOUNDS):
     """(outcome differs, displacement ratio, peak-force ratio); ratio <= 1
     passes, and a value not held (--values) has ratio 0."""
     same = all(ref.get(k) == cand.get(k) for k in ("status", "end_reason", "engaged"))
     out = []
     for key, (rel, floor) in BOUNDS.items():
-        if key not in HELD:
+        if key not in held:
             out.append(0.0)
             continue
         a, b = number(ref, key), number(cand, key)
@@ -72,8 +71,8 @@ def judge(ref, cand):
     return not same, out[0], out[1]
 
 
-def fails(ref, cand):
-    diff, rd, rp = judge(ref, cand)
+def fails(ref, cand, held=BOUNDS):
+    diff, rd, rp = judge(ref, cand, held)
     return diff or rd > 1 or rp > 1
 
 
@@ -85,11 +84,9 @@ def main():
     ap.add_argument("--list", type=int, default=10)
     ap.add_argument("--values", default=",".join(BOUNDS))
     a = ap.parse_args()
-    HELD.clear()
-    for v in a.values.split(","):
-        if v not in BOUNDS:
-            raise SystemExit("map_accuracy.py: --values: %r is not one of %s" % (v, ", ".join(BOUNDS)))
-        HELD.add(v)
+    held = set(a.values.split(","))
+    for v in held - set(BOUNDS):
+        raise SystemExit("map_accuracy.py: --values: %r is not one of %s" % (v, ", ".join(BOUNDS)))
     ref, params = load(a.ref)
     finer = load(a.check)[0] if a.check else None
     unconverged = set()
@@ -97,7 +94,7 @@ def main():
         missing = set(ref) - set(finer)
         if missing:
             raise SystemExit("map_accuracy.py: %s lacks %d points of the reference" % (a.check, len(missing)))
-        unconverged = {k for k in ref if fails(finer[k], ref[k])}
+        unconverged = {k for k in ref if fails(finer[k], ref[k], held)}
         print("reference %s against %s: not converged at %d of %d points"
               % (a.ref, a.check, len(unconverged), len(ref)))
         for k in sorted(unconverged, key=lambda k: tuple(map(float, k)))[:a.list]:
@@ -113,7 +110,7 @@ def main():
         outcome, disp, peak, bad = [], [], [], []
         worst = (0.0, None, "")
         for k in ref:
-            diff, rd, rp = judge(ref[k], cand[k])
+            diff, rd, rp = judge(ref[k], cand[k], held)
             if diff:
                 outcome.append(k)
             if rd > 1:
@@ -133,7 +130,7 @@ def main():
             print("  worst ratio with the same outcome: %.3g x its bound (%s at %s)"
                   % (worst[0], worst[2], ", ".join("%s = %s" % kv for kv in zip(params, worst[1]))))
         for k in sorted(bad, key=lambda k: tuple(map(float, k)))[:a.list]:
-            diff, rd, rp = judge(ref[k], cand[k])
+            diff, rd, rp = judge(ref[k], cand[k], held)
             print("  %s%s: %s %s mm %s N against %s %s mm %s N (r_disp %.3g, r_peak %.3g)" % (
                 ", ".join("%s = %s" % kv for kv in zip(params, k)),
                 " (reference not converged)" if k in unconverged else "",
