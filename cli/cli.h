@@ -185,6 +185,9 @@ typedef struct {
  * rank. */
 int sweep_run(const SweepJob *j);
 
+/* The first of the --set overrides that assigns one of keys ("key=..."):
+ * its index, with the key's index in *which; -1 if none does. */
+int set_assigning(const char **sets, int nsets, const char *const *keys, int nkeys, int *which);
 /* Apply --set overrides (section.key=value) to a run; prints the error. */
 int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd);
 /* Load a run file and apply --set overrides; prints the error itself. */

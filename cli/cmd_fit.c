@@ -95,17 +95,16 @@ int cmd_fit(int argc, char **argv) {
     cli_args_free(&a);
     return st == SQ_ERR_NOMEM ? EXIT_RUNTIME : EXIT_INPUT;
   }
-  for (int i = 0; i < nsets; i++)
-    for (int p = 0; p < f.nparam; p++) {
-      size_t n = strlen(f.param[p]);
-      if (!strncmp(sets[i], f.param[p], n) && sets[i][n] == '=') {
-        fprintf(stderr, "squama fit: --set %s: %s is a fitted parameter; change its bounds in %s\n",
-                sets[i], f.param[p], file);
-        cli_args_free(&a);
-        sq_run_free(base);
-        return EXIT_INPUT;
-      }
-    }
+  const char *keys[SQ_FIT_MAX];
+  int p, i;
+  for (p = 0; p < f.nparam && p < SQ_FIT_MAX; p++) keys[p] = f.param[p];
+  if ((i = set_assigning(sets, nsets, keys, p, &p)) >= 0) {
+    fprintf(stderr, "squama fit: --set %s: %s is a fitted parameter; change its bounds in %s\n",
+            sets[i], keys[p], file);
+    cli_args_free(&a);
+    sq_run_free(base);
+    return EXIT_INPUT;
+  }
   rc = apply_sets(base, sets, nsets, "fit");
   cli_args_free(&a); /* out and file point into argv */
   if (rc != EXIT_OK) {

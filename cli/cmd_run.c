@@ -115,6 +115,18 @@ static void on_progress(void *user, double t, double t_end) {
   }
 }
 
+int set_assigning(const char **sets, int nsets, const char *const *keys, int nkeys, int *which) {
+  for (int i = 0; i < nsets; i++)
+    for (int k = 0; k < nkeys; k++) {
+      size_t n = strlen(keys[k]);
+      if (!strncmp(sets[i], keys[k], n) && sets[i][n] == '=') {
+        *which = k;
+        return i;
+      }
+    }
+  return -1;
+}
+
 int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd) {
   char err[1024] = "";
   for (int i = 0; i < nsets; i++) {

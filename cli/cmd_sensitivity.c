@@ -170,16 +170,16 @@ int cmd_sensitivity(int argc, char **argv) {
     goto done;
   }
   if (nsets > 0) {
-    for (int i = 0; i < nsets && rc == EXIT_OK; i++)
-      for (int d = 0; d < sq_sensitivity_params(s); d++) {
-        size_t n = strlen(sq_sensitivity_param(s, d));
-        if (!strncmp(sets[i], sq_sensitivity_param(s, d), n) && sets[i][n] == '=') {
-          if (rank == 0)
-            fprintf(stderr, "squama sensitivity: --set %s: %s is a parameter of the design; change its range in %s\n",
-                    sets[i], sq_sensitivity_param(s, d), file);
-          rc = EXIT_INPUT;
-        }
-      }
+    const char *keys[SQ_SOBOL_MAX_PARAMS];
+    int d, i;
+    for (d = 0; d < sq_sensitivity_params(s) && d < SQ_SOBOL_MAX_PARAMS; d++)
+      keys[d] = sq_sensitivity_param(s, d);
+    if ((i = set_assigning(sets, nsets, keys, d, &d)) >= 0) {
+      if (rank == 0)
+        fprintf(stderr, "squama sensitivity: --set %s: %s is a parameter of the design; change its range in %s\n",
+                sets[i], keys[d], file);
+      rc = EXIT_INPUT;
+    }
     if (rc == EXIT_OK) rc = apply_sets(base, sets, nsets, "sensitivity");
     if (rc == EXIT_OK && sq_sensitivity_check(s, base, file, err, sizeof err) != SQ_OK) {
       if (rank == 0) fprintf(stderr, "squama sensitivity: %s\n", err);

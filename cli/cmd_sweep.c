@@ -139,16 +139,15 @@ int cmd_sweep(int argc, char **argv) {
     goto done;
   }
   if (nsets > 0) { /* --set: on the run, then every point checked again */
-    for (int i = 0; i < nsets && rc == EXIT_OK; i++)
-      for (int d = 0; d < sq_sweep_dims(sw); d++) {
-        size_t n = strlen(sq_sweep_param(sw, d));
-        if (!strncmp(sets[i], sq_sweep_param(sw, d), n) && sets[i][n] == '=') {
-          if (rank == 0)
-            fprintf(stderr, "squama sweep: --set %s: %s is swept (param%d); change its values in %s\n",
-                    sets[i], sq_sweep_param(sw, d), d + 1, file);
-          rc = EXIT_INPUT;
-        }
-      }
+    const char *keys[SQ_SWEEP_MAX_DIMS];
+    int d, dims = sq_sweep_dims(sw), i;
+    for (d = 0; d < dims && d < SQ_SWEEP_MAX_DIMS; d++) keys[d] = sq_sweep_param(sw, d);
+    if ((i = set_assigning(sets, nsets, keys, d, &d)) >= 0) {
+      if (rank == 0)
+        fprintf(stderr, "squama sweep: --set %s: %s is swept (param%d); change its values in %s\n",
+                sets[i], keys[d], d + 1, file);
+      rc = EXIT_INPUT;
+    }
     if (rc == EXIT_OK) rc = apply_sets(base, sets, nsets, "sweep");
     if (rc == EXIT_OK && sq_sweep_check(sw, base, file, err, sizeof err) != SQ_OK) {
       if (rank == 0) fprintf(stderr, "squama sweep: %s\n", err);
