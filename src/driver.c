@@ -37,13 +37,22 @@ sqDriveDef sq_default_drive_def(void) {
 }
 
 /* The recent history of an engagement for the anchoring test: (travel,
- * place, force) points, one every anchor_travel_mm / 32 of travel, in a
- * ring (head: the oldest). */
-#define ANCHOR_POINTS 40
+ * place, force) points, the first step in each cell of anchor_travel_mm / 32
+ * of travel (cells counted from the engagement's start, so the points do
+ * not drift with the step), in a ring (head: the oldest); and the travel of
+ * the latest step whose force was below anchor_force_N. */
+#define ANCHOR_CELLS 32
+#define ANCHOR_POINTS 40 /* > ANCHOR_CELLS + 2: the window and the point before it */
 typedef struct {
   double x[ANCHOR_POINTS], s[ANCHOR_POINTS], F[ANCHOR_POINTS];
+  double below; /* mm of travel; -inf: none since the window was emptied */
   int n, head;
 } AnchorWindow;
+
+static void window_clear(AnchorWindow *a) {
+  a->n = a->head = 0;
+  a->below = -INFINITY;
+}
 
 /* A monitor's working state beside its public result. */
 typedef struct {
@@ -54,17 +63,21 @@ typedef struct {
 } Monitor;
 
 /* Add the point (travel x, contact place s, force F) to the window if the
- * driver moved on by a window step, and decide: over the last
- * anchor_travel_mm the place moved at most anchor_slide_mm, the force
- * stayed at or above anchor_force_N, and it is above its value at the
- * window's start (docs/model.md#anchoring). */
+ * driver entered a new cell, and decide: over the last anchor_travel_mm the
+ * place moved at most anchor_slide_mm, the force stayed at or above
+ * anchor_force_N at every step, and it is above its value at the window's
+ * start (docs/model.md#anchoring).  The window starts exactly
+ * anchor_travel_mm back, its place and force there interpolated between the
+ * points around it, so the travel at which a scale anchors converges as the
+ * step shrinks. */
 static int anchored_now(AnchorWindow *a, const sqEngagementDef *e, double x, double s, double F) {
   if (!isfinite(s) || !isfinite(x)) {
-    a->n = a->head = 0;
+    window_clear(a);
     return 0;
   }
+  double cell = e->anchor_travel_mm / ANCHOR_CELLS;
   int last = (a->head + a->n - 1) % ANCHOR_POINTS;
-  if (a->n == 0 || x - a->x[last] >= e->anchor_travel_mm / 32.0) {
+  if (a->n == 0 || floor(x / cell) > floor(a->x[last] / cell)) {
     int k;
     if (a->n < ANCHOR_POINTS) {
       k = (a->head + a->n) % ANCHOR_POINTS;
@@ -77,20 +90,33 @@ static int anchored_now(AnchorWindow *a, const sqEngagementDef *e, double x, dou
     a->s[k] = s;
     a->F[k] = F;
   }
-  if (!(F >= e->anchor_force_N)) return 0;
-  /* the newest point at or before x - travel starts the window */
+  if (!(F >= e->anchor_force_N)) {
+    a->below = x;
+    return 0;
+  }
+  double x0 = x - e->anchor_travel_mm; /* the window's start */
+  if (!(a->below < x0)) return 0;
+  /* the newest point at or before x0; none: the contact is younger */
   int start = -1;
   for (int i = a->n - 1; i >= 0 && start < 0; i--)
-    if (a->x[(a->head + i) % ANCHOR_POINTS] <= x - e->anchor_travel_mm) start = i;
+    if (a->x[(a->head + i) % ANCHOR_POINTS] <= x0) start = i;
   if (start < 0) return 0;
-  double lo = s, hi = s;
-  for (int i = start; i < a->n; i++) {
+  int k0 = (a->head + start) % ANCHOR_POINTS, k1 = (k0 + 1) % ANCHOR_POINTS;
+  double x1 = x, s1 = s, F1 = F; /* the point after x0: the next one, or now */
+  if (start + 1 < a->n) {
+    x1 = a->x[k1];
+    s1 = a->s[k1];
+    F1 = a->F[k1];
+  }
+  double w = x1 > a->x[k0] ? (x0 - a->x[k0]) / (x1 - a->x[k0]) : 0.0;
+  double s0 = a->s[k0] + w * (s1 - a->s[k0]), F0 = a->F[k0] + w * (F1 - a->F[k0]);
+  double lo = fmin(s, s0), hi = fmax(s, s0);
+  for (int i = start + 1; i < a->n; i++) {
     int k = (a->head + i) % ANCHOR_POINTS;
-    if (!(a->F[k] >= e->anchor_force_N)) return 0;
     if (a->s[k] < lo) lo = a->s[k];
     if (a->s[k] > hi) hi = a->s[k];
   }
-  return hi - lo <= e->anchor_slide_mm && F > a->F[(a->head + start) % ANCHOR_POINTS];
+  return hi - lo <= e->anchor_slide_mm && F > F0;
 }
 
 /* The monitors' pair sums at the state: each monitor against its target,
@@ -191,7 +217,7 @@ static int watch(const sqModel *m, const sqState *s, const sqDriveDef *d, Monito
         anchored += e->stop_when_over;
       }
     } else {
-      mon[i].aw.n = mon[i].aw.head = 0; /* the window holds only an unbroken contact */
+      window_clear(&mon[i].aw); /* the window holds only an unbroken contact */
     }
     if (mon[i].in && !on && s->t - mon[i].last_contact >= e->hold_s) { /* it is over */
       mon[i].in = 0;
@@ -389,7 +415,10 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
     st = SQ_ERR_NOMEM;
     goto out;
   }
-  for (int i = 0; i < d->engagement_count; i++) mon[i].last_contact = -1.0;
+  for (int i = 0; i < d->engagement_count; i++) {
+    mon[i].last_contact = -1.0;
+    window_clear(&mon[i].aw);
+  }
 
   double t_end = d->t_end_s, wall0 = now_s();
   double next_out = 0.0, next_frame = 0.0, next_prog = 0.0;

@@ -178,19 +178,16 @@ static void test_corner_anchors(void) {
   }
 }
 
-/* Anchoring in any world, through sq_drive: two bars, each pushing a pillar
- * low down (1 mm up), where the stiff pillar gives little and the contact
- * does not slide; the second bar is 5 mm short of its pillar and never
- * touches it within the run.  With both monitors stopping the run, the
- * first one's anchoring ends it (the second has not even engaged); with
- * the first not stopping, it records its anchoring and the run goes on to
- * its end. */
-static void test_anchor_monitors(void) {
+/* Drives the two bars with the first monitor stopping the run or not, the
+ * anchoring window anchor_travel_mm long, at step dt_s. */
+static sqStatus drive_bars(int stop0, double travel_mm, double dt_s, sqEngagementResult er[2],
+                           sqDriveResult *res, char *err, size_t err_sz) {
   sqSegmentDef ps[2][8], bar = {2.0, 0.2, 5.0, 0.0, SQ_SECTION_RECT};
   sqBodyDef b[4];
-  char err[256];
+  memset(er, 0, 2 * sizeof *er); /* a failed build leaves them empty, not undefined */
+  memset(res, 0, sizeof *res);
   for (int i = 0; i < 2; i++) {
-    sq_pillar_def(&b[i], ps[i], 8, 20.0 * i, err, sizeof err);
+    sq_pillar_def(&b[i], ps[i], 8, 20.0 * i, err, err_sz);
     b[i].group = 1;
     b[2 + i] = sq_default_body_def();
     b[2 + i].segment_count = 1;
@@ -206,32 +203,48 @@ static void test_anchor_monitors(void) {
   sqWorldDef w = sq_default_world_def();
   w.body_count = 4;
   w.bodies = b;
+  sqModel *m = NULL;
+  sqStatus st = sq_model_build(&w, &m, err, err_sz);
+  if (st != SQ_OK) return st;
+  sqState *s;
+  sq_state_new(m, &s);
+  sqEngagementDef e[2];
+  memset(e, 0, sizeof e);
+  for (int i = 0; i < 2; i++) {
+    e[i].driver = 2 + i;
+    e[i].target = i;
+    e[i].driver_tip = e[i].target_tip = -1;
+    e[i].hold_s = 2e-3;
+    e[i].stop_when_over = i == 0 ? stop0 : 1;
+    e[i].anchor_force_N = 1.0;
+    e[i].anchor_travel_mm = travel_mm;
+    e[i].anchor_slide_mm = 0.1;
+  }
+  sqDriveDef dd = sq_default_drive_def();
+  dd.t_end_s = 0.04;
+  dd.integrator.dt_s = dt_s;
+  dd.engagement_count = 2;
+  dd.engagements = e;
+  res->engagements = er;
+  st = sq_drive(m, s, &dd, NULL, res, err, err_sz);
+  sq_state_free(s);
+  sq_model_free(m);
+  return st;
+}
+
+/* Anchoring in any world, through sq_drive: two bars, each pushing a pillar
+ * low down (1 mm up), where the stiff pillar gives little and the contact
+ * does not slide; the second bar is 5 mm short of its pillar and never
+ * touches it within the run.  With both monitors stopping the run, the
+ * first one's anchoring ends it (the second has not even engaged); with
+ * the first not stopping, it records its anchoring and the run goes on to
+ * its end. */
+static void test_anchor_monitors(void) {
+  char err[256];
   for (int stop0 = 1; stop0 >= 0; stop0--) {
-    sqModel *m = NULL;
-    CHECK(sq_model_build(&w, &m, err, sizeof err) == SQ_OK, "build: %s", err);
-    sqState *s;
-    sq_state_new(m, &s);
-    sqEngagementDef e[2];
-    memset(e, 0, sizeof e);
-    for (int i = 0; i < 2; i++) {
-      e[i].driver = 2 + i;
-      e[i].target = i;
-      e[i].driver_tip = e[i].target_tip = -1;
-      e[i].hold_s = 2e-3;
-      e[i].stop_when_over = i == 0 ? stop0 : 1;
-      e[i].anchor_force_N = 1.0;
-      e[i].anchor_travel_mm = 0.2;
-      e[i].anchor_slide_mm = 0.1;
-    }
-    sqDriveDef dd = sq_default_drive_def();
-    dd.t_end_s = 0.04;
-    dd.integrator.dt_s = 5e-7;
-    dd.engagement_count = 2;
-    dd.engagements = e;
     sqEngagementResult er[2];
     sqDriveResult res;
-    res.engagements = er;
-    sqStatus st = sq_drive(m, s, &dd, NULL, &res, err, sizeof err);
+    sqStatus st = drive_bars(stop0, 0.2, 5e-7, er, &res, err, sizeof err);
     printf("two monitors, the first %s: %s, %s at t = %.4f s; first: anchored %d at t = %.4f s, "
            "%.3f mm travel, %.2f N, %.3f mm up the pillar; second engaged %d; largest overlap "
            "%.4f mm\n",
@@ -254,14 +267,42 @@ static void test_anchor_monitors(void) {
       CHECK(strcmp(res.end_reason, "t_end") == 0 && res.t_end_s > er[0].anchor_t_s + 0.005,
             "a monitor that does not stop the run only records its anchoring: %s at %g s",
             res.end_reason, res.t_end_s);
-    sq_state_free(s);
-    sq_model_free(m);
   }
+}
+
+/* The window is measured in travel, not in samples: the force rises through
+ * anchor_force_N and stays above it, so the bar anchors anchor_travel_mm
+ * after the force first held, and a window longer by a fraction of its
+ * sampling cell (travel / 32) anchors later by that fraction, within a few
+ * steps' travel (a sampled window moved by a whole cell or not at all).
+ * Halving the step moves the anchoring travel by no more than that either. */
+static void test_anchor_window_continuous(void) {
+  char err[256];
+  double L = 0.2, cell = L / 32.0, step_mm = 10.0 * 5e-7; /* the bar's travel in a step */
+  double x[3];
+  const double travel[3] = {L, L + 0.3 * cell, L}, dt[3] = {5e-7, 5e-7, 2.5e-7};
+  for (int k = 0; k < 3; k++) {
+    sqEngagementResult er[2];
+    sqDriveResult res;
+    sqStatus st = drive_bars(1, travel[k], dt[k], er, &res, err, sizeof err);
+    CHECK(st == SQ_OK && er[0].anchored, "window %g mm, dt %g s: %s, anchored %d: %s", travel[k],
+          dt[k], sq_status_name(st), er[0].anchored, err);
+    if (st != SQ_OK) return;
+    x[k] = er[0].max_horizontal_disp_mm;
+  }
+  printf("anchoring travel: %.6f mm (window %g mm), %.6f mm (window + 0.3 cell), %.6f mm (half "
+         "the step); one cell %.6f mm, one step %.1e mm\n",
+         x[0], L, x[1], x[2], cell, step_mm);
+  CHECK(fabs((x[1] - x[0]) - 0.3 * cell) < 4.0 * step_mm,
+        "a window longer by 0.3 cell anchors %.6f mm later, not %.6f", x[1] - x[0], 0.3 * cell);
+  CHECK(fabs(x[2] - x[0]) < 4.0 * step_mm, "half the step moves the anchoring by %.2e mm",
+        x[2] - x[0]);
 }
 
 int main(void) {
   static Rows rows;
   test_anchor_monitors();
+  test_anchor_window_continuous();
   double EI = 2280.0 * 24.2 * 0.12 * 0.12 * 0.12 / 12.0;
 
   /* Fig. 3b: the initial slope, then the whole push at the example's speed */
