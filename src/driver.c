@@ -40,7 +40,9 @@ sqDriveDef sq_default_drive_def(void) {
  * place, force) points, the first step in each cell of anchor_travel_mm / 32
  * of travel (cells counted from the engagement's start, so the points do
  * not drift with the step), in a ring (head: the oldest); and the travel of
- * the latest step whose force was below anchor_force_N. */
+ * the latest step whose force was below anchor_force_N.  The points rise in
+ * travel: a travel that goes back by more than a cell (a force-driven
+ * carrier may) starts the window again. */
 #define ANCHOR_CELLS 32
 #define ANCHOR_POINTS 40 /* > ANCHOR_CELLS + 2: the window and the point before it */
 typedef struct {
@@ -77,6 +79,7 @@ static int anchored_now(AnchorWindow *a, const sqEngagementDef *e, double x, dou
   }
   double cell = e->anchor_travel_mm / ANCHOR_CELLS;
   int last = (a->head + a->n - 1) % ANCHOR_POINTS;
+  if (a->n > 0 && x < a->x[last] - cell) window_clear(a); /* the travel went back */
   if (a->n == 0 || floor(x / cell) > floor(a->x[last] / cell)) {
     int k;
     if (a->n < ANCHOR_POINTS) {

@@ -179,9 +179,12 @@ static void test_corner_anchors(void) {
 }
 
 /* Drives the two bars with the first monitor stopping the run or not, the
- * anchoring window anchor_travel_mm long, at step dt_s. */
-static sqStatus drive_bars(int stop0, double travel_mm, double dt_s, sqEngagementResult er[2],
-                           sqDriveResult *res, char *err, size_t err_sz) {
+ * anchoring window anchor_travel_mm long, at step dt_s, to t_end_s; the
+ * first bar on the path table path0 (displacements from its start) if not
+ * NULL, else at 10 mm/s like the second. */
+static sqStatus drive_bars(int stop0, double travel_mm, double dt_s, const sqPathTable *path0,
+                           double t_end_s, sqEngagementResult er[2], sqDriveResult *res,
+                           char *err, size_t err_sz) {
   sqSegmentDef ps[2][8], bar = {2.0, 0.2, 5.0, 0.0, SQ_SECTION_RECT};
   sqBodyDef b[4];
   memset(er, 0, 2 * sizeof *er); /* a failed build leaves them empty, not undefined */
@@ -200,6 +203,11 @@ static sqStatus drive_bars(int stop0, double travel_mm, double dt_s, sqEngagemen
     b[2 + i].path = (sqPathDef){SQ_PATH_CONSTANT_VELOCITY, 20.0 * i - 0.06 - 5.0 * i, 1.0, 10.0, 0.0,
                                 {0, NULL, NULL, NULL}};
   }
+  if (path0) {
+    b[2].path.kind = SQ_PATH_TABLE;
+    b[2].path.vx_mm_s = 0.0;
+    b[2].path.table = *path0;
+  }
   sqWorldDef w = sq_default_world_def();
   w.body_count = 4;
   w.bodies = b;
@@ -207,7 +215,10 @@ static sqStatus drive_bars(int stop0, double travel_mm, double dt_s, sqEngagemen
   sqStatus st = sq_model_build(&w, &m, err, err_sz);
   if (st != SQ_OK) return st;
   sqState *s;
-  sq_state_new(m, &s);
+  if ((st = sq_state_new(m, &s)) != SQ_OK) {
+    sq_model_free(m);
+    return st;
+  }
   sqEngagementDef e[2];
   memset(e, 0, sizeof e);
   for (int i = 0; i < 2; i++) {
@@ -221,7 +232,7 @@ static sqStatus drive_bars(int stop0, double travel_mm, double dt_s, sqEngagemen
     e[i].anchor_slide_mm = 0.1;
   }
   sqDriveDef dd = sq_default_drive_def();
-  dd.t_end_s = 0.04;
+  dd.t_end_s = t_end_s;
   dd.integrator.dt_s = dt_s;
   dd.engagement_count = 2;
   dd.engagements = e;
@@ -240,11 +251,11 @@ static sqStatus drive_bars(int stop0, double travel_mm, double dt_s, sqEngagemen
  * the first not stopping, it records its anchoring and the run goes on to
  * its end. */
 static void test_anchor_monitors(void) {
-  char err[256];
+  char err[256] = "";
   for (int stop0 = 1; stop0 >= 0; stop0--) {
     sqEngagementResult er[2];
     sqDriveResult res;
-    sqStatus st = drive_bars(stop0, 0.2, 5e-7, er, &res, err, sizeof err);
+    sqStatus st = drive_bars(stop0, 0.2, 5e-7, NULL, 0.04, er, &res, err, sizeof err);
     printf("two monitors, the first %s: %s, %s at t = %.4f s; first: anchored %d at t = %.4f s, "
            "%.3f mm travel, %.2f N, %.3f mm up the pillar; second engaged %d; largest overlap "
            "%.4f mm\n",
@@ -252,8 +263,8 @@ static void test_anchor_monitors(void) {
            er[0].anchored, er[0].anchor_t_s, er[0].max_horizontal_disp_mm, er[0].anchor_F_N,
            er[0].anchor_s_mm, er[1].engaged, res.max_overlap_mm);
     CHECK(st == SQ_OK && er[0].anchored && er[0].over && !er[1].engaged,
-          "the first bar anchors, the second never touches: %s, %d, %d", sq_status_name(st),
-          er[0].anchored, er[1].engaged);
+          "the first bar anchors, the second never touches: %s, %d, %d %s", sq_status_name(st),
+          er[0].anchored, er[1].engaged, err);
     /* anchored: held >= 1 N over the last 0.2 mm, the contact ~1 mm up */
     CHECK(er[0].anchor_F_N >= 1.0 && fabs(er[0].anchor_s_mm - 1.0) < 0.1 &&
               er[0].max_horizontal_disp_mm > 0.2 && !isfinite(er[0].lost_contact_t_s),
@@ -275,16 +286,17 @@ static void test_anchor_monitors(void) {
  * after the force first held, and a window longer by a fraction of its
  * sampling cell (travel / 32) anchors later by that fraction, within a few
  * steps' travel (a sampled window moved by a whole cell or not at all).
- * Halving the step moves the anchoring travel by no more than that either. */
+ * Halving the step moves the anchoring travel by less than two steps'
+ * travel (the sampled window: 4). */
 static void test_anchor_window_continuous(void) {
-  char err[256];
+  char err[256] = "";
   double L = 0.2, cell = L / 32.0, step_mm = 10.0 * 5e-7; /* the bar's travel in a step */
   double x[3];
   const double travel[3] = {L, L + 0.3 * cell, L}, dt[3] = {5e-7, 5e-7, 2.5e-7};
   for (int k = 0; k < 3; k++) {
     sqEngagementResult er[2];
     sqDriveResult res;
-    sqStatus st = drive_bars(1, travel[k], dt[k], er, &res, err, sizeof err);
+    sqStatus st = drive_bars(1, travel[k], dt[k], NULL, 0.04, er, &res, err, sizeof err);
     CHECK(st == SQ_OK && er[0].anchored, "window %g mm, dt %g s: %s, anchored %d: %s", travel[k],
           dt[k], sq_status_name(st), er[0].anchored, err);
     if (st != SQ_OK) return;
@@ -295,14 +307,41 @@ static void test_anchor_window_continuous(void) {
          x[0], L, x[1], x[2], cell, step_mm);
   CHECK(fabs((x[1] - x[0]) - 0.3 * cell) < 4.0 * step_mm,
         "a window longer by 0.3 cell anchors %.6f mm later, not %.6f", x[1] - x[0], 0.3 * cell);
-  CHECK(fabs(x[2] - x[0]) < 4.0 * step_mm, "half the step moves the anchoring by %.2e mm",
+  CHECK(fabs(x[2] - x[0]) < 2.0 * step_mm, "half the step moves the anchoring by %.2e mm",
         x[2] - x[0]);
+}
+
+/* A driver that goes back: the first bar pushes its pillar at 10 mm/s to
+ * 0.2 mm of path (about 0.14 mm of travel since touch, about 3 N), backs off
+ * 0.02 mm (three cells of the 0.2 mm window, the force staying above 1 N)
+ * and comes on again.  Going back by more than a cell starts the window
+ * again, so the bar anchors a whole window after it turned, not at the
+ * 0.244 mm of travel of the bar that never turns (a window kept through the
+ * turn would anchor there). */
+static void test_anchor_window_goes_back(void) {
+  char err[256] = "";
+  const double t[4] = {0.0, 0.02, 0.024, 0.06}, dx[4] = {0.0, 0.2, 0.18, 0.56}, dy[4] = {0};
+  sqPathTable back = {4, t, dx, dy};
+  sqEngagementResult er[2];
+  sqDriveResult res;
+  sqStatus st = drive_bars(1, 0.2, 5e-7, &back, 0.06, er, &res, err, sizeof err);
+  printf("a bar that backs off 0.02 mm at 0.2 mm of path: %s, %s at t = %.4f s, anchored %d after "
+         "%.4f mm of travel, at %.2f N\n",
+         sq_status_name(st), res.end_reason, res.t_end_s, er[0].anchored, er[0].max_horizontal_disp_mm,
+         er[0].anchor_F_N);
+  CHECK(st == SQ_OK && er[0].anchored, "the bar anchors after backing off: %s, %d %s",
+        sq_status_name(st), er[0].anchored, err);
+  if (st != SQ_OK) return;
+  /* the turn is at about 0.14 mm of travel: anchoring a 0.2 mm window later */
+  CHECK(er[0].max_horizontal_disp_mm > 0.3, "anchored after %.4f mm of travel, not a window after "
+        "the turn", er[0].max_horizontal_disp_mm);
 }
 
 int main(void) {
   static Rows rows;
   test_anchor_monitors();
   test_anchor_window_continuous();
+  test_anchor_window_goes_back();
   double EI = 2280.0 * 24.2 * 0.12 * 0.12 * 0.12 / 12.0;
 
   /* Fig. 3b: the initial slope, then the whole push at the example's speed */

@@ -710,8 +710,10 @@ typedef struct {
  * value at the window's start: the driver has stopped following the target
  * while it keeps coming and the holding force keeps rising.  An anchored
  * monitor with stop_when_over ends the run at once (end_reason "anchored",
- * status SQ_OK): the driver moves on a prescribed path, so what the world
- * does after it is held is not the physics of a held body.
+ * status SQ_OK): a driver on a prescribed path keeps coming, so what the
+ * world does after it is held is not the physics of a held body.  The
+ * window is measured in travel: a travel that goes back by more than
+ * anchor_travel_mm / 32 (a force-driven carrier may) starts it again.
  */
 typedef struct {
   int driver, target;           /**< bodies */
