@@ -96,11 +96,11 @@ int cmd_fit(int argc, char **argv) {
     return st == SQ_ERR_NOMEM ? EXIT_RUNTIME : EXIT_INPUT;
   }
   const char *keys[SQ_FIT_MAX];
-  int p, i;
-  for (p = 0; p < f.nparam && p < SQ_FIT_MAX; p++) keys[p] = f.param[p];
-  if ((i = set_assigning(sets, nsets, keys, p, &p)) >= 0) {
+  int nk = 0, which, i;
+  for (; nk < f.nparam && nk < SQ_FIT_MAX; nk++) keys[nk] = f.param[nk];
+  if ((i = set_assigning(sets, nsets, keys, nk, &which)) >= 0) {
     fprintf(stderr, "squama fit: --set %s: %s is a fitted parameter; change its bounds in %s\n",
-            sets[i], keys[p], file);
+            sets[i], keys[which], file);
     cli_args_free(&a);
     sq_run_free(base);
     return EXIT_INPUT;

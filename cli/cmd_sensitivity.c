@@ -171,13 +171,13 @@ int cmd_sensitivity(int argc, char **argv) {
   }
   if (nsets > 0) {
     const char *keys[SQ_SOBOL_MAX_PARAMS];
-    int d, i;
-    for (d = 0; d < sq_sensitivity_params(s) && d < SQ_SOBOL_MAX_PARAMS; d++)
-      keys[d] = sq_sensitivity_param(s, d);
-    if ((i = set_assigning(sets, nsets, keys, d, &d)) >= 0) {
+    int nk = 0, which, i;
+    for (; nk < sq_sensitivity_params(s) && nk < SQ_SOBOL_MAX_PARAMS; nk++)
+      keys[nk] = sq_sensitivity_param(s, nk);
+    if ((i = set_assigning(sets, nsets, keys, nk, &which)) >= 0) {
       if (rank == 0)
         fprintf(stderr, "squama sensitivity: --set %s: %s is a parameter of the design; change its range in %s\n",
-                sets[i], keys[d], file);
+                sets[i], keys[which], file);
       rc = EXIT_INPUT;
     }
     if (rc == EXIT_OK) rc = apply_sets(base, sets, nsets, "sensitivity");

@@ -140,12 +140,12 @@ int cmd_sweep(int argc, char **argv) {
   }
   if (nsets > 0) { /* --set: on the run, then every point checked again */
     const char *keys[SQ_SWEEP_MAX_DIMS];
-    int d, dims = sq_sweep_dims(sw), i;
-    for (d = 0; d < dims && d < SQ_SWEEP_MAX_DIMS; d++) keys[d] = sq_sweep_param(sw, d);
-    if ((i = set_assigning(sets, nsets, keys, d, &d)) >= 0) {
+    int nk = 0, which, i;
+    for (; nk < sq_sweep_dims(sw) && nk < SQ_SWEEP_MAX_DIMS; nk++) keys[nk] = sq_sweep_param(sw, nk);
+    if ((i = set_assigning(sets, nsets, keys, nk, &which)) >= 0) {
       if (rank == 0)
         fprintf(stderr, "squama sweep: --set %s: %s is swept (param%d); change its values in %s\n",
-                sets[i], keys[d], d + 1, file);
+                sets[i], keys[which], which + 1, file);
       rc = EXIT_INPUT;
     }
     if (rc == EXIT_OK) rc = apply_sets(base, sets, nsets, "sweep");
