@@ -164,29 +164,29 @@ static void sums_update(const sqModel *m, const sqState *s, const sqDriveDef *d,
 }
 
 /* The engagement test of monitor e now, from its pair sum. */
-static int engaged_now(const sqModel *m, const sqState *s, const sqEngagementDef *e,
-                       const sqPairSum *ps) {
+static int engaged_now(const sqModel *m, const sqState *s, const sqScratch *w,
+                       const sqEngagementDef *e, const sqPairSum *ps) {
   if (!ps->any) return 0;
   if (e->driver_tip < 0 || e->target_tip < 0) return 1;
   int target = e->target_any ? ps->other : e->target;
   double dx, dy, px, py;
-  sq_state_node(m, s, e->driver, e->driver_tip, &dx, &dy);
-  sq_state_node(m, s, target, e->target_tip, &px, &py);
+  sq__node_from(m, w, s->y, s->t, e->driver, e->driver_tip, &dx, &dy);
+  sq__node_from(m, w, s->y, s->t, target, e->target_tip, &px, &py);
   return dx < px;
 }
 
 /* Update every monitor at the accepted state; returns 1 if the run should
  * stop because every stopping monitor is over, 2 because a stopping monitor
  * anchored. */
-static int watch(const sqModel *m, const sqState *s, const sqDriveDef *d, Monitor *mon,
-                 sqEngagementResult *res, Sums *u) {
+static int watch(const sqModel *m, const sqState *s, const sqScratch *w, const sqDriveDef *d,
+                 Monitor *mon, sqEngagementResult *res, Sums *u) {
   int stoppers = 0, over = 0, anchored = 0;
   sums_update(m, s, d, u);
   for (int i = 0; i < d->engagement_count; i++) {
     const sqEngagementDef *e = &d->engagements[i];
     sqEngagementResult *r = &res[i];
     const sqPairSum *ps = &u->ps[i];
-    int on = engaged_now(m, s, e, ps);
+    int on = engaged_now(m, s, w, e, ps);
     mon[i].on = on;
     if (!on) mon[i].held = 0;
     if (on && !mon[i].in && !mon[i].held && (!r->over || e->repeat)) { /* an engagement starts */
@@ -428,7 +428,7 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
   long k_out = 0, k_frame = 0;
   sqStatus run_st = SQ_OK;
   for (;;) {
-    int stop = watch(m, s, d, mon, eng, &sums);
+    int stop = watch(m, s, sq__integrator_scratch(in), d, mon, eng, &sums);
     int engaged_count = 0, anchored_count = 0;
     for (int i = 0; i < d->engagement_count; i++) {
       engaged_count += mon[i].on;
@@ -511,7 +511,7 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
     const sqEngagementDef *e = &d->engagements[i];
     sqEngagementResult *r = &eng[i];
     const sqPairSum *ps = &sums.ps[i];
-    int on = engaged_now(m, s, e, ps);
+    int on = engaged_now(m, s, sq__integrator_scratch(in), e, ps);
     r->final_F_N = ps->any ? (e->reverse ? -ps->fx : ps->fx) : 0.0;
     r->final_contact_s_mm = ps->arc;
     if (mon[i].in) { /* still inside one: it counts to its last contact */

@@ -18,4 +18,8 @@
 int sq__rhs(const sqModel *m, double t, const double *y, double *dydt, sqScratch *w,
             const sqState *hist);
 
+/* The integrator's scratch: after sq_step its nodes are those of the
+ * accepted state (the contact update's), for sq__node_from. */
+const sqScratch *sq__integrator_scratch(const sqIntegrator *in);
+
 #endif

@@ -290,6 +290,8 @@ static sqStatus bind(const sqModel *m, sqState *s, sqIntegrator *in) {
   return SQ_OK;
 }
 
+const sqScratch *sq__integrator_scratch(const sqIntegrator *in) { return in ? &in->w : NULL; }
+
 /* A step, then the contact history's update at the accepted state: the
  * history never changes inside a step's stages. */
 sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {

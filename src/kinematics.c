@@ -115,12 +115,17 @@ static void body_nodes(const sqBodyModel *bm, int n, const double p[2], const do
   }
 }
 
+/* w's nodes were computed at exactly this model, time and state. */
+static int nodes_current(const sqModel *m, const sqScratch *w, double t, const double *y) {
+  return 2 * m->dof <= w->key_dim && w->key_valid && w->key_model == m &&
+         memcmp(&w->key_t, &t, sizeof t) == 0 &&
+         memcmp(w->key_y, y, sizeof(double) * (size_t)(2 * m->dof)) == 0;
+}
+
 void sq__nodes(const sqModel *m, double t, const double *y, sqScratch *w) {
   size_t ysz = sizeof(double) * (size_t)(2 * m->dof);
   int keyed = 2 * m->dof <= w->key_dim; /* the key has room for this model's state */
-  if (keyed && w->key_valid && w->key_model == m && memcmp(&w->key_t, &t, sizeof t) == 0 &&
-      memcmp(w->key_y, y, ysz) == 0)
-    return;
+  if (nodes_current(m, w, t, y)) return;
   sq__trig(m, y, w);
   for (int b = 0; b < m->body_count; b++) {
     const sqBodyModel *bm = &m->bodies[b];
@@ -150,6 +155,18 @@ void sq__node(const sqModel *m, const double *y, double t, int b, int node, doub
   body_nodes(bm, node, p, v, NULL, cs, sn, nx, ny, NULL, NULL); /* up to the node asked for */
   *x = nx[node];
   *yy = ny[node];
+}
+
+void sq__node_from(const sqModel *m, const sqScratch *w, const double *y, double t, int b,
+                   int node, double *x, double *yy) {
+  if (w && nodes_current(m, w, t, y)) {
+    const sqBodyModel *bm = &m->bodies[b];
+    int k = bm->node0 + (node < 0 ? 0 : node > bm->n ? bm->n : node);
+    *x = w->nx[k];
+    *yy = w->ny[k];
+    return;
+  }
+  sq__node(m, y, t, b, node, x, yy);
 }
 
 void sq_state_node(const sqModel *m, const sqState *s, int body, int node, double *x, double *y) {

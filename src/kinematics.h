@@ -61,6 +61,12 @@ void sq__nodes(const sqModel *m, double t, const double *y, sqScratch *w);
 void sq__node(const sqModel *m, const double *y, double t, int b, int node, double *x,
               double *yy);
 
+/* The same, read from w's nodes when sq__nodes last computed them at exactly
+ * this model, time and state (the same bits: the same recursion), else
+ * computed as sq__node; w may be NULL. */
+void sq__node_from(const sqModel *m, const sqScratch *w, const double *y, double t, int b,
+                   int node, double *x, double *yy);
+
 /* A force (N) on segment j (0-based) of body bm at r (mm) from its
  * proximal node, into the per-segment accumulators (cs/sn must be current). */
 static inline void sq__add_force(const sqBodyModel *bm, sqScratch *w, int j, double r, double fx,

@@ -1,7 +1,9 @@
 /* test_stability.c: the stability check's frequency bound (stability.c)
  * against the true highest frequency of the linearised system, found here
  * by finite differences of the right-hand side and GSL's eigensolver; and
- * its independence of the number of uncoupled pairs.  White-box: it calls
+ * its independence of the number of uncoupled pairs.  And the node
+ * positions the run driver reads from the integrator's scratch after a
+ * step (sq__node_from) against those computed afresh.  White-box: it calls
  * the library's internal right-hand side with the contact history held. */
 #include "check.h"
 
@@ -157,7 +159,55 @@ static void test_independent_pairs(void) {
     }
 }
 
+/* After a step the scratch's nodes are the accepted state's, the same bits
+ * as sq__node's; a state or time it has not seen is computed afresh. */
+static void test_node_from(void) {
+  sqModel *m = pairs_world(1, 0.0, 0);
+  sqState *s = NULL;
+  sqIntegrator *in = NULL;
+  char err[256];
+  sqIntegratorDef id = sq_default_integrator_def();
+  id.dt_s = 1e-7;
+  CHECK(sq_state_new(m, &s) == SQ_OK, "state");
+  CHECK(sq_integrator_new(m, &id, &in, err, sizeof err) == SQ_OK, "%s", err);
+  int dim = 2 * m->dof;
+  double *y = malloc(sizeof(double) * (size_t)dim);
+  memcpy(y, s->y, sizeof(double) * (size_t)dim);
+  for (int i = m->dof; i < dim; i++) y[i] = 3.0 + 0.5 * (i - m->dof); /* turning: nodes move */
+  CHECK(sq_state_set(m, s, 0.0, y) == SQ_OK, "set");
+  for (int k = 0; k < 3; k++) CHECK(sq_step(m, s, in, 1.0) == SQ_OK, "step %d", k);
+  const sqScratch *w = sq__integrator_scratch(in);
+  CHECK(w->key_valid && w->key_t == s->t, "the scratch holds the accepted state's nodes");
+  int same = 1, checked = 0;
+  for (int b = 0; b < m->body_count; b++)
+    for (int j = -1; j <= m->bodies[b].n + 1; j++) { /* out of range: clamped, as sq__node */
+      double x0, y0, x1, y1;
+      sq__node(m, s->y, s->t, b, j, &x0, &y0);
+      sq__node_from(m, w, s->y, s->t, b, j, &x1, &y1);
+      same &= memcmp(&x0, &x1, sizeof x0) == 0 && memcmp(&y0, &y1, sizeof y0) == 0;
+      checked++;
+    }
+  CHECK(same, "a node read from the scratch differs from sq__node's (%d nodes)", checked);
+  /* another state, another time: not the scratch's */
+  int tip = m->bodies[1].n;
+  double xc, yc, xf, yf, xn, yn;
+  sq__node_from(m, w, s->y, s->t, 1, tip, &xc, &yc);
+  memcpy(y, s->y, sizeof(double) * (size_t)dim);
+  y[m->bodies[1].dof0] += 1e-3;
+  sq__node_from(m, w, y, s->t, 1, tip, &xf, &yf);
+  sq__node(m, y, s->t, 1, tip, &xn, &yn);
+  CHECK(xf == xn && yf == yn && (xf != xc || yf != yc),
+        "a changed angle: %.17g, %.17g from the scratch against %.17g, %.17g", xf, yf, xn, yn);
+  sq__node_from(m, NULL, y, s->t, 1, tip, &xf, &yf);
+  CHECK(xf == xn && yf == yn, "without a scratch");
+  free(y);
+  sq_integrator_free(in);
+  sq_state_free(s);
+  sq_model_free(m);
+}
+
 int main(void) {
+  test_node_from();
   test_bound_is_a_bound();
   test_independent_pairs();
   return check_done("test_stability");
