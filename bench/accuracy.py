@@ -59,6 +59,9 @@ import numpy as np  # noqa: E402
 
 import squama  # noqa: E402
 
+sys.path.insert(0, HERE)
+from map_accuracy import bound_ratio  # noqa: E402  (the summary bounds, shared)
+
 EX = os.path.join(SRC, "examples")
 EXAMPLES = ["engagement_active", "engagement_passive", "glass_arm_a3", "glass_arm_a3.5",
             "load_cell_scale1", "load_cell_scale2", "load_cell_scale3", "load_cell_scale4"]
@@ -155,21 +158,12 @@ def candidate(spec, ini, sets, ref):
                      % spec)
 
 
-def ratio(a, b, bound):
-    if a is None or b is None or (isinstance(a, float) and math.isnan(a)):
-        return 0.0 if (a is None or math.isnan(a)) and (b is None or math.isnan(b)) else math.inf
-    return abs(a - b) / bound
-
-
 def compare(ref, cand, interval):
     rv, cv = ref["values"], cand["values"]
     out = {"same": rv["end_reason"] == cv["end_reason"] and rv["engaged"] == cv["engaged"]}
-    d = rv["max_horizontal_disp_mm"]
-    dok = d is not None and not math.isnan(d)
-    out["r_disp"] = ratio(d, cv["max_horizontal_disp_mm"], max(0.005 * abs(d), 0.002) if dok else 1)
-    p = rv["peak_F_N"]
-    pok = p is not None and not math.isnan(p) and p != 0
-    out["r_peak"] = ratio(p, cv["peak_F_N"], 0.02 * abs(p) if pok else 1)
+    out["r_disp"] = bound_ratio("max_horizontal_disp_mm", rv["max_horizontal_disp_mm"],
+                                cv["max_horizontal_disp_mm"])
+    out["r_peak"] = bound_ratio("peak_F_N", rv["peak_F_N"], cv["peak_F_N"])
     # time series at the common output times
     rt, ct = ref["ts"]["t_s"], cand["ts"]["t_s"]
 

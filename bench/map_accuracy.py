@@ -48,7 +48,24 @@ def number(r, key):
         return math.nan
 
 
+# The summary bounds of issue 11, (relative, floor): bench/accuracy.py uses
+# them too (it imports this file, which needs no library).
 BOUNDS = {"max_horizontal_disp_mm": (0.005, 0.002), "peak_F_N": (0.02, 0.0)}
+
+
+def bound_ratio(key, a, b):
+    """|a - b| over value key's bound about the reference a: 0 if both are
+    missing (NaN or None), inf if one is; with a bound of 0 (a reference
+    peak force of exactly 0) only equality passes."""
+    rel, floor = BOUNDS[key]
+    a = math.nan if a is None else a
+    b = math.nan if b is None else b
+    if math.isnan(a) and math.isnan(b):
+        return 0.0
+    if math.isnan(a) or math.isnan(b):
+        return math.inf
+    bound = max(rel * abs(a), floor)
+    return abs(a - b) / bound if bound > 0 else (0.0 if a == b else math.inf)
 
 
 def judge(ref, cand, held=BOUNDS):
@@ -56,18 +73,8 @@ def judge(ref, cand, held=BOUNDS):
     passes, and a value not held (--values) has ratio 0."""
     same = all(ref.get(k) == cand.get(k) for k in ("status", "end_reason", "engaged"))
     out = []
-    for key, (rel, floor) in BOUNDS.items():
-        if key not in held:
-            out.append(0.0)
-            continue
-        a, b = number(ref, key), number(cand, key)
-        if math.isnan(a) and math.isnan(b):
-            out.append(0.0)
-        elif math.isnan(a) or math.isnan(b):
-            out.append(math.inf)
-        else:
-            bound = max(rel * abs(a), floor)
-            out.append(abs(a - b) / bound if bound > 0 else (0.0 if a == b else math.inf))
+    for key in BOUNDS:
+        out.append(bound_ratio(key, number(ref, key), number(cand, key)) if key in held else 0.0)
     return not same, out[0], out[1]
 
 
