@@ -397,6 +397,17 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
       snprintf(f.fail_status, sizeof f.fail_status, "%s", sq_table_text(f.t, r, f.c_status));
     }
   }
+  /* the colour scale: one value alone sits in the middle of a scale of its
+   * own 10 % (PLplot refuses an empty window: "Invalid window limits"),
+   * and no value at all (every point anchored or failed) gives 0..1 */
+  if (!(f.hi >= f.lo)) {
+    f.lo = 0.0;
+    f.hi = 1.0;
+  } else if (!(f.hi > f.lo)) {
+    double d = f.hi != 0.0 ? 0.05 * fabs(f.hi) : 0.5;
+    f.lo -= d;
+    f.hi += d;
+  }
   f.nx = uniq(f.ux, ng);
   f.ny = uniq(f.uy, ng);
   if (f.nx == 0 || f.ny == 0) {

@@ -77,6 +77,18 @@ mkdir -p "$T/swf" && mv "$T/sw2.csv" "$T/swf/sweep.csv"
 "$SQ" plot "$T/swf" --metric peak_F_N --quiet && ok || bad "plot --metric"
 "$SQ" plot "$T/swf" --metric no_such_column 2>"$T/err"; [ $? = 2 ] && grep -q "no column 'no_such_column'" "$T/err" && ok || bad "unknown metric: $(cat "$T/err")"
 
+# a map of one value everywhere, and one where every point anchored: drawn
+# without PLplot's warnings (an empty colour scale is an invalid window)
+for case in flat anchored; do
+  mkdir -p "$T/sw_$case"
+  awk -F, -v c="$case" 'BEGIN {OFS=","} NR == 1 {for (i = 1; i <= NF; i++) k[$i] = i; print; next}
+    {if (c == "flat") $k["max_horizontal_disp_mm"] = "0.25"; else $k["end_reason"] = "anchored"; print}' \
+    "$T/sw/sweep.csv" > "$T/sw_$case/sweep.csv"
+  "$SQ" plot "$T/sw_$case" --quiet 2>"$T/err" && ! grep -qi "warning" "$T/err" && ok ||
+    bad "plot of a $case map: $(cat "$T/err")"
+  png "$T/sw_$case/fig7.png" 1000 720
+done
+
 # draw at chosen times: two panels
 "$SQ" draw "$T/act" --at 0.001,0.02 --name two --quiet || bad "draw --at"
 png "$T/act/two.png" 1060 "$h4"
