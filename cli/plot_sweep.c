@@ -398,15 +398,14 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
     }
   }
   /* the colour scale: one value alone sits in the middle of a scale of its
-   * own 10 % (PLplot refuses an empty window: "Invalid window limits"),
-   * and no value at all (every point anchored or failed) gives 0..1 */
-  if (!(f.hi >= f.lo)) {
-    f.lo = 0.0;
-    f.hi = 1.0;
-  } else if (!(f.hi > f.lo)) {
-    double d = f.hi != 0.0 ? 0.05 * fabs(f.hi) : 0.5;
-    f.lo -= d;
-    f.hi += d;
+   * own 10 % (PLplot refuses an empty window: "Invalid window limits"; a
+   * value too small for that gets +-0.5); no value at all (every point
+   * anchored or failed) gives 0..1, below */
+  if (isfinite(f.lo) && !(f.hi > f.lo)) {
+    double d = 0.05 * fabs(f.hi), lo = f.lo - d, hi = f.hi + d;
+    if (!(hi > lo)) lo = f.lo - 0.5, hi = f.hi + 0.5;
+    f.lo = lo;
+    f.hi = hi;
   }
   f.nx = uniq(f.ux, ng);
   f.ny = uniq(f.uy, ng);

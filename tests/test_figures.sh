@@ -77,8 +77,9 @@ mkdir -p "$T/swf" && mv "$T/sw2.csv" "$T/swf/sweep.csv"
 "$SQ" plot "$T/swf" --metric peak_F_N --quiet && ok || bad "plot --metric"
 "$SQ" plot "$T/swf" --metric no_such_column 2>"$T/err"; [ $? = 2 ] && grep -q "no column 'no_such_column'" "$T/err" && ok || bad "unknown metric: $(cat "$T/err")"
 
-# a map of one value everywhere, and one where every point anchored: drawn
-# without PLplot's warnings (an empty colour scale is an invalid window)
+# a map of one value everywhere (an empty colour scale, which PLplot refused
+# as an invalid window), and one where every point anchored (no value at
+# all): drawn without PLplot's warnings
 for case in flat anchored; do
   mkdir -p "$T/sw_$case"
   awk -F, -v c="$case" 'BEGIN {OFS=","} NR == 1 {for (i = 1; i <= NF; i++) k[$i] = i; print; next}

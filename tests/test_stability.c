@@ -177,7 +177,9 @@ static void test_node_from(void) {
   CHECK(sq_state_set(m, s, 0.0, y) == SQ_OK, "set");
   for (int k = 0; k < 3; k++) CHECK(sq_step(m, s, in, 1.0) == SQ_OK, "step %d", k);
   const sqScratch *w = sq__integrator_scratch(in);
-  CHECK(w->key_valid && w->key_t == s->t, "the scratch holds the accepted state's nodes");
+  CHECK(w->key_valid && w->key_t == s->t &&
+            memcmp(w->key_y, s->y, sizeof(double) * (size_t)dim) == 0,
+        "the scratch holds the accepted state's nodes");
   int same = 1, checked = 0;
   for (int b = 0; b < m->body_count; b++)
     for (int j = -1; j <= m->bodies[b].n + 1; j++) { /* out of range: clamped, as sq__node */
