@@ -45,6 +45,16 @@ struct sqIntegrator {
   double min_stable_dt;  /* its smallest value over the checks (s) */
   int e_seen;
   sqImplicit *imp;       /* integrator.method = implicit */
+  /* RK4 with contact events (sqIntegratorDef.contact_events): the roots at
+   * the step's start (then at the last point short of the first crossing),
+   * at the step's end (then at the first point past it) and at a trial
+   * point; the state a moment later for the slipping tracks' rates and its
+   * scratch; a cut step leaves the rest to the next call, which ends on the
+   * grid point grid_t if it starts where the cut stopped (cut_t) */
+  double *g_buf, *y_eps, *y_try; /* g_buf: 3 g_cap values */
+  int g_cap;
+  sqScratch w_eps;
+  double grid_t, cut_t;
 };
 
 sqIntegratorDef sq_default_integrator_def(void) {
@@ -88,6 +98,9 @@ void sq_integrator_free(sqIntegrator *in) {
   if (in->gctl) gsl_odeiv2_control_free(in->gctl);
   if (in->gstep) gsl_odeiv2_step_free(in->gstep);
   sq__scratch_free(&in->w);
+  sq__scratch_free(&in->w_eps);
+  free(in->g_buf);
+  free(in->y_eps);
   free(in->k1);
   free(in);
 }
@@ -135,6 +148,21 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
     sq__err(err, err_sz, "integrator: check_every = %d must be >= 0", def->check_every);
     sq_integrator_free(in);
     return SQ_ERR_INPUT;
+  }
+  if (def->contact_events && (def->kind == SQ_INTEGRATOR_RKF45 || def->kind == SQ_INTEGRATOR_RK8PD)) {
+    sq__err(err, err_sz, "integrator: contact_events is for rk4 (the implicit method always "
+                         "locates the contact's switches), not %s", sq_integrator_kind_name(def->kind));
+    sq_integrator_free(in);
+    return SQ_ERR_INPUT;
+  }
+  in->grid_t = in->cut_t = NAN;
+  if (def->contact_events && def->kind == SQ_INTEGRATOR_RK4 && in->dim > 0) {
+    in->y_eps = malloc(2 * d * sizeof(double));
+    if (!in->y_eps || sq__scratch_init(&in->w_eps, m) != SQ_OK) {
+      sq_integrator_free(in);
+      return SQ_ERR_NOMEM;
+    }
+    in->y_try = in->y_eps + d;
   }
   in->no_input = 1;
   for (int b = 0; b < m->body_count; b++)
@@ -222,13 +250,14 @@ static sqStatus check_stable(const sqModel *m, sqState *s, sqIntegrator *in, dou
   return h > in->stable_dt ? SQ_ERR_UNSTABLE : SQ_OK;
 }
 
-static sqStatus rk4_step(const sqModel *m, sqState *s, sqIntegrator *in, double h) {
-  sqStatus st = rk4_core(m, s, in, s->t, s->y, h, in->ynew);
-  if (st != SQ_OK) return st;
+/* Accept the RK4 step of h in in->ynew, ending at t_new, after its
+ * stability check and before its energy check (every check_every steps). */
+static sqStatus rk4_accept(const sqModel *m, sqState *s, sqIntegrator *in, double h, double t_new) {
+  sqStatus st;
   int check = in->def.check_every > 0 && s->stats.steps % (uint64_t)in->def.check_every == 0;
   if (check && in->def.check_stability && (st = check_stable(m, s, in, h)) != SQ_OK) return st;
   memcpy(s->y, in->ynew, sizeof(double) * (size_t)in->dim);
-  s->t += h;
+  s->t = t_new;
   s->stats.steps++;
   if (check && in->no_input && s->t > in->t_quiet) {
     /* without input, energy may only fall (damping, friction); an
@@ -239,6 +268,113 @@ static sqStatus rk4_step(const sqModel *m, sqState *s, sqIntegrator *in, double 
     if (!in->e_seen || fabs(E) > in->e_max) in->e_max = fabs(E);
     in->e_seen = 1;
     if (E > in->e_min + 1e-3 * in->e_max + 1e-15) return SQ_ERR_ENERGY;
+  }
+  return SQ_OK;
+}
+
+static sqStatus rk4_step(const sqModel *m, sqState *s, sqIntegrator *in, double h) {
+  sqStatus st = rk4_core(m, s, in, s->t, s->y, h, in->ynew);
+  return st != SQ_OK ? st : rk4_accept(m, s, in, h, s->t + h);
+}
+
+/* A root function changes sign between a and b (n values). */
+static int crossed(const double *a, const double *b, int n) {
+  for (int i = 0; i < n; i++)
+    if ((a[i] < 0.0) != (b[i] < 0.0)) return 1;
+  return 0;
+}
+
+/* The fraction *th of the RK4 step of h from the state at which the first
+ * root of the contact law changes sign (sq__contact_roots, the tracks'
+ * modes frozen; the roots at the start in in->g_buf), just past it, with
+ * the state there in in->ynew and the roots short of it and past it in
+ * *before and *after: a secant on every crossing root, the earliest
+ * taken, kept 1 % inside the bracket, bisection when one end keeps moving;
+ * to 1e-4 of the step.  *th = 1 if no root changes sign within the step. */
+static sqStatus first_switch(const sqModel *m, sqState *s, sqIntegrator *in, double h, int nr,
+                             double *th, const double **before, const double **after) {
+  double *glo = in->g_buf, *ghi = in->g_buf + in->g_cap, *gt = in->g_buf + 2 * in->g_cap;
+  sqStatus st = rk4_core(m, s, in, s->t, s->y, h, in->ynew);
+  if (st != SQ_OK) return st;
+  sq__contact_roots(m, s->t + h, in->ynew, &in->w, &in->w_eps, in->y_eps, s, ghi);
+  *th = 1.0;
+  *before = glo;
+  *after = ghi;
+  if (!crossed(glo, ghi, nr)) return SQ_OK;
+  double lo = 0.0, hi = 1.0;
+  int same = 0, last = 0;
+  for (int it = 0; it < 60 && hi - lo > 1e-4; it++) {
+    double x = hi;
+    if (same >= 2) {
+      x = 0.5 * (lo + hi);
+    } else {
+      for (int i = 0; i < nr; i++) {
+        if ((glo[i] < 0.0) == (ghi[i] < 0.0)) continue;
+        double den = ghi[i] - glo[i];
+        double xi = den != 0.0 ? hi - ghi[i] * (hi - lo) / den : 0.5 * (lo + hi);
+        if (xi < x) x = xi;
+      }
+      double pad = 1e-2 * (hi - lo);
+      x = x < lo + pad ? lo + pad : x > hi - pad ? hi - pad : x;
+    }
+    if ((st = rk4_core(m, s, in, s->t, s->y, x * h, in->y_try)) != SQ_OK) return st;
+    sq__contact_roots(m, s->t + x * h, in->y_try, &in->w, &in->w_eps, in->y_eps, s, gt);
+    int side = crossed(glo, gt, nr) ? 1 : -1;
+    same = side == last ? same + 1 : 1;
+    last = side;
+    double *q = gt;
+    if (side > 0) {
+      hi = x;
+      memcpy(in->ynew, in->y_try, sizeof(double) * (size_t)in->dim);
+      gt = ghi, ghi = q;
+    } else {
+      lo = x;
+      gt = glo, glo = q;
+    }
+  }
+  *th = hi;
+  *before = glo;
+  *after = ghi;
+  return SQ_OK;
+}
+
+/* One RK4 step with contact events: the step of h, or its part up to just
+ * past the first switch of the contact law, into s, ending at step_end if
+ * it was not cut (*cut = 0); a track that stops slipping there is put on
+ * the stick side of its cap first (sq__contact_restick), since its anchor
+ * lags the slip that went on up to the switch. */
+static sqStatus rk4_events_step(const sqModel *m, sqState *s, sqIntegrator *in, double h,
+                                double step_end, int *cut) {
+  int nr = 2 * s->ncon;
+  *cut = 0;
+  if (nr == 0) { /* no track: no switch */
+    sqStatus st = rk4_core(m, s, in, s->t, s->y, h, in->ynew);
+    return st != SQ_OK ? st : rk4_accept(m, s, in, h, step_end);
+  }
+  if (nr > in->g_cap) {
+    double *g = realloc(in->g_buf, 3 * sizeof(double) * (size_t)nr);
+    if (!g) return SQ_ERR_NOMEM;
+    in->g_buf = g;
+    in->g_cap = nr;
+  }
+  in->w.frozen = 1;
+  sq__contact_roots(m, s->t, s->y, &in->w, &in->w_eps, in->y_eps, s, in->g_buf);
+  double th;
+  const double *before, *after;
+  sqStatus st = first_switch(m, s, in, h, nr, &th, &before, &after);
+  in->w.frozen = 0;
+  if (st != SQ_OK) return st;
+  if (!crossed(before, after, nr)) return rk4_accept(m, s, in, h, step_end);
+  /* a switch within the step's last 1e-4 ends it there, past the switch */
+  *cut = th < 1.0;
+  st = *cut ? rk4_accept(m, s, in, th * h, s->t + th * h) : rk4_accept(m, s, in, h, step_end);
+  if (st != SQ_OK) return st;
+  sq__nodes(m, s->t, s->y, &in->w);
+  for (int i = 0; i < s->ncon; i++) {
+    if ((before[2 * i + 1] < 0.0) != (after[2 * i + 1] < 0.0) && s->con[i].active &&
+        s->con[i].slipping)
+      sq__contact_restick(m, &in->w, s, i);
+    if (crossed(before + 2 * i, after + 2 * i, 2)) s->work.events++;
   }
   return SQ_OK;
 }
@@ -272,6 +408,25 @@ static sqStatus step_once(const sqModel *m, sqState *s, sqIntegrator *in, double
     /* take the remainder in one step rather than leave a sliver */
     int last = room < h * (1.0 + 1e-9);
     if (last) h = room;
+    if (in->y_eps) {
+      /* after a cut, the rest of the step, to its grid point */
+      double end = s->t + h;
+      if (s->t == in->cut_t && in->grid_t > s->t) {
+        h = in->grid_t - s->t;
+        last = room < h * (1.0 + 1e-9);
+        end = last ? t_max : in->grid_t;
+        if (last) h = room;
+      } else if (last) {
+        end = t_max;
+      }
+      int cut;
+      sqStatus st = rk4_events_step(m, s, in, h, end, &cut);
+      if (st == SQ_OK) {
+        in->grid_t = cut ? end : NAN;
+        in->cut_t = cut ? s->t : NAN;
+      }
+      return st;
+    }
     sqStatus st = rk4_step(m, s, in, h);
     if (st == SQ_OK && last) s->t = t_max;
     return st;

@@ -196,6 +196,7 @@ static void drive_def_of(const sqRun *r, const sqScene *sc, sqDriveDef *dd) {
   dd->integrator.abs_tol = d->abs_tol;
   dd->integrator.rel_tol = d->rel_tol;
   dd->integrator.check_every = d->check_every;
+  dd->integrator.contact_events = d->contact_events;
   /* the implicit method lands on every output time (its steps are long) */
   dd->exact_outputs = d->method == SQ_INTEGRATOR_IMPLICIT;
   dd->observer_count = sc->nobs;

@@ -33,6 +33,14 @@ sqStatus sq__run_check(const sqRunParams *d, char *err, size_t err_sz) {
             d->max_steps == SQ_RUN_DEFAULT_MAX_STEPS ? " (the default)" : "");
     return SQ_ERR_INPUT;
   }
+  if (d->contact_events &&
+      (d->method == SQ_INTEGRATOR_RKF45 || d->method == SQ_INTEGRATOR_RK8PD)) {
+    sq__err(err, err_sz,
+            "integrator.contact_events = true is for rk4 (the implicit method always locates "
+            "the contact's switches), not integrator.method = %s",
+            sq_integrator_kind_name((sqIntegratorKind)d->method));
+    return SQ_ERR_INPUT;
+  }
   if (d->band_mm < d->d_ref_mm) {
     sq__err(err, err_sz, "contact.band_mm = %g must be at least contact.d_ref_mm = %g", d->band_mm,
             d->d_ref_mm);

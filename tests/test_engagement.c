@@ -337,8 +337,71 @@ static void test_anchor_window_goes_back(void) {
         "the turn", er[0].max_horizontal_disp_mm);
 }
 
+/* The last value of column `name` that a run samples, and its event count. */
+typedef struct {
+  const char *name;
+  double last;
+} Last;
+
+static int keep_last(void *user, const sqRow *r) {
+  Last *l = user;
+  int c = column(r, l->name);
+  if (c >= 0) l->last = r->values[c];
+  return 0;
+}
+
+static double tip_after_impact(const char *dt, int events, double *nevents) {
+  char path[1024], err[1024] = "";
+  snprintf(path, sizeof path, "%s/examples/engagement_active.ini", SQUAMA_SOURCE_DIR);
+  sqRun *d;
+  CHECK(sq_run_load(path, &d, err, sizeof err) == SQ_OK, "load: %s", err);
+  const char *kv[][2] = {{"scale.theta_free_deg", "21"},     {"scale.k_base_Nmm_per_rad", "10.9"},
+                         {"run.t_end_s", "0.0015"},          {"run.output_interval_s", "1e-4"},
+                         {"integrator.dt_s", dt},
+                         {"integrator.contact_events", events ? "true" : "false"}};
+  for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++)
+    CHECK(sq_run_set(d, kv[i][0], kv[i][1], err, sizeof err) == SQ_OK, "set %s: %s", kv[i][0], err);
+  Last l = {"scale_tip_y_mm", NAN};
+  sqRunCallbacks cb;
+  memset(&cb, 0, sizeof cb);
+  cb.sample = keep_last;
+  cb.user = &l;
+  sqRunResult res;
+  sqStatus st = sq_run_execute(d, &cb, &res, err, sizeof err);
+  CHECK(st == SQ_OK, "dt %s, events %d: %s %s", dt, events, sq_status_name(st), err);
+  *nevents = sq_result_number(&res, "events");
+  sq_run_free(d);
+  return l.last;
+}
+
+/* integrator.contact_events restores RK4's order across the contact law's
+ * kinks.  At (21 deg, 10.9 N mm/rad) the scale slips and the pillar strikes
+ * it once more, a 5 us impact at 1.18 ms; the tip's height at 1.5 ms.
+ * Plain RK4 straddles the impact's onset and the stick-slip switches: its
+ * error falls less than 4x from 0.4 to 0.2 us (measured 1.7x).  With the
+ * switches located it falls more than 8x and is 20x smaller at 0.2 us; both
+ * converge to the same height (plain RK4 at 0.025 us within 1e-6 mm). */
+static void test_contact_events_order(void) {
+  double n, ne, ref = tip_after_impact("2.5e-8", 1, &ne);
+  double p4 = tip_after_impact("4e-7", 0, &n), p2 = tip_after_impact("2e-7", 0, &n);
+  double pr = tip_after_impact("2.5e-8", 0, &n);
+  double e4 = tip_after_impact("4e-7", 1, &n), e2 = tip_after_impact("2e-7", 1, &n);
+  printf("contact events: tip height errors against %.10f mm: plain RK4 %.2e (0.4 us), %.2e (0.2 us); "
+         "with events %.2e, %.2e (%g events at 0.025 us)\n",
+         ref, fabs(p4 - ref), fabs(p2 - ref), fabs(e4 - ref), fabs(e2 - ref), ne);
+  CHECK(ne > 0, "the run located no switch");
+  CHECK(fabs(pr - ref) < 1e-6, "plain RK4 at 0.025 us %.10f against %.10f with events", pr, ref);
+  CHECK(fabs(p4 - ref) < 4.0 * fabs(p2 - ref), "plain RK4 converges faster than expected here: %.2e, %.2e",
+        fabs(p4 - ref), fabs(p2 - ref));
+  CHECK(fabs(e4 - ref) > 8.0 * fabs(e2 - ref), "with events the error falls < 8x: %.2e, %.2e",
+        fabs(e4 - ref), fabs(e2 - ref));
+  CHECK(20.0 * fabs(e2 - ref) < fabs(p2 - ref), "at 0.2 us events %.2e against plain %.2e",
+        fabs(e2 - ref), fabs(p2 - ref));
+}
+
 int main(void) {
   static Rows rows;
+  test_contact_events_order();
   test_anchor_monitors();
   test_anchor_window_continuous();
   test_anchor_window_goes_back();

@@ -283,6 +283,19 @@ bootstrap = 20
 
 
 class Worlds(unittest.TestCase):
+    def test_contact_events_field(self):
+        # sqIntegratorDef.contact_events: RK4 takes it, rkf45 refuses it by name
+        w = squama.World()
+        w.add_pillar(segments=8)
+        m = w.build()
+        m.integrator("rk4", dt_s=1e-6, contact_events=1)
+        with self.assertRaises(squama.InputError) as e:
+            m.integrator("rkf45", dt_s=1e-6, contact_events=1)
+        self.assertIn("contact_events is for rk4", str(e.exception))
+        r = squama.run(os.path.join(EX, "engagement_active.ini"),
+                       set={"run.t_end_s": "0.002", "integrator.contact_events": "true"})
+        self.assertTrue(r.values["engaged"])
+
     def test_pillar_as_the_c_example(self):
         # examples/c/pillar.c, from Python: the same numbers
         w = squama.World()

@@ -590,6 +590,14 @@ typedef struct {
                               does not grow (SQ_ERR_ENERGY). The checks only read: results
                               are the same bits with or without them. */
   int check_stability;   /**< 1 (default): the stability-limit check; 0: energy check only */
+  int contact_events;    /**< RK4: 1 = no step straddles a switch of the contact law: inside
+                              a step every track keeps its mode (frozen, as the implicit
+                              method's), a step that crosses a touch, release or stick-slip
+                              switch is cut back to it (to 1e-4 of the step) and the rest of
+                              the step taken after the update, so the steps stay on the
+                              dt_s grid; restores RK4's order across the law's kinks.
+                              0 (default): the paper's RK4, the law as it is. The implicit
+                              method always locates them; rkf45 and rk8pd refuse 1. */
 } sqIntegratorDef;
 
 SQ_API sqIntegratorDef sq_default_integrator_def(void);
