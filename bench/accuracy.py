@@ -22,12 +22,14 @@ Bounds (each printed as a ratio error / bound; <= 1 passes):
                only one run has a value, e.g. a contact place, is counted
                apart as a one-sided row and does not fail)
 
-usage: bench/accuracy.py [--candidate implicit:TOL | rk4:FACTOR | rk4:example | rk4dt:DT]
+usage: bench/accuracy.py [--candidate implicit:TOL | rk4:FACTOR | rk4:example | rk4ev:example |
+                          rk4dt:DT]
                          [--cases NAME,...] [--cache DIR] [--csv OUT] [--check-reference]
   implicit:TOL   integrator.method = implicit, abs_tol = rel_tol = TOL (default 1e-5)
   rk4:FACTOR     RK4 at FACTOR times the reference's step (rk4:0.5: the
                  reference's own convergence)
   rk4:example    RK4 at the example's own step
+  rk4ev:example  the same with integrator.contact_events = true
   rk4dt:DT       RK4 at the step DT (s)
   --check-reference  also run RK4 at half the reference's step and hold
                  the reference to the same bounds against it: a case whose
@@ -149,13 +151,16 @@ def candidate(spec, ini, sets, ref):
                                           "integrator.abs_tol": tol, "integrator.rel_tol": tol}))
     if kind == "rk4" and arg == "example":
         return ref["own"]
+    if kind == "rk4ev" and arg == "example":
+        return execute(ini, dict(sets, **{"integrator.method": "rk4",
+                                          "integrator.contact_events": "true"}))
     if kind == "rk4dt":
         return execute(ini, dict(sets, **{"integrator.method": "rk4", "integrator.dt_s": arg}))
     if kind == "rk4":
         dt = ref["dt_ref_s"] * float(arg)
         return execute(ini, dict(sets, **{"integrator.method": "rk4", "integrator.dt_s": repr(dt)}))
-    raise SystemExit("accuracy.py: unknown candidate %r (implicit:TOL, rk4:FACTOR, rk4:example, rk4dt:DT)"
-                     % spec)
+    raise SystemExit("accuracy.py: unknown candidate %r (implicit:TOL, rk4:FACTOR, rk4:example, "
+                     "rk4ev:example, rk4dt:DT)" % spec)
 
 
 def compare(ref, cand, interval):

@@ -110,6 +110,13 @@ int sq__contact_slipping(const sqState *s);
 /* At a slip -> stick root of track i (nodes current in w): the anchor just
  * inside the friction cap, so the update after the step finds it sticking. */
 void sq__contact_restick(const sqModel *m, const sqScratch *w, sqState *s, int i);
+
+/* The tracks of now (n, sorted) whose force mode differs from the same
+ * track in old (na): one that came into force, left it, or switched
+ * between stick and slip.  A track that only entered or left the band
+ * without force does not count.  The integrators count these as unlocated
+ * events when no root stopped the step. */
+int sq__contact_unlocated(const sqContact *old, int na, const sqContact *now, int n);
 /* 1 if two track lists differ in what the frozen law reads: the tracks,
  * their modes (open, stick, slip and its sign). */
 int sq__contact_modes_differ(const sqContact *a, int na, const sqContact *b, int nb);

@@ -1,13 +1,15 @@
 /*
- * contact_events.c: the contact law as the implicit integrator sees it
- * (docs/model.md#the-implicit-method).
+ * contact_events.c: the contact law as the implicit integrator, and RK4
+ * with integrator.contact_events, see it (docs/model.md#the-implicit-method,
+ * docs/model.md#integration).
  *
- * RK4 evaluates the force law of friction.c as it is: a penalty that
+ * Plain RK4 evaluates the force law of friction.c as it is: a penalty that
  * switches on at d = d_ref, a stick spring capped at mu N.  Inside a step
  * of an error-controlled implicit method such kinks are poison: the Newton
- * iteration and the error estimate assume a smooth right-hand side.  So
- * between two events the implicit method freezes every track's mode as the
- * last update left it (friction.c, with sqScratch.frozen set):
+ * iteration and the error estimate assume a smooth right-hand side; inside
+ * an RK4 step they cost the method its order.  So between two events these
+ * integrators freeze every track's mode as the last update left it
+ * (friction.c, with sqScratch.frozen set):
  *   open   no force, whatever the gap;
  *   stick  N = K_n (d_ref - d) and T = -K_s (s - s0), neither cut nor capped;
  *   slip   N as above and T = sigma mu N, sigma the sign of the last update.
@@ -119,4 +121,22 @@ int sq__contact_modes_differ(const sqContact *a, int na, const sqContact *b, int
     if (a[i].slipping && (a[i].ft >= 0.0) != (b[i].ft >= 0.0)) return 1;
   }
   return 0;
+}
+
+static int key_cmp(const sqContact *x, const sqContact *y) {
+  if (x->a != y->a) return x->a < y->a ? -1 : 1;
+  if (x->b != y->b) return x->b < y->b ? -1 : 1;
+  return (x->node > y->node) - (x->node < y->node);
+}
+
+int sq__contact_unlocated(const sqContact *old, int na, const sqContact *now, int n) {
+  int count = 0;
+  for (int i = 0, j = 0; j < n; j++) {
+    const sqContact *c = &now[j];
+    while (i < na && key_cmp(&old[i], c) < 0) i++;
+    const sqContact *o = i < na && key_cmp(&old[i], c) == 0 ? &old[i] : NULL;
+    if (o ? o->active != c->active || (c->active && o->slipping != c->slipping) : c->active)
+      count++;
+  }
+  return count;
 }

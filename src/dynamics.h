@@ -22,4 +22,9 @@ int sq__rhs(const sqModel *m, double t, const double *y, double *dydt, sqScratch
  * accepted state (the contact update's), for sq__node_from. */
 const sqScratch *sq__integrator_scratch(const sqIntegrator *in);
 
+/* RK4 with contact events is inside a step that a located switch cut (the
+ * rest of it, to the dt_s grid, is still to come): the run driver takes
+ * no output row there, so that rows sit where plain RK4's do. */
+int sq__integrator_mid_step(const sqIntegrator *in, const sqState *s);
+
 #endif

@@ -9,8 +9,8 @@
  * segments) and s0 the anchor (the paper's d_so), capped at mu N (slip,
  * eq. 3); static and kinetic mu are the same (paper).  The parameters are
  * those of the two bodies' material pair.  With the scratch's `frozen` set
- * (the implicit method) the mode of the track holds instead
- * (contact_events.c).
+ * (the implicit method, RK4 with contact events) the mode of the track
+ * holds instead (contact_events.c).
  */
 #include "contact.h"
 
@@ -22,8 +22,9 @@ int sq__contact_force(const sqModel *m, const sqScratch *w, const sqContact *c,
    * the two capsules' radii (docs/model.md#surface-geometry) */
   double d = sq__side_distance(f, c->side, &nx, &ny);
   if (m->surface) d -= m->bodies[c->a].hr[c->node] + f->radius;
-  /* frozen modes (the implicit method, contact_events.c): the track's mode
-   * of the last update holds, the law extended past its switches */
+  /* frozen modes (the implicit method, RK4 with contact events;
+   * contact_events.c): the track's mode of the last update holds, the law
+   * extended past its switches */
   if (w->frozen ? !c->active || c->dup : d >= pp->d_ref) return 0;
   double N = pp->Kn * (pp->d_ref - d);
   if (pp->damping > 0.0) {

@@ -387,25 +387,13 @@ sqStatus sq__implicit_step(sqImplicit *im, const sqModel *m, sqState *s, double 
   return SQ_OK;
 }
 
-static int key_cmp(const sqContact *x, const sqContact *y) {
-  if (x->a != y->a) return x->a < y->a ? -1 : 1;
-  if (x->b != y->b) return x->b < y->b ? -1 : 1;
-  return (x->node > y->node) - (x->node < y->node);
-}
-
 void sq__implicit_tracks_updated(sqImplicit *im, const sqContact *old, int na, sqState *s) {
   if (!sq__contact_modes_differ(old, na, s->con, s->ncon)) return;
   if (!im->restart) {
     /* no root stopped this step: a node entered or left the band (no
      * force: harmless), or a mode changed that no root saw, such as a node
      * that entered the band and touched within one step (unlocated) */
-    for (int i = 0, j = 0; j < s->ncon; j++) {
-      const sqContact *c = &s->con[j];
-      while (i < na && key_cmp(&old[i], c) < 0) i++;
-      const sqContact *o = i < na && key_cmp(&old[i], c) == 0 ? &old[i] : NULL;
-      if (o ? o->active != c->active || (c->active && o->slipping != c->slipping) : c->active)
-        s->work.unlocated++;
-    }
+    s->work.unlocated += (uint64_t)sq__contact_unlocated(old, na, s->con, s->ncon);
   }
   im->restart = 1;
 }

@@ -55,10 +55,12 @@ struct sqIntegrator {
   int g_cap;
   sqScratch w_eps;
   double grid_t, cut_t;
+  int located;           /* the last step ended at a located switch */
 };
 
 sqIntegratorDef sq_default_integrator_def(void) {
   sqIntegratorDef d;
+  memset(&d, 0, sizeof d); /* every field a later version adds starts at 0 */
   d.kind = SQ_INTEGRATOR_RK4;
   d.dt_s = 1e-6;
   d.abs_tol = 1e-10;
@@ -347,6 +349,7 @@ static sqStatus rk4_events_step(const sqModel *m, sqState *s, sqIntegrator *in, 
                                 double step_end, int *cut) {
   int nr = 2 * s->ncon;
   *cut = 0;
+  in->located = 0;
   if (nr == 0) { /* no track: no switch */
     sqStatus st = rk4_core(m, s, in, s->t, s->y, h, in->ynew);
     return st != SQ_OK ? st : rk4_accept(m, s, in, h, step_end);
@@ -367,6 +370,7 @@ static sqStatus rk4_events_step(const sqModel *m, sqState *s, sqIntegrator *in, 
   if (!crossed(before, after, nr)) return rk4_accept(m, s, in, h, step_end);
   /* a switch within the step's last 1e-4 ends it there, past the switch */
   *cut = th < 1.0;
+  in->located = 1;
   st = *cut ? rk4_accept(m, s, in, th * h, s->t + th * h) : rk4_accept(m, s, in, h, step_end);
   if (st != SQ_OK) return st;
   sq__nodes(m, s->t, s->y, &in->w);
@@ -439,7 +443,7 @@ static sqStatus bind(const sqModel *m, sqState *s, sqIntegrator *in) {
   if (s->dim != in->dim || 2 * m->dof != in->dim || m->total_segments > in->w.total_segments ||
       m->max_n > in->w.max_n)
     return SQ_ERR_INPUT;
-  if (m != in->m) in->w.key_valid = 0; /* another model: its nodes are not the scratch's */
+  if (m != in->m) in->w.key_valid = in->w_eps.key_valid = 0; /* another model: not its nodes */
   in->m = m;
   in->cur = s;
   return SQ_OK;
@@ -462,8 +466,16 @@ sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
       sq__implicit_tracks_updated(in->imp, s->con_next, n0, s); /* the old tracks, swapped */
     return st;
   }
+  int n0 = s->ncon;
   if ((st = step_once(m, s, in, t_max)) != SQ_OK) return st;
-  return sq__contact_update(m, s, &in->w);
+  st = sq__contact_update(m, s, &in->w);
+  if (st == SQ_OK && in->y_eps && !in->located) /* the old tracks are in con_next now */
+    s->work.unlocated += (uint64_t)sq__contact_unlocated(s->con_next, n0, s->con, s->ncon);
+  return st;
+}
+
+int sq__integrator_mid_step(const sqIntegrator *in, const sqState *s) {
+  return in && in->y_eps && s->t == in->cut_t && in->grid_t > s->t;
 }
 
 sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end) {

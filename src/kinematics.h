@@ -24,8 +24,9 @@ typedef struct {
   double *cs, *sn;         /* cos, sin of segment directions */
   double *nx, *ny;         /* node positions (all bodies) */
   double *nvx, *nvy;       /* node velocities (all bodies) */
-  int frozen;              /* 1: the contact law keeps each track's mode (the implicit method's
-                              right-hand side, contact_events.c); 0: the regular law */
+  int frozen;              /* 1: the contact law keeps each track's mode (the right-hand side
+                              of the implicit method and of RK4 with contact events,
+                              contact_events.c); 0: the regular law */
   /* The state the directions and nodes above were computed at (sq__nodes):
    * a call at the same model, time and state bits reuses them.  RK4 takes
    * its first stage at the state the last contact update saw, so this

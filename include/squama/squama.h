@@ -594,8 +594,9 @@ typedef struct {
                               a step every track keeps its mode (frozen, as the implicit
                               method's), a step that crosses a touch, release or stick-slip
                               switch is cut back to it (to 1e-4 of the step) and the rest of
-                              the step taken after the update, so the steps stay on the
-                              dt_s grid; restores RK4's order across the law's kinks.
+                              the step taken after the update, so the steps (and sq_drive's
+                              rows and frames) stay on the dt_s grid; restores RK4's order
+                              across the law's kinks at practical steps.
                               0 (default): the paper's RK4, the law as it is. The implicit
                               method always locates them; rkf45 and rk8pd refuse 1. */
 } sqIntegratorDef;
