@@ -437,7 +437,8 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
     take_starts(m, s, d, &row, eng, engaged_count, anchored_count);
     if (stop && strcmp(res->end_reason, "t_end") == 0)
       snprintf(res->end_reason, sizeof res->end_reason, stop == 2 ? "anchored" : "lost_contact");
-    int due = s->t >= next_out - 1e-9 * d->output_interval_s && !sq__integrator_mid_step(in, s);
+    int mid = sq__integrator_mid_step(in, s); /* rows and frames wait for the grid point */
+    int due = s->t >= next_out - 1e-9 * d->output_interval_s && !mid;
     if (due && d->rest_rate_rad_s > 0.0 && s->t >= d->rest_after_s && at_rest(m, s, d)) {
       stop = 1;
       snprintf(res->end_reason, sizeof res->end_reason, "at_rest");
@@ -469,9 +470,7 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
     } else if (sampled) {
       next_out = (double)(++k_out) * d->output_interval_s;
     }
-    if (cb && cb->frame &&
-        ((s->t >= next_frame - 1e-9 * d->frame_interval_s && !sq__integrator_mid_step(in, s)) ||
-         at_end)) {
+    if (cb && cb->frame && ((s->t >= next_frame - 1e-9 * d->frame_interval_s && !mid) || at_end)) {
       if (cb->frame(cb->user, m, s)) {
         run_st = SQ_ERR_INTERRUPTED;
         at_end = 1;

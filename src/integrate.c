@@ -274,9 +274,10 @@ static sqStatus rk4_accept(const sqModel *m, sqState *s, sqIntegrator *in, doubl
   return SQ_OK;
 }
 
-static sqStatus rk4_step(const sqModel *m, sqState *s, sqIntegrator *in, double h) {
+/* One RK4 step of h, ending at t_new. */
+static sqStatus rk4_step(const sqModel *m, sqState *s, sqIntegrator *in, double h, double t_new) {
   sqStatus st = rk4_core(m, s, in, s->t, s->y, h, in->ynew);
-  return st != SQ_OK ? st : rk4_accept(m, s, in, h, s->t + h);
+  return st != SQ_OK ? st : rk4_accept(m, s, in, h, t_new);
 }
 
 /* A root function changes sign between a and b (n values). */
@@ -350,10 +351,7 @@ static sqStatus rk4_events_step(const sqModel *m, sqState *s, sqIntegrator *in, 
   int nr = 2 * s->ncon;
   *cut = 0;
   in->located = 0;
-  if (nr == 0) { /* no track: no switch */
-    sqStatus st = rk4_core(m, s, in, s->t, s->y, h, in->ynew);
-    return st != SQ_OK ? st : rk4_accept(m, s, in, h, step_end);
-  }
+  if (nr == 0) return rk4_step(m, s, in, h, step_end); /* no track: no switch */
   if (nr > in->g_cap) {
     double *g = realloc(in->g_buf, 3 * sizeof(double) * (size_t)nr);
     if (!g) return SQ_ERR_NOMEM;
@@ -413,15 +411,12 @@ static sqStatus step_once(const sqModel *m, sqState *s, sqIntegrator *in, double
     int last = room < h * (1.0 + 1e-9);
     if (last) h = room;
     if (in->y_eps) {
-      /* after a cut, the rest of the step, to its grid point */
-      double end = s->t + h;
-      if (s->t == in->cut_t && in->grid_t > s->t) {
+      double end = last ? t_max : s->t + h;
+      if (sq__integrator_mid_step(in, s)) { /* after a cut, the rest of the step, to its grid point */
         h = in->grid_t - s->t;
         last = room < h * (1.0 + 1e-9);
         end = last ? t_max : in->grid_t;
         if (last) h = room;
-      } else if (last) {
-        end = t_max;
       }
       int cut;
       sqStatus st = rk4_events_step(m, s, in, h, end, &cut);
@@ -431,7 +426,7 @@ static sqStatus step_once(const sqModel *m, sqState *s, sqIntegrator *in, double
       }
       return st;
     }
-    sqStatus st = rk4_step(m, s, in, h);
+    sqStatus st = rk4_step(m, s, in, h, s->t + h);
     if (st == SQ_OK && last) s->t = t_max;
     return st;
   }
