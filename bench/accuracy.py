@@ -22,7 +22,7 @@ Bounds (each printed as a ratio error / bound; <= 1 passes):
                only one run has a value, e.g. a contact place, is counted
                apart as a one-sided row and does not fail)
 
-usage: bench/accuracy.py [--candidate implicit:TOL | rk4:FACTOR | rk4:example | rk4ev:example |
+usage: bench/accuracy.py [--candidate implicit:TOL | auto:TOL | rk4:FACTOR | rk4:example | rk4ev:example |
                           rk4dt:DT]
                          [--cases NAME,...] [--cache DIR] [--csv OUT] [--check-reference]
   implicit:TOL   integrator.method = implicit, abs_tol = rel_tol = TOL (default 1e-5)
@@ -149,6 +149,10 @@ def candidate(spec, ini, sets, ref):
         tol = arg or "1e-5"
         return execute(ini, dict(sets, **{"integrator.method": "implicit",
                                           "integrator.abs_tol": tol, "integrator.rel_tol": tol}))
+    if kind == "auto":
+        tol = arg or "1e-6"
+        return execute(ini, dict(sets, **{"integrator.method": "auto",
+                                          "integrator.abs_tol": tol, "integrator.rel_tol": tol}))
     if kind == "rk4" and arg == "example":
         return ref["own"]
     if kind == "rk4ev" and arg == "example":
@@ -159,8 +163,8 @@ def candidate(spec, ini, sets, ref):
     if kind == "rk4":
         dt = ref["dt_ref_s"] * float(arg)
         return execute(ini, dict(sets, **{"integrator.method": "rk4", "integrator.dt_s": repr(dt)}))
-    raise SystemExit("accuracy.py: unknown candidate %r (implicit:TOL, rk4:FACTOR, rk4:example, "
-                     "rk4ev:example, rk4dt:DT)" % spec)
+    raise SystemExit("accuracy.py: unknown candidate %r (implicit:TOL, auto:TOL, rk4:FACTOR, "
+                     "rk4:example, rk4ev:example, rk4dt:DT)" % spec)
 
 
 def compare(ref, cand, interval):

@@ -165,6 +165,9 @@ static void method_of_file(const char *path, const char *rel, MethodNote *notes,
   else if (strcmp(method, "implicit") == 0)
     snprintf(desc, sizeof desc, "implicit (ARKODE ESDIRK with contact events), abs_tol %s, rel_tol %s",
              atol, rtol);
+  else if (strcmp(method, "auto") == 0)
+    snprintf(desc, sizeof desc, "auto (implicit at abs_tol %s, rel_tol %s; RK4 at dt = %s s where its "
+             "steps would be short)", atol, rtol, dt);
   else
     snprintf(desc, sizeof desc, "%s, abs_tol %s, rel_tol %s", method, atol, rtol);
   int k = 0;

@@ -59,6 +59,7 @@ struct sqImplicit {
   int started, restart;   /* ARKODE initialised; restart before the next step */
   double t_last;          /* where ARKODE's state is */
   double h_last;          /* the last step taken (s) */
+  int last_full;          /* the error control chose it: no root, breakpoint or t_max cut it */
   double *breaks;         /* time breakpoints, increasing (s) */
   int nbreaks;
   int rhs_status;
@@ -356,6 +357,7 @@ sqStatus sq__implicit_step(sqImplicit *im, const sqModel *m, sqState *s, double 
     s->t = tstop;
     im->t_last = tstop;
     im->restart = 1;
+    im->last_full = 0;
     return SQ_OK;
   }
   ARKStepSetStopTime(im->mem, tstop);
@@ -369,6 +371,7 @@ sqStatus sq__implicit_step(sqImplicit *im, const sqModel *m, sqState *s, double 
   s->t = flag == ARK_TSTOP_RETURN ? tstop : t;
   s->stats.steps++;
   ARKStepGetLastStep(im->mem, &im->h_last);
+  im->last_full = flag == ARK_SUCCESS;
   s->work.newton_iters = im->newton0 + newton_iters(im);
   im->t_last = s->t;
   if (flag == ARK_TSTOP_RETURN && s->t == tb) im->restart = 1;
@@ -386,6 +389,10 @@ sqStatus sq__implicit_step(sqImplicit *im, const sqModel *m, sqState *s, double 
   }
   return SQ_OK;
 }
+
+double sq__implicit_full_step(const sqImplicit *im) { return im->last_full ? im->h_last : 0.0; }
+
+void sq__implicit_hint_step(sqImplicit *im, double h) { im->h_last = h; }
 
 void sq__implicit_tracks_updated(sqImplicit *im, const sqContact *old, int na, sqState *s) {
   if (!sq__contact_modes_differ(old, na, s->con, s->ncon)) return;

@@ -56,7 +56,19 @@ struct sqIntegrator {
   sqScratch w_eps;
   double grid_t, cut_t;
   int located;           /* the last step ended at a located switch */
+  /* integrator.method = auto: RK4 steps left in the current stint, the
+   * stint's length, and the implicit method's full steps since it resumed */
+  int auto_left, auto_len, auto_probe;
 };
+
+/* The automatic method (docs/model.md#the-automatic-method): an implicit
+ * step shorter than switch_ratio RK4 steps hands over to RK4 for a stint
+ * of SQ_AUTO_LEN0 steps, doubled (to SQ_AUTO_LENMAX) when the implicit
+ * method comes back short again within SQ_AUTO_PROBE full steps; it resumes
+ * with a first step of 2 switch_ratio dt_s. */
+#define SQ_AUTO_LEN0 64
+#define SQ_AUTO_LENMAX 4096
+#define SQ_AUTO_PROBE 4
 
 sqIntegratorDef sq_default_integrator_def(void) {
   sqIntegratorDef d;
@@ -68,11 +80,12 @@ sqIntegratorDef sq_default_integrator_def(void) {
   d.min_dt_s = 1e-15;
   d.check_every = 500;
   d.check_stability = 1;
+  d.switch_ratio = 16.0;
   return d;
 }
 
-static const char *const kind_names[] = {"rk4", "rkf45", "rk8pd", "implicit"};
-#define SQ_KINDS 4
+static const char *const kind_names[] = {"rk4", "rkf45", "rk8pd", "implicit", "auto"};
+#define SQ_KINDS 5
 
 int sq_integrator_kind_from_name(const char *name) {
   for (int i = 0; i < SQ_KINDS; i++)
@@ -110,8 +123,8 @@ void sq_integrator_free(sqIntegrator *in) {
 sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqIntegrator **out,
                            char *err, size_t err_sz) {
   *out = NULL;
-  if (def->kind < SQ_INTEGRATOR_RK4 || def->kind > SQ_INTEGRATOR_IMPLICIT) {
-    sq__err(err, err_sz, "integrator: unknown kind %d (rk4, rkf45, rk8pd, implicit)",
+  if (def->kind < SQ_INTEGRATOR_RK4 || def->kind > SQ_INTEGRATOR_AUTO) {
+    sq__err(err, err_sz, "integrator: unknown kind %d (rk4, rkf45, rk8pd, implicit, auto)",
             (int)def->kind);
     return SQ_ERR_INPUT;
   }
@@ -124,6 +137,11 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
        !isfinite(def->abs_tol) || !isfinite(def->rel_tol))) {
     sq__err(err, err_sz, "integrator: tolerances abs %g, rel %g and min_dt %g s must be > 0",
             def->abs_tol, def->rel_tol, def->min_dt_s);
+    return SQ_ERR_INPUT;
+  }
+  if (def->kind == SQ_INTEGRATOR_AUTO && !(def->switch_ratio >= 1.0 && isfinite(def->switch_ratio))) {
+    sq__err(err, err_sz, "integrator: switch_ratio = %g: must be a finite number >= 1",
+            def->switch_ratio);
     return SQ_ERR_INPUT;
   }
   sqIntegrator *in = calloc(1, sizeof *in);
@@ -179,7 +197,9 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
   in->t_quiet = 0.0;
   for (int l = 0; l < m->load_count; l++)
     if (m->loads[l].ramp_s > in->t_quiet) in->t_quiet = m->loads[l].ramp_s;
-  if (def->kind == SQ_INTEGRATOR_IMPLICIT && in->dim > 0) {
+  in->auto_len = SQ_AUTO_LEN0 / 2;
+  in->auto_probe = SQ_AUTO_PROBE; /* the first hand-over starts a stint of SQ_AUTO_LEN0 */
+  if ((def->kind == SQ_INTEGRATOR_IMPLICIT || def->kind == SQ_INTEGRATOR_AUTO) && in->dim > 0) {
     sqStatus st = sq__implicit_new(m, def, &in->imp);
     if (st != SQ_OK) {
       if (st == SQ_ERR_INPUT)
@@ -190,7 +210,7 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
       sq_integrator_free(in);
       return st;
     }
-  } else if (def->kind != SQ_INTEGRATOR_RK4 && in->dim > 0) {
+  } else if (def->kind != SQ_INTEGRATOR_RK4 && def->kind != SQ_INTEGRATOR_AUTO && in->dim > 0) {
     const gsl_odeiv2_step_type *T =
         def->kind == SQ_INTEGRATOR_RKF45 ? gsl_odeiv2_step_rkf45 : gsl_odeiv2_step_rk8pd;
     in->sys.function = gsl_rhs;
@@ -405,8 +425,15 @@ static sqStatus step_once(const sqModel *m, sqState *s, sqIntegrator *in, double
     s->stats.steps++;
     return SQ_OK;
   }
-  if (in->def.kind == SQ_INTEGRATOR_RK4) {
+  if (in->def.kind == SQ_INTEGRATOR_RK4 || in->def.kind == SQ_INTEGRATOR_AUTO) {
     double h = in->def.dt_s;
+    if (in->def.kind == SQ_INTEGRATOR_AUTO) {
+      /* RK4 stints keep to the dt_s grid of plain RK4 (its rows and its
+       * samples of a force peak fall at the same times) */
+      double k = floor(s->t / h * (1.0 + 1e-12)) + 1.0, to = k * h;
+      if (to - s->t < 1e-3 * h) to += h;
+      h = to - s->t;
+    }
     /* take the remainder in one step rather than leave a sliver */
     int last = room < h * (1.0 + 1e-9);
     if (last) h = room;
@@ -433,6 +460,24 @@ static sqStatus step_once(const sqModel *m, sqState *s, sqIntegrator *in, double
   return adaptive_step(s, in, t_max);
 }
 
+/* After an implicit step of the automatic method: a full step (not cut by
+ * a root, a breakpoint or t_max) shorter than switch_ratio RK4 steps
+ * starts an RK4 stint, twice as long as the last one if the implicit
+ * method had not yet taken SQ_AUTO_PROBE long steps since it resumed. */
+static void auto_switch(sqIntegrator *in, sqState *s) {
+  double h = sq__implicit_full_step(in->imp);
+  if (!(h > 0.0)) return;
+  if (h >= in->def.switch_ratio * in->def.dt_s) {
+    in->auto_probe++;
+    return;
+  }
+  int len = in->auto_probe < SQ_AUTO_PROBE ? 2 * in->auto_len : SQ_AUTO_LEN0;
+  in->auto_len = len < SQ_AUTO_LENMAX ? len : SQ_AUTO_LENMAX;
+  in->auto_left = in->auto_len;
+  in->auto_probe = 0;
+  s->work.switches++;
+}
+
 /* The model and state this call works on: the same for every method. */
 static sqStatus bind(const sqModel *m, sqState *s, sqIntegrator *in) {
   if (s->dim != in->dim || 2 * m->dof != in->dim || m->total_segments > in->w.total_segments ||
@@ -453,16 +498,20 @@ sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
   if (st != SQ_OK) return st;
   if (!(t_max - s->t > 0.0)) return SQ_OK;
   if ((st = sq__contact_ensure(m, s, &in->w)) != SQ_OK) return st;
-  if (in->imp) {
+  if (in->imp && in->auto_left == 0) {
     /* the implicit method restarts when the update changes the modes */
     int n0 = s->ncon;
     if ((st = sq__implicit_step(in->imp, m, s, t_max)) != SQ_OK) return st;
+    if (in->def.kind == SQ_INTEGRATOR_AUTO) auto_switch(in, s);
     if ((st = sq__contact_update(m, s, &in->w)) == SQ_OK)
       sq__implicit_tracks_updated(in->imp, s->con_next, n0, s); /* the old tracks, swapped */
     return st;
   }
+  if (in->auto_left > 0 && --in->auto_left == 0) /* the stint's last RK4 step */
+    sq__implicit_hint_step(in->imp, 2.0 * in->def.switch_ratio * in->def.dt_s);
   int n0 = s->ncon;
   if ((st = step_once(m, s, in, t_max)) != SQ_OK) return st;
+  if (in->def.kind == SQ_INTEGRATOR_AUTO) s->work.rk4_steps++;
   st = sq__contact_update(m, s, &in->w);
   if (st == SQ_OK && in->y_eps && !in->located) /* the old tracks are in con_next now */
     s->work.unlocated += (uint64_t)sq__contact_unlocated(s->con_next, n0, s->con, s->ncon);

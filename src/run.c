@@ -197,8 +197,9 @@ static void drive_def_of(const sqRun *r, const sqScene *sc, sqDriveDef *dd) {
   dd->integrator.rel_tol = d->rel_tol;
   dd->integrator.check_every = d->check_every;
   dd->integrator.contact_events = d->contact_events;
-  /* the implicit method lands on every output time (its steps are long) */
-  dd->exact_outputs = d->method == SQ_INTEGRATOR_IMPLICIT;
+  dd->integrator.switch_ratio = d->switch_ratio;
+  /* the implicit and automatic methods land on every output time (their steps are long) */
+  dd->exact_outputs = d->method == SQ_INTEGRATOR_IMPLICIT || d->method == SQ_INTEGRATOR_AUTO;
   dd->observer_count = sc->nobs;
   dd->observers = sc->obs;
   dd->engagement_count = sc->neng;
@@ -401,6 +402,9 @@ sqStatus sq_run_execute(const sqRun *r, const sqRunCallbacks *cb, sqRunResult *r
   sq__result_add(res, "events", SQ_VALUE_COUNT, (double)s->work.events);
   sq__result_add(res, "restarts", SQ_VALUE_COUNT, (double)s->work.restarts);
   sq__result_add(res, "unlocated_events", SQ_VALUE_COUNT, (double)s->work.unlocated);
+  /* the automatic method's split (0 for the others) */
+  sq__result_add(res, "rk4_steps", SQ_VALUE_COUNT, (double)s->work.rk4_steps);
+  sq__result_add(res, "switches", SQ_VALUE_COUNT, (double)s->work.switches);
   st = dr.status;
 out:
   free(eng);

@@ -25,6 +25,7 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->rel_tol = 1e-9;
   d->check_every = 500;
   d->contact_events = 0;
+  d->switch_ratio = 16.0;
   d->Kn_N_per_mm = 930.0;
   d->d_ref_mm = 0.009;
   d->Ks_N_per_mm = 930.0;

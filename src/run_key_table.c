@@ -7,7 +7,7 @@
 #include "run_key_table.h"
 
 const char *const sq__run_kinds[] = {"engagement", "glass_arm", "load_cell", "belly", NULL};
-static const char *const methods[] = {"rk4", "rkf45", "rk8pd", "implicit", NULL};
+static const char *const methods[] = {"rk4", "rkf45", "rk8pd", "implicit", "auto", NULL};
 static const char *const path_kinds[] = {"constant_velocity", "table", NULL};
 static const char *const geometries[] = {"centerline", "surface", NULL};
 static const char *const normals[] = {"held", "free", NULL};
@@ -31,11 +31,12 @@ const Key sq__run_keys[] = {
     {"run", "max_steps", K_DOUBLE, F(max_steps), 0, 1e15, "", "step budget (default 1e8; RK4 runs beyond it are refused before they start), 0 = none", NULL, KALL},
     {"run", "replicas", K_INT, F(replicas), 1, 500, "", "engagement: identical scale-pillar pairs", NULL, KE},
     {"run", "replica_spacing_mm", K_DOUBLE, F(replica_spacing_mm), 15, 1e5, "mm", "spacing of the pairs", NULL, KE},
-    {"integrator", "method", K_ENUM, F(method), 0, 0, "", "rk4 (fixed step), rkf45 or rk8pd (adaptive), implicit (stiff, with contact events)", methods, KALL},
-    {"integrator", "dt_s", K_DOUBLE, F(dt_s), 1e-12, 1e-2, "s", "RK4 step, or first adaptive or implicit step", NULL, KALL},
-    {"integrator", "abs_tol", K_DOUBLE, F(abs_tol), 1e-16, 1, "", "adaptive absolute tolerance (rad, rad/s); implicit: on angles (rad) and carrier coordinates (mm), 1e3 abs_tol on their rates", NULL, KALL},
-    {"integrator", "rel_tol", K_DOUBLE, F(rel_tol), 0, 1, "", "adaptive and implicit relative tolerance", NULL, KALL},
+    {"integrator", "method", K_ENUM, F(method), 0, 0, "", "rk4 (fixed step), rkf45 or rk8pd (adaptive), implicit (stiff, with contact events), auto (implicit where its steps are long, RK4 where they are short)", methods, KALL},
+    {"integrator", "dt_s", K_DOUBLE, F(dt_s), 1e-12, 1e-2, "s", "RK4 step (auto: its RK4 stints' step and 1/switch_ratio of the step that hands over), or first adaptive or implicit step", NULL, KALL},
+    {"integrator", "abs_tol", K_DOUBLE, F(abs_tol), 1e-16, 1, "", "adaptive absolute tolerance (rad, rad/s); implicit and auto: on angles (rad) and carrier coordinates (mm), 1e3 abs_tol on their rates", NULL, KALL},
+    {"integrator", "rel_tol", K_DOUBLE, F(rel_tol), 0, 1, "", "adaptive, implicit and auto relative tolerance", NULL, KALL},
     {"integrator", "check_every", K_INT, F(check_every), 0, 1e9, "", "RK4 stability and energy checks every N steps, 0 = off", NULL, KALL},
+    {"integrator", "switch_ratio", K_DOUBLE, F(switch_ratio), 1, 1e6, "", "auto: RK4 at dt_s takes over where the implicit method's step falls below this many dt_s", NULL, KALL},
     {"integrator", "contact_events", K_BOOL, F(contact_events), 0, 1, "", "RK4: cut each step at the contact law's switches (touch, release, stick-slip), restoring its order across them", NULL, KALL},
     {"contact", "Kn_N_per_mm", K_DOUBLE, F(Kn_N_per_mm), 1e-6, 1e9, "N/mm", "normal penalty stiffness", NULL, KALL},
     {"contact", "d_ref_mm", K_DOUBLE, F(d_ref_mm), 1e-9, 1, "mm", "distance at which contact begins", NULL, KALL},

@@ -46,6 +46,7 @@ typedef struct {
   double dt_s, abs_tol, rel_tol;
   int check_every;
   int contact_events;         /* RK4: stop each step at the contact law's switches */
+  double switch_ratio;        /* auto: RK4 where the implicit step < switch_ratio dt_s */
   /* [contact] */
   double Kn_N_per_mm, d_ref_mm, Ks_N_per_mm, damping_Ns_per_mm, band_mm, penetration_limit_mm;
   double mu_scale_plastic, mu_scale_glass, mu_glass_plastic, mu_scale_wood;

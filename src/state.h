@@ -25,13 +25,16 @@ typedef struct {
   double overlap, fn, ft, fx, fy, px, py;
 } sqContact;
 
-/* What the implicit method did to a state (implicit.c), beside sqStats. */
+/* What the implicit and the automatic methods did to a state (implicit.c,
+ * integrate.c), beside sqStats. */
 typedef struct {
   uint64_t jac_evals;    /* Jacobians (their right-hand sides are in stats.rhs_evals) */
   uint64_t events;       /* root-found contact events: touch, release, stick <-> slip */
   uint64_t restarts;     /* events, changes of the track set, time breakpoints */
   uint64_t unlocated;    /* mode changes the update found with no root in the step */
   uint64_t newton_iters; /* Newton iterations over every stage */
+  uint64_t rk4_steps;    /* integrator.method = auto: the steps RK4 took */
+  uint64_t switches;     /* integrator.method = auto: hand-overs to RK4 */
 } sqSolverWork;
 
 struct sqState {

@@ -14,7 +14,9 @@
  *   end_reason anchored, status ok, every contact within the penalty range;
  * - in a world built in C, a stopping monitor's anchoring ends the run at
  *   once, a monitor that does not stop it records its anchoring;
- * - results converge as the time step halves. */
+ * - results converge as the time step halves;
+ * - the automatic method hands over to RK4 and back, and meets issue 11's
+ *   summary bounds against RK4 with fewer right-hand sides. */
 #include "check.h"
 
 #include <squama/squama.h>
@@ -399,8 +401,61 @@ static void test_contact_events_order(void) {
         fabs(e2 - ref), fabs(p2 - ref));
 }
 
+/* One Fig. 7 point from the active start, with the result values the
+ * automatic method's test reads. */
+typedef struct {
+  double disp, peak, steps, rhs, rk4_steps, switches;
+  char end[64];
+} Point;
+
+static Point fig7_point(const char *method, const char *tol) {
+  char path[1024], err[1024] = "";
+  snprintf(path, sizeof path, "%s/examples/engagement_active.ini", SQUAMA_SOURCE_DIR);
+  sqRun *d;
+  CHECK(sq_run_load(path, &d, err, sizeof err) == SQ_OK, "load: %s", err);
+  const char *kv[][2] = {{"scale.theta_free_deg", "12.75"}, {"scale.k_base_Nmm_per_rad", "4.025"},
+                         {"integrator.method", method},     {"integrator.abs_tol", tol},
+                         {"integrator.rel_tol", tol}};
+  for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++)
+    CHECK(sq_run_set(d, kv[i][0], kv[i][1], err, sizeof err) == SQ_OK, "set %s: %s", kv[i][0], err);
+  sqRunResult res;
+  sqStatus st = sq_run_execute(d, NULL, &res, err, sizeof err);
+  CHECK(st == SQ_OK, "%s: %s %s", method, sq_status_name(st), err);
+  Point p = {sq_result_number(&res, "max_horizontal_disp_mm"), sq_result_number(&res, "peak_F_N"),
+             sq_result_number(&res, "steps"), sq_result_number(&res, "rhs_evals"),
+             sq_result_number(&res, "rk4_steps"), sq_result_number(&res, "switches"), ""};
+  snprintf(p.end, sizeof p.end, "%s", res.end_reason);
+  sq_run_free(d);
+  return p;
+}
+
+/* integrator.method = auto.  At (12.75 deg, 4.025 N mm/rad) the scale
+ * slides off after 0.82 mm; the impacts of its first milliseconds and the
+ * slide-off want microsecond steps, the loading between them does not.  The
+ * automatic method at 1e-6 takes both kinds of step (at least one hand-over
+ * to RK4, RK4 steps fewer than all), meets issue 11's summary bounds
+ * against RK4 at the same 0.5 us (the same end, max_horizontal_disp_mm
+ * within 0.5 %, peak_F_N within 2 %; RK4 at 0.5 us meets them against
+ * RK4 at 0.25 us here, docs/benchmarks.md) and needs fewer right-hand
+ * sides (measured: 111 616 against 267 344). */
+static void test_auto_method(void) {
+  Point r = fig7_point("rk4", "1e-6"), a = fig7_point("auto", "1e-6");
+  printf("auto at (12.75, 4.025): %s %.6f mm %.5f N, %g steps (%g RK4, %g hand-overs), %g "
+         "right-hand sides; RK4 0.5 us: %s %.6f mm %.5f N, %g right-hand sides\n",
+         a.end, a.disp, a.peak, a.steps, a.rk4_steps, a.switches, a.rhs, r.end, r.disp, r.peak, r.rhs);
+  CHECK(strcmp(a.end, r.end) == 0, "end: auto %s, RK4 %s", a.end, r.end);
+  CHECK(fabs(a.disp - r.disp) <= fmax(0.005 * fabs(r.disp), 0.002), "disp %.6f against %.6f",
+        a.disp, r.disp);
+  CHECK(fabs(a.peak - r.peak) <= 0.02 * fabs(r.peak), "peak %.5f against %.5f", a.peak, r.peak);
+  CHECK(a.switches >= 1 && a.rk4_steps > 0 && a.rk4_steps < a.steps,
+        "auto took %g RK4 steps of %g, %g hand-overs", a.rk4_steps, a.steps, a.switches);
+  CHECK(r.rk4_steps == 0 && r.switches == 0, "plain RK4 counts no hand-over");
+  CHECK(a.rhs < r.rhs, "auto: %g right-hand sides, RK4 %g", a.rhs, r.rhs);
+}
+
 int main(void) {
   static Rows rows;
+  test_auto_method();
   test_contact_events_order();
   test_anchor_monitors();
   test_anchor_window_continuous();

@@ -296,6 +296,24 @@ class Worlds(unittest.TestCase):
                        set={"run.t_end_s": "0.002", "integrator.contact_events": "true"})
         self.assertTrue(r.values["engaged"])
 
+    def test_auto_method(self):
+        # integrator.method = auto: by name, its switch_ratio checked, its split counted
+        w = squama.World()
+        w.add_pillar(segments=8)
+        m = w.build()
+        m.integrator("auto", dt_s=5e-7, abs_tol=1e-6, rel_tol=1e-6, switch_ratio=8)
+        with self.assertRaises(squama.InputError) as e:
+            m.integrator("auto", dt_s=5e-7, abs_tol=1e-6, rel_tol=1e-6, switch_ratio=0.5)
+        self.assertIn("switch_ratio", str(e.exception))
+        r = squama.run(os.path.join(EX, "engagement_active.ini"),
+                       set={"run.t_end_s": "0.004", "integrator.method": "auto",
+                            "integrator.abs_tol": "1e-6", "integrator.rel_tol": "1e-6"})
+        v = r.values
+        self.assertTrue(v["engaged"])
+        self.assertGreater(v["switches"], 0)
+        self.assertGreater(v["rk4_steps"], 0)
+        self.assertLess(v["rk4_steps"], v["steps"])
+
     def test_pillar_as_the_c_example(self):
         # examples/c/pillar.c, from Python: the same numbers
         w = squama.World()

@@ -571,8 +571,11 @@ typedef enum {
   SQ_INTEGRATOR_RK4 = 0,   /**< classical fixed-step RK4 (the paper's) */
   SQ_INTEGRATOR_RKF45 = 1, /**< GSL embedded Runge-Kutta-Fehlberg 4(5), adaptive */
   SQ_INTEGRATOR_RK8PD = 2, /**< GSL embedded Prince-Dormand 8(9), adaptive */
-  SQ_INTEGRATOR_IMPLICIT = 3 /**< SUNDIALS ARKODE ESDIRK, error-controlled and stiff, with
+  SQ_INTEGRATOR_IMPLICIT = 3, /**< SUNDIALS ARKODE ESDIRK, error-controlled and stiff, with
                                   frozen contact modes and events at every contact change */
+  SQ_INTEGRATOR_AUTO = 4 /**< the implicit method where its steps are long, RK4 at dt_s (on
+                              its grid) where they would be short, switched by the implicit
+                              method's step (sqIntegratorDef.switch_ratio) */
 } sqIntegratorKind;
 
 typedef struct {
@@ -598,11 +601,18 @@ typedef struct {
                               rows and frames) stay on the dt_s grid; restores RK4's order
                               across the law's kinks at practical steps.
                               0 (default): the paper's RK4, the law as it is. The implicit
-                              method always locates them; rkf45 and rk8pd refuse 1. */
+                              method always locates them; rkf45 and rk8pd refuse 1; auto
+                              applies it to its RK4 stints. */
+  double switch_ratio;   /**< auto: a step of the implicit method (one its error control
+                              chose) shorter than switch_ratio dt_s hands over to RK4 at dt_s
+                              for a stint of 64 steps (doubled, up to 4096, while the implicit
+                              method comes back short within 4 steps), after which the
+                              implicit method resumes with a first step of 2 switch_ratio dt_s;
+                              must be >= 1 (default 16) */
 } sqIntegratorDef;
 
 SQ_API sqIntegratorDef sq_default_integrator_def(void);
-/** Parse "rk4", "rkf45", "rk8pd", "implicit". Returns -1 if unknown. */
+/** Parse "rk4", "rkf45", "rk8pd", "implicit", "auto". Returns -1 if unknown. */
 SQ_API int sq_integrator_kind_from_name(const char *name);
 SQ_API const char *sq_integrator_kind_name(sqIntegratorKind k);
 

@@ -182,11 +182,14 @@ class Model:
 
     def integrator(self, kind="rk4", dt_s=1e-6, **fields):
         """An integrator: "rk4" (fixed step dt_s), "rkf45" or "rk8pd"
-        (adaptive; abs_tol, rel_tol, min_dt_s ...)."""
+        (adaptive; abs_tol, rel_tol, min_dt_s ...), "implicit" (stiff,
+        error-controlled, with contact events; abs_tol, rel_tol) or "auto"
+        (the implicit method, RK4 at dt_s where its steps would be short;
+        switch_ratio)."""
         d = ffi.new("sqIntegratorDef *", lib.sq_default_integrator_def())
         k = lib.sq_integrator_kind_from_name(kind.encode()) if isinstance(kind, str) else kind
         if k < 0:
-            raise ValueError("integrator %r: rk4, rkf45 or rk8pd" % (kind,))
+            raise ValueError("integrator %r: rk4, rkf45, rk8pd, implicit or auto" % (kind,))
         d.kind = k
         d.dt_s = dt_s
         _set_fields(d, fields, "sqIntegratorDef")
