@@ -12,7 +12,7 @@ static const CliOption cant_opts[] = {
     {"out", "DIR", "output folder (created)", 0},
     {"segments", "N", "pillar segments, >= 2, default 8", 0},
     {"dt-s", "DT", "fixed RK4 step (s); default 1/omega_max of the chain", 0},
-    {"integrator", "NAME", "rk4 (default), rkf45 or rk8pd (GSL, adaptive), implicit (SUNDIALS)", 0},
+    {"integrator", "NAME", "rk4 (default), rkf45 or rk8pd (GSL, adaptive), implicit (SUNDIALS), auto (implicit and RK4)", 0},
 };
 
 static const CliCommand cant_cmd = {
@@ -157,7 +157,7 @@ int cmd_cantilever(int argc, char **argv) {
   if ((v = cli_opt(&cant_cmd, &a, "integrator"))) {
     int k = sq_integrator_kind_from_name(v);
     if (k < 0) {
-      fprintf(stderr, "squama cantilever: --integrator: '%s' is not rk4, rkf45, rk8pd or implicit\n", v);
+      fprintf(stderr, "squama cantilever: --integrator: '%s' is not rk4, rkf45, rk8pd, implicit or auto\n", v);
       goto end;
     }
     integ.kind = (sqIntegratorKind)k;

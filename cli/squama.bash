@@ -55,7 +55,7 @@ _squama() {
         compopt -o nospace 2>/dev/null
         mapfile -t COMPREPLY < <(compgen -W "$(_squama_keys "$sq")" -S = -- "$cur")
         return ;;
-      --integrator:*) mapfile -t COMPREPLY < <(compgen -W "rk4 rkf45 rk8pd" -- "$cur"); return ;;
+      --integrator:*) mapfile -t COMPREPLY < <(compgen -W "rk4 rkf45 rk8pd implicit auto" -- "$cur"); return ;;
       --body:*) mapfile -t COMPREPLY < <(compgen -W "scale pillar" -- "$cur"); return ;;
       *:DIR) mapfile -t COMPREPLY < <(compgen -d -- "$cur"); return ;;
       *:FILE*) mapfile -t COMPREPLY < <(compgen -f -- "$cur"); return ;;

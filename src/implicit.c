@@ -59,7 +59,8 @@ struct sqImplicit {
   int started, restart;   /* ARKODE initialised; restart before the next step */
   double t_last;          /* where ARKODE's state is */
   double h_last;          /* the last step taken (s) */
-  int last_full;          /* the error control chose it: no root, breakpoint or t_max cut it */
+  int last_full;          /* the error control chose it (sq__implicit_full_step) */
+  int cut_before;         /* the step before was cut short, or started the integration */
   double *breaks;         /* time breakpoints, increasing (s) */
   int nbreaks;
   int rhs_status;
@@ -318,6 +319,7 @@ static sqStatus restart(sqImplicit *im, sqState *s) {
   im->started = 1;
   im->restart = 0;
   im->t_last = s->t;
+  im->cut_before = 1; /* the first step is the start step, not the error control's */
   return SQ_OK;
 }
 
@@ -358,6 +360,7 @@ sqStatus sq__implicit_step(sqImplicit *im, const sqModel *m, sqState *s, double 
     im->t_last = tstop;
     im->restart = 1;
     im->last_full = 0;
+    im->cut_before = 1;
     return SQ_OK;
   }
   ARKStepSetStopTime(im->mem, tstop);
@@ -371,7 +374,11 @@ sqStatus sq__implicit_step(sqImplicit *im, const sqModel *m, sqState *s, double 
   s->t = flag == ARK_TSTOP_RETURN ? tstop : t;
   s->stats.steps++;
   ARKStepGetLastStep(im->mem, &im->h_last);
-  im->last_full = flag == ARK_SUCCESS;
+  /* a step after a cut one starts from the cut size (ARKODE grows it by a
+   * bounded factor), the first from the start step: neither is the error
+   * control's own choice */
+  im->last_full = flag == ARK_SUCCESS && !im->cut_before;
+  im->cut_before = flag != ARK_SUCCESS;
   s->work.newton_iters = im->newton0 + newton_iters(im);
   im->t_last = s->t;
   if (flag == ARK_TSTOP_RETURN && s->t == tb) im->restart = 1;

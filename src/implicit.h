@@ -23,8 +23,10 @@ sqStatus sq__implicit_step(sqImplicit *im, const sqModel *m, sqState *s, double 
  * the new; restarts at the next step if the modes changed. */
 void sq__implicit_tracks_updated(sqImplicit *im, const sqContact *old, int na, sqState *s);
 
-/* The last step if ARKODE's error control chose it (not cut short by a
- * root, a breakpoint or t_max), else 0 (s). */
+/* The last step if ARKODE's error control chose it, else 0 (s): not cut
+ * short by a root, a breakpoint or t_max, and not the first step after a
+ * (re)start or after such a cut, which start from the start or the cut
+ * size. */
 double sq__implicit_full_step(const sqImplicit *im);
 
 /* The first step (s) to try when the method next starts again. */

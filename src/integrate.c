@@ -59,9 +59,10 @@ struct sqIntegrator {
   /* integrator.method = auto: RK4 steps left in the current stint, the
    * stint's length, and the implicit method's full steps since it resumed */
   int auto_left, auto_len, auto_probe;
+  int check_next;        /* check the next RK4 step whatever check_every says (a stint's first) */
 };
 
-/* The automatic method (docs/model.md#the-automatic-method): an implicit
+/* The automatic method (docs/model.md, "The automatic method"): an implicit
  * step shorter than switch_ratio RK4 steps hands over to RK4 for a stint
  * of SQ_AUTO_LEN0 steps, doubled (to SQ_AUTO_LENMAX) when the implicit
  * method comes back short again within SQ_AUTO_PROBE full steps; it resumes
@@ -176,7 +177,8 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
     return SQ_ERR_INPUT;
   }
   in->grid_t = in->cut_t = NAN;
-  if (def->contact_events && def->kind == SQ_INTEGRATOR_RK4 && in->dim > 0) {
+  if (def->contact_events && (def->kind == SQ_INTEGRATOR_RK4 || def->kind == SQ_INTEGRATOR_AUTO) &&
+      in->dim > 0) {
     in->y_eps = malloc(2 * d * sizeof(double));
     if (!in->y_eps || sq__scratch_init(&in->w_eps, m) != SQ_OK) {
       sq_integrator_free(in);
@@ -276,7 +278,9 @@ static sqStatus check_stable(const sqModel *m, sqState *s, sqIntegrator *in, dou
  * stability check and before its energy check (every check_every steps). */
 static sqStatus rk4_accept(const sqModel *m, sqState *s, sqIntegrator *in, double h, double t_new) {
   sqStatus st;
-  int check = in->def.check_every > 0 && s->stats.steps % (uint64_t)in->def.check_every == 0;
+  int check = in->def.check_every > 0 &&
+              (s->stats.steps % (uint64_t)in->def.check_every == 0 || in->check_next);
+  in->check_next = 0;
   if (check && in->def.check_stability && (st = check_stable(m, s, in, h)) != SQ_OK) return st;
   memcpy(s->y, in->ynew, sizeof(double) * (size_t)in->dim);
   s->t = t_new;
@@ -430,8 +434,8 @@ static sqStatus step_once(const sqModel *m, sqState *s, sqIntegrator *in, double
     if (in->def.kind == SQ_INTEGRATOR_AUTO) {
       /* RK4 stints keep to the dt_s grid of plain RK4 (its rows and its
        * samples of a force peak fall at the same times) */
-      double k = floor(s->t / h * (1.0 + 1e-12)) + 1.0, to = k * h;
-      if (to - s->t < 1e-3 * h) to += h;
+      double k = floor(s->t / h + 1e-6) + 1.0, to = k * h;
+      if (to - s->t < 1e-3 * h) to += h; /* rounding left t just short of a grid point */
       h = to - s->t;
     }
     /* take the remainder in one step rather than leave a sliver */
@@ -460,10 +464,10 @@ static sqStatus step_once(const sqModel *m, sqState *s, sqIntegrator *in, double
   return adaptive_step(s, in, t_max);
 }
 
-/* After an implicit step of the automatic method: a full step (not cut by
- * a root, a breakpoint or t_max) shorter than switch_ratio RK4 steps
- * starts an RK4 stint, twice as long as the last one if the implicit
- * method had not yet taken SQ_AUTO_PROBE long steps since it resumed. */
+/* After an implicit step of the automatic method: a step its error control
+ * chose (sq__implicit_full_step) shorter than switch_ratio RK4 steps starts
+ * an RK4 stint, twice as long as the last one if the implicit method had
+ * not yet taken SQ_AUTO_PROBE long steps since it resumed. */
 static void auto_switch(sqIntegrator *in, sqState *s) {
   double h = sq__implicit_full_step(in->imp);
   if (!(h > 0.0)) return;
@@ -475,6 +479,7 @@ static void auto_switch(sqIntegrator *in, sqState *s) {
   in->auto_len = len < SQ_AUTO_LENMAX ? len : SQ_AUTO_LENMAX;
   in->auto_left = in->auto_len;
   in->auto_probe = 0;
+  in->check_next = 1; /* RK4's stability check on the stint's first step */
   s->work.switches++;
 }
 

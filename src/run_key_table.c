@@ -36,7 +36,7 @@ const Key sq__run_keys[] = {
     {"integrator", "abs_tol", K_DOUBLE, F(abs_tol), 1e-16, 1, "", "adaptive absolute tolerance (rad, rad/s); implicit and auto: on angles (rad) and carrier coordinates (mm), 1e3 abs_tol on their rates", NULL, KALL},
     {"integrator", "rel_tol", K_DOUBLE, F(rel_tol), 0, 1, "", "adaptive, implicit and auto relative tolerance", NULL, KALL},
     {"integrator", "check_every", K_INT, F(check_every), 0, 1e9, "", "RK4 stability and energy checks every N steps, 0 = off", NULL, KALL},
-    {"integrator", "switch_ratio", K_DOUBLE, F(switch_ratio), 1, 1e6, "", "auto: RK4 at dt_s takes over where the implicit method's step falls below this many dt_s", NULL, KALL},
+    {"integrator", "switch_ratio", K_DOUBLE, F(switch_ratio), 1, 1e6, "", "auto: RK4 at dt_s takes over where the implicit method's step falls below this many dt_s (default 16)", NULL, KALL},
     {"integrator", "contact_events", K_BOOL, F(contact_events), 0, 1, "", "RK4: cut each step at the contact law's switches (touch, release, stick-slip), restoring its order across them", NULL, KALL},
     {"contact", "Kn_N_per_mm", K_DOUBLE, F(Kn_N_per_mm), 1e-6, 1e9, "N/mm", "normal penalty stiffness", NULL, KALL},
     {"contact", "d_ref_mm", K_DOUBLE, F(d_ref_mm), 1e-9, 1, "mm", "distance at which contact begins", NULL, KALL},

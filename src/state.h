@@ -30,7 +30,8 @@ typedef struct {
 typedef struct {
   uint64_t jac_evals;    /* Jacobians (their right-hand sides are in stats.rhs_evals) */
   uint64_t events;       /* root-found contact events: touch, release, stick <-> slip */
-  uint64_t restarts;     /* events, changes of the track set, time breakpoints */
+  uint64_t restarts;     /* events, changes of the track set, time breakpoints, and (auto)
+                            every resumption after an RK4 stint */
   uint64_t unlocated;    /* mode changes the update found with no root in the step */
   uint64_t newton_iters; /* Newton iterations over every stage */
   uint64_t rk4_steps;    /* integrator.method = auto: the steps RK4 took */

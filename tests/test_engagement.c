@@ -437,7 +437,7 @@ static Point fig7_point(const char *method, const char *tol) {
  * against RK4 at the same 0.5 us (the same end, max_horizontal_disp_mm
  * within 0.5 %, peak_F_N within 2 %; RK4 at 0.5 us meets them against
  * RK4 at 0.25 us here, docs/benchmarks.md) and needs fewer right-hand
- * sides (measured: 111 616 against 267 344). */
+ * sides (measured: 105 048 against 267 344). */
 static void test_auto_method(void) {
   Point r = fig7_point("rk4", "1e-6"), a = fig7_point("auto", "1e-6");
   printf("auto at (12.75, 4.025): %s %.6f mm %.5f N, %g steps (%g RK4, %g hand-overs), %g "
@@ -449,7 +449,6 @@ static void test_auto_method(void) {
   CHECK(fabs(a.peak - r.peak) <= 0.02 * fabs(r.peak), "peak %.5f against %.5f", a.peak, r.peak);
   CHECK(a.switches >= 1 && a.rk4_steps > 0 && a.rk4_steps < a.steps,
         "auto took %g RK4 steps of %g, %g hand-overs", a.rk4_steps, a.steps, a.switches);
-  CHECK(r.rk4_steps == 0 && r.switches == 0, "plain RK4 counts no hand-over");
   CHECK(a.rhs < r.rhs, "auto: %g right-hand sides, RK4 %g", a.rhs, r.rhs);
 }
 

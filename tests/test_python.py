@@ -313,6 +313,21 @@ class Worlds(unittest.TestCase):
         self.assertGreater(v["switches"], 0)
         self.assertGreater(v["rk4_steps"], 0)
         self.assertLess(v["rk4_steps"], v["steps"])
+        # integrator.contact_events reaches its RK4 stints: they locate switches
+        ev = squama.run(os.path.join(EX, "engagement_active.ini"),
+                        set={"run.t_end_s": "0.004", "integrator.method": "auto",
+                             "integrator.abs_tol": "1e-6", "integrator.rel_tol": "1e-6",
+                             "integrator.contact_events": "true"}).values
+        self.assertEqual(v["events"], 0)  # no root in the implicit stretches of these 4 ms
+        self.assertGreater(ev["events"], 0)
+        self.assertNotEqual(ev["steps"], v["steps"])
+        # RK4's stability check runs on a stint's first step: a dt_s beyond
+        # RK4's limit (about 1.6 us here) is refused, not integrated to NaN
+        u = squama.run(os.path.join(EX, "engagement_active.ini"), check=False,
+                       set={"run.t_end_s": "0.004", "integrator.method": "auto",
+                            "integrator.dt_s": "3e-6", "integrator.abs_tol": "1e-6",
+                            "integrator.rel_tol": "1e-6"})
+        self.assertEqual(u.values["end_reason"], "SQ_ERR_UNSTABLE")
 
     def test_pillar_as_the_c_example(self):
         # examples/c/pillar.c, from Python: the same numbers

@@ -603,12 +603,15 @@ typedef struct {
                               0 (default): the paper's RK4, the law as it is. The implicit
                               method always locates them; rkf45 and rk8pd refuse 1; auto
                               applies it to its RK4 stints. */
-  double switch_ratio;   /**< auto: a step of the implicit method (one its error control
-                              chose) shorter than switch_ratio dt_s hands over to RK4 at dt_s
-                              for a stint of 64 steps (doubled, up to 4096, while the implicit
-                              method comes back short within 4 steps), after which the
-                              implicit method resumes with a first step of 2 switch_ratio dt_s;
-                              must be >= 1 (default 16) */
+  double switch_ratio;   /**< auto: a step of the implicit method that its error control
+                              chose (not cut short by a root, a breakpoint or an output time,
+                              nor the first after a restart or a cut) shorter than
+                              switch_ratio dt_s hands over to RK4 at dt_s, on its grid, for a
+                              stint of 64 steps (doubled, up to 4096, while the implicit
+                              method comes back short before 4 long steps; RK4's stability
+                              check on each stint's first step), after which the implicit
+                              method resumes with a first step of 2 switch_ratio dt_s;
+                              dimensionless, >= 1 (default 16) */
 } sqIntegratorDef;
 
 SQ_API sqIntegratorDef sq_default_integrator_def(void);
