@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """bench_methods.py: RK4, the implicit and the automatic method side by side
-(issue 11, items 3 and 6; docs/benchmarks.md#rk4-and-the-implicit-method).
+(issue 11, items 3 and 6; docs/benchmarks.md#rk4-the-implicit-and-the-automatic-method-issue-11).
 
 For each shipped example named, in one session and alternating (so that the
 machine's load falls on all methods alike): RK4 at 1 us (the largest stable
