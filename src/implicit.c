@@ -399,7 +399,10 @@ sqStatus sq__implicit_step(sqImplicit *im, const sqModel *m, sqState *s, double 
 
 double sq__implicit_full_step(const sqImplicit *im) { return im->last_full ? im->h_last : 0.0; }
 
-void sq__implicit_hint_step(sqImplicit *im, double h) { im->h_last = h; }
+void sq__implicit_hint_step(sqImplicit *im, double h) {
+  im->h_last = h;
+  im->restart = 1;
+}
 
 void sq__implicit_tracks_updated(sqImplicit *im, const sqContact *old, int na, sqState *s) {
   if (!sq__contact_modes_differ(old, na, s->con, s->ncon)) return;

@@ -29,7 +29,8 @@ void sq__implicit_tracks_updated(sqImplicit *im, const sqContact *old, int na, s
  * size. */
 double sq__implicit_full_step(const sqImplicit *im);
 
-/* The first step (s) to try when the method next starts again. */
+/* The first step (s) to try when the method starts again, at the next step
+ * (it restarts there, whatever the state). */
 void sq__implicit_hint_step(sqImplicit *im, double h);
 
 #endif

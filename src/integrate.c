@@ -464,10 +464,22 @@ static sqStatus step_once(const sqModel *m, sqState *s, sqIntegrator *in, double
   return adaptive_step(s, in, t_max);
 }
 
+/* A hand-over of the automatic method to RK4: a stint twice as long as the
+ * last one if the implicit method had not yet taken SQ_AUTO_PROBE long
+ * steps since it resumed, else SQ_AUTO_LEN0 steps, with RK4's stability
+ * check on its first step. */
+static void start_stint(sqIntegrator *in, sqState *s) {
+  int len = in->auto_probe < SQ_AUTO_PROBE ? 2 * in->auto_len : SQ_AUTO_LEN0;
+  in->auto_len = len < SQ_AUTO_LENMAX ? len : SQ_AUTO_LENMAX;
+  in->auto_left = in->auto_len;
+  in->auto_probe = 0;
+  in->check_next = 1;
+  s->work.switches++;
+}
+
 /* After an implicit step of the automatic method: a step its error control
  * chose (sq__implicit_full_step) shorter than switch_ratio RK4 steps starts
- * an RK4 stint, twice as long as the last one if the implicit method had
- * not yet taken SQ_AUTO_PROBE long steps since it resumed. */
+ * an RK4 stint. */
 static void auto_switch(sqIntegrator *in, sqState *s) {
   double h = sq__implicit_full_step(in->imp);
   if (!(h > 0.0)) return;
@@ -475,12 +487,19 @@ static void auto_switch(sqIntegrator *in, sqState *s) {
     in->auto_probe++;
     return;
   }
-  int len = in->auto_probe < SQ_AUTO_PROBE ? 2 * in->auto_len : SQ_AUTO_LEN0;
-  in->auto_len = len < SQ_AUTO_LENMAX ? len : SQ_AUTO_LENMAX;
-  in->auto_left = in->auto_len;
-  in->auto_probe = 0;
-  in->check_next = 1; /* RK4's stability check on the stint's first step */
-  s->work.switches++;
+  start_stint(in, s);
+}
+
+/* The automatic method: an implicit step that failed (its step collapsed,
+ * its Newton iteration or a trial state broke down; the state is untouched)
+ * is taken by RK4 instead, in a stint as after a short step; RK4's own
+ * checks then say whether the model itself is broken.  Returns 1 if RK4
+ * takes over. */
+static int auto_rescue(sqIntegrator *in, sqState *s, sqStatus st) {
+  if (st != SQ_ERR_STEP_COLLAPSE && st != SQ_ERR_SOLVE && st != SQ_ERR_NONFINITE) return 0;
+  start_stint(in, s);
+  sq__implicit_hint_step(in->imp, 2.0 * in->def.switch_ratio * in->def.dt_s); /* and restart */
+  return 1;
 }
 
 /* The model and state this call works on: the same for every method. */
@@ -506,11 +525,14 @@ sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
   if (in->imp && in->auto_left == 0) {
     /* the implicit method restarts when the update changes the modes */
     int n0 = s->ncon;
-    if ((st = sq__implicit_step(in->imp, m, s, t_max)) != SQ_OK) return st;
-    if (in->def.kind == SQ_INTEGRATOR_AUTO) auto_switch(in, s);
-    if ((st = sq__contact_update(m, s, &in->w)) == SQ_OK)
-      sq__implicit_tracks_updated(in->imp, s->con_next, n0, s); /* the old tracks, swapped */
-    return st;
+    st = sq__implicit_step(in->imp, m, s, t_max);
+    if (st != SQ_OK && !(in->def.kind == SQ_INTEGRATOR_AUTO && auto_rescue(in, s, st))) return st;
+    if (st == SQ_OK) {
+      if (in->def.kind == SQ_INTEGRATOR_AUTO) auto_switch(in, s);
+      if ((st = sq__contact_update(m, s, &in->w)) == SQ_OK)
+        sq__implicit_tracks_updated(in->imp, s->con_next, n0, s); /* the old tracks, swapped */
+      return st;
+    }
   }
   if (in->auto_left > 0 && --in->auto_left == 0) /* the stint's last RK4 step */
     sq__implicit_hint_step(in->imp, 2.0 * in->def.switch_ratio * in->def.dt_s);

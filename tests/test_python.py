@@ -329,6 +329,26 @@ class Worlds(unittest.TestCase):
                             "integrator.rel_tol": "1e-6"})
         self.assertEqual(u.values["end_reason"], "SQ_ERR_UNSTABLE")
 
+    def test_auto_rescues_a_failed_implicit_step(self):
+        # an implicit step that fails (here its step collapses at a minimum
+        # step of 0.1 ms) is taken by RK4 in the automatic method: the pillar
+        # under a dead tip load settles where RK4 puts it, and Clapeyron holds
+        w = squama.World()
+        p = w.add_pillar(segments=8)
+        w.add_load(p, segment=8, r_mm=w.segment(p, 8)["length_mm"], fx_N=0.1, ramp_s=2e-3)
+        m = w.build()
+        tol = dict(abs_tol=1e-6, rel_tol=1e-6, min_dt_s=1e-4)
+        with self.assertRaises(squama.StepError) as e:
+            m.integrator("implicit", dt_s=1e-6, **tol).advance(m.state(), 20e-3)
+        self.assertIn("SQ_ERR_STEP_COLLAPSE", str(e.exception))
+        s, r = m.state(), m.state()
+        m.integrator("auto", dt_s=1e-6, **tol).advance(s, 20e-3)
+        m.integrator("rk4", dt_s=1e-6).advance(r, 20e-3)
+        x, xr = s.node(p, 8)[0], r.node(p, 8)[0]
+        self.assertAlmostEqual(x, xr, delta=1e-5 * xr)
+        en = s.energy()
+        self.assertAlmostEqual(en["spring_mJ"] / (0.5 * 0.1 * x), 1.0, delta=0.01)
+
     def test_pillar_as_the_c_example(self):
         # examples/c/pillar.c, from Python: the same numbers
         w = squama.World()

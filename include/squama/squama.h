@@ -574,8 +574,9 @@ typedef enum {
   SQ_INTEGRATOR_IMPLICIT = 3, /**< SUNDIALS ARKODE ESDIRK, error-controlled and stiff, with
                                   frozen contact modes and events at every contact change */
   SQ_INTEGRATOR_AUTO = 4 /**< the implicit method where its steps are long, RK4 at dt_s (on
-                              its grid) where they would be short, switched by the implicit
-                              method's step (sqIntegratorDef.switch_ratio) */
+                              its grid) where they would be short or where an implicit step
+                              fails, switched by the implicit method's step
+                              (sqIntegratorDef.switch_ratio) */
 } sqIntegratorKind;
 
 typedef struct {
