@@ -57,7 +57,7 @@ struct sqIntegrator {
   double grid_t, cut_t;
   int located;           /* the last step ended at a located switch */
   /* integrator.method = auto: RK4 steps left in the current stint, the
-   * stint's length, and the implicit method's full steps since it resumed */
+   * stint's length, and the implicit method's long steps since it resumed */
   int auto_left, auto_len, auto_probe;
   int check_next;        /* check the next RK4 step whatever check_every says (a stint's first) */
 };
@@ -65,7 +65,7 @@ struct sqIntegrator {
 /* The automatic method (docs/model.md, "The automatic method"): an implicit
  * step shorter than switch_ratio RK4 steps hands over to RK4 for a stint
  * of SQ_AUTO_LEN0 steps, doubled (to SQ_AUTO_LENMAX) when the implicit
- * method comes back short again within SQ_AUTO_PROBE full steps; it resumes
+ * method comes back short before it has taken SQ_AUTO_PROBE long steps; it resumes
  * with a first step of 2 switch_ratio dt_s. */
 #define SQ_AUTO_LEN0 64
 #define SQ_AUTO_LENMAX 4096
@@ -171,8 +171,8 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
     return SQ_ERR_INPUT;
   }
   if (def->contact_events && (def->kind == SQ_INTEGRATOR_RKF45 || def->kind == SQ_INTEGRATOR_RK8PD)) {
-    sq__err(err, err_sz, "integrator: contact_events is for rk4 (the implicit method always "
-                         "locates the contact's switches), not %s", sq_integrator_kind_name(def->kind));
+    sq__err(err, err_sz, "integrator: contact_events is for rk4 and auto (the implicit method "
+                         "always locates the contact's switches), not %s", sq_integrator_kind_name(def->kind));
     sq_integrator_free(in);
     return SQ_ERR_INPUT;
   }
@@ -492,13 +492,12 @@ static void auto_switch(sqIntegrator *in, sqState *s) {
 
 /* The automatic method: an implicit step that failed (its step collapsed,
  * its Newton iteration or a trial state broke down; the state is untouched)
- * is taken by RK4 instead, in a stint as after a short step; RK4's own
- * checks then say whether the model itself is broken.  Returns 1 if RK4
- * takes over. */
+ * is taken by RK4 instead, in a stint as after a short step (whose last
+ * step restarts the implicit method); RK4's own checks then say whether
+ * the model itself is broken.  Returns 1 if RK4 takes over. */
 static int auto_rescue(sqIntegrator *in, sqState *s, sqStatus st) {
   if (st != SQ_ERR_STEP_COLLAPSE && st != SQ_ERR_SOLVE && st != SQ_ERR_NONFINITE) return 0;
   start_stint(in, s);
-  sq__implicit_hint_step(in->imp, 2.0 * in->def.switch_ratio * in->def.dt_s); /* and restart */
   return 1;
 }
 
@@ -526,15 +525,15 @@ sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
     /* the implicit method restarts when the update changes the modes */
     int n0 = s->ncon;
     st = sq__implicit_step(in->imp, m, s, t_max);
-    if (st != SQ_OK && !(in->def.kind == SQ_INTEGRATOR_AUTO && auto_rescue(in, s, st))) return st;
     if (st == SQ_OK) {
       if (in->def.kind == SQ_INTEGRATOR_AUTO) auto_switch(in, s);
       if ((st = sq__contact_update(m, s, &in->w)) == SQ_OK)
         sq__implicit_tracks_updated(in->imp, s->con_next, n0, s); /* the old tracks, swapped */
       return st;
     }
+    if (!(in->def.kind == SQ_INTEGRATOR_AUTO && auto_rescue(in, s, st))) return st;
   }
-  if (in->auto_left > 0 && --in->auto_left == 0) /* the stint's last RK4 step */
+  if (in->auto_left > 0 && --in->auto_left == 0) /* the stint's last RK4 step: restart after it */
     sq__implicit_hint_step(in->imp, 2.0 * in->def.switch_ratio * in->def.dt_s);
   int n0 = s->ncon;
   if ((st = step_once(m, s, in, t_max)) != SQ_OK) return st;

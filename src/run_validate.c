@@ -36,8 +36,8 @@ sqStatus sq__run_check(const sqRunParams *d, char *err, size_t err_sz) {
   if (d->contact_events &&
       (d->method == SQ_INTEGRATOR_RKF45 || d->method == SQ_INTEGRATOR_RK8PD)) {
     sq__err(err, err_sz,
-            "integrator.contact_events = true is for rk4 (the implicit method always locates "
-            "the contact's switches), not integrator.method = %s",
+            "integrator.contact_events = true is for rk4 and auto (the implicit method always "
+            "locates the contact's switches), not integrator.method = %s",
             sq_integrator_kind_name((sqIntegratorKind)d->method));
     return SQ_ERR_INPUT;
   }
