@@ -399,6 +399,14 @@ sqStatus sq__implicit_step(sqImplicit *im, const sqModel *m, sqState *s, double 
 
 double sq__implicit_full_step(const sqImplicit *im) { return im->last_full ? im->h_last : 0.0; }
 
+void sq__implicit_fresh(sqImplicit *im, const sqState *s) {
+  im->restart = 1;
+  im->h_last = 0.0; /* the first step is dt_s, as for a new integrator */
+  im->started = 0;  /* not a restart of this state's integration */
+  im->newton0 = s->work.newton_iters;
+  im->last_full = 0;
+}
+
 void sq__implicit_hint_step(sqImplicit *im, double h) {
   im->h_last = h;
   im->restart = 1;

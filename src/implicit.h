@@ -33,4 +33,8 @@ double sq__implicit_full_step(const sqImplicit *im);
  * (it restarts there, whatever the state). */
 void sq__implicit_hint_step(sqImplicit *im, double h);
 
+/* Start afresh on state s at the next step, as a new integrator would (its
+ * first step dt_s), counting Newton iterations on from s's own. */
+void sq__implicit_fresh(sqImplicit *im, const sqState *s);
+
 #endif

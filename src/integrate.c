@@ -60,6 +60,10 @@ struct sqIntegrator {
    * stint's length, and the implicit method's long steps since it resumed */
   int auto_left, auto_len, auto_probe;
   int check_next;        /* check the next RK4 step whatever check_every says (a stint's first) */
+  /* where the last step left its state (y_last: dim values), to tell the
+   * next step of that state from another state or one set from outside */
+  const sqState *last_s;
+  double last_t, *y_last;
 };
 
 /* The automatic method (docs/model.md, "The automatic method"): an implicit
@@ -70,6 +74,14 @@ struct sqIntegrator {
 #define SQ_AUTO_LEN0 64
 #define SQ_AUTO_LENMAX 4096
 #define SQ_AUTO_PROBE 4
+
+/* The automatic method as at its start: no stint, and the first hand-over
+ * starts one of SQ_AUTO_LEN0 steps. */
+static void auto_reset(sqIntegrator *in) {
+  in->auto_left = 0;
+  in->auto_len = SQ_AUTO_LEN0 / 2;
+  in->auto_probe = SQ_AUTO_PROBE;
+}
 
 sqIntegratorDef sq_default_integrator_def(void) {
   sqIntegratorDef d;
@@ -151,7 +163,7 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
   in->m = m;
   in->dim = 2 * m->dof;
   size_t d = (size_t)(in->dim > 0 ? in->dim : 1);
-  in->k1 = calloc(8 * d, sizeof(double));
+  in->k1 = calloc(9 * d, sizeof(double));
   if (!in->k1 || sq__scratch_init(&in->w, m) != SQ_OK) {
     sq_integrator_free(in);
     return SQ_ERR_NOMEM;
@@ -163,6 +175,7 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
   in->ynew = in->yt + d;
   in->yhalf = in->ynew + d;
   in->ytwo = in->yhalf + d;
+  in->y_last = in->ytwo + d;
   in->h = def->dt_s;
   in->stable_dt = in->min_stable_dt = INFINITY;
   if (def->check_every < 0) {
@@ -199,8 +212,7 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
   in->t_quiet = 0.0;
   for (int l = 0; l < m->load_count; l++)
     if (m->loads[l].ramp_s > in->t_quiet) in->t_quiet = m->loads[l].ramp_s;
-  in->auto_len = SQ_AUTO_LEN0 / 2;
-  in->auto_probe = SQ_AUTO_PROBE; /* the first hand-over starts a stint of SQ_AUTO_LEN0 */
+  auto_reset(in);
   if ((def->kind == SQ_INTEGRATOR_IMPLICIT || def->kind == SQ_INTEGRATOR_AUTO) && in->dim > 0) {
     sqStatus st = sq__implicit_new(m, def, &in->imp);
     if (st != SQ_OK) {
@@ -514,11 +526,26 @@ static sqStatus bind(const sqModel *m, sqState *s, sqIntegrator *in) {
 
 const sqScratch *sq__integrator_scratch(const sqIntegrator *in) { return in ? &in->w : NULL; }
 
+/* The integrator's memory of a state's run (the automatic method's stint,
+ * the energy check's extremes, the adaptive and implicit methods' last step,
+ * a cut step's rest) is forgotten when a step is asked of another state, or
+ * of one set from outside since the last step: that state starts as with a
+ * new integrator, so no state's steps depend on another's. */
+static void fresh_state(sqIntegrator *in, const sqState *s) {
+  auto_reset(in);
+  in->check_next = 0;
+  in->e_seen = 0;
+  in->grid_t = in->cut_t = NAN;
+  in->located = 0;
+  in->h = in->def.dt_s;
+  if (in->gev) gsl_odeiv2_evolve_reset(in->gev);
+  if (in->imp) sq__implicit_fresh(in->imp, s);
+}
+
 /* A step, then the contact history's update at the accepted state: the
  * history never changes inside a step's stages. */
-sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
-  sqStatus st = bind(m, s, in);
-  if (st != SQ_OK) return st;
+static sqStatus step_state(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
+  sqStatus st;
   if (!(t_max - s->t > 0.0)) return SQ_OK;
   if ((st = sq__contact_ensure(m, s, &in->w)) != SQ_OK) return st;
   if (in->imp && in->auto_left == 0) {
@@ -541,6 +568,18 @@ sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
   st = sq__contact_update(m, s, &in->w);
   if (st == SQ_OK && in->y_eps && !in->located) /* the old tracks are in con_next now */
     s->work.unlocated += (uint64_t)sq__contact_unlocated(s->con_next, n0, s->con, s->ncon);
+  return st;
+}
+
+sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
+  sqStatus st = bind(m, s, in);
+  if (st != SQ_OK) return st;
+  size_t yb = sizeof(double) * (size_t)in->dim;
+  if (s != in->last_s || s->t != in->last_t || memcmp(s->y, in->y_last, yb)) fresh_state(in, s);
+  st = step_state(m, s, in, t_max);
+  in->last_s = s; /* on failure too: the state stays at its last good step */
+  in->last_t = s->t;
+  memcpy(in->y_last, s->y, yb);
   return st;
 }
 

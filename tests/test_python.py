@@ -349,6 +349,54 @@ class Worlds(unittest.TestCase):
         en = s.energy()
         self.assertAlmostEqual(en["spring_mJ"] / (0.5 * 0.1 * x), 1.0, delta=0.01)
 
+    def test_auto_stint_is_its_own_states(self):
+        # one automatic integrator, stopped in an RK4 stint on one state and
+        # then given a fresh one, steps the fresh one exactly as a new
+        # integrator does: a stint goes on only on the state it left
+        w = squama.World()
+        p = w.add_pillar(segments=8)
+        w.add_load(p, segment=8, r_mm=w.segment(p, 8)["length_mm"], fx_N=0.1, ramp_s=2e-3)
+        m = w.build()
+        tol = dict(abs_tol=1e-6, rel_tol=1e-6)
+        shared, first = m.integrator("auto", dt_s=1e-6, **tol), m.state()
+        for _ in range(10):
+            shared.step(first, 1.0)
+        steps = [first.time_s]
+        shared.step(first, 1.0)  # still in the stint: one RK4 step
+        self.assertAlmostEqual(first.time_s - steps[0], 1e-6, delta=1e-12)
+        again, fresh = m.state(), m.state()
+        shared.advance(again, 5e-3)
+        m.integrator("auto", dt_s=1e-6, **tol).advance(fresh, 5e-3)
+        self.assertEqual(again.steps, fresh.steps)
+        self.assertEqual(list(again.vector()), list(fresh.vector()))
+
+    def test_energy_check_is_its_own_states(self):
+        # RK4's energy check (an unloaded pillar: energy must not grow) of
+        # one integrator holds each state to its own energy: a state bent
+        # further than the one before it is not a growth of energy
+        w = squama.World()
+        w.add_pillar(segments=8)
+        m = w.build()
+
+        def bent(rad):
+            s = m.state()
+            y = list(s.vector())
+            for j in range(8):
+                y[j] = rad * (j + 1) / 8
+            s.set_vector(0.0, y)
+            return s
+
+        rk4 = m.integrator("rk4", dt_s=1e-6)
+        low, high, alone = bent(0.01), bent(0.03), bent(0.03)
+        rk4.advance(low, 2e-3)
+        rk4.advance(high, 2e-3)
+        m.integrator("rk4", dt_s=1e-6).advance(alone, 2e-3)
+        self.assertEqual(list(high.vector()), list(alone.vector()))
+        # and a state set from outside between steps starts afresh too
+        rk4.advance(low, 3e-3)
+        low.set_vector(low.time_s, list(bent(0.03).vector()))
+        rk4.advance(low, 4e-3)
+
     def test_pillar_as_the_c_example(self):
         # examples/c/pillar.c, from Python: the same numbers
         w = squama.World()

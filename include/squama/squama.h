@@ -622,7 +622,14 @@ SQ_API const char *sq_integrator_kind_name(sqIntegratorKind k);
 
 typedef struct sqIntegrator sqIntegrator;
 
-/** An integrator for states of model m (or of any model of the same size). */
+/**
+ * An integrator for states of model m (or of any model of the same size).
+ * What it remembers of a run (the automatic method's stint, the energy
+ * check's extremes, the adaptive and implicit methods' last step) belongs
+ * to the state it last stepped: a step of another state, or of one set
+ * from outside since, starts that state as a new integrator would, so the
+ * same state gives the same steps however the integrator was used before.
+ */
 SQ_API sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqIntegrator **out,
                                   char *err, size_t err_sz);
 SQ_API void sq_integrator_free(sqIntegrator *in);

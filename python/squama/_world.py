@@ -185,7 +185,9 @@ class Model:
         (adaptive; abs_tol, rel_tol, min_dt_s ...), "implicit" (stiff,
         error-controlled, with contact events; abs_tol, rel_tol) or "auto"
         (the implicit method, RK4 at dt_s where its steps would be short;
-        switch_ratio)."""
+        switch_ratio).  One integrator may step many states: what it
+        remembers of a run belongs to the state it last stepped, and another
+        state (or one changed with set_vector) starts as with a new one."""
         d = ffi.new("sqIntegratorDef *", lib.sq_default_integrator_def())
         k = lib.sq_integrator_kind_from_name(kind.encode()) if isinstance(kind, str) else kind
         if k < 0:
