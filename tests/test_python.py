@@ -61,6 +61,20 @@ class Runs(unittest.TestCase):
         self.assertEqual(r.timeseries_csv(), read(os.path.join(out, "timeseries.csv")))
         return r, rc
 
+    def test_missing_declarations_are_named(self):
+        # a library without its squama_cdef.h beside it is refused with a
+        # message that names the missing file, not "not found"
+        lib = os.path.join(self.dir, "bare", "libsquama.so.0")
+        os.makedirs(os.path.dirname(lib))
+        with open(squama.library_path(), "rb") as f, open(lib, "wb") as g:
+            g.write(f.read())
+        env = dict(os.environ, SQUAMA_LIBRARY=lib)
+        r = subprocess.run([sys.executable, "-c", "import squama"], env=env, capture_output=True,
+                           text=True, cwd=os.path.join(SRC, "python"))
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("squama_cdef.h are missing", r.stderr)
+        self.assertIn(lib, r.stderr)
+
     def test_engagement_as_the_cli(self):
         r, rc = self.same_as_cli(os.path.join(EX, "engagement_active.ini"),
                                  {"scale.theta_free_deg": 12}, "act12")

@@ -39,15 +39,19 @@ def _load():
     tried = []
     for path, cdefs in _candidates():
         cdef = next((c for c in cdefs if os.path.isfile(c)), None)
-        if not os.path.isfile(path) or cdef is None:
-            tried.append(path if os.path.isfile(path) else path + " (missing)")
+        if not os.path.isfile(path):
+            tried.append(path + " (missing)")
+            continue
+        if cdef is None:
+            tried.append("%s (its declarations squama_cdef.h are missing: looked for %s)"
+                         % (path, " and ".join(cdefs)))
             continue
         ffi = cffi.FFI()
         with open(cdef, encoding="utf-8") as f:
             ffi.cdef(f.read())
         return ffi, ffi.dlopen(path), path
     raise ImportError(
-        "squama: libsquama was not found (tried: %s).  Build it with tools/setup.sh "
+        "squama: no usable libsquama (tried: %s).  Build it with tools/setup.sh "
         "(source tree), install it with cmake --install, or set SQUAMA_LIBRARY to "
         "libsquama.so.N" % ", ".join(tried))
 
