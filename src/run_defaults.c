@@ -21,8 +21,7 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->replica_spacing_mm = 30.0;
   d->method = SQ_INTEGRATOR_RK4;
   d->dt_s = 5e-7;
-  d->abs_tol = 1e-9;
-  d->rel_tol = 1e-9;
+  d->abs_tol = d->rel_tol = sq__run_default_tol(d->method);
   d->check_every = 500;
   d->contact_events = 0;
   d->switch_ratio = 16.0;
@@ -134,6 +133,11 @@ sqStatus sq_run_new(const char *kind, const char *base_dir, sqRun **out, char *e
   snprintf(r->base_dir, sizeof r->base_dir, "%s", base_dir && *base_dir ? base_dir : ".");
   *out = r;
   return SQ_OK;
+}
+
+double sq__run_default_tol(int method) {
+  return method == SQ_INTEGRATOR_IMPLICIT || method == SQ_INTEGRATOR_AUTO ? SQ_RUN_TOL_IMPLICIT
+                                                                          : SQ_RUN_TOL_ADAPTIVE;
 }
 
 sqRun *sq_run_copy(const sqRun *r) {

@@ -132,7 +132,8 @@ const void *sq__run_key_lookup(const char *section, const char *name, int kind, 
   return k;
 }
 
-static sqStatus set_key(sqRunParams *d, const Key *k, const char *value, char *err, size_t err_sz) {
+static sqStatus set_value(sqRunParams *d, const Key *k, const char *value, char *err,
+                          size_t err_sz) {
   void *base = field(d, k);
   double x;
   switch (k->type) {
@@ -217,6 +218,24 @@ static sqStatus set_key(sqRunParams *d, const Key *k, const char *value, char *e
     return SQ_OK;
   }
   return SQ_ERR_INPUT;
+}
+
+/* integrator.abs_tol and rel_tol, where not given, follow the method:
+ * sq__run_default_tol (a key given once keeps its value whatever the
+ * method is set to after it). */
+static sqStatus set_key(sqRunParams *d, const Key *k, const char *value, char *err, size_t err_sz) {
+  sqStatus st = set_value(d, k, value, err, err_sz);
+  if (st != SQ_OK) return st;
+  if (k->off == offsetof(sqRunParams, abs_tol))
+    d->tol_given |= 1;
+  else if (k->off == offsetof(sqRunParams, rel_tol))
+    d->tol_given |= 2;
+  else if (k->off != offsetof(sqRunParams, method))
+    return SQ_OK;
+  double tol = sq__run_default_tol(d->method);
+  if (!(d->tol_given & 1)) d->abs_tol = tol;
+  if (!(d->tol_given & 2)) d->rel_tol = tol;
+  return SQ_OK;
 }
 
 sqStatus sq__run_params_set(sqRunParams *p, const void *k, const char *value, char *err,

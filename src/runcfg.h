@@ -44,6 +44,7 @@ typedef struct {
   /* [integrator] */
   int method;                 /* sqIntegratorKind */
   double dt_s, abs_tol, rel_tol;
+  int tol_given;              /* 1: abs_tol given, 2: rel_tol given (else the method's default) */
   int check_every;
   int contact_events;         /* RK4: stop each step at the contact law's switches */
   double switch_ratio;        /* auto: RK4 where the implicit step < switch_ratio dt_s */
@@ -198,6 +199,12 @@ int sq__run_items_ini(const sqRun *r, char **out, size_t *len, size_t *cap);
 sqStatus sq__run_check(const sqRunParams *d, char *err, size_t err_sz);
 /* A kind's defaults into p (run_defaults.c). */
 void sq__run_defaults(sqRunParams *p, int kind);
+/* integrator.abs_tol and rel_tol where a run does not give them: 1e-6 for
+ * the implicit and automatic methods (what an engagement needs,
+ * docs/model.md), 1e-9 for the others (rkf45, rk8pd; RK4 has none). */
+#define SQ_RUN_TOL_ADAPTIVE 1e-9
+#define SQ_RUN_TOL_IMPLICIT 1e-6
+double sq__run_default_tol(int method);
 /* Why `key` cannot be set or fitted in run r (unknown, of another kind, or
  * not a real number), into hint. */
 void sq__run_key_hint(const sqRun *r, const char *key, char *hint, size_t n);

@@ -61,6 +61,24 @@ class Runs(unittest.TestCase):
         self.assertEqual(r.timeseries_csv(), read(os.path.join(out, "timeseries.csv")))
         return r, rc
 
+    def test_tolerances_follow_the_method(self):
+        # integrator.abs_tol and rel_tol, where not given, are the method's:
+        # 1e-6 for implicit and auto, 1e-9 for rkf45; a given one stays
+        ini = os.path.join(SRC, "examples", "engagement_active.ini")
+        r = squama.Run(ini)
+        self.assertEqual(r["integrator.abs_tol"], 1e-9)
+        for method, tol in (("implicit", 1e-6), ("auto", 1e-6), ("rkf45", 1e-9), ("rk4", 1e-9)):
+            r["integrator.method"] = method
+            self.assertEqual((r["integrator.abs_tol"], r["integrator.rel_tol"]), (tol, tol), method)
+        r["integrator.abs_tol"] = 1e-7
+        r["integrator.method"] = "auto"
+        self.assertEqual((r["integrator.abs_tol"], r["integrator.rel_tol"]), (1e-7, 1e-6))
+        r["integrator.method"] = "rk8pd"
+        self.assertEqual((r["integrator.abs_tol"], r["integrator.rel_tol"]), (1e-7, 1e-9))
+        # and the recorded run.ini gives it back
+        self.assertIn("abs_tol = 1e-07", r.to_ini())
+        self.assertIn("rel_tol = 1e-09", r.to_ini())
+
     def test_missing_declarations_are_named(self):
         # a library without its squama_cdef.h beside it is refused with a
         # message that names the missing file, not "not found"

@@ -584,8 +584,9 @@ typedef struct {
   double dt_s;           /**< fixed step (RK4), or first step (adaptive, implicit) (s), e.g. 1e-6 */
   double abs_tol;        /**< adaptive: absolute tolerance on angles (rad) and rates (rad/s);
                               implicit: on angles (rad) and carrier coordinates (mm), and
-                              1e3 abs_tol on their rates (per s) */
-  double rel_tol;        /**< adaptive: relative tolerance */
+                              1e3 abs_tol on their rates (per s); default 1e-10 (run files:
+                              1e-9, and 1e-6 for implicit and auto, what an engagement needs) */
+  double rel_tol;        /**< adaptive, implicit, auto: relative tolerance (default as abs_tol) */
   double min_dt_s;       /**< adaptive: step below this is a collapse (s) */
   int check_every;       /**< RK4: every this many steps (default 500; 0 = never) check that
                               dt is within RK4's stability limit 2.785 / w for a bound w on

@@ -185,7 +185,8 @@ class Model:
         (adaptive; abs_tol, rel_tol, min_dt_s ...), "implicit" (stiff,
         error-controlled, with contact events; abs_tol, rel_tol) or "auto"
         (the implicit method, RK4 at dt_s where its steps would be short;
-        switch_ratio).  One integrator may step many states: what it
+        switch_ratio); implicit and auto default to abs_tol = rel_tol =
+        1e-6, as in run files.  One integrator may step many states: what it
         remembers of a run belongs to the state it last stepped, and another
         state (or one changed with set_vector) starts as with a new one."""
         d = ffi.new("sqIntegratorDef *", lib.sq_default_integrator_def())
@@ -194,6 +195,9 @@ class Model:
             raise ValueError("integrator %r: rk4, rkf45, rk8pd, implicit or auto" % (kind,))
         d.kind = k
         d.dt_s = dt_s
+        if k in (lib.SQ_INTEGRATOR_IMPLICIT, lib.SQ_INTEGRATOR_AUTO):
+            # the run files' default for these methods (docs/model.md)
+            d.abs_tol = d.rel_tol = 1e-6
         _set_fields(d, fields, "sqIntegratorDef")
         out = ffi.new("sqIntegrator **")
         err = ffi.new("char[]", _ERR)
