@@ -304,5 +304,6 @@ sqStatus sq_state_refresh_contacts(const sqModel *m, sqState *s) {
   if (sq__scratch_init(&w, m) != SQ_OK) return SQ_ERR_NOMEM;
   sqStatus st = sq__contact_update(m, s, &w);
   sq__scratch_free(&w);
+  s->mem.gen++; /* new tracks: an integrator's solver starts again on them */
   return st;
 }

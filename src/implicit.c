@@ -57,6 +57,7 @@ struct sqImplicit {
   double *ytmp;           /* 2 dim: the roots' and the Jacobian's work */
   int *rootsfound, nroots_cap, nroots;
   int started, restart;   /* ARKODE initialised; restart before the next step */
+  int switched;           /* the restart is on a state switched to (sq__implicit_switch) */
   double t_last;          /* where ARKODE's state is */
   double h_last;          /* the last step taken (s) */
   int last_full;          /* the error control chose it (sq__implicit_full_step) */
@@ -309,9 +310,13 @@ static sqStatus restart(sqImplicit *im, sqState *s) {
     im->rootsfound = p;
     im->nroots_cap = nr;
   }
+  /* at an event or a breakpoint the last step's size; on a state switched
+   * to, the step ARKODE would have taken next on it, as if it had gone on */
+  double h0 = im->switched ? s->mem.h_next : s->mem.h_imp;
+  im->switched = 0;
   if (ARKStepReInit(im->mem, NULL, rhs_fn, s->t, im->y) != ARK_SUCCESS ||
       ARKStepRootInit(im->mem, nr, nr > 0 ? root_fn : NULL) != ARK_SUCCESS ||
-      ARKStepSetInitStep(im->mem, im->h_last > 0.0 ? im->h_last : im->def.dt_s) != ARK_SUCCESS)
+      ARKStepSetInitStep(im->mem, h0 > 0.0 ? h0 : im->def.dt_s) != ARK_SUCCESS)
     return SQ_ERR_NOMEM;
   if (nr > 0) ARKStepSetNoInactiveRootWarn(im->mem);
   im->nroots = nr;
@@ -374,6 +379,8 @@ sqStatus sq__implicit_step(sqImplicit *im, const sqModel *m, sqState *s, double 
   s->t = flag == ARK_TSTOP_RETURN ? tstop : t;
   s->stats.steps++;
   ARKStepGetLastStep(im->mem, &im->h_last);
+  s->mem.h_imp = im->h_last;
+  ARKStepGetCurrentStep(im->mem, &s->mem.h_next);
   /* a step after a cut one starts from the cut size (ARKODE grows it by a
    * bounded factor), the first from the start step: neither is the error
    * control's own choice */
@@ -399,16 +406,16 @@ sqStatus sq__implicit_step(sqImplicit *im, const sqModel *m, sqState *s, double 
 
 double sq__implicit_full_step(const sqImplicit *im) { return im->last_full ? im->h_last : 0.0; }
 
-void sq__implicit_fresh(sqImplicit *im, const sqState *s) {
+void sq__implicit_switch(sqImplicit *im, const sqState *s) {
   im->restart = 1;
-  im->h_last = 0.0; /* the first step is dt_s, as for a new integrator */
-  im->started = 0;  /* not a restart of this state's integration */
+  im->switched = 1;
+  im->started = 0; /* not a restart of this state's integration: not counted */
   im->newton0 = s->work.newton_iters;
   im->last_full = 0;
 }
 
-void sq__implicit_hint_step(sqImplicit *im, double h) {
-  im->h_last = h;
+void sq__implicit_hint_step(sqImplicit *im, sqState *s, double h) {
+  s->mem.h_imp = s->mem.h_next = h;
   im->restart = 1;
 }
 

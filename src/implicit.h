@@ -29,12 +29,13 @@ void sq__implicit_tracks_updated(sqImplicit *im, const sqContact *old, int na, s
  * size. */
 double sq__implicit_full_step(const sqImplicit *im);
 
-/* The first step (s) to try when the method starts again, at the next step
- * (it restarts there, whatever the state). */
-void sq__implicit_hint_step(sqImplicit *im, double h);
+/* The first step (s) to try when the method starts again on s, at its
+ * next step (it restarts there, whatever the state). */
+void sq__implicit_hint_step(sqImplicit *im, sqState *s, double h);
 
-/* Start afresh on state s at the next step, as a new integrator would (its
- * first step dt_s), counting Newton iterations on from s's own. */
-void sq__implicit_fresh(sqImplicit *im, const sqState *s);
+/* Another state, or one set since the last step: restart on it at its next
+ * step, from its own step (sqRunMemory.h_imp), counting Newton iterations
+ * on from its own. */
+void sq__implicit_switch(sqImplicit *im, const sqState *s);
 
 #endif

@@ -35,35 +35,26 @@ struct sqIntegrator {
   gsl_odeiv2_step *gstep;
   gsl_odeiv2_control *gctl;
   gsl_odeiv2_evolve *gev;
-  double h;              /* adaptive: current step */
   int rhs_status;        /* last rhs status inside GSL */
   double *yhalf, *ytwo;  /* the step-doubling check's buffers */
   int no_input;          /* no moving base, no kinematic motion: energy must not grow */
   double t_quiet;        /* after this time (the load ramps) */
-  double e_min, e_max;   /* energy extremes seen by the check */
   double stable_dt;      /* the largest stable RK4 step at the last check (s) */
   double min_stable_dt;  /* its smallest value over the checks (s) */
-  int e_seen;
   sqImplicit *imp;       /* integrator.method = implicit */
   /* RK4 with contact events (sqIntegratorDef.contact_events): the roots at
    * the step's start (then at the last point short of the first crossing),
    * at the step's end (then at the first point past it) and at a trial
    * point; the state a moment later for the slipping tracks' rates and its
    * scratch; a cut step leaves the rest to the next call, which ends on the
-   * grid point grid_t if it starts where the cut stopped (cut_t) */
+   * grid point mem.grid_t if it starts where the cut stopped (mem.cut_t) */
   double *g_buf, *y_eps, *y_try; /* g_buf: 3 g_cap values */
   int g_cap;
   sqScratch w_eps;
-  double grid_t, cut_t;
-  int located;           /* the last step ended at a located switch */
-  /* integrator.method = auto: RK4 steps left in the current stint, the
-   * stint's length, and the implicit method's long steps since it resumed */
-  int auto_left, auto_len, auto_probe;
-  int check_next;        /* check the next RK4 step whatever check_every says (a stint's first) */
-  /* where the last step left its state (y_last: dim values), to tell the
-   * next step of that state from another state or one set from outside */
+  /* the state the last step was of, and its generation then: the next
+   * step of that state goes on with the solvers' own memory */
   const sqState *last_s;
-  double last_t, *y_last;
+  uint64_t last_gen;
 };
 
 /* The automatic method (docs/model.md, "The automatic method"): an implicit
@@ -75,13 +66,6 @@ struct sqIntegrator {
 #define SQ_AUTO_LENMAX 4096
 #define SQ_AUTO_PROBE 4
 
-/* The automatic method as at its start: no stint, and the first hand-over
- * starts one of SQ_AUTO_LEN0 steps. */
-static void auto_reset(sqIntegrator *in) {
-  in->auto_left = 0;
-  in->auto_len = SQ_AUTO_LEN0 / 2;
-  in->auto_probe = SQ_AUTO_PROBE;
-}
 
 sqIntegratorDef sq_default_integrator_def(void) {
   sqIntegratorDef d;
@@ -163,7 +147,7 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
   in->m = m;
   in->dim = 2 * m->dof;
   size_t d = (size_t)(in->dim > 0 ? in->dim : 1);
-  in->k1 = calloc(9 * d, sizeof(double));
+  in->k1 = calloc(8 * d, sizeof(double));
   if (!in->k1 || sq__scratch_init(&in->w, m) != SQ_OK) {
     sq_integrator_free(in);
     return SQ_ERR_NOMEM;
@@ -175,8 +159,6 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
   in->ynew = in->yt + d;
   in->yhalf = in->ynew + d;
   in->ytwo = in->yhalf + d;
-  in->y_last = in->ytwo + d;
-  in->h = def->dt_s;
   in->stable_dt = in->min_stable_dt = INFINITY;
   if (def->check_every < 0) {
     sq__err(err, err_sz, "integrator: check_every = %d must be >= 0", def->check_every);
@@ -189,7 +171,6 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
     sq_integrator_free(in);
     return SQ_ERR_INPUT;
   }
-  in->grid_t = in->cut_t = NAN;
   if (def->contact_events && (def->kind == SQ_INTEGRATOR_RK4 || def->kind == SQ_INTEGRATOR_AUTO) &&
       in->dim > 0) {
     in->y_eps = malloc(2 * d * sizeof(double));
@@ -212,7 +193,6 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
   in->t_quiet = 0.0;
   for (int l = 0; l < m->load_count; l++)
     if (m->loads[l].ramp_s > in->t_quiet) in->t_quiet = m->loads[l].ramp_s;
-  auto_reset(in);
   if ((def->kind == SQ_INTEGRATOR_IMPLICIT || def->kind == SQ_INTEGRATOR_AUTO) && in->dim > 0) {
     sqStatus st = sq__implicit_new(m, def, &in->imp);
     if (st != SQ_OK) {
@@ -291,8 +271,8 @@ static sqStatus check_stable(const sqModel *m, sqState *s, sqIntegrator *in, dou
 static sqStatus rk4_accept(const sqModel *m, sqState *s, sqIntegrator *in, double h, double t_new) {
   sqStatus st;
   int check = in->def.check_every > 0 &&
-              (s->stats.steps % (uint64_t)in->def.check_every == 0 || in->check_next);
-  in->check_next = 0;
+              (s->stats.steps % (uint64_t)in->def.check_every == 0 || s->mem.check_next);
+  s->mem.check_next = 0;
   if (check && in->def.check_stability && (st = check_stable(m, s, in, h)) != SQ_OK) return st;
   memcpy(s->y, in->ynew, sizeof(double) * (size_t)in->dim);
   s->t = t_new;
@@ -302,10 +282,10 @@ static sqStatus rk4_accept(const sqModel *m, sqState *s, sqIntegrator *in, doubl
      * unstable step makes it grow */
     sqEnergy e = sq_state_energy(m, s);
     double E = e.kinetic_mJ + e.spring_mJ + e.gravity_mJ + e.load_mJ + e.contact_mJ;
-    if (!in->e_seen || E < in->e_min) in->e_min = E;
-    if (!in->e_seen || fabs(E) > in->e_max) in->e_max = fabs(E);
-    in->e_seen = 1;
-    if (E > in->e_min + 1e-3 * in->e_max + 1e-15) return SQ_ERR_ENERGY;
+    if (!s->mem.e_seen || E < s->mem.e_min) s->mem.e_min = E;
+    if (!s->mem.e_seen || fabs(E) > s->mem.e_max) s->mem.e_max = fabs(E);
+    s->mem.e_seen = 1;
+    if (E > s->mem.e_min + 1e-3 * s->mem.e_max + 1e-15) return SQ_ERR_ENERGY;
   }
   return SQ_OK;
 }
@@ -386,7 +366,7 @@ static sqStatus rk4_events_step(const sqModel *m, sqState *s, sqIntegrator *in, 
                                 double step_end, int *cut) {
   int nr = 2 * s->ncon;
   *cut = 0;
-  in->located = 0;
+  s->mem.located = 0;
   if (nr == 0) return rk4_step(m, s, in, h, step_end); /* no track: no switch */
   if (nr > in->g_cap) {
     double *g = realloc(in->g_buf, 3 * sizeof(double) * (size_t)nr);
@@ -404,7 +384,7 @@ static sqStatus rk4_events_step(const sqModel *m, sqState *s, sqIntegrator *in, 
   if (!crossed(before, after, nr)) return rk4_accept(m, s, in, h, step_end);
   /* a switch within the step's last 1e-4 ends it there, past the switch */
   *cut = th < 1.0;
-  in->located = 1;
+  s->mem.located = 1;
   st = *cut ? rk4_accept(m, s, in, th * h, s->t + th * h) : rk4_accept(m, s, in, h, step_end);
   if (st != SQ_OK) return st;
   sq__nodes(m, s->t, s->y, &in->w);
@@ -421,13 +401,13 @@ static sqStatus adaptive_step(sqState *s, sqIntegrator *in, double t_max) {
   memcpy(in->ynew, s->y, sizeof(double) * (size_t)in->dim);
   double t = s->t;
   size_t fails0 = in->gev->failed_steps;
-  int g = gsl_odeiv2_evolve_apply(in->gev, in->gctl, in->gstep, &in->sys, &t, t_max, &in->h,
+  int g = gsl_odeiv2_evolve_apply(in->gev, in->gctl, in->gstep, &in->sys, &t, t_max, &s->mem.h,
                                   in->ynew);
   s->stats.rejected += in->gev->failed_steps - fails0;
   if (g != GSL_SUCCESS) return in->rhs_status < 0 ? SQ_ERR_SOLVE : SQ_ERR_NONFINITE;
   for (int i = 0; i < in->dim; i++)
     if (!isfinite(in->ynew[i])) return SQ_ERR_NONFINITE;
-  if (in->h < in->def.min_dt_s) return SQ_ERR_STEP_COLLAPSE;
+  if (s->mem.h < in->def.min_dt_s) return SQ_ERR_STEP_COLLAPSE;
   memcpy(s->y, in->ynew, sizeof(double) * (size_t)in->dim);
   s->t = t;
   s->stats.steps++;
@@ -456,16 +436,16 @@ static sqStatus step_once(const sqModel *m, sqState *s, sqIntegrator *in, double
     if (in->y_eps) {
       double end = last ? t_max : s->t + h;
       if (sq__integrator_mid_step(in, s)) { /* after a cut, the rest of the step, to its grid point */
-        h = in->grid_t - s->t;
+        h = s->mem.grid_t - s->t;
         last = room < h * (1.0 + 1e-9);
-        end = last ? t_max : in->grid_t;
+        end = last ? t_max : s->mem.grid_t;
         if (last) h = room;
       }
       int cut;
       sqStatus st = rk4_events_step(m, s, in, h, end, &cut);
       if (st == SQ_OK) {
-        in->grid_t = cut ? end : NAN;
-        in->cut_t = cut ? s->t : NAN;
+        s->mem.grid_t = cut ? end : NAN;
+        s->mem.cut_t = cut ? s->t : NAN;
       }
       return st;
     }
@@ -480,12 +460,12 @@ static sqStatus step_once(const sqModel *m, sqState *s, sqIntegrator *in, double
  * last one if the implicit method had not yet taken SQ_AUTO_PROBE long
  * steps since it resumed, else SQ_AUTO_LEN0 steps, with RK4's stability
  * check on its first step. */
-static void start_stint(sqIntegrator *in, sqState *s) {
-  int len = in->auto_probe < SQ_AUTO_PROBE ? 2 * in->auto_len : SQ_AUTO_LEN0;
-  in->auto_len = len < SQ_AUTO_LENMAX ? len : SQ_AUTO_LENMAX;
-  in->auto_left = in->auto_len;
-  in->auto_probe = 0;
-  in->check_next = 1;
+static void start_stint(sqState *s) {
+  int len = s->mem.auto_probe < SQ_AUTO_PROBE ? 2 * s->mem.auto_len : SQ_AUTO_LEN0;
+  s->mem.auto_len = len < SQ_AUTO_LENMAX ? len : SQ_AUTO_LENMAX;
+  s->mem.auto_left = s->mem.auto_len;
+  s->mem.auto_probe = 0;
+  s->mem.check_next = 1;
   s->work.switches++;
 }
 
@@ -496,10 +476,10 @@ static void auto_switch(sqIntegrator *in, sqState *s) {
   double h = sq__implicit_full_step(in->imp);
   if (!(h > 0.0)) return;
   if (h >= in->def.switch_ratio * in->def.dt_s) {
-    in->auto_probe++;
+    s->mem.auto_probe++;
     return;
   }
-  start_stint(in, s);
+  start_stint(s);
 }
 
 /* The automatic method: an implicit step that failed (its step collapsed,
@@ -507,9 +487,9 @@ static void auto_switch(sqIntegrator *in, sqState *s) {
  * is taken by RK4 instead, in a stint as after a short step (whose last
  * step restarts the implicit method); RK4's own checks then say whether
  * the model itself is broken.  Returns 1 if RK4 takes over. */
-static int auto_rescue(sqIntegrator *in, sqState *s, sqStatus st) {
+static int auto_rescue(sqState *s, sqStatus st) {
   if (st != SQ_ERR_STEP_COLLAPSE && st != SQ_ERR_SOLVE && st != SQ_ERR_NONFINITE) return 0;
-  start_stint(in, s);
+  start_stint(s);
   return 1;
 }
 
@@ -526,20 +506,26 @@ static sqStatus bind(const sqModel *m, sqState *s, sqIntegrator *in) {
 
 const sqScratch *sq__integrator_scratch(const sqIntegrator *in) { return in ? &in->w : NULL; }
 
-/* The integrator's memory of a state's run (the automatic method's stint,
- * the energy check's extremes, the adaptive and implicit methods' last step,
- * a cut step's rest) is forgotten when a step is asked of another state, or
- * of one set from outside since the last step: that state starts as with a
- * new integrator, so no state's steps depend on another's. */
-static void fresh_state(sqIntegrator *in, const sqState *s) {
-  auto_reset(in);
-  in->check_next = 0;
-  in->e_seen = 0;
-  in->grid_t = in->cut_t = NAN;
-  in->located = 0;
-  in->h = in->def.dt_s;
-  if (in->gev) gsl_odeiv2_evolve_reset(in->gev);
-  if (in->imp) sq__implicit_fresh(in->imp, s);
+/* A state's run as a new integrator starts it (sqRunMemory): no energy
+ * seen, the adaptive step dt_s, the implicit method's first step dt_s, no
+ * stint (the first hand-over starts one of SQ_AUTO_LEN0 steps), no cut
+ * step. */
+static void run_memory_init(const sqIntegrator *in, sqState *s) {
+  sqRunMemory *r = &s->mem;
+  r->fresh = 0;
+  r->owner = in;
+  r->kind = in->def.kind;
+  r->dt_s = in->def.dt_s;
+  r->e_min = r->e_max = 0.0;
+  r->e_seen = 0;
+  r->check_next = 0;
+  r->h = in->def.dt_s;
+  r->h_imp = r->h_next = 0.0;
+  r->auto_left = 0;
+  r->auto_len = SQ_AUTO_LEN0 / 2;
+  r->auto_probe = SQ_AUTO_PROBE;
+  r->grid_t = r->cut_t = NAN;
+  r->located = 0;
 }
 
 /* A step, then the contact history's update at the accepted state: the
@@ -548,7 +534,7 @@ static sqStatus step_state(const sqModel *m, sqState *s, sqIntegrator *in, doubl
   sqStatus st;
   if (!(t_max - s->t > 0.0)) return SQ_OK;
   if ((st = sq__contact_ensure(m, s, &in->w)) != SQ_OK) return st;
-  if (in->imp && in->auto_left == 0) {
+  if (in->imp && s->mem.auto_left == 0) {
     /* the implicit method restarts when the update changes the modes */
     int n0 = s->ncon;
     st = sq__implicit_step(in->imp, m, s, t_max);
@@ -558,33 +544,42 @@ static sqStatus step_state(const sqModel *m, sqState *s, sqIntegrator *in, doubl
         sq__implicit_tracks_updated(in->imp, s->con_next, n0, s); /* the old tracks, swapped */
       return st;
     }
-    if (!(in->def.kind == SQ_INTEGRATOR_AUTO && auto_rescue(in, s, st))) return st;
+    if (!(in->def.kind == SQ_INTEGRATOR_AUTO && auto_rescue(s, st))) return st;
   }
-  if (in->auto_left > 0 && --in->auto_left == 0) /* the stint's last RK4 step: restart after it */
-    sq__implicit_hint_step(in->imp, 2.0 * in->def.switch_ratio * in->def.dt_s);
+  if (s->mem.auto_left > 0 && --s->mem.auto_left == 0) /* the stint's last RK4 step: restart after it */
+    sq__implicit_hint_step(in->imp, s, 2.0 * in->def.switch_ratio * in->def.dt_s);
   int n0 = s->ncon;
   if ((st = step_once(m, s, in, t_max)) != SQ_OK) return st;
   if (in->def.kind == SQ_INTEGRATOR_AUTO) s->work.rk4_steps++;
   st = sq__contact_update(m, s, &in->w);
-  if (st == SQ_OK && in->y_eps && !in->located) /* the old tracks are in con_next now */
+  if (st == SQ_OK && in->y_eps && !s->mem.located) /* the old tracks are in con_next now */
     s->work.unlocated += (uint64_t)sq__contact_unlocated(s->con_next, n0, s->con, s->ncon);
   return st;
 }
 
+/* What the integrator remembers of a run between steps is the state's
+ * (sqRunMemory): a state set from outside, or last stepped by another
+ * integrator or with other settings, starts its run afresh; a state that
+ * is not the one this integrator stepped last (or was set since) has GSL's
+ * or ARKODE's own memory started again, from the state's own step. */
 sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
   sqStatus st = bind(m, s, in);
   if (st != SQ_OK) return st;
-  size_t yb = sizeof(double) * (size_t)in->dim;
-  if (s != in->last_s || s->t != in->last_t || memcmp(s->y, in->y_last, yb)) fresh_state(in, s);
+  sqRunMemory *r = &s->mem;
+  if (r->fresh || r->owner != in || r->kind != (int)in->def.kind || r->dt_s != in->def.dt_s)
+    run_memory_init(in, s);
+  if (s != in->last_s || r->gen != in->last_gen) {
+    if (in->gev) gsl_odeiv2_evolve_reset(in->gev);
+    if (in->imp) sq__implicit_switch(in->imp, s);
+  }
   st = step_state(m, s, in, t_max);
-  in->last_s = s; /* on failure too: the state stays at its last good step */
-  in->last_t = s->t;
-  memcpy(in->y_last, s->y, yb);
+  in->last_s = s;
+  in->last_gen = r->gen;
   return st;
 }
 
 int sq__integrator_mid_step(const sqIntegrator *in, const sqState *s) {
-  return in && in->y_eps && s->t == in->cut_t && in->grid_t > s->t;
+  return in && in->y_eps && s->t == s->mem.cut_t && s->mem.grid_t > s->t;
 }
 
 sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end) {

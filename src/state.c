@@ -61,6 +61,12 @@ void sq_state_reset(const sqModel *m, sqState *s) {
   s->contacts_dirty = 1;
   s->max_overlap = 0.0;
   for (int b = 0; b < m->body_count; b++) s->order[b] = b;
+  sq__state_forget(s);
+}
+
+void sq__state_forget(sqState *s) {
+  s->mem.gen++;
+  s->mem.fresh = 1;
 }
 
 sqStatus sq__state_reserve_tracks(sqState *s, int n) {
@@ -98,6 +104,10 @@ sqStatus sq_state_copy(const sqModel *m, sqState *dst, const sqState *src) {
   dst->npairs = src->npairs;
   if (src->npairs) memcpy(dst->pairs, src->pairs, sizeof(int) * 2 * (size_t)src->npairs);
   dst->max_overlap = src->max_overlap;
+  /* a copy goes on with the run it copies, as another state */
+  uint64_t gen = dst->mem.gen;
+  dst->mem = src->mem;
+  dst->mem.gen = gen + 1;
   return SQ_OK;
 }
 
@@ -117,6 +127,7 @@ sqStatus sq_state_set(const sqModel *m, sqState *s, double t, const double *y) {
   memcpy(s->y, y, sizeof(double) * (size_t)s->dim);
   s->ncon = 0; /* a new configuration: no contact history carries over */
   s->contacts_dirty = 1;
+  sq__state_forget(s);
   return SQ_OK;
 }
 
@@ -128,6 +139,7 @@ sqStatus sq_state_set_angles(const sqModel *m, sqState *s, int body, const doubl
   for (int j = 0; j < bm->n; j++) s->y[bm->dof0 + j] = a[j];
   s->ncon = 0; /* a new configuration: no contact history carries over */
   s->contacts_dirty = 1;
+  sq__state_forget(s);
   return SQ_OK;
 }
 

@@ -38,6 +38,28 @@ typedef struct {
   uint64_t switches;     /* integrator.method = auto: hand-overs to RK4 */
 } sqSolverWork;
 
+/* What an integrator remembers of a state's run from one step to the next
+ * (integrate.c, implicit.c): kept with the state, so that one integrator
+ * can step several states in turn, each as if alone (but for the solvers'
+ * own memory: GSL's and ARKODE's start again on a change of state), and
+ * made fresh by every setter (sq__state_forget). */
+typedef struct {
+  uint64_t gen;          /* bumped by every setter and sq_state_refresh_contacts */
+  int fresh;             /* set from outside since the last step: start afresh */
+  const void *owner;     /* the integrator whose run this is, its method and step */
+  int kind;
+  double dt_s;
+  double e_min, e_max;   /* RK4's energy check: the extremes seen (mJ) */
+  int e_seen;
+  int check_next;        /* check the next RK4 step whatever check_every says */
+  double h;              /* rkf45, rk8pd: the next step (s) */
+  double h_imp;          /* implicit: the step to start from at a restart (s); 0 = dt_s */
+  double h_next;         /* implicit: the step ARKODE would have taken next (s); 0 = dt_s */
+  int auto_left, auto_len, auto_probe; /* auto: RK4 steps left, the stint, long steps */
+  double grid_t, cut_t;  /* contact_events: a cut step's rest (integrate.c) */
+  int located;           /* contact_events: the last step ended at a located switch */
+} sqRunMemory;
+
 struct sqState {
   double t;
   int dim;          /* 2 * dof */
@@ -51,7 +73,11 @@ struct sqState {
   int *order;       /* broad-phase order of bodies by box xmin, body_count */
   int *pairs, npairs, cappairs; /* broad-phase pairs (a, b) */
   double max_overlap; /* largest overlap at the last update (mm) */
+  sqRunMemory mem;
 };
+
+/* The state was set from outside: its run starts afresh at the next step. */
+void sq__state_forget(sqState *s);
 
 /* Make room for at least n tracks in con and con_next. */
 sqStatus sq__state_reserve_tracks(sqState *s, int n);

@@ -86,6 +86,7 @@ sqStatus sq_static_solve(const sqModel *m, sqState *s, double tol, int max_iter)
   if (st == SQ_OK) {
     memcpy(s->y, x->data, sizeof(double) * (size_t)n);
     memset(s->y + m->dof, 0, sizeof(double) * (size_t)m->dof);
+    sq__state_forget(s);
   }
 done:
   gsl_vector_free(x);

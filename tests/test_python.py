@@ -429,6 +429,79 @@ class Worlds(unittest.TestCase):
         low.set_vector(low.time_s, list(bent(0.03).vector()))
         rk4.advance(low, 4e-3)
 
+    def test_states_stepped_in_turn(self):
+        # two states stepped in turn by one integrator: RK4 (which keeps
+        # nothing of its own between steps) and rkf45 (whose GSL memory
+        # starts again from each state's own step) give each the bits it
+        # gets alone; the implicit method restarts on each, and stays within
+        # its tolerance of the state alone
+        w = squama.World()
+        p = w.add_pillar(segments=8)
+        w.add_load(p, segment=8, r_mm=w.segment(p, 8)["length_mm"], fx_N=0.1, ramp_s=2e-3)
+        m = w.build()
+        tol = dict(abs_tol=1e-6, rel_tol=1e-6)
+        for kind, kw in (("rk4", {}), ("rkf45", tol), ("implicit", tol)):
+            shared, a, b = m.integrator(kind, dt_s=1e-6, **kw), m.state(), m.state()
+            while a.time_s < 5e-3:
+                shared.step(a, 5e-3)
+                shared.step(b, 5e-3)
+            alone = m.state()
+            m.integrator(kind, dt_s=1e-6, **kw).advance(alone, 5e-3)
+            if kind == "implicit":
+                self.assertAlmostEqual(a.node(p, 8)[0], alone.node(p, 8)[0], delta=1e-4)
+            else:
+                self.assertEqual(list(a.vector()), list(alone.vector()), kind)
+                self.assertEqual(a.steps, alone.steps, kind)
+
+    def test_energy_check_of_states_stepped_in_turn(self):
+        # RK4 beyond its stability limit (the limit check off), on an
+        # unloaded bent pillar: the energy check stops it at the same time
+        # whether or not another state is stepped in turn
+        w = squama.World()
+        w.add_pillar(segments=8)
+        m = w.build()
+        dt = 2.9 / m.max_frequency_rad_s()  # beyond RK4's 2.785 / w
+
+        def bent():
+            s = m.state()
+            y = list(s.vector())
+            for j in range(8):
+                y[j] = 0.03 * (j + 1) / 8
+            s.set_vector(0.0, y)
+            return s
+
+        ends = []
+        for in_turn in (False, True):
+            rk4, a, b = m.integrator("rk4", dt_s=dt, check_stability=0, check_every=10), bent(), bent()
+            with self.assertRaises(squama.StepError) as e:
+                for _ in range(200000):
+                    rk4.step(a, 1.0)
+                    if in_turn:
+                        rk4.step(b, 1.0)
+            self.assertIn("SQ_ERR_ENERGY", str(e.exception))
+            ends.append(a.time_s)
+        self.assertEqual(ends[0], ends[1])
+
+    def test_a_state_set_to_its_own_values_starts_afresh(self):
+        # set from outside, even to the values it had, a state starts as
+        # with a new integrator (its contact history was cleared by the set)
+        w = squama.World()
+        p = w.add_pillar(segments=8)
+        w.add_load(p, segment=8, r_mm=w.segment(p, 8)["length_mm"], fx_N=0.1, ramp_s=2e-3)
+        m = w.build()
+        tol = dict(abs_tol=1e-6, rel_tol=1e-6)
+        for kind in ("auto", "implicit", "rkf45"):
+            shared, x = m.integrator(kind, dt_s=1e-6, **tol), m.state()
+            for _ in range(10):
+                shared.step(x, 1.0)
+            y = x.copy()
+            x.set_vector(x.time_s, list(x.vector()))
+            y.set_vector(y.time_s, list(y.vector()))
+            shared.advance(x, 5e-3)
+            m.integrator(kind, dt_s=1e-6, **tol).advance(y, 5e-3)
+            self.assertEqual(list(x.vector()), list(y.vector()), kind)
+            self.assertEqual(x.steps, y.steps, kind)
+
     def test_pillar_as_the_c_example(self):
         # examples/c/pillar.c, from Python: the same numbers
         w = squama.World()

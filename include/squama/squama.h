@@ -625,11 +625,18 @@ typedef struct sqIntegrator sqIntegrator;
 
 /**
  * An integrator for states of model m (or of any model of the same size).
- * What it remembers of a run (the automatic method's stint, the energy
- * check's extremes, the adaptive and implicit methods' last step) belongs
- * to the state it last stepped: a step of another state, or of one set
- * from outside since, starts that state as a new integrator would, so the
- * same state gives the same steps however the integrator was used before.
+ * What it remembers of a run between steps (RK4's energy check, the
+ * adaptive step, the automatic method's stint, a cut step's rest, the
+ * implicit method's step) is kept with each state, so one integrator may
+ * step several states, in turn or one after another.  A state set from
+ * outside (sq_state_set, sq_state_set_angles, sq_state_reset,
+ * sq_static_solve; even to the values it had), or last stepped by another
+ * integrator, starts its run as with a new integrator.  RK4 and rkf45 /
+ * rk8pd give a state the same bits however the integrator was used for
+ * others; the implicit method (and auto) restarts ARKODE on every change
+ * of state, from the state's own step, so states stepped in turn cost it
+ * more and agree with a state stepped alone to its tolerance, not bit for
+ * bit.
  */
 SQ_API sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqIntegrator **out,
                                   char *err, size_t err_sz);
@@ -638,7 +645,9 @@ SQ_API void sq_integrator_free(sqIntegrator *in);
 /**
  * Advance the state by one step (RK4: dt; adaptive: one accepted step of
  * at most t_max - t), then update the contact history at the accepted
- * state.  On failure the state is left at the last good step.
+ * state.  If the step itself fails, the state is left at the last good
+ * step; a check of the new state (RK4's energy check, the contact's
+ * penetration limit) that fails leaves it at that state, where it failed.
  */
 SQ_API sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max_s);
 

@@ -186,9 +186,10 @@ class Model:
         error-controlled, with contact events; abs_tol, rel_tol) or "auto"
         (the implicit method, RK4 at dt_s where its steps would be short;
         switch_ratio); implicit and auto default to abs_tol = rel_tol =
-        1e-6, as in run files.  One integrator may step many states: what it
-        remembers of a run belongs to the state it last stepped, and another
-        state (or one changed with set_vector) starts as with a new one."""
+        1e-6, as in run files.  One integrator may step many states, in turn
+        or one after another: what it remembers of a run is kept with each
+        state, and a state changed with set_vector (or reset) starts as with
+        a new one (sq_integrator_new in squama.h says what is bit-identical)."""
         d = ffi.new("sqIntegratorDef *", lib.sq_default_integrator_def())
         k = lib.sq_integrator_kind_from_name(kind.encode()) if isinstance(kind, str) else kind
         if k < 0:
