@@ -314,6 +314,15 @@ bootstrap = 20
             self.assertIn("s.ini", str(e.exception))
 
 
+def loaded_pillar():
+    """The 8-segment pillar under a 0.1 N tip load ramped over 2 ms
+    (examples/c/pillar.c): the model and the pillar's body index."""
+    w = squama.World()
+    p = w.add_pillar(segments=8)
+    w.add_load(p, segment=8, r_mm=w.segment(p, 8)["length_mm"], fx_N=0.1, ramp_s=2e-3)
+    return w.build(), p
+
+
 class Worlds(unittest.TestCase):
     def test_contact_events_field(self):
         # sqIntegratorDef.contact_events: RK4 takes it, rkf45 refuses it by name
@@ -365,10 +374,7 @@ class Worlds(unittest.TestCase):
         # an implicit step that fails (here its step collapses at a minimum
         # step of 0.1 ms) is taken by RK4 in the automatic method: the pillar
         # under a dead tip load settles where RK4 puts it, and Clapeyron holds
-        w = squama.World()
-        p = w.add_pillar(segments=8)
-        w.add_load(p, segment=8, r_mm=w.segment(p, 8)["length_mm"], fx_N=0.1, ramp_s=2e-3)
-        m = w.build()
+        m, p = loaded_pillar()
         tol = dict(abs_tol=1e-6, rel_tol=1e-6, min_dt_s=1e-4)
         with self.assertRaises(squama.StepError) as e:
             m.integrator("implicit", dt_s=1e-6, **tol).advance(m.state(), 20e-3)
@@ -385,10 +391,7 @@ class Worlds(unittest.TestCase):
         # one automatic integrator, stopped in an RK4 stint on one state and
         # then given a fresh one, steps the fresh one exactly as a new
         # integrator does: a stint goes on only on the state it left
-        w = squama.World()
-        p = w.add_pillar(segments=8)
-        w.add_load(p, segment=8, r_mm=w.segment(p, 8)["length_mm"], fx_N=0.1, ramp_s=2e-3)
-        m = w.build()
+        m, p = loaded_pillar()
         tol = dict(abs_tol=1e-6, rel_tol=1e-6)
         shared, first = m.integrator("auto", dt_s=1e-6, **tol), m.state()
         for _ in range(10):
@@ -435,10 +438,7 @@ class Worlds(unittest.TestCase):
         # starts again from each state's own step) give each the bits it
         # gets alone; the implicit method restarts on each, and stays within
         # its tolerance of the state alone
-        w = squama.World()
-        p = w.add_pillar(segments=8)
-        w.add_load(p, segment=8, r_mm=w.segment(p, 8)["length_mm"], fx_N=0.1, ramp_s=2e-3)
-        m = w.build()
+        m, p = loaded_pillar()
         tol = dict(abs_tol=1e-6, rel_tol=1e-6)
         for kind, kw in (("rk4", {}), ("rkf45", tol), ("implicit", tol)):
             shared, a, b = m.integrator(kind, dt_s=1e-6, **kw), m.state(), m.state()
@@ -485,10 +485,7 @@ class Worlds(unittest.TestCase):
     def test_a_state_set_to_its_own_values_starts_afresh(self):
         # set from outside, even to the values it had, a state starts as
         # with a new integrator (its contact history was cleared by the set)
-        w = squama.World()
-        p = w.add_pillar(segments=8)
-        w.add_load(p, segment=8, r_mm=w.segment(p, 8)["length_mm"], fx_N=0.1, ramp_s=2e-3)
-        m = w.build()
+        m, p = loaded_pillar()
         tol = dict(abs_tol=1e-6, rel_tol=1e-6)
         for kind in ("auto", "implicit", "rkf45"):
             shared, x = m.integrator(kind, dt_s=1e-6, **tol), m.state()
@@ -504,10 +501,7 @@ class Worlds(unittest.TestCase):
 
     def test_pillar_as_the_c_example(self):
         # examples/c/pillar.c, from Python: the same numbers
-        w = squama.World()
-        p = w.add_pillar(segments=8)
-        w.add_load(p, segment=8, r_mm=w.segment(p, 8)["length_mm"], fx_N=0.1, ramp_s=2e-3)
-        m = w.build()
+        m, p = loaded_pillar()
         s = m.state()
         rk4 = m.integrator("rk4", dt_s=1e-6)
         rk4.advance(s, 20e-3)
