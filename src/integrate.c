@@ -566,9 +566,9 @@ sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
   sqStatus st = bind(m, s, in);
   if (st != SQ_OK) return st;
   sqRunMemory *r = &s->mem;
-  if (r->fresh || r->owner != in || r->kind != (int)in->def.kind || r->dt_s != in->def.dt_s)
-    run_memory_init(in, s);
-  if (s != in->last_s || r->gen != in->last_gen) {
+  int fresh = r->fresh || r->owner != in || r->kind != (int)in->def.kind || r->dt_s != in->def.dt_s;
+  if (fresh) run_memory_init(in, s);
+  if (fresh || s != in->last_s || r->gen != in->last_gen) {
     if (in->gev) gsl_odeiv2_evolve_reset(in->gev);
     if (in->imp) sq__implicit_switch(in->imp, s);
   }
