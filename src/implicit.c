@@ -58,7 +58,6 @@ struct sqImplicit {
   int *rootsfound, nroots_cap, nroots;
   int started, restart;   /* ARKODE initialised; restart before the next step */
   int switched;           /* the restart is on a state switched to (sq__implicit_switch) */
-  double t_last;          /* where ARKODE's state is */
   double h_last;          /* the last step taken (s) */
   int last_full;          /* the error control chose it (sq__implicit_full_step) */
   int cut_before;         /* the step before was cut short, or started the integration */
@@ -323,7 +322,6 @@ static sqStatus restart(sqImplicit *im, sqState *s) {
   if (im->started) s->work.restarts++;
   im->started = 1;
   im->restart = 0;
-  im->t_last = s->t;
   im->cut_before = 1; /* the first step is the start step, not the error control's */
   return SQ_OK;
 }
@@ -353,16 +351,13 @@ sqStatus sq__implicit_step(sqImplicit *im, const sqModel *m, sqState *s, double 
   if (m != im->m) im->w.key_valid = im->wr.key_valid = im->wr2.key_valid = 0; /* another model */
   im->m = m;
   im->s = s;
-  /* a state set from outside since the last step: start again there */
-  if (!im->restart &&
-      (s->t != im->t_last || memcmp(s->y, N_VGetArrayPointer(im->y), sizeof(double) * (size_t)im->dim)))
-    im->restart = 1;
+  /* a state set from outside, or another state, was restarted on by
+   * sq__implicit_switch (sq_step tells them by the state's generation) */
   sqStatus st;
   if (im->restart && (st = restart(im, s)) != SQ_OK) return st;
   double tb = next_break(im, s->t), tstop = tb < t_max ? tb : t_max;
   if (!(tstop - s->t > 1e-14 * fabs(tstop))) { /* a sliver: nothing to integrate */
     s->t = tstop;
-    im->t_last = tstop;
     im->restart = 1;
     im->last_full = 0;
     im->cut_before = 1;
@@ -387,7 +382,6 @@ sqStatus sq__implicit_step(sqImplicit *im, const sqModel *m, sqState *s, double 
   im->last_full = flag == ARK_SUCCESS && !im->cut_before;
   im->cut_before = flag != ARK_SUCCESS;
   s->work.newton_iters = im->newton0 + newton_iters(im);
-  im->t_last = s->t;
   if (flag == ARK_TSTOP_RETURN && s->t == tb) im->restart = 1;
   if (flag == ARK_ROOT_RETURN) {
     /* ARKODE returns at the root (its interpolant) but has stepped beyond:
@@ -411,7 +405,6 @@ void sq__implicit_switch(sqImplicit *im, const sqState *s) {
   im->switched = 1;
   im->started = 0; /* not a restart of this state's integration: not counted */
   im->newton0 = s->work.newton_iters;
-  im->last_full = 0;
 }
 
 void sq__implicit_hint_step(sqImplicit *im, sqState *s, double h) {

@@ -66,7 +66,6 @@ struct sqIntegrator {
 #define SQ_AUTO_LENMAX 4096
 #define SQ_AUTO_PROBE 4
 
-
 sqIntegratorDef sq_default_integrator_def(void) {
   sqIntegratorDef d;
   memset(&d, 0, sizeof d); /* every field a later version adds starts at 0 */
