@@ -24,7 +24,7 @@ void sq__run_defaults(sqRunParams *d, int kind) {
   d->abs_tol = d->rel_tol = sq__run_default_tol(d->method);
   d->check_every = 500;
   d->contact_events = 0;
-  d->switch_ratio = 16.0;
+  d->switch_ratio = sq_default_integrator_def().switch_ratio; /* one default, the library's */
   d->Kn_N_per_mm = 930.0;
   d->d_ref_mm = 0.009;
   d->Ks_N_per_mm = 930.0;
