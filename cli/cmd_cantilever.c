@@ -28,7 +28,7 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
                      const char *dir, FILE *table, int argc, char **argv,
                      sqCantileverResult ***results_out) {
   static const char *const names[] = {"cantilever_tip.csv", "cantilever_profile.csv", "run.ini",
-                                      "*.png", "*.svg", NULL};
+                                      "*.png", "*.svg", "*.pdf", NULL};
   OutDir od;
   int rc = out_dir_begin(&od, dir, "cantilever", names);
   if (rc != EXIT_OK) return rc;
@@ -105,7 +105,7 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
     rc = EXIT_RUNTIME;
     goto fail0;
   }
-  if (table) fprintf(stderr, "figures: %s/*.png, *.svg\n", dir);
+  if (table) fprintf(stderr, "figures: %s/*.png, *.svg, *.pdf\n", dir);
   if (table) {
     fprintf(table, "tip deflection tip_dx_mm (pillar, %d segments)\n", segments);
     fprintf(table, "%10s %14s %16s %16s %14s   %s\n", "load_N", "dynamic", "discrete_static",

@@ -39,6 +39,8 @@ ls -a "$T/c" | grep -q '\.tmp\.' && bad "temporary files left" || ok
 # the same inputs give the same bytes
 expect 0 "$SQ" cantilever --load-N 0.01,0.1 --out "$T/c2"
 cmp -s "$T/c/cantilever_tip.csv" "$T/c2/cantilever_tip.csv" && cmp -s "$T/c/cantilever_profile.csv" "$T/c2/cantilever_profile.csv" && ok || bad "bit-identical reruns"
+# a rerun into its own folder replaces it (the figures it wrote are its own)
+expect 0 "$SQ" cantilever --load-N 0.01,0.1 --out "$T/c2"
 
 expect 2 "$SQ" cantilever --load-N abc --out "$T/d"
 expect 2 "$SQ" cantilever --load-N 0.1 --segments 1 --out "$T/e"
