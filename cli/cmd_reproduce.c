@@ -17,14 +17,14 @@
 static const CliOption repro_opts[] = {
     {"out", "DIR", "report folder (created)", 0},
     {"quick", NULL, "coarser settings, for smoke tests (under 2 minutes)", 0},
-    {"studies", "LIST", "only these studies, comma separated (names below)", 0},
+    {"studies", "LIST", "only these studies, comma separated (names above)", 0},
 };
 
 static const CliCommand repro_cmd = {
     "reproduce", "--out DIR [--quick] [--studies LIST]",
     "Runs every study of the paper that squama implements and writes\n"
     "DIR/report.md and DIR/report.html: for each study the paper's claim,\n"
-    "squama's number and the difference, with its figures (PNG and SVG in the\n"
+    "squama's number and the difference, with its figures (PNG, SVG and PDF in the\n"
     "study's folder), and the version and git revision; every run's parameters\n"
     "are in its run.ini. A study that fails is reported as failed, with why, and\n"
     "the others still run (exit status 3 then).\n"
@@ -337,8 +337,10 @@ int cmd_reproduce(int argc, char **argv) {
   cli_signals_release();
   paper_free(&paper);
   if (interrupted) fprintf(md, ".\n\n");
-  fprintf(md, "## Summary\n\n%d of %d studies ran%s%s%s.\n", nrun - failed - interrupted, nrun,
-          failed ? "; failed: " : "; none failed", failed_names, interrupted ? "; interrupted" : "");
+  char not_run[64] = "";
+  if (interrupted) snprintf(not_run, sizeof not_run, "; %d not run (interrupted)", interrupted);
+  fprintf(md, "## Summary\n\n%d of %d studies ok%s%s%s.\n", nrun - failed - interrupted, nrun,
+          failed ? "; failed: " : "; none failed", failed_names, not_run);
   if (fclose(md) != 0) {
     free(mdtext);
     return EXIT_RUNTIME;
@@ -352,7 +354,7 @@ int cmd_reproduce(int argc, char **argv) {
   if (!werr) werr = report_html(out, mdtext, mdlen) != 0;
   free(mdtext);
   if (werr) return EXIT_RUNTIME;
-  fprintf(stderr, "report: %s/report.md, %s/report.html (%d of %d studies ok)\n", out, out,
-          nrun - failed, nrun);
+  fprintf(stderr, "report: %s/report.md, %s/report.html (%d of %d studies ok%s%s%s)\n", out, out,
+          nrun - failed - interrupted, nrun, failed ? "; failed: " : "", failed_names, not_run);
   return interrupted || cli_interrupted ? EXIT_RUNTIME : failed ? EXIT_NUMERICAL : EXIT_OK;
 }

@@ -66,7 +66,8 @@ SQUAMA_EXAMPLES="$T/ex" "$SQ" reproduce --quick --out "$T/f" --studies cantileve
 grep -q '\*\*FAILED\*\* (exit status 2: bad input)' "$T/f/report.md" && ok || bad "the failure is in the report"
 grep -q 'engagement_active.ini:3: run.t_end_s' "$T/f/report.md" && ok || bad "with its message: $(grep -A3 FAILED "$T/f/report.md")"
 grep -qF "${table[cantilever]}" "$T/f/report.md" && grep -qF "${table[scales]}" "$T/f/report.md" && ok || bad "the other studies still ran"
-grep -q "2 of 3 studies ran; failed: engagement" "$T/f/report.md" && ok || bad "summary names the failed study"
+grep -q "2 of 3 studies ok; failed: engagement" "$T/f/report.md" && ok || bad "summary names the failed study"
+grep -q "(2 of 3 studies ok; failed: engagement)" "$T/err" && ok || bad "stderr counts as the report does: $(tail -1 "$T/err")"
 [ -s "$T/f/report.html" ] && ok || bad "report.html written despite the failure"
 # SIGINT: the running study stops, the rest are not started, the report says so
 "$SQ" reproduce --quick --out "$T/i" --studies engagement,glass_arm,scales >"$T/out" 2>"$T/err" &
@@ -77,6 +78,9 @@ wait $pid; rc=$?
 [ $rc = 1 ] && ok || bad "interrupted reproduce exits 1, got $rc"
 grep -q "interrupted" "$T/i/report.md" && grep -q "not run: .*scales" "$T/i/report.md" && ok || bad "the report says what was not run: $(tail -5 "$T/i/report.md")"
 ls "$T/i" | grep -q '\.tmp\.' && bad "temporary files left after SIGINT" || ok
+# stderr's count is the report's: the studies not run are not ok
+cnt=$(sed -n 's/^\([0-9]*\) of 3 studies ok.*/\1/p' "$T/i/report.md")
+grep -q "($cnt of 3 studies ok.*not run (interrupted))" "$T/err" && ok || bad "stderr after SIGINT: $(tail -1 "$T/err"), report: $cnt ok"
 # bad options
 "$SQ" reproduce --out "$T/x" --studies nosuch 2>"$T/err"; [ $? = 2 ] && grep -q "unknown study 'nosuch'" "$T/err" && [ ! -e "$T/x" ] && ok || bad "unknown study"
 
