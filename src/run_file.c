@@ -114,6 +114,14 @@ static int handler(void *user, const char *section, const char *name, const char
   }
   if (!flush_pending(c)) return 0;
   int is_kind = strcmp(section, "run") == 0 && strcmp(name, "kind") == 0;
+  if (!c->seen_kind && !is_kind && section[0] == '\0') {
+    char msg[300];
+    snprintf(msg, sizeof msg,
+             "%.60s: a key before any section header: a run file starts with [run] and "
+             "kind = ... (docs/run-files.md)",
+             name);
+    return fail(c, msg);
+  }
   if (!c->seen_kind && !is_kind)
     return fail(c, "run.kind must be the first key of the file: it selects the keys and their "
                    "defaults");

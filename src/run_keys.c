@@ -79,6 +79,16 @@ static void squash(const char *in, char *out, size_t n) {
 }
 
 static void suggest(const char *section, const char *name, int kind, char *out, size_t n) {
+  /* the sections of the files that add to a run file: not keys of a run */
+  static const char *const studies[][2] = {{"sweep", "a sweep (squama sweep)"},
+                                           {"fit", "a fit (squama fit)"},
+                                           {"sensitivity", "a sensitivity study (squama sensitivity)"}};
+  for (size_t i = 0; i < sizeof studies / sizeof studies[0]; i++)
+    if (!strcmp(section, studies[i][0])) {
+      snprintf(out, n, "; a [%s] section makes this file %s, not a single run", section,
+               studies[i][1]);
+      return;
+    }
   char full[160], best[160] = "", sq[160];
   int bd = 99;
   snprintf(full, sizeof full, "%s.%s", section, name);
@@ -165,7 +175,8 @@ static sqStatus set_value(sqRunParams *d, const Key *k, const char *value, char 
     } else if (!strcmp(value, "false") || !strcmp(value, "0") || !strcmp(value, "no")) {
       *(int *)base = 0;
     } else {
-      sq__err(err, err_sz, "%s.%s: '%s' is not true or false", k->section, k->name, value);
+      sq__err(err, err_sz, "%s.%s: '%s' is not true or false (true, yes or 1; false, no or 0)",
+              k->section, k->name, value);
       return SQ_ERR_INPUT;
     }
     return SQ_OK;

@@ -137,9 +137,13 @@ static sqStatus drive_path(const sqRun *r, sqScene *sc, sqPathDef *p, char *err,
     }
     int n;
     double *t, *x, *y;
+    char why[1024] = "";
     sqStatus st = sq_path_read(path, d->path_time_unit_s, d->path_length_unit_mm, &n, &t, &x, &y,
-                               err, err_sz);
-    if (st != SQ_OK) return st;
+                               why, sizeof why);
+    if (st != SQ_OK) { /* the key that named the table, then the table's own message */
+      sq__err(err, err_sz, "path.file = %s: %s", d->path_file, why);
+      return st;
+    }
     sc->path_block = t;
     p->kind = SQ_PATH_TABLE;
     p->table = (sqPathTable){n, t, x, y};
