@@ -12,16 +12,19 @@ static const CliOption run_opts[] = {
     {"out", "DIR", "output folder (created)", 0},
     {"set", "K=V", "override a key, e.g. --set scale.k_base_Nmm_per_rad=5.12", 1},
     {"quiet", NULL, "no progress display", 0},
-    {"no-figures", NULL, "do not draw the run's figures (fig4, fig5, fig3b, load_cell)", 0},
+    {"no-figures", NULL, "do not draw the run's figures (fig4, fig5, fig3b, load_cell, belly, belly_frames)", 0},
     {"keys", NULL, "list every run-file key with its unit and meaning, and exit", 0},
 };
 
 static const CliCommand run_cmd = {
     "run", "FILE.ini --out DIR [--set section.key=value ...] [--quiet] [--no-figures]",
     "Runs a run file (docs/run-files.md): an engagement of a scale with a pillar,\n"
-    "a glass arm pushing a pillar, or a scale on the load-cell arm.  Writes\n"
+    "a glass arm pushing a pillar, a scale on the load-cell arm, or a belly of\n"
+    "scales on a surface of pillars.  Writes\n"
     "  DIR/timeseries.csv  one row per output interval\n"
-    "  DIR/summary.csv     one row: engagement, forces, end reason, work done\n"
+    "  DIR/summary.csv     one row: the run's outcome (engagement or the belly's\n"
+    "                      hold and friction), forces, end reason, steps\n"
+    "  DIR/scales.csv      a belly run: one row per scale\n"
     "  DIR/timing.csv      the wall time (the one thing that differs between reruns)\n"
     "  DIR/frames.csv      every body's nodes at each frame time (for drawing)\n"
     "  DIR/run.ini         the fully resolved parameters, version and revision\n"
@@ -115,30 +118,65 @@ static void on_progress(void *user, double t, double t_end) {
   }
 }
 
+/* One --set argument split at its first '=' into key and value, the
+ * blanks around either dropped ("a.b = 5" is "a.b=5"); 0 if it has no
+ * key or no '='. */
+static int set_split(const char *arg, char *key, size_t key_sz, const char **value) {
+  const char *eq = strchr(arg, '=');
+  if (!eq) return 0;
+  const char *k0 = arg, *k1 = eq;
+  while (k0 < k1 && isspace((unsigned char)*k0)) k0++;
+  while (k1 > k0 && isspace((unsigned char)k1[-1])) k1--;
+  if (k1 == k0 || (size_t)(k1 - k0) >= key_sz) return 0;
+  memcpy(key, k0, (size_t)(k1 - k0));
+  key[k1 - k0] = '\0';
+  const char *v = eq + 1;
+  while (isspace((unsigned char)*v)) v++;
+  *value = v;
+  return 1;
+}
+
 int set_assigning(const char **sets, int nsets, const char *const *keys, int nkeys, int *which) {
-  for (int i = 0; i < nsets; i++)
-    for (int k = 0; k < nkeys; k++) {
-      size_t n = strlen(keys[k]);
-      if (!strncmp(sets[i], keys[k], n) && sets[i][n] == '=') {
+  for (int i = 0; i < nsets; i++) {
+    char key[256];
+    const char *v;
+    if (!set_split(sets[i], key, sizeof key, &v)) continue;
+    for (int k = 0; k < nkeys; k++)
+      if (!strcmp(key, keys[k])) {
         *which = k;
         return i;
       }
-    }
+  }
   return -1;
 }
 
 int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd) {
   char err[1024] = "";
   for (int i = 0; i < nsets; i++) {
-    char key[256];
-    const char *eq = strchr(sets[i], '=');
-    if (!eq || eq == sets[i] || (size_t)(eq - sets[i]) >= sizeof key) {
+    char key[256], value[1024];
+    const char *v;
+    if (!set_split(sets[i], key, sizeof key, &v)) {
       fprintf(stderr, "squama %s: --set '%s': expected section.key=value\n", cmd, sets[i]);
       return EXIT_INPUT;
     }
-    memcpy(key, sets[i], (size_t)(eq - sets[i]));
-    key[eq - sets[i]] = '\0';
-    if (sq_run_set(r, key, eq + 1, err, sizeof err) != SQ_OK) {
+    size_t n = strlen(v);
+    while (n > 0 && isspace((unsigned char)v[n - 1])) n--;
+    if (n >= sizeof value) {
+      fprintf(stderr, "squama %s: --set %s: the value is longer than %zu characters\n", cmd, key,
+              sizeof value - 1);
+      return EXIT_INPUT;
+    }
+    snprintf(value, sizeof value, "%.*s", (int)n, v);
+    static const char *const study_sections[] = {"sweep.", "fit.", "sensitivity."};
+    for (size_t k = 0; k < sizeof study_sections / sizeof study_sections[0]; k++)
+      if (!strncmp(key, study_sections[k], strlen(study_sections[k]))) {
+        fprintf(stderr,
+                "squama %s: --set %s: --set changes the keys of the run; the [%.*s] section's "
+                "keys are set in the file\n",
+                cmd, key, (int)strlen(study_sections[k]) - 1, study_sections[k]);
+        return EXIT_INPUT;
+      }
+    if (sq_run_set(r, key, value, err, sizeof err) != SQ_OK) {
       fprintf(stderr, "squama %s: --set: %s\n", cmd, err);
       return EXIT_INPUT;
     }
@@ -301,6 +339,33 @@ fail:
   return EXIT_RUNTIME;
 }
 
+/* The run's outcome in one line on stderr: the paper's engagement values,
+ * or, for a kind without them (the belly), its summary values up to
+ * end_reason as they are named in summary.csv. */
+static void closing_line(const sqRun *run, const sqRunResult *res) {
+  const char *const *cols;
+  int nc = sq_run_columns(run, SQ_SHOW_SUMMARY, &cols), paper = 0;
+  for (int i = 0; i < nc; i++) paper |= !strcmp(cols[i], "max_horizontal_disp_mm");
+  if (paper) {
+    fprintf(stderr, "engaged %s, max horizontal displacement %.4g mm, peak F %.4g N, ",
+            sq_result_number(res, "engaged") != 0.0 ? "yes" : "no",
+            sq_result_number(res, "max_horizontal_disp_mm"), sq_result_number(res, "peak_F_N"));
+  } else {
+    for (int i = 0; i < nc && strcmp(cols[i], "end_reason"); i++) {
+      const sqValue *v = sq_result_find(res, cols[i]);
+      if (!v) continue;
+      if (v->kind == SQ_VALUE_BOOL)
+        fprintf(stderr, "%s %s, ", cols[i], v->number != 0.0 ? "yes" : "no");
+      else if (v->kind == SQ_VALUE_TEXT)
+        fprintf(stderr, "%s %s, ", cols[i], v->text);
+      else
+        fprintf(stderr, "%s %.4g, ", cols[i], v->number);
+    }
+  }
+  fprintf(stderr, "end: %s (%.0f steps, %.2f s)\n", res->end_reason,
+          sq_result_number(res, "steps"), res->wall_s);
+}
+
 int cmd_run(int argc, char **argv) {
   CliArgs a;
   int rc = cli_parse(&run_cmd, argc, argv, &a);
@@ -346,13 +411,7 @@ int cmd_run(int argc, char **argv) {
   if (rc == EXIT_OK) {
     sqRunResult res;
     rc = run_to_dir(run, out, flags, argc, argv, &res);
-    if (rc == EXIT_OK && !(flags & RUN_QUIET))
-      fprintf(stderr,
-              "engaged %s, max horizontal displacement %.4g mm, peak F %.4g N, end: %s "
-              "(%.0f steps, %.2f s)\n",
-              sq_result_number(&res, "engaged") != 0.0 ? "yes" : "no",
-              sq_result_number(&res, "max_horizontal_disp_mm"), sq_result_number(&res, "peak_F_N"),
-              res.end_reason, sq_result_number(&res, "steps"), res.wall_s);
+    if (rc == EXIT_OK && !(flags & RUN_QUIET)) closing_line(run, &res);
     sq_run_free(run);
   }
   cli_args_free(&a);

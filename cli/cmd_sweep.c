@@ -28,8 +28,9 @@ static const CliCommand sweep_cmd = {
     "level by level (an adaptive map that finds its own crests).\n"
     "Writes DIR/sweep.csv: index, the parameters, status, level, then the run's\n"
     "result values (engaged, max_horizontal_disp_mm, peak_F_N, ...), one row per\n"
-    "point, the same bytes at any thread or process count; DIR/crest.csv: along\n"
-    "param1, the largest engagement of every row. Killed and started again with the\n"
+    "point, the same bytes at any thread or process count; for the kinds with\n"
+    "max_horizontal_disp_mm, DIR/crest.csv: along param1, the largest engagement of\n"
+    "every row. Killed and started again with the\n"
     "same arguments, it finishes the remaining points.\n",
     sweep_opts, (int)(sizeof sweep_opts / sizeof sweep_opts[0]), 1};
 
@@ -42,8 +43,19 @@ typedef struct {
   int quiet, figures;
 } SweepOut;
 
-/* DIR/crest.csv from the rows; 0 or -1 after a message. */
+/* The run's kind has crests: its sweep rows carry max_horizontal_disp_mm
+ * (engagement, glass_arm; not load_cell or belly). */
+static int has_crests(const sqRun *base) {
+  const char *const *cols;
+  int nc = sq_run_columns(base, SQ_SHOW_SWEEP, &cols), has = 0;
+  for (int i = 0; i < nc; i++) has |= !strcmp(cols[i], "max_horizontal_disp_mm");
+  return has;
+}
+
+/* DIR/crest.csv from the rows (none for a kind without crests); 0 or -1
+ * after a message. */
 static int write_crests(const SweepOut *s, char **rows) {
+  if (!has_crests(s->base)) return 0;
   long nr = 1;
   for (int d = 1; d < sq_sweep_dims(s->sw); d++) nr *= sq_sweep_count(s->sw, d);
   sqSweepCrest *c = malloc(sizeof *c * (size_t)nr);
@@ -101,8 +113,10 @@ static int sweep_finish(void *user, const char *header, char **rows, long n) {
     if (lv > 0)
       snprintf(refined, sizeof refined, " (%ld on the grid, %ld from refinement)",
                sq_sweep_grid_points(s->sw), n - sq_sweep_grid_points(s->sw));
-    fprintf(stderr, "sweep: %s/sweep.csv: %ld points%s, %ld failed (their status is in the file); %s/crest.csv\n",
-            s->out, n, refined, nfail, s->out);
+    fprintf(stderr, "sweep: %s/sweep.csv: %ld points%s, %ld failed (their status is in the file)", s->out,
+            n, refined, nfail);
+    if (has_crests(s->base)) fprintf(stderr, "; %s/crest.csv", s->out);
+    fputc('\n', stderr);
   }
   if (s->figures) figures_for(s->out, 0, s->quiet);
   return EXIT_OK;

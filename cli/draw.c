@@ -344,6 +344,14 @@ int animate_frames(const char *dir, double fps, int max_frames, int gif, int qui
   Frames f;
   char err[8192];
   int rc = EXIT_INPUT;
+  if (cli_dir_kind(dir) == CLI_KIND_BELLY) {
+    fprintf(stderr,
+            "squama animate: %s is a belly run: animate draws the runs of one scale (engagement, "
+            "glass_arm, load_cell); `squama draw %s --at T1,T2,...` draws the belly's frames at "
+            "chosen times\n",
+            dir, dir);
+    return rc;
+  }
   if (frames_load(dir, &f, err, sizeof err) != 0) {
     fprintf(stderr, "squama animate: %s\n", err);
     frames_free(&f);

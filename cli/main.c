@@ -13,7 +13,7 @@ static const char usage[] =
     "  reproduce   run every study of the paper into a report folder\n"
     "  describe    print a body's derived segment table (CSV, with units)\n"
     "  cantilever  the cantilever validation of paper 3.6 (Fig. 3a)\n"
-    "  run         run a run file: engagement, glass arm or load-cell (Figs. 3b, 4, 5)\n"
+    "  run         run a run file: engagement, glass arm, load cell or belly (Figs. 3b, 4, 5)\n"
     "  estimate-k  base stiffness from load-cell measurements (eq. 8, Table 2)\n"
     "  scales-needed  engaged scales that hold a snake (section 4)\n"
     "  sweep       a grid of runs over 1-3 parameters, threads and MPI (Fig. 7)\n"

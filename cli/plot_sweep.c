@@ -20,8 +20,9 @@ typedef struct {
   double *ux, *uy;
   int nx, ny;
   double lo, hi;
-  long nfail, nanch, nrefined;
+  long nfail, nanch, nrefined, nempty; /* nempty: ended normally, no value (e.g. no contact) */
   char fail_status[64];
+  int fig7;                  /* the metric is Fig. 7's max_horizontal_disp_mm */
   int c_level, refined[2];   /* refined[k]: param k+1 has points off the grid */
   double *crest_x, *crest_y; /* crest.csv's crests, if the folder has one */
   int ncrest;
@@ -310,7 +311,12 @@ static void draw_fig7(void *vp) {
   free(c.q);
   free(c.qi);
   free(c.pts);
-  fig_box(f->plab[0], f->plab[1], "Engagement over the sweep (Fig. 7)");
+  char title[192];
+  if (f->fig7)
+    snprintf(title, sizeof title, "Engagement over the sweep (Fig. 7)");
+  else
+    snprintf(title, sizeof title, "%s over the sweep", f->mlab);
+  fig_box(f->plab[0], f->plab[1], title);
   if (f->ncrest > 0) { /* crest.csv: the largest engagement along param1, per row */
     fig_line(f->crest_x, f->crest_y, f->ncrest, FIG_WHITE, 1, 1.5);
     fig_points(f->crest_x, f->crest_y, f->ncrest, FIG_WHITE, FIG_DOT);
@@ -319,14 +325,17 @@ static void draw_fig7(void *vp) {
     double bx = sq_table_value(f->t, (int)best_r, f->c_p[0]), by = sq_table_value(f->t, (int)best_r, f->c_p[1]);
     fig_points(&bx, &by, 1, FIG_WHITE, FIG_PLUS);
   }
-  char note[384], anote[96] = "", cnote[64] = "";
+  char note[384], anote[96] = "", cnote[64] = "", gnote[160] = "";
   if (f->nanch) snprintf(anote, sizeof anote, "black, o: %ld anchored points;  ", f->nanch);
   if (f->ncrest) snprintf(cnote, sizeof cnote, "white line: the crest of each row;  ");
-  if (f->nfail)
-    snprintf(note, sizeof note, "%sgrey, x: %ld failed points (%s);  %s+: the largest value", anote,
-             f->nfail, f->fail_status, cnote);
-  else
-    snprintf(note, sizeof note, "%s%s+: the largest value", anote, cnote);
+  if (f->nfail && f->nempty)
+    snprintf(gnote, sizeof gnote, "grey, x: %ld failed points (%s), %ld with no value;  ", f->nfail,
+             f->fail_status, f->nempty);
+  else if (f->nfail)
+    snprintf(gnote, sizeof gnote, "grey, x: %ld failed points (%s);  ", f->nfail, f->fail_status);
+  else if (f->nempty)
+    snprintf(gnote, sizeof gnote, "grey, x: %ld points with no value (it does not apply);  ", f->nempty);
+  snprintf(note, sizeof note, "%s%s%s+: the largest value", anote, gnote, cnote);
   fig_char_scale(0.85);
   fig_mtex("b", 5.6, 0.0, 0.0, note);
   if (f->nrefined) {
@@ -336,6 +345,19 @@ static void draw_fig7(void *vp) {
   }
   fig_char_scale(1.0);
   fig_colorbar(f->lo, f->hi, f->mlab);
+}
+
+/* The map's value without --metric: max_horizontal_disp_mm (Fig. 7) if
+ * the kind has it, else the first result column after `level` that holds a
+ * number (the belly's mu_eff, the load cell's final_opening_deg). */
+static const char *default_metric(const sqTable *t) {
+  const char *fig7 = "max_horizontal_disp_mm";
+  int c0 = sq_table_column(t, "level");
+  if (sq_table_column(t, fig7) >= 0 || c0 < 0) return fig7;
+  for (int c = c0 + 1; c < sq_table_columns(t); c++)
+    for (int r = 0; r < sq_table_rows(t); r++)
+      if (isfinite(sq_table_value(t, r, c))) return sq_table_name(t, c);
+  return fig7;
 }
 
 int plot_sweep(const char *dir, const char *metric, int quiet) {
@@ -357,13 +379,14 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
     sq_table_free(f.t);
     return 0;
   }
-  const char *m = metric ? metric : "max_horizontal_disp_mm";
+  const char *m = metric ? metric : default_metric(f.t);
   f.c_metric = sq_table_column(f.t, m);
   if (f.c_metric < 0) {
     snprintf(err, sizeof err, "%s: no column '%s' to map (--metric names one of the result columns)", path, m);
     goto fail;
   }
   label_of(m, f.mlab, sizeof f.mlab);
+  f.fig7 = !strcmp(m, "max_horizontal_disp_mm");
   for (int k = 0; k < f.np; k++) {
     f.c_p[k] = 1 + k;
     label_of(sq_table_name(f.t, 1 + k), f.plab[k], sizeof f.plab[k]);
@@ -390,6 +413,7 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
     if (oc == 0) {
       double v = sq_table_value(f.t, r, f.c_metric);
       fig_range(&v, 1, &f.lo, &f.hi);
+      if (!isfinite(v)) f.nempty++;
     } else if (oc == 1) {
       f.nanch++;
     } else {

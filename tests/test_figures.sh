@@ -77,6 +77,18 @@ mkdir -p "$T/swf" && mv "$T/sw2.csv" "$T/swf/sweep.csv"
 "$SQ" plot "$T/swf" --metric peak_F_N --quiet && ok || bad "plot --metric"
 "$SQ" plot "$T/swf" --metric no_such_column 2>"$T/err"; [ $? = 2 ] && grep -q "no column 'no_such_column'" "$T/err" && ok || bad "unknown metric: $(cat "$T/err")"
 
+# a belly: its closing line gives its own values (not the engagement's NaNs),
+# animate refuses it by name, and a sweep of it maps mu_eff, without crest.csv
+"$SQ" run "$EX/belly_drag_backward.ini" --set run.t_end_s=0.05 --set belly.scales=2 --out "$T/be" \
+  --no-figures 2>"$T/err" || bad "belly run: $(cat "$T/err")"
+tail -1 "$T/err" | grep -q '^held no, mu_eff [0-9.]*, peak_resisting_F_N ' && ! tail -1 "$T/err" | grep -qi nan && ok ||
+  bad "belly closing line: $(tail -1 "$T/err")"
+"$SQ" animate "$T/be" 2>"$T/err"; [ $? = 2 ] && grep -q "is a belly run" "$T/err" && ok || bad "animate of a belly: $(cat "$T/err")"
+{ cat "$EX/belly_drag_backward.ini"; printf '\n[sweep]\nparam1 = surface.height_mm\nvalues1 = 3, 4\n'; } > "$T/bsw.ini"
+"$SQ" sweep "$T/bsw.ini" --set run.t_end_s=0.05 --set belly.scales=2 --out "$T/bsw" 2>"$T/err" || bad "belly sweep: $(cat "$T/err")"
+png "$T/bsw/fig7.png" 1000 720
+[ ! -e "$T/bsw/crest.csv" ] && ! grep -q "crest" "$T/err" && ok || bad "a belly sweep has no crests: $(cat "$T/err")"
+
 # a map of one value everywhere (an empty colour scale, which PLplot refused
 # as an invalid window), and one where every point anchored (no value at
 # all): drawn without PLplot's warnings
