@@ -15,6 +15,7 @@
 #include "observe.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -427,6 +428,11 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
   double next_out = 0.0, next_frame = 0.0, next_prog = 0.0;
   long k_out = 0, k_frame = 0;
   sqStatus run_st = SQ_OK;
+  /* the state of the last row and frame: a step that failed without moving
+   * the state (e.g. SQ_ERR_UNSTABLE) ends the run at a state already
+   * written, which is not written again */
+  uint64_t row_steps = UINT64_MAX, frame_steps = UINT64_MAX;
+  double row_t = NAN, frame_t = NAN;
   for (;;) {
     int stop = watch(m, s, sq__integrator_scratch(in), d, mon, eng, &sums);
     int engaged_count = 0, anchored_count = 0;
@@ -456,7 +462,11 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
     }
     int at_end = s->t >= t_end || run_st != SQ_OK || stop;
     int sampled = 0;
-    if (cb && cb->sample && (due || at_end)) {
+    int moved_row = s->stats.steps != row_steps || !(s->t == row_t),
+        moved_frame = s->stats.steps != frame_steps || !(s->t == frame_t);
+    if (cb && cb->sample && (due || at_end) && moved_row) {
+      row_steps = s->stats.steps;
+      row_t = s->t;
       row_fill(m, s, d, &row, engaged_count, anchored_count);
       sqRow r = {row.n, row.names, row.kinds, row.values, row.texts};
       if (cb->sample(cb->user, &r)) {
@@ -470,7 +480,10 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
     } else if (sampled) {
       next_out = (double)(++k_out) * d->output_interval_s;
     }
-    if (cb && cb->frame && ((s->t >= next_frame - 1e-9 * d->frame_interval_s && !mid) || at_end)) {
+    if (cb && cb->frame && ((s->t >= next_frame - 1e-9 * d->frame_interval_s && !mid) || at_end) &&
+        moved_frame) {
+      frame_steps = s->stats.steps;
+      frame_t = s->t;
       if (cb->frame(cb->user, m, s)) {
         run_st = SQ_ERR_INTERRUPTED;
         at_end = 1;

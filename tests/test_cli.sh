@@ -81,6 +81,10 @@ expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b4" --set integrator.d
 expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/nf" --quiet --set integrator.dt_s=2e-5 --set run.output_interval_s=1e-4
 grep -q "at t = " "$T/err" && grep -q "integrator.dt_s" "$T/err" && ok || bad "failure names the time and the fix: $(cat "$T/err")"
 grep -q ',SQ_ERR_' "$T/nf/summary.csv" && ok || bad "summary records the failure"
+# every row and frame once: the failed step left the state where the last row was
+for f in timeseries frames; do
+  [ -z "$(cut -d, -f1-3 "$T/nf/$f.csv" | sort | uniq -d)" ] && ok || bad "$f.csv repeats a row after the failure: $(cut -d, -f1-3 "$T/nf/$f.csv" | sort | uniq -d | head -2)"
+done
 # budgets: an RK4 run beyond its step budget is refused before it starts
 # (the default budget too: 1e12 steps would take months); an adaptive one
 # is stopped when it has spent it
@@ -90,6 +94,7 @@ expect 2 "$SQ" run "$EX/engagement_active.ini" --out "$T/nb" --set integrator.dt
 grep -q "1e+12 steps, more than the budget run.max_steps = 1e+08 (the default): raise run.max_steps" "$T/err" && [ ! -e "$T/nb" ] && ok || bad "default step budget: $(cat "$T/err")"
 expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/nb" --quiet --set run.max_steps=200 --set integrator.method=rkf45
 grep -q "run.max_steps" "$T/err" && grep -q ',SQ_ERR_BUDGET,' "$T/nb/summary.csv" && ok || bad "step budget, adaptive: $(cat "$T/err")"
+[ -z "$(cut -d, -f1 "$T/nb/timeseries.csv" | uniq -d)" ] && ok || bad "timeseries.csv repeats its last row at the budget"
 expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/nw" --quiet --set run.max_wall_s=1e-6
 grep -q ',SQ_ERR_BUDGET,' "$T/nw/summary.csv" && ok || bad "wall-time budget: $(cat "$T/err")"
 expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/np" --quiet --set contact.penetration_limit_mm=1e-3
