@@ -16,7 +16,7 @@
 
 void csv_num(FILE *f, double v) {
   if (isnan(v)) return;
-  fprintf(f, "%.10g", v);
+  fprintf(f, "%.10g", v == 0.0 ? 0.0 : v); /* a negative zero is written 0 */
 }
 
 void csv_value(FILE *f, const sqValue *v) {

@@ -50,8 +50,8 @@ static size_t cell(char *buf, size_t n, const sqValue *v) {
   case SQ_VALUE_COUNT: return (size_t)snprintf(buf, n, ",%llu", (unsigned long long)v->number);
   case SQ_VALUE_TEXT: return (size_t)snprintf(buf, n, ",%s", v->text);
   default:
-    return isfinite(v->number) ? (size_t)snprintf(buf, n, ",%.10g", v->number)
-                               : (size_t)snprintf(buf, n, ",");
+    return isfinite(v->number) ? (size_t)snprintf(buf, n, ",%.10g", v->number == 0.0 ? 0.0 : v->number)
+                               : (size_t)snprintf(buf, n, ","); /* a negative zero is written 0 */
   }
 }
 
