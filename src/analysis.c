@@ -54,9 +54,11 @@ sqStatus sq_estimate_k(const sqLoadCellRow *rows, int n, double mu, sqStiffnessE
     if (out[i].k_down_Nmm_per_rad > lo) lo = out[i].k_down_Nmm_per_rad;
     if (out[i].k_up_Nmm_per_rad < hi) hi = out[i].k_up_Nmm_per_rad;
   }
-  *k_min = lo;
+  /* a negative k_down (friction's moment larger than the force's) bounds
+   * nothing: a spring's k is at least 0 */
+  *k_min = lo > 0.0 ? lo : 0.0;
   *k_max = hi;
-  *consistent = lo <= hi;
+  *consistent = *k_min <= hi;
   return SQ_OK;
 }
 

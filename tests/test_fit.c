@@ -124,6 +124,12 @@ static void test_table2(void) {
   sq_estimate_k(alt, 4, mu, ka, &lo, &hi, &ok, err, sizeof err);
   CHECK(fabs(ka[2].k_up_Nmm_per_rad - up[2]) > 1.0, "theta, not theta_o, misses scale 3: %.2f",
         ka[2].k_up_Nmm_per_rad);
+  /* a friction so large that every k_down is negative: the interval starts
+   * at 0, not at a negative stiffness */
+  CHECK(sq_estimate_k(rows, n, 2.0, k, &lo, &hi, &ok, err, sizeof err) == SQ_OK, "%s", err);
+  CHECK(k[0].k_down_Nmm_per_rad < 0 && k[1].k_down_Nmm_per_rad < 0 && k[2].k_down_Nmm_per_rad < 0 &&
+            k[3].k_down_Nmm_per_rad < 0 && lo == 0.0 && ok && hi > 0,
+        "mu = 2: k_down %.3f ..., interval %.3f-%.3f", k[0].k_down_Nmm_per_rad, lo, hi);
   /* no consistent k when the rows disagree */
   rows[0].F_N = 3.0;
   sq_estimate_k(rows, n, mu, k, &lo, &hi, &ok, err, sizeof err);

@@ -1133,7 +1133,9 @@ typedef struct {
 
 /**
  * Eq. 8 for each row, and the interval consistent with all of them:
- * [max of the downs, min of the ups]; *consistent = 0 if it is empty.
+ * [max of the downs and 0, min of the ups] (N*mm/rad; a down below 0, where
+ * friction's moment passes the force's, bounds nothing); *consistent = 0
+ * if it is empty.
  * The angle is theta_o (from the belly), in radians: the paper's printed
  * numbers are reproduced with it (docs/model.md#table-2).
  */
