@@ -77,6 +77,8 @@ expect 2 "$SQ" run "$T/bad.ini" --out "$T/b2"
 grep -q "bad.ini:11: pillar.segmnts: unknown key; did you mean pillar.segments" "$T/err" && ok || bad "file:line: key in the message: $(cat "$T/err")"
 expect 2 "$SQ" run "$T/missing.ini" --out "$T/b3"
 expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b4" --set integrator.dt_s=abc
+expect 0 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b6" --quiet --no-figures --set run.t_end_s=0.01 --set ' run.t_end_s = 0.002 '
+grep -q "^t_end_s = 0.002 " "$T/b6/run.ini" && ok || bad "--set with blanks around the key and value, the last of two"
 # numerical failure: exit 3 with the time and what to change
 expect 3 "$SQ" run "$EX/engagement_passive.ini" --out "$T/nf" --quiet --set integrator.dt_s=2e-5 --set run.output_interval_s=1e-4
 grep -q "at t = " "$T/err" && grep -q "integrator.dt_s" "$T/err" && ok || bad "failure names the time and the fix: $(cat "$T/err")"
