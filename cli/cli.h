@@ -189,6 +189,11 @@ int sweep_run(const SweepJob *j);
  * its index, with the key's index in *which; -1 if none does. */
 int set_assigning(const char **sets, int nsets, const char *const *keys, int nkeys, int *which);
 /* Apply --set overrides (section.key=value) to a run; prints the error. */
+/* A run that reads a path table and does not pin it: path.sha256 set to
+ * the table's, so that its points (a sweep's, a fit's) all read that
+ * table and a resume with another is refused; an exit status (said on
+ * stderr if say). */
+int pin_path_table(sqRun *run, const char *cmd, int say);
 int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd);
 /* Load a run file and apply --set overrides; prints the error itself. */
 int load_run_with_sets(const char *file, const char **sets, int nsets, sqRun **run,
@@ -298,10 +303,18 @@ int draw_frames(const char *dir, const double *t, int n, const char *name, int q
  * peak resisting force, the end) into DIR/NAME: an exit status. */
 int plot_belly(const char *dir, char labels[][128], char paths[][4096], int n, int quiet);
 int draw_belly(const char *dir, const double *t, int n, const char *name, int quiet);
+/* The belly's frames one at a time, for animate: open (every frame of
+ * DIR/frames.csv, a page of w x h px, one box for all), select frame k,
+ * draw it (a fig_write callback on the BellyAnim), close. */
+typedef struct BellyAnim BellyAnim;
+BellyAnim *belly_anim_open(const char *dir, int *nframes, int *w, int *h, char *err, size_t err_sz);
+void belly_anim_select(BellyAnim *a, int k);
+void belly_anim_draw(void *vp);
+void belly_anim_close(BellyAnim *a);
 /* The kind of the run folder DIR (CLI_KIND_*), from its run.ini; -1 if none. */
 int cli_dir_kind(const char *dir);
-/* The whole run as an animation, DIR/engagement.mp4 (or .gif), at most
- * max_frames frames; returns an exit status. */
+/* The whole run as an animation, DIR/engagement.mp4 (a belly's
+ * DIR/belly.mp4; or .gif), at most max_frames frames; an exit status. */
 int animate_frames(const char *dir, double fps, int max_frames, int gif, int quiet);
 
 /* ---- the paper's printed numbers (paper.c) and its studies (studies.c) ---- */

@@ -106,6 +106,7 @@ int cmd_fit(int argc, char **argv) {
     return EXIT_INPUT;
   }
   rc = apply_sets(base, sets, nsets, "fit");
+  if (rc == EXIT_OK) rc = pin_path_table(base, "fit", 1); /* every evaluation reads the same table */
   cli_args_free(&a); /* out and file point into argv */
   if (rc != EXIT_OK) {
     sq_run_free(base);

@@ -188,6 +188,18 @@ int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd) {
   return EXIT_OK;
 }
 
+int pin_path_table(sqRun *run, const char *cmd, int say) {
+  char file[4200], sha[65], err[1024], given[80] = "";
+  if (!sq_run_table_file(run, file, sizeof file)) return EXIT_OK;
+  if (sq_run_get_text(run, "path.sha256", given, sizeof given) == SQ_OK && given[0]) return EXIT_OK;
+  if (sq_file_sha256(file, sha, err, sizeof err) != SQ_OK ||
+      sq_run_set(run, "path.sha256", sha, err, sizeof err) != SQ_OK) {
+    if (say) fprintf(stderr, "squama %s: path.file: %s\n", cmd, err);
+    return EXIT_INPUT;
+  }
+  return EXIT_OK;
+}
+
 int load_run_with_sets(const char *file, const char **sets, int nsets, sqRun **run,
                        const char *cmd) {
   char err[1024] = "";

@@ -187,6 +187,7 @@ int cmd_sensitivity(int argc, char **argv) {
     }
     if (rc != EXIT_OK) goto done;
   }
+  if ((rc = pin_path_table(base, "sensitivity", rank == 0)) != EXIT_OK) goto done;
   if (!(pts = sq_sensitivity_points(s)) || !(spec = sweep_spec_text(base, sq_sensitivity_to_ini(s)))) {
     fprintf(stderr, "squama sensitivity: out of memory\n");
     rc = EXIT_RUNTIME;

@@ -169,6 +169,8 @@ int cmd_sweep(int argc, char **argv) {
     }
     if (rc != EXIT_OK) goto done;
   }
+  /* the spec names the path table's bytes: a resume with another is refused */
+  if ((rc = pin_path_table(base, "sweep", rank == 0)) != EXIT_OK) goto done;
   char *spec = sweep_spec_text(base, sq_sweep_to_ini(sw));
   if (!spec) {
     rc = EXIT_RUNTIME;

@@ -1,6 +1,8 @@
 /* main.c: the squama command-line tool: subcommand dispatch and help. */
 #include "cli.h"
 
+#include <errno.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char usage[] =
@@ -57,6 +59,31 @@ static int version(void) {
   return EXIT_OK;
 }
 
+/* OMP_NUM_THREADS as OpenMP reads it (a count, or a list of counts per
+ * nesting level), checked before OpenMP does: libgomp crashes on a count
+ * it cannot start, libomp aborts on text.  0 if it is usable or unset. */
+static int bad_thread_env(const char *cmd) {
+  const char *v = getenv("OMP_NUM_THREADS");
+  if (!v || !*v) return 0;
+  const char *p = v;
+  for (;;) {
+    while (*p == ' ' || *p == '\t') p++;
+    char *end;
+    errno = 0;
+    long n = strtol(p, &end, 10);
+    if (end == p || errno || n < 1 || n > 1024) break;
+    p = end;
+    while (*p == ' ' || *p == '\t') p++;
+    if (*p == '\0') return 0;
+    if (*p++ != ',') break;
+  }
+  fprintf(stderr,
+          "squama %s: OMP_NUM_THREADS = '%.60s': a whole number of threads from 1 to 1024 (or a "
+          "list of them, one per nesting level); correct or unset it (--threads N sets the count)\n",
+          cmd, v);
+  return 1;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     fputs(usage, stderr);
@@ -78,7 +105,12 @@ int main(int argc, char **argv) {
     return EXIT_INPUT;
   }
   for (int i = 0; i < NCOMMANDS; i++)
-    if (strcmp(c, commands[i].name) == 0) return commands[i].fn(argc, argv);
+    if (strcmp(c, commands[i].name) == 0) {
+      /* the commands that run points on OpenMP threads */
+      int threaded = !strcmp(c, "sweep") || !strcmp(c, "sensitivity") || !strcmp(c, "reproduce");
+      if (threaded && bad_thread_env(c)) return EXIT_INPUT;
+      return commands[i].fn(argc, argv);
+    }
   fprintf(stderr, "squama: unknown command '%s' (squama --help lists them)\n", c);
   return EXIT_INPUT;
 }

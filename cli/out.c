@@ -134,6 +134,10 @@ int out_mkdir_p(const char *dir) {
 }
 
 int out_refuse_file(const char *dir, const char *cmd) {
+  if (!dir[0]) {
+    fprintf(stderr, "squama %s: --out '': a folder needs a name\n", cmd);
+    return 1;
+  }
   struct stat sb;
   if (stat(dir, &sb) == 0 && !S_ISDIR(sb.st_mode)) {
     fprintf(stderr, "squama %s: --out %s is a file, not a folder\n", cmd, dir);
@@ -226,6 +230,7 @@ static int known_name(const char *name, const char *const *names) {
 int out_dir_begin(OutDir *d, const char *dir, const char *cmd, const char *const *names) {
   memset(d, 0, sizeof *d);
   snprintf(d->cmd, sizeof d->cmd, "%s", cmd);
+  if (out_refuse_file(dir, cmd)) return EXIT_INPUT; /* an empty name, or a file */
   if (snprintf(d->dir, sizeof d->dir, "%s", dir) >= (int)sizeof d->dir - 64) {
     fprintf(stderr, "squama %s: --out %.80s...: the name is too long\n", cmd, dir);
     return EXIT_INPUT;

@@ -303,6 +303,17 @@ static void barrier(const SweepJob *j) {
 
 /* Rank 0: the folder made, locked, its spec checked or written; an exit
  * status (and *lock). */
+/* The first line where a and b differ, as "line N: 'A' against 'B'". */
+static void first_difference(const char *a, const char *b, char *buf, size_t n) {
+  int line = 1;
+  const char *la = a, *lb = b;
+  for (; *a && *a == *b; a++, b++)
+    if (*a == '\n') line++, la = a + 1, lb = b + 1;
+  int wa = (int)strcspn(la, "\n"), wb = (int)strcspn(lb, "\n");
+  snprintf(buf, n, "line %d: '%.*s' against '%.*s'", line, wa < 120 ? wa : 120, la,
+           wb < 120 ? wb : 120, lb);
+}
+
 static int prepare_folder(const SweepJob *j, int *lock) {
   const char *out = j->out;
   char spec_path[4200];
@@ -324,11 +335,14 @@ static int prepare_folder(const SweepJob *j, int *lock) {
               "revision), and one folder holds the rows of one squama only; use another "
               "--out folder, or delete it to start over\n",
               j->cmd, out, spec_path);
-    else
+    else {
+      char diff[400];
+      first_difference(old, j->spec, diff, sizeof diff);
       fprintf(stderr,
-              "squama %s: %s holds a different %s (%s differs from %s); use another "
-              "--out folder, or delete it to start over\n",
-              j->cmd, out, j->what, spec_path, j->file);
+              "squama %s: %s holds a different %s (%s differs from %s, first at its %s); use "
+              "another --out folder, or delete it to start over\n",
+              j->cmd, out, j->what, spec_path, j->file, diff);
+    }
     rc = EXIT_INPUT;
   } else if (!old) {
     OutFile o;

@@ -193,8 +193,21 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
   for (int l = 0; l < m->load_count; l++)
     if (m->loads[l].ramp_s > in->t_quiet) in->t_quiet = m->loads[l].ramp_s;
   if ((def->kind == SQ_INTEGRATOR_IMPLICIT || def->kind == SQ_INTEGRATOR_AUTO) && in->dim > 0) {
+    if (in->dim > SQ_IMPLICIT_MAX_STATES) { /* its n x n Jacobian: 8 n^2 bytes */
+      sq__err(err, err_sz,
+              "integrator.method = %s keeps a dense Jacobian of the %d state variables (%.1f GB, "
+              "and %d right-hand sides for each); it takes at most %d (e.g. fewer run.replicas or "
+              "segments): use integrator.method = rk4 for a model this large",
+              def->kind == SQ_INTEGRATOR_AUTO ? "auto" : "implicit", in->dim,
+              8e-9 * (double)in->dim * (double)in->dim, in->dim, SQ_IMPLICIT_MAX_STATES);
+      sq_integrator_free(in);
+      return SQ_ERR_INPUT;
+    }
     sqStatus st = sq__implicit_new(m, def, &in->imp);
     if (st != SQ_OK) {
+      if (st == SQ_ERR_NOMEM)
+        sq__err(err, err_sz, "integrator: out of memory for the implicit method's %d x %d Jacobian",
+                in->dim, in->dim);
       if (st == SQ_ERR_INPUT)
         sq__err(err, err_sz, "integrator: the implicit method refused its settings (tolerances "
                              "abs %g, rel %g, min_dt %g s; or this SUNDIALS lacks ARKODE's "

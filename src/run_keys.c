@@ -352,6 +352,13 @@ sqStatus sq_run_get(const sqRun *r, const char *key, double *value) {
   return sq__run_params_get(&r->p, k, value);
 }
 
+sqStatus sq_run_get_text(const sqRun *r, const char *key, char *buf, size_t n) {
+  const Key *k = lookup_full(r, key, NULL, 0);
+  if (!k || (k->type != K_STRING && k->type != K_SHA256) || n == 0) return SQ_ERR_INPUT;
+  snprintf(buf, n, "%s", (const char *)cfield(&r->p, k));
+  return SQ_OK;
+}
+
 int sq_run_key_is_real(const sqRun *r, const char *key) {
   char isec[8];
   int idx;

@@ -77,6 +77,8 @@ expect 2 "$SQ" run "$T/bad.ini" --out "$T/b2"
 grep -q "bad.ini:11: pillar.segmnts: unknown key; did you mean pillar.segments" "$T/err" && ok || bad "file:line: key in the message: $(cat "$T/err")"
 expect 2 "$SQ" run "$T/missing.ini" --out "$T/b3"
 expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b4" --set integrator.dt_s=abc
+expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "" --quiet
+grep -q "a folder needs a name" "$T/err" && ok || bad "--out empty: $(cat "$T/err")"
 expect 0 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b6" --quiet --no-figures --set run.t_end_s=0.01 --set ' run.t_end_s = 0.002 '
 grep -q "^t_end_s = 0.002 " "$T/b6/run.ini" && ok || bad "--set with blanks around the key and value, the last of two"
 # numerical failure: exit 3 with the time and what to change
@@ -87,6 +89,9 @@ grep -q ',SQ_ERR_' "$T/nf/summary.csv" && ok || bad "summary records the failure
 for f in timeseries frames; do
   [ -z "$(cut -d, -f1-3 "$T/nf/$f.csv" | sort | uniq -d)" ] && ok || bad "$f.csv repeats a row after the failure: $(cut -d, -f1-3 "$T/nf/$f.csv" | sort | uniq -d | head -2)"
 done
+# a model too large for the implicit method's dense Jacobian is refused by name
+expect 2 "$SQ" run "$EX/engagement_active.ini" --out "$T/nj" --quiet --set integrator.method=implicit --set run.replicas=500
+grep -q "dense Jacobian of the 16000 state variables" "$T/err" && [ ! -e "$T/nj" ] && ok || bad "implicit, too large: $(cat "$T/err")"
 # budgets: an RK4 run beyond its step budget is refused before it starts
 # (the default budget too: 1e12 steps would take months); an adaptive one
 # is stopped when it has spent it
@@ -242,6 +247,14 @@ for f in timeseries.csv frames.csv summary.csv path_table.csv; do cmp -s "$T/tr1
 echo "9,9,0" >> "$T/tr2/path_table.csv"
 expect 2 "$SQ" run "$T/tr2/run.ini" --out "$T/tr3" --quiet
 grep -q "path.sha256: .* the table is not the one this run was made with" "$T/err" && ok || bad "a changed table is refused: $(cat "$T/err")"
+# a sweep over a path table pins the table's bytes: the spec names its
+# SHA-256, and a resume after the table changed is refused, not mixed
+awk 'BEGIN {print "t,x,y"; for (i = 0; i <= 100; i++) printf "%.3f,%.5f,0\n", i * 0.001, i * 0.0262}' > "$T/tab/base.csv"
+{ sed 's/^t_end_s = .*/t_end_s = 0.01/' "$T/tab/run.ini"; printf '\n[sweep]\nparam1 = scale.k_base_Nmm_per_rad\nvalues1 = 3, 4\n'; } > "$T/tab/sw.ini"
+expect 0 "$SQ" sweep "$T/tab/sw.ini" --out "$T/tsw" --quiet --no-figures
+grep -qx "sha256 = $(sha256sum < "$T/tab/base.csv" | cut -c1-64)" "$T/tsw/sweep_spec.ini" && ok || bad "sweep_spec.ini pins the table"
+echo "0.101,2.7,0" >> "$T/tab/base.csv"
+expect 2 "$SQ" sweep "$T/tab/sw.ini" --out "$T/tsw" --quiet --no-figures
 # the fit folder's spec names its squama
 grep -q "^squama_version = " "$T/fit/fit.ini" && grep -q '^\[fit\]' "$T/fit/fit.ini" && ok || bad "fit.ini: version and the resolved fit"
 expect 0 "$SQ" fit "$T/fit/fit.ini" --out "$T/fit2" --quiet --no-figures

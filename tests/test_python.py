@@ -181,6 +181,39 @@ class Runs(unittest.TestCase):
         with self.assertRaises(KeyboardInterrupt):
             squama.run(os.path.join(EX, "engagement_active.ini"), progress=progress)
 
+    def test_a_failing_progress_stops_the_run(self):
+        # progress returns nothing, so its exception must stop the run
+        # through the interrupt: it is raised once, and progress is not
+        # called again after it
+        calls = []
+
+        def progress(t, t_end):
+            calls.append(t)
+            if t > 0.005:
+                raise RuntimeError("stop here")
+        with self.assertRaises(RuntimeError):
+            squama.run(os.path.join(EX, "engagement_active.ini"), progress=progress)
+        self.assertLess(calls[-1], 0.01, "the run went on after the exception")
+        self.assertEqual(sum(1 for t in calls if t > 0.005), 1)
+
+    def test_bad_text_and_types(self):
+        ini = os.path.join(EX, "engagement_active.ini")
+        for bad in (ini + "\0junk",):
+            with self.assertRaises(ValueError):
+                squama.Run(bad)
+        r = squama.Run(ini)
+        with self.assertRaises(ValueError):
+            r["scale.theta0_deg\0x"] = 5
+        with self.assertRaises(ValueError):
+            r["scale.theta0_deg"] = "5\0junk"
+        with self.assertRaises(ValueError):
+            squama.keys("bogus")
+        with self.assertRaises(TypeError):
+            squama.keys(3)
+        self.assertTrue(squama.keys("belly"))
+        with self.assertRaises(ValueError):
+            squama.sweep(os.path.join(EX, "fig7_sweep_quick.ini"), threads=-1)
+
     def test_tracker_units_from_the_header(self):
         # a Tracker export in s and m, and a run file that names no unit:
         # the base travels the track's 2.5 mm, not 2.5 um

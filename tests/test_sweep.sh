@@ -19,6 +19,11 @@ sed -e 's/^t_end_s = 0.2/t_end_s = 0.03/' -e 's/^count1 = 7/count1 = 3/' -e 's/^
 head -1 "$T/t1/sweep.csv" | grep -q '^index,scale.theta_free_deg,scale.k_base_Nmm_per_rad,status,level,engaged,max_horizontal_disp_mm,peak_F_N,' && ok || bad "sweep.csv header"
 cmp -s "$T/t1/sweep.csv" "$T/t2/sweep.csv" && ok || bad "1 and 2 threads give the same bytes"
 awk -F, 'NR>1 && $1 != NR-2 {exit 1}' "$T/t1/sweep.csv" && ok || bad "rows sorted by index"
+# a thread count OpenMP cannot use is bad input, refused before anything is written
+for v in abc 100000 0; do
+  OMP_NUM_THREADS=$v "$SQ" sweep "$T/small.ini" --out "$T/omp" --quiet 2>"$T/err"; rc=$?
+  [ $rc = 2 ] && [ ! -e "$T/omp" ] && grep -q "OMP_NUM_THREADS = '$v'" "$T/err" && ok || bad "OMP_NUM_THREADS=$v: exit $rc: $(tail -1 "$T/err")"
+done
 
 if "$SQ" version | grep -q ' mpi'; then
   mpirun -n 2 "$SQ" sweep "$T/small.ini" --out "$T/m2" --threads 1 --quiet >"$T/mpi.log" 2>&1 || bad "mpirun -n 2: $(tail -3 "$T/mpi.log")"

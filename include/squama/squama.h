@@ -579,6 +579,11 @@ typedef enum {
                               (sqIntegratorDef.switch_ratio) */
 } sqIntegratorKind;
 
+/** The most state variables (2 x the degrees of freedom) the implicit and
+ * automatic methods take: they keep a dense Jacobian (8 n^2 bytes, n
+ * right-hand sides to build); a larger model is refused (SQ_ERR_INPUT). */
+#define SQ_IMPLICIT_MAX_STATES 4096
+
 typedef struct {
   sqIntegratorKind kind;
   double dt_s;           /**< fixed step (RK4), or first step (adaptive, implicit) (s), e.g. 1e-6 */
@@ -991,6 +996,9 @@ SQ_API sqStatus sq_run_set(sqRun *r, const char *key, const char *value, char *e
 /** Read a numeric key (numbers, whole numbers, booleans as 0/1, choices as
  * their index).  SQ_ERR_INPUT if the kind has no such numeric key. */
 SQ_API sqStatus sq_run_get(const sqRun *r, const char *key, double *value);
+/** Read a text key (path.file, path.sha256) into buf (n bytes).
+ * SQ_ERR_INPUT if the kind has no such text key. */
+SQ_API sqStatus sq_run_get_text(const sqRun *r, const char *key, char *buf, size_t n);
 /** 1 if the key is continuous (a real number), 0 otherwise (whole numbers,
  * booleans, choices, text) or unknown. */
 SQ_API int sq_run_key_is_real(const sqRun *r, const char *key);

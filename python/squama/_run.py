@@ -61,6 +61,23 @@ def _raise(st, err, what=""):
     raise Error(msg, status_name(st))
 
 
+def _c_text(text, what):
+    """text (a str) for the C library: a NUL would cut it short there."""
+    if not isinstance(text, str):
+        raise TypeError("%s must be a str, not %s" % (what, type(text).__name__))
+    if "\0" in text:
+        raise ValueError("%s %r holds a NUL character" % (what, text))
+    return text.encode()
+
+
+def _c_path(path, what="path"):
+    """A file name for the C library (str, bytes or os.PathLike), without NUL."""
+    b = os.fsencode(path)
+    if b"\0" in b:
+        raise ValueError("%s %r holds a NUL character" % (what, path))
+    return b
+
+
 def value_text(v):
     """A Python value as run-file text: True -> "true", 12 -> "12",
     0.1 -> "0.1" (the shortest text that reads back to the same double)."""
@@ -108,7 +125,7 @@ class Run:
     def __init__(self, path, set=None):
         err = ffi.new("char[]", _ERR)
         out = ffi.new("sqRun **")
-        st = lib.sq_run_load(os.fsencode(path), out, err, _ERR)
+        st = lib.sq_run_load(_c_path(path), out, err, _ERR)
         if st != lib.SQ_OK:
             _raise(st, err)
         self._ptr = ffi.gc(out[0], lib.sq_run_free)
@@ -123,7 +140,7 @@ class Run:
         self = cls.__new__(cls)
         err = ffi.new("char[]", _ERR)
         out = ffi.new("sqRun **")
-        st = lib.sq_run_new(kind.encode(), os.fsencode(base_dir), out, err, _ERR)
+        st = lib.sq_run_new(_c_text(kind, "kind"), _c_path(base_dir, "base_dir"), out, err, _ERR)
         if st != lib.SQ_OK:
             _raise(st, err)
         self._ptr = ffi.gc(out[0], lib.sq_run_free)
@@ -146,13 +163,14 @@ class Run:
 
     def __setitem__(self, key, value):
         err = ffi.new("char[]", _ERR)
-        st = lib.sq_run_set(self._ptr, key.encode(), value_text(value).encode(), err, _ERR)
+        st = lib.sq_run_set(self._ptr, _c_text(key, "key"), _c_text(value_text(value), "value of " + key),
+                            err, _ERR)
         if st != lib.SQ_OK:
             _raise(st, err)
 
     def __getitem__(self, key):
         v = ffi.new("double *")
-        if lib.sq_run_get(self._ptr, key.encode(), v) != lib.SQ_OK:
+        if lib.sq_run_get(self._ptr, _c_text(key, "key"), v) != lib.SQ_OK:
             raise KeyError("%s: not a numeric key of kind %s" % (key, self.kind))
         return v[0]
 
@@ -209,7 +227,15 @@ def keys(kind=None):
     name = ffi.new("char[]", 128)
     unit = ffi.new("char **")
     doc = ffi.new("char **")
-    k = kind.encode() if kind else ffi.NULL
+    if kind is None:
+        k = ffi.NULL
+    else:
+        k = _c_text(kind, "kind")
+        names = []
+        while lib.sq_run_kind_name(len(names)) != ffi.NULL:
+            names.append(_s(lib.sq_run_kind_name(len(names))))
+        if kind not in names:
+            raise ValueError("kind %r: not one of %s" % (kind, ", ".join(names)))
     i = 0
     while lib.sq_run_key(k, i, name, 128, unit, doc):
         out.append((_s(name), _s(unit[0]), _s(doc[0])))
@@ -277,10 +303,13 @@ class _Collect:
 def _execute(run, want_frames, progress, check):
     c = _Collect(progress)
 
+    stop = ffi.new("int *")
+
     def on_error(exc, val, tb):
         if c.error is None:
             c.error = val if val is not None else exc()
-        return 1  # stop the run
+        stop[0] = 1  # the run stops at its next step (progress returns nothing to say so)
+        return 1
 
     def sample(user, row):
         n = row.count
@@ -311,7 +340,8 @@ def _execute(run, want_frames, progress, check):
         return 0
 
     def prog(user, t, t_end):
-        c.progress(t, t_end)
+        if c.error is None:
+            c.progress(t, t_end)
 
     cb_sample = ffi.callback("int(void *, const sqRow *)", sample, onerror=on_error)
     cb_frame = ffi.callback("int(void *, const sqModel *, const sqState *)", frame,
@@ -319,6 +349,7 @@ def _execute(run, want_frames, progress, check):
     cb_prog = ffi.callback("void(void *, double, double)", prog, onerror=on_error)
     cb = ffi.new("sqRunCallbacks *")
     cb.sample = cb_sample
+    cb.interrupt = ffi.cast("volatile int *", stop)
     if want_frames:
         cb.frame = cb_frame
     if progress is not None:
@@ -512,14 +543,18 @@ def _load_with(loader, path, ctype, free):
     err = ffi.new("char[]", _ERR)
     pbase = ffi.new("sqRun **")
     pobj = ffi.new(ctype + " **")
-    st = loader(os.fsencode(path), pbase, pobj, err, _ERR)
+    st = loader(_c_path(path), pbase, pobj, err, _ERR)
     if st != lib.SQ_OK:
         _raise(st, err)
     return ffi.gc(pbase[0], lib.sq_run_free), ffi.gc(pobj[0], free)
 
 
 def _workers(threads):
-    return threads or os.cpu_count() or 1
+    if threads is None:
+        return os.cpu_count() or 1
+    if isinstance(threads, bool) or not isinstance(threads, int) or not 1 <= threads <= 1024:
+        raise ValueError("threads = %r: a whole number from 1 to 1024 (None: every core)" % (threads,))
+    return threads
 
 
 def sweep(path, threads=None, progress=None):
