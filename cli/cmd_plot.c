@@ -52,7 +52,8 @@ static const CliOption animate_opts[] = {
 static const CliCommand animate_cmd = {
     "animate", "DIR [--fps F] [--max-frames N] [--gif] [--quiet]",
     "Draws every frame of the run in DIR (frames.csv) and joins them with ffmpeg\n"
-    "into DIR/engagement.mp4 (H.264), or DIR/engagement.gif with --gif. Without\n"
+    "into DIR/engagement.mp4 (H.264; a belly run's DIR/belly.mp4), or .gif with\n"
+    "--gif. Without\n"
     "ffmpeg on PATH the frames are kept in DIR/animation_frames/ and the command\n"
     "says so and exits 1.\n",
     animate_opts, (int)(sizeof animate_opts / sizeof animate_opts[0]), 1};

@@ -340,40 +340,44 @@ static int run_prog(char *const argv[]) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-int animate_frames(const char *dir, double fps, int max_frames, int gif, int quiet) {
+/* What animate draws: nframes frames on w x h pages; select(ctx, k) makes
+ * frame k the one draw(ctx) draws. */
+typedef struct {
+  int nframes, w, h;
+  void (*select)(void *ctx, int k);
+  void (*draw)(void *ctx);
+  void *ctx;
+} AnimSource;
+
+/* One scale's frames, one at a time (f first: draw_one reads the Frames). */
+typedef struct {
   Frames f;
+  int sel[1];
+} ScaleAnim;
+
+static void scale_select(void *ctx, int k) { ((ScaleAnim *)ctx)->sel[0] = k; }
+
+static void belly_select(void *ctx, int k) { belly_anim_select(ctx, k); }
+
+/* The frames of src (at most max_frames, evenly spaced) as PNGs, joined by
+ * ffmpeg into DIR/NAME.mp4 (.gif); an exit status. */
+static int animate_source(const char *dir, const char *name_out, const AnimSource *src, double fps,
+                          int max_frames, int gif, int quiet) {
   char err[8192];
   int rc = EXIT_INPUT;
-  if (cli_dir_kind(dir) == CLI_KIND_BELLY) {
-    fprintf(stderr,
-            "squama animate: %s is a belly run: animate draws the runs of one scale (engagement, "
-            "glass_arm, load_cell); `squama draw %s --at T1,T2,...` draws the belly's frames at "
-            "chosen times\n",
-            dir, dir);
-    return rc;
-  }
-  if (frames_load(dir, &f, err, sizeof err) != 0) {
-    fprintf(stderr, "squama animate: %s\n", err);
-    frames_free(&f);
-    return rc;
-  }
   int have_ffmpeg = on_path("ffmpeg");
   char fdir[4096];
   snprintf(fdir, sizeof fdir, "%s/animation_frames", dir);
   if (out_mkdir_p(fdir) != 0) {
     fprintf(stderr, "squama animate: cannot create %s\n", fdir);
-    frames_free(&f);
     return EXIT_RUNTIME;
   }
-  int n = f.nframes < max_frames ? f.nframes : max_frames;
+  int n = src->nframes < max_frames ? src->nframes : max_frames;
   for (int i = n;; i++) { /* frames of an earlier, longer animation would join this one */
     char p[4200];
     snprintf(p, sizeof p, "%s/frame_%05d.png", fdir, i);
     if (remove(p) != 0) break;
   }
-  int sel[1];
-  f.sel = sel;
-  f.nsel = 1;
   cli_signals_catch();
   for (int i = 0; i < n; i++) {
     if (cli_interrupted) {
@@ -382,10 +386,10 @@ int animate_frames(const char *dir, double fps, int max_frames, int gif, int qui
       rc = EXIT_RUNTIME;
       goto out;
     }
-    sel[0] = n > 1 ? (int)((long)i * (f.nframes - 1) / (n - 1)) : 0;
+    src->select(src->ctx, n > 1 ? (int)((long)i * (src->nframes - 1) / (n - 1)) : 0);
     char name[64];
     snprintf(name, sizeof name, "frame_%05d", i);
-    if (fig_write_png(fdir, name, page_w(1), page_h(&f), draw_one, &f, err, sizeof err) != 0) {
+    if (fig_write_png(fdir, name, src->w, src->h, src->draw, src->ctx, err, sizeof err) != 0) {
       cli_progress_done();
       fprintf(stderr, "squama animate: %s\n", err);
       rc = EXIT_RUNTIME;
@@ -407,8 +411,8 @@ int animate_frames(const char *dir, double fps, int max_frames, int gif, int qui
     snprintf(rate, sizeof rate, "%g", fps);
     snprintf(in, sizeof in, "%s/frame_%%05d.png", fdir);
     const char *ext = gif ? "gif" : "mp4";
-    snprintf(tmp, sizeof tmp, "%s/.engagement.tmp.%ld.%s", dir, (long)getpid(), ext);
-    snprintf(dst, sizeof dst, "%s/engagement.%s", dir, ext);
+    snprintf(tmp, sizeof tmp, "%s/.%s.tmp.%ld.%s", dir, name_out, (long)getpid(), ext);
+    snprintf(dst, sizeof dst, "%s/%s.%s", dir, name_out, ext);
     char *mp4[] = {"ffmpeg", "-y", "-loglevel", "error", "-framerate", rate, "-i", in,
                    "-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "scale=trunc(iw/2)*2:trunc(ih/2)*2",
                    tmp, NULL};
@@ -433,6 +437,34 @@ int animate_frames(const char *dir, double fps, int max_frames, int gif, int qui
   }
 out:
   cli_signals_release();
-  frames_free(&f);
+  return rc;
+}
+
+int animate_frames(const char *dir, double fps, int max_frames, int gif, int quiet) {
+  char err[8192];
+  if (cli_dir_kind(dir) == CLI_KIND_BELLY) { /* the belly on the surface */
+    AnimSource src = {0, 0, 0, belly_select, belly_anim_draw, NULL};
+    BellyAnim *a = belly_anim_open(dir, &src.nframes, &src.w, &src.h, err, sizeof err);
+    if (!a) {
+      fprintf(stderr, "squama animate: %s\n", err);
+      return EXIT_INPUT;
+    }
+    src.ctx = a;
+    int rc = animate_source(dir, "belly", &src, fps, max_frames, gif, quiet);
+    belly_anim_close(a);
+    return rc;
+  }
+  ScaleAnim a;
+  if (frames_load(dir, &a.f, err, sizeof err) != 0) {
+    fprintf(stderr, "squama animate: %s\n", err);
+    frames_free(&a.f);
+    return EXIT_INPUT;
+  }
+  a.sel[0] = 0;
+  a.f.sel = a.sel;
+  a.f.nsel = 1;
+  AnimSource src = {a.f.nframes, page_w(1), page_h(&a.f), scale_select, draw_one, &a};
+  int rc = animate_source(dir, "engagement", &src, fps, max_frames, gif, quiet);
+  frames_free(&a.f);
   return rc;
 }

@@ -265,10 +265,12 @@ static void draw_frames_belly(void *vp) {
   }
 }
 
-/* The frames of frames.csv nearest the times t (n of them), and the box. */
-static int belly_frames_load(const char *dir, BellyFrames *f, const double *t, int n,
-                             const BellySeries *s, char *err, size_t err_sz) {
+/* frames.csv, and where each frame starts: *ft the nft frame times, *fs
+ * the first row of each (fs[nft] = the row count). */
+static int frames_index(const char *dir, BellyFrames *f, double **ft, int **fs, int *nft, char *err,
+                        size_t err_sz) {
   memset(f, 0, sizeof *f);
+  *ft = NULL, *fs = NULL, *nft = 0;
   char p[4096];
   snprintf(p, sizeof p, "%s/frames.csv", dir);
   if (cli_table_read(p, &f->fr, err, err_sz) != 0) return -1;
@@ -279,43 +281,37 @@ static int belly_frames_load(const char *dir, BellyFrames *f, const double *t, i
     snprintf(err, err_sz, "%s: no frames", p);
     return -1;
   }
-  double *ft = malloc(sizeof(double) * (size_t)rows);
-  int *fs = malloc(sizeof(int) * (size_t)(rows + 1)), nft = 0;
-  if (!ft || !fs) {
-    free(ft);
-    free(fs);
+  *ft = malloc(sizeof(double) * (size_t)rows);
+  *fs = malloc(sizeof(int) * (size_t)(rows + 1));
+  if (!*ft || !*fs) {
     snprintf(err, err_sz, "out of memory");
     return -1;
   }
   for (int r = 0; r < rows; r++) {
     double tt = sq_table_value(f->fr, r, f->c[0]);
-    if (nft == 0 || tt != ft[nft - 1]) {
-      ft[nft] = tt;
-      fs[nft++] = r;
+    if (*nft == 0 || tt != (*ft)[*nft - 1]) {
+      (*ft)[*nft] = tt;
+      (*fs)[(*nft)++] = r;
     }
   }
-  fs[nft] = rows;
-  for (int i = 0; i < n && f->nsel < 16; i++) {
-    int best = 0;
-    for (int k = 1; k < nft; k++)
-      if (fabs(ft[k] - t[i]) < fabs(ft[best] - t[i])) best = k;
-    int dup = 0;
-    for (int j = 0; j < f->nsel; j++) dup |= f->lo[j] == fs[best];
-    if (dup) continue;
-    f->lo[f->nsel] = fs[best];
-    f->hi[f->nsel] = fs[best + 1];
-    f->times[f->nsel] = ft[best];
-    f->travel[f->nsel] = 0.0;
-    for (int r = 0; r < s->n; r++) /* the travel at the nearest row */
-      if (r == 0 || fabs(s->t[r] - ft[best]) <= fabs(s->t[r - 1] - ft[best])) f->travel[f->nsel] = s->travel[r];
-    f->nsel++;
-  }
-  free(ft);
-  free(fs);
-  /* the box: the scales over the chosen frames, the floor to their top */
+  (*fs)[*nft] = rows;
+  return 0;
+}
+
+/* The body's travel at the row of the series nearest t (mm). */
+static double travel_at(const BellySeries *s, double t) {
+  double v = 0.0;
+  for (int r = 0; r < s->n; r++)
+    if (r == 0 || fabs(s->t[r] - t) <= fabs(s->t[r - 1] - t)) v = s->travel[r];
+  return v;
+}
+
+/* The box of f's panels: the scales over the rows [lo[i], hi[i]) of n
+ * frames, the floor to their top. */
+static void scales_box(BellyFrames *f, const int *lo, const int *hi, int n) {
   double x0 = INFINITY, x1 = -INFINITY, y0 = 0.0, y1 = -INFINITY;
-  for (int i = 0; i < f->nsel; i++)
-    for (int r = f->lo[i]; r < f->hi[i]; r++) {
+  for (int i = 0; i < n; i++)
+    for (int r = lo[i]; r < hi[i]; r++) {
       if (strcmp(sq_table_text(f->fr, r, f->c[1]), "scale") != 0) continue;
       double x = sq_table_value(f->fr, r, f->c[3]), y = sq_table_value(f->fr, r, f->c[4]);
       fig_range(&x, 1, &x0, &x1);
@@ -326,7 +322,83 @@ static int belly_frames_load(const char *dir, BellyFrames *f, const double *t, i
   y1 += 0.1 * (y1 - y0) + 0.2;
   y0 -= 0.3;
   f->box[0] = x0, f->box[1] = x1, f->box[2] = y0, f->box[3] = y1;
+}
+
+/* The frames of frames.csv nearest the times t (n of them), and the box. */
+static int belly_frames_load(const char *dir, BellyFrames *f, const double *t, int n,
+                             const BellySeries *s, char *err, size_t err_sz) {
+  double *ft;
+  int *fs, nft;
+  if (frames_index(dir, f, &ft, &fs, &nft, err, err_sz) != 0) {
+    free(ft);
+    free(fs);
+    return -1;
+  }
+  for (int i = 0; i < n && f->nsel < 16; i++) {
+    int best = 0;
+    for (int k = 1; k < nft; k++)
+      if (fabs(ft[k] - t[i]) < fabs(ft[best] - t[i])) best = k;
+    int dup = 0;
+    for (int j = 0; j < f->nsel; j++) dup |= f->lo[j] == fs[best];
+    if (dup) continue;
+    f->lo[f->nsel] = fs[best];
+    f->hi[f->nsel] = fs[best + 1];
+    f->times[f->nsel] = ft[best];
+    f->travel[f->nsel] = travel_at(s, ft[best]);
+    f->nsel++;
+  }
+  free(ft);
+  free(fs);
+  scales_box(f, f->lo, f->hi, f->nsel);
   return 0;
+}
+
+/* ---- the belly as an animation (squama animate) ---------------------- */
+
+struct BellyAnim {
+  BellyFrames f;
+  BellySeries s;
+  double *ft;
+  int *fs, nft;
+};
+
+BellyAnim *belly_anim_open(const char *dir, int *nframes, int *w, int *h, char *err, size_t err_sz) {
+  BellyAnim *a = calloc(1, sizeof *a);
+  if (!a) {
+    snprintf(err, err_sz, "out of memory");
+    return NULL;
+  }
+  if (series_read(dir, "", &a->s, err, err_sz) != 0 ||
+      frames_index(dir, &a->f, &a->ft, &a->fs, &a->nft, err, err_sz) != 0) {
+    belly_anim_close(a);
+    return NULL;
+  }
+  /* one box for every frame, so the surface stays put */
+  int all_lo = 0, all_hi = a->fs[a->nft];
+  scales_box(&a->f, &all_lo, &all_hi, 1);
+  *nframes = a->nft;
+  *w = FR_W;
+  *h = frames_page_h(1);
+  return a;
+}
+
+void belly_anim_select(BellyAnim *a, int k) {
+  a->f.nsel = 1;
+  a->f.lo[0] = a->fs[k];
+  a->f.hi[0] = a->fs[k + 1];
+  a->f.times[0] = a->ft[k];
+  a->f.travel[0] = travel_at(&a->s, a->ft[k]);
+}
+
+void belly_anim_draw(void *vp) { draw_frames_belly(&((BellyAnim *)vp)->f); }
+
+void belly_anim_close(BellyAnim *a) {
+  if (!a) return;
+  sq_table_free(a->f.fr);
+  series_free(&a->s);
+  free(a->ft);
+  free(a->fs);
+  free(a);
 }
 
 int draw_belly(const char *dir, const double *t, int n, const char *name, int quiet) {

@@ -83,7 +83,10 @@ mkdir -p "$T/swf" && mv "$T/sw2.csv" "$T/swf/sweep.csv"
   --no-figures 2>"$T/err" || bad "belly run: $(cat "$T/err")"
 tail -1 "$T/err" | grep -q '^held no, mu_eff [0-9.]*, peak_resisting_F_N ' && ! tail -1 "$T/err" | grep -qi nan && ok ||
   bad "belly closing line: $(tail -1 "$T/err")"
-"$SQ" animate "$T/be" 2>"$T/err"; [ $? = 2 ] && grep -q "is a belly run" "$T/err" && ok || bad "animate of a belly: $(cat "$T/err")"
+# animate draws the belly on the surface, one frame a page (without ffmpeg: the frames kept)
+PATH=/nonexistent "$SQ" animate "$T/be" --quiet 2>"$T/err"; [ $? = 1 ] && grep -q "ffmpeg was not found" "$T/err" && ok || bad "animate of a belly: $(cat "$T/err")"
+png "$T/be/animation_frames/frame_00000.png" 1200 340
+[ "$(ls "$T/be/animation_frames" | wc -l)" = "$(cut -d, -f1 "$T/be/frames.csv" | sed 1d | uniq | wc -l)" ] && ok || bad "a page per frame of the belly"
 { cat "$EX/belly_drag_backward.ini"; printf '\n[sweep]\nparam1 = surface.height_mm\nvalues1 = 3, 4\n'; } > "$T/bsw.ini"
 "$SQ" sweep "$T/bsw.ini" --set run.t_end_s=0.05 --set belly.scales=2 --out "$T/bsw" 2>"$T/err" || bad "belly sweep: $(cat "$T/err")"
 png "$T/bsw/fig7.png" 1000 720
