@@ -39,18 +39,22 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
   }
   char err[512] = "";
   rc = EXIT_RUNTIME;
+  cli_signals_catch(); /* SIGINT/SIGTERM: the relaxation stops, nothing is written */
   for (int k = 0; k < nloads; k++) {
     sqCantileverDef def = sq_default_cantilever_def();
     def.load_N = loads[k];
     def.segments = segments;
     def.integrator = integ;
+    def.interrupt = &cli_interrupted;
     sqStatus st = sq_cantilever_run(&def, &res[k], err, sizeof err);
     if (st != SQ_OK) {
+      cli_signals_release();
       fprintf(stderr, "squama cantilever: load %g N: %s [%s]\n", loads[k], err, sq_status_name(st));
-      rc = cli_exit_for(st);
+      rc = st == SQ_ERR_INTERRUPTED ? EXIT_RUNTIME : cli_exit_for(st);
       goto fail0;
     }
   }
+  cli_signals_release();
   OutFile tip, prof, ini;
   if (out_dir_file(&od, &tip, "cantilever_tip.csv") != 0) goto fail0;
   if (out_dir_file(&od, &prof, "cantilever_profile.csv") != 0) goto fail1;
@@ -148,7 +152,7 @@ int cmd_cantilever(int argc, char **argv) {
     fprintf(stderr, "squama cantilever: --load-N: '%s' is not a comma list of numbers (N)\n", v);
     goto end;
   }
-  if ((v = cli_opt(&cant_cmd, &a, "segments")) && !cli_int(&cant_cmd, "segments", v, -1000000, 1000000, &segments))
+  if ((v = cli_opt(&cant_cmd, &a, "segments")) && !cli_int(&cant_cmd, "segments", v, 2, SQ_MAX_SEGMENTS, &segments))
     goto end;
   if ((v = cli_opt(&cant_cmd, &a, "dt-s")) && (!sq_parse_number(v, &integ.dt_s) || integ.dt_s <= 0.0)) {
     fprintf(stderr, "squama cantilever: --dt-s: '%s' is not a positive number (s)\n", v);

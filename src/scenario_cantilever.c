@@ -34,6 +34,8 @@ sqCantileverDef sq_default_cantilever_def(void) {
   d.relax_tol_rel = 1e-9;
   d.t_max_s = 1.0;
   d.load_ramp_s = 2e-3;
+  d.max_steps = SQ_RUN_DEFAULT_MAX_STEPS;
+  d.interrupt = NULL;
   return d;
 }
 
@@ -66,10 +68,19 @@ static sqStatus relax(const sqModel *m, sqState *s, const sqCantileverDef *def, 
   dd.exact_outputs = 1;
   dd.rest_rate_rad_s = def->relax_tol_rel * wmin;
   dd.rest_after_s = def->load_ramp_s + 5.0 * chunk;
+  dd.max_steps = def->max_steps;
   sqDriveResult dr = {.engagements = NULL}; /* sq_drive fills the rest */
-  st = sq_drive(m, s, &dd, NULL, &dr, err, err_sz);
+  sqDriveCallbacks cb = {.interrupt = def->interrupt};
+  st = sq_drive(m, s, &dd, &cb, &dr, err, err_sz);
   *stats = dr.stats;
-  if (st != SQ_OK) {
+  if (st == SQ_ERR_INTERRUPTED) {
+    sq__err(err, err_sz, "cantilever: interrupted at t = %.6g s of the relaxation", sq_state_time_s(s));
+  } else if (st == SQ_ERR_BUDGET) {
+    sq__err(err, err_sz,
+            "cantilever: not at rest after %.3g steps of %.3g s (t = %.3g s), the step budget: a "
+            "larger step (--dt-s; the default is stable) or a larger budget",
+            def->max_steps, dd.integrator.dt_s, sq_state_time_s(s));
+  } else if (st != SQ_OK) {
     sq__err(err, err_sz, "cantilever: dynamic run failed at t = %.6g s: %s (try a smaller --dt-s)",
             dr.fail_t_s, sq_status_message(st));
   } else if (strcmp(dr.end_reason, "at_rest") != 0) {
@@ -104,8 +115,14 @@ static sqCantileverResult *result_new(int nodes) {
 sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult **out, char *err,
                            size_t err_sz) {
   *out = NULL;
-  if (!isfinite(def->load_N) || fabs(def->load_N) > 100.0) {
-    sq__err(err, err_sz, "cantilever: load = %g N: must be finite, |P| <= 100 N", def->load_N);
+  /* below 1e-9 N the elastica's shooting underflows; 0 is the unloaded pillar */
+  if (!isfinite(def->load_N) || fabs(def->load_N) > 100.0 ||
+      (def->load_N != 0.0 && fabs(def->load_N) < 1e-9)) {
+    sq__err(err, err_sz, "cantilever: load = %g N: must be 0 or 1e-9 <= |P| <= 100 N", def->load_N);
+    return SQ_ERR_INPUT;
+  }
+  if (!(def->max_steps >= 0.0)) {
+    sq__err(err, err_sz, "cantilever: max_steps = %g: must be >= 0 (0: no budget)", def->max_steps);
     return SQ_ERR_INPUT;
   }
   if (!(def->relax_tol_rel > 0.0) || !(def->t_max_s > 0.0) || !(def->load_ramp_s >= 0.0)) {

@@ -44,6 +44,11 @@ expect 0 "$SQ" cantilever --load-N 0.01,0.1 --out "$T/c2"
 
 expect 2 "$SQ" cantilever --load-N abc --out "$T/d"
 expect 2 "$SQ" cantilever --load-N 0.1 --segments 1 --out "$T/e"
+expect 2 "$SQ" cantilever --load-N 1e-300 --out "$T/e"
+# SIGTERM stops the relaxation: exit 1, no folder and no temporary one
+"$SQ" cantilever --load-N 0.1 --dt-s 1e-9 --out "$T/cint" >/dev/null 2>"$T/err" &
+pid=$!; sleep 1; kill -TERM $pid; wait $pid; rc=$?
+[ $rc = 1 ] && [ ! -e "$T/cint" ] && ! ls -a "$T" | grep -q '^\.cint\.tmp' && grep -q "interrupted" "$T/err" && ok || bad "cantilever after SIGTERM: exit $rc: $(cat "$T/err")"
 [ -e "$T/e" ] && bad "no output folder after bad input" || ok
 expect 2 "$SQ" cantilever --load-N 0.1
 expect 2 "$SQ" cantilever --load-N 0.1 --out "$T/f" --integrator euler

@@ -923,6 +923,10 @@ typedef struct {
   double relax_tol_rel;       /**< stop when velocities are this small relative to rest (default 1e-9) */
   double t_max_s;             /**< give up relaxing after this (s), default 1 */
   double load_ramp_s;         /**< load raised smoothly over this (s), default 2e-3 */
+  double max_steps;           /**< step budget of the relaxation, default SQ_RUN_DEFAULT_MAX_STEPS
+                                   (then SQ_ERR_BUDGET); 0 = none */
+  volatile int *interrupt;    /**< if set, a nonzero value stops the relaxation
+                                   (SQ_ERR_INTERRUPTED), e.g. from a signal handler */
 } sqCantileverDef;
 
 SQ_API sqCantileverDef sq_default_cantilever_def(void);
