@@ -33,7 +33,7 @@ const Key sq__run_keys[] = {
     {"run", "replica_spacing_mm", K_DOUBLE, F(replica_spacing_mm), 15, 1e5, "mm", "spacing of the pairs", NULL, KE},
     {"integrator", "method", K_ENUM, F(method), 0, 0, "", "rk4 (fixed step), rkf45 or rk8pd (adaptive), implicit (stiff, with contact events), auto (implicit where its steps are long, RK4 where they are short)", methods, KALL},
     {"integrator", "dt_s", K_DOUBLE, F(dt_s), 1e-12, 1e-2, "s", "RK4 step (auto: its RK4 stints' step and 1/switch_ratio of the step that hands over), or first adaptive or implicit step", NULL, KALL},
-    {"integrator", "abs_tol", K_DOUBLE, F(abs_tol), 1e-16, 1, "", "adaptive absolute tolerance (rad, rad/s); implicit and auto: on angles (rad) and carrier coordinates (mm), 1e3 abs_tol on their rates; default 1e-9, for implicit and auto 1e-6", NULL, KALL},
+    {"integrator", "abs_tol", K_DOUBLE, F(abs_tol), 1e-14, 1, "", "adaptive absolute tolerance (rad, rad/s); implicit and auto: on angles (rad) and carrier coordinates (mm), 1e3 abs_tol on their rates; default 1e-9, for implicit and auto 1e-6", NULL, KALL},
     {"integrator", "rel_tol", K_DOUBLE, F(rel_tol), 0, 1, "", "adaptive, implicit and auto relative tolerance; default 1e-9, for implicit and auto 1e-6", NULL, KALL},
     {"integrator", "check_every", K_INT, F(check_every), 0, 1e9, "", "RK4 stability and energy checks every N steps, 0 = off", NULL, KALL},
     {"integrator", "switch_ratio", K_DOUBLE, F(switch_ratio), 1, 1e6, "", "auto: RK4 at dt_s takes over where the implicit method's step falls below this many dt_s (default 16)", NULL, KALL},

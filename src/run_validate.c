@@ -62,6 +62,14 @@ sqStatus sq__run_check(const sqRunParams *d, char *err, size_t err_sz) {
     return SQ_ERR_INPUT;
   }
   if (d->kind == SQ_KIND_BELLY) {
+    if (1 + d->belly_scales + d->surface_pillars > SQ_MAX_BODIES) { /* the floor, scales, pillars */
+      sq__err(err, err_sz,
+              "belly.scales = %d and surface.pillars = %d: with the floor %d bodies, more than "
+              "the %d a world holds",
+              d->belly_scales, d->surface_pillars, 1 + d->belly_scales + d->surface_pillars,
+              SQ_MAX_BODIES);
+      return SQ_ERR_INPUT;
+    }
     double L = sh->walled_length_mm + sh->tip_length_mm;
     if ((d->belly_scales - 1) * d->belly_pitch_mm + L > d->belly_length_mm) {
       sq__err(err, err_sz,
