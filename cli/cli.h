@@ -188,12 +188,12 @@ int sweep_run(const SweepJob *j);
 /* The first of the --set overrides that assigns one of keys ("key=..."):
  * its index, with the key's index in *which; -1 if none does. */
 int set_assigning(const char **sets, int nsets, const char *const *keys, int nkeys, int *which);
-/* Apply --set overrides (section.key=value) to a run; prints the error. */
 /* A run that reads a path table and does not pin it: path.sha256 set to
  * the table's, so that its points (a sweep's, a fit's) all read that
  * table and a resume with another is refused; an exit status (said on
  * stderr if say). */
 int pin_path_table(sqRun *run, const char *cmd, int say);
+/* Apply --set overrides (section.key=value) to a run; prints the error. */
 int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd);
 /* Load a run file and apply --set overrides; prints the error itself. */
 int load_run_with_sets(const char *file, const char **sets, int nsets, sqRun **run,

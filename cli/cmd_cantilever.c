@@ -10,7 +10,7 @@
 static const CliOption cant_opts[] = {
     {"load-N", "LIST", "tip load(s) in N, comma separated, e.g. 0.01,0.1,1", 0},
     {"out", "DIR", "output folder (created)", 0},
-    {"segments", "N", "pillar segments, >= 2, default 8", 0},
+    {"segments", "N", "pillar segments, 2 to 256, default 8", 0},
     {"dt-s", "DT", "fixed RK4 step (s); default 1/omega_max of the chain", 0},
     {"integrator", "NAME", "rk4 (default), rkf45 or rk8pd (GSL, adaptive), implicit (SUNDIALS), auto (implicit and RK4)", 0},
 };

@@ -79,7 +79,7 @@ static int bad_thread_env(const char *cmd) {
   }
   fprintf(stderr,
           "squama %s: OMP_NUM_THREADS = '%.60s': a whole number of threads from 1 to 1024 (or a "
-          "list of them, one per nesting level); correct or unset it (--threads N sets the count)\n",
+          "list of them, one per nesting level); correct or unset it\n",
           cmd, v);
   return 1;
 }
@@ -108,6 +108,8 @@ int main(int argc, char **argv) {
     if (strcmp(c, commands[i].name) == 0) {
       /* the commands that run points on OpenMP threads */
       int threaded = !strcmp(c, "sweep") || !strcmp(c, "sensitivity") || !strcmp(c, "reproduce");
+      for (int k = 2; k < argc; k++) /* --help reads no threads */
+        if (!strcmp(argv[k], "--help") || !strcmp(argv[k], "-h")) threaded = 0;
       if (threaded && bad_thread_env(c)) return EXIT_INPUT;
       return commands[i].fn(argc, argv);
     }

@@ -301,8 +301,6 @@ static void barrier(const SweepJob *j) {
 
 /* --- the runner ---------------------------------------------------------- */
 
-/* Rank 0: the folder made, locked, its spec checked or written; an exit
- * status (and *lock). */
 /* The first line where a and b differ, as "line N: 'A' against 'B'". */
 static void first_difference(const char *a, const char *b, char *buf, size_t n) {
   int line = 1;
@@ -314,11 +312,42 @@ static void first_difference(const char *a, const char *b, char *buf, size_t n) 
            wb < 120 ? wb : 120, lb);
 }
 
+/* A folder that holds another squama command's results and no spec of
+ * ours (a run's folder, a fit's, a report, another kind of study): a
+ * sweep does not write among them.  Other files (the sweep's own run
+ * file, notes) are left alone.  Names the first such file into `one`. */
+static int foreign_folder(const char *out, const char *spec_path, char *one, size_t n) {
+  static const char *const others[] = {"summary.csv",       "timeseries.csv",  "frames.csv",
+                                       "fit.ini",           "fit.csv",         "report.md",
+                                       "cantilever_tip.csv", "k_estimates.csv", "scales_needed.csv",
+                                       "sweep_spec.ini",    "sensitivity_spec.ini"};
+  struct stat sb;
+  if (stat(spec_path, &sb) == 0) return 0;
+  for (size_t i = 0; i < sizeof others / sizeof others[0]; i++) {
+    char p[4300];
+    snprintf(p, sizeof p, "%s/%s", out, others[i]);
+    if (stat(p, &sb) == 0) {
+      snprintf(one, n, "%s", others[i]);
+      return 1;
+    }
+  }
+  return 0;
+}
+
+/* Rank 0: the folder made, locked, its spec checked or written; an exit
+ * status (and *lock). */
 static int prepare_folder(const SweepJob *j, int *lock) {
   const char *out = j->out;
-  char spec_path[4200];
+  char spec_path[4200], one[256];
   snprintf(spec_path, sizeof spec_path, "%s/%s", out, j->spec_name);
   if (out_refuse_file(out, j->cmd)) return EXIT_INPUT;
+  if (foreign_folder(out, spec_path, one, sizeof one)) {
+    fprintf(stderr,
+            "squama %s: --out %s holds %s, another squama command's result, and no %s; use a new "
+            "or empty folder\n",
+            j->cmd, out, one, j->spec_name);
+    return EXIT_INPUT;
+  }
   if (out_mkdir_p(out) != 0) {
     fprintf(stderr, "squama %s: cannot create folder %s: %s\n", j->cmd, out, out_reason());
     return EXIT_RUNTIME;

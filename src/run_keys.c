@@ -355,8 +355,8 @@ sqStatus sq_run_get(const sqRun *r, const char *key, double *value) {
 sqStatus sq_run_get_text(const sqRun *r, const char *key, char *buf, size_t n) {
   const Key *k = lookup_full(r, key, NULL, 0);
   if (!k || (k->type != K_STRING && k->type != K_SHA256) || n == 0) return SQ_ERR_INPUT;
-  snprintf(buf, n, "%s", (const char *)cfield(&r->p, k));
-  return SQ_OK;
+  int w = snprintf(buf, n, "%s", (const char *)cfield(&r->p, k));
+  return w >= 0 && (size_t)w < n ? SQ_OK : SQ_ERR_INPUT; /* cut short: buf too small */
 }
 
 int sq_run_key_is_real(const sqRun *r, const char *key) {

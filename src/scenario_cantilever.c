@@ -78,7 +78,7 @@ static sqStatus relax(const sqModel *m, sqState *s, const sqCantileverDef *def, 
   } else if (st == SQ_ERR_BUDGET) {
     sq__err(err, err_sz,
             "cantilever: not at rest after %.3g steps of %.3g s (t = %.3g s), the step budget: a "
-            "larger step (--dt-s; the default is stable) or a larger budget",
+            "larger step (--dt-s; the default is stable), or a larger sqCantileverDef.max_steps",
             def->max_steps, dd.integrator.dt_s, sq_state_time_s(s));
   } else if (st != SQ_OK) {
     sq__err(err, err_sz, "cantilever: dynamic run failed at t = %.6g s: %s (try a smaller --dt-s)",

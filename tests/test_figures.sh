@@ -78,7 +78,7 @@ mkdir -p "$T/swf" && mv "$T/sw2.csv" "$T/swf/sweep.csv"
 "$SQ" plot "$T/swf" --metric no_such_column 2>"$T/err"; [ $? = 2 ] && grep -q "no column 'no_such_column'" "$T/err" && ok || bad "unknown metric: $(cat "$T/err")"
 
 # a belly: its closing line gives its own values (not the engagement's NaNs),
-# animate refuses it by name, and a sweep of it maps mu_eff, without crest.csv
+# animate draws it, and a sweep of it maps mu_eff, without crest.csv
 "$SQ" run "$EX/belly_drag_backward.ini" --set run.t_end_s=0.05 --set belly.scales=2 --out "$T/be" \
   --no-figures 2>"$T/err" || bad "belly run: $(cat "$T/err")"
 tail -1 "$T/err" | grep -q '^held no, mu_eff [0-9.]*, peak_resisting_F_N ' && ! tail -1 "$T/err" | grep -qi nan && ok ||

@@ -19,6 +19,10 @@ sed -e 's/^t_end_s = 0.2/t_end_s = 0.03/' -e 's/^count1 = 7/count1 = 3/' -e 's/^
 head -1 "$T/t1/sweep.csv" | grep -q '^index,scale.theta_free_deg,scale.k_base_Nmm_per_rad,status,level,engaged,max_horizontal_disp_mm,peak_F_N,' && ok || bad "sweep.csv header"
 cmp -s "$T/t1/sweep.csv" "$T/t2/sweep.csv" && ok || bad "1 and 2 threads give the same bytes"
 awk -F, 'NR>1 && $1 != NR-2 {exit 1}' "$T/t1/sweep.csv" && ok || bad "rows sorted by index"
+# a folder of something else (a run's) is not a sweep's to write into
+mkdir -p "$T/other" && echo x > "$T/other/summary.csv"
+"$SQ" sweep "$T/small.ini" --out "$T/other" --quiet 2>"$T/err"; rc=$?
+[ $rc = 2 ] && grep -q "holds summary.csv, another squama command's result, and no sweep_spec.ini" "$T/err" && [ ! -e "$T/other/sweep.lock" ] && ok || bad "sweep into a foreign folder: exit $rc: $(cat "$T/err")"
 # a thread count OpenMP cannot use is bad input, refused before anything is written
 for v in abc 100000 0; do
   OMP_NUM_THREADS=$v "$SQ" sweep "$T/small.ini" --out "$T/omp" --quiet 2>"$T/err"; rc=$?

@@ -1001,7 +1001,8 @@ SQ_API sqStatus sq_run_set(sqRun *r, const char *key, const char *value, char *e
  * their index).  SQ_ERR_INPUT if the kind has no such numeric key. */
 SQ_API sqStatus sq_run_get(const sqRun *r, const char *key, double *value);
 /** Read a text key (path.file, path.sha256) into buf (n bytes).
- * SQ_ERR_INPUT if the kind has no such text key. */
+ * SQ_ERR_INPUT if the kind has no such text key, or if the text does not
+ * fit in n bytes (buf then holds its first n - 1). */
 SQ_API sqStatus sq_run_get_text(const sqRun *r, const char *key, char *buf, size_t n);
 /** 1 if the key is continuous (a real number), 0 otherwise (whole numbers,
  * booleans, choices, text) or unknown. */

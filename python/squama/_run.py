@@ -550,10 +550,10 @@ def _load_with(loader, path, ctype, free):
 
 
 def _workers(threads):
-    if threads is None:
+    if threads is None or (threads == 0 and not isinstance(threads, bool)):
         return os.cpu_count() or 1
     if isinstance(threads, bool) or not isinstance(threads, int) or not 1 <= threads <= 1024:
-        raise ValueError("threads = %r: a whole number from 1 to 1024 (None: every core)" % (threads,))
+        raise ValueError("threads = %r: a whole number from 1 to 1024 (None or 0: every core)" % (threads,))
     return threads
 
 
