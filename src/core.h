@@ -20,6 +20,8 @@
 #define SQ_PI 3.14159265358979323846
 #define SQ_DEG (SQ_PI / 180.0)
 
+/* GSL's error handler off, once for the process (util.c). */
+void sq__gsl_quiet(void);
 /* Error-buffer helper: snprintf into err if err is non-NULL. */
 void sq__err(char *err, size_t err_sz, const char *fmt, ...)
 #if defined(__GNUC__)

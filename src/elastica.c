@@ -89,10 +89,20 @@ static sqStatus solve_kappa0(const Beam *b, double *kappa0) {
   *kappa0 = sign * gsl_root_fsolver_root(r);
   gsl_root_fsolver_free(r);
   if (ctx.fail) st = SQ_ERR_SOLVE;
+  if (st == SQ_OK) {
+    /* the clamped beam's slope rises from 0 and stays at most 90 deg; a
+     * root whose shot swings past that (the bracket [0, PL/EI] holds such
+     * roots too at large loads: 30 N on the paper's pillar) is not the
+     * beam's, and is refused rather than returned */
+    double u[4];
+    if (shoot(&bb, fabs(*kappa0), bb.L, u) != GSL_SUCCESS) return SQ_ERR_SOLVE;
+    if (!(u[0] >= 0.0 && u[0] <= 0.5 * SQ_PI + 1e-9 && u[2] > 0.0)) st = SQ_ERR_NO_CONVERGENCE;
+  }
   return st;
 }
 
 static sqStatus check(double L, double EI, double P) {
+  sq__gsl_quiet(); /* a public entry: GSL's statuses are checked here, not aborted on */
   if (!(L > 0.0) || !(EI > 0.0) || !isfinite(L) || !isfinite(EI) || !isfinite(P))
     return SQ_ERR_INPUT;
   return SQ_OK;

@@ -217,15 +217,9 @@ static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm, int surface) {
   return SQ_OK;
 }
 
-/* GSL's error handler is process-wide; every GSL status is checked here,
- * so it is switched off once, thread-safely (sweeps build models on many
- * threads at once). */
-static once_flag gsl_once = ONCE_FLAG_INIT;
-static void gsl_quiet(void) { gsl_set_error_handler_off(); }
-
 sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t err_sz) {
   *out = NULL;
-  call_once(&gsl_once, gsl_quiet);
+  sq__gsl_quiet();
   sqStatus st = sq__validate_world(def, err, err_sz);
   if (st != SQ_OK) return st;
   for (int l = 0; l < def->load_count; l++) {

@@ -7,6 +7,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <threads.h>
+
+#include <gsl/gsl_errno.h>
 
 void sq__err(char *err, size_t err_sz, const char *fmt, ...) {
   if (!err || err_sz == 0) return;
@@ -17,6 +20,13 @@ void sq__err(char *err, size_t err_sz, const char *fmt, ...) {
 }
 
 void sq_free(void *p) { free(p); }
+
+/* GSL's error handler is process-wide; every GSL status is checked in the
+ * library, so it is switched off once, thread-safely (sweeps build models
+ * on many threads at once), by every entry point that calls GSL first. */
+static once_flag gsl_once = ONCE_FLAG_INIT;
+static void gsl_off(void) { gsl_set_error_handler_off(); }
+void sq__gsl_quiet(void) { call_once(&gsl_once, gsl_off); }
 
 char *sq__trim(char *s) {
   while (isspace((unsigned char)*s)) s++;

@@ -47,6 +47,18 @@ int main(void) {
     CHECK(sq_elastica_x_at_height(L, EI(), p, 2.0, &xh) == SQ_OK, "height");
     CHECK_CLOSE(xh, sq_euler_bernoulli_x(L, EI(), p, 2.0), 1e-5, "elastica at mid-height -> EB");
   }
+  /* a load far past the shooting bracket's reach (P L^2 / EI = 60): the
+   * clamped beam's slope stays below 90 deg and its tip moves along the
+   * load, so a root that swings past the horizontal is refused, not
+   * returned (it gave a tip on the wrong side, -1.66 mm at 30 N) */
+  {
+    double P = 60.0 * EI() / (L * L), x[5], y[5];
+    sqElasticaTip tip = {0, 0, 0};
+    sqStatus st = sq_elastica(L, EI(), P, 5, x, y, &tip);
+    CHECK(st != SQ_OK || (tip.tip_dx_mm > 0.0 && tip.tip_angle_rad <= 0.5 * 3.14159265358979 + 1e-9),
+          "elastica at P L^2/EI = 60: status %d, tip dx %.4f mm, angle %.4f rad", (int)st,
+          tip.tip_dx_mm, tip.tip_angle_rad);
+  }
 
   /* The implicit method (SUNDIALS ARKODE, its step set by accuracy, far
    * beyond RK4's stability limit at rest) relaxes to the same equilibrium
