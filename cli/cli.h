@@ -193,6 +193,9 @@ int set_assigning(const char **sets, int nsets, const char *const *keys, int nke
  * table and a resume with another is refused; an exit status (said on
  * stderr if say). */
 int pin_path_table(sqRun *run, const char *cmd, int say);
+/* 1 if the run's kind shows the value `name` in summary.csv
+ * (SQ_SHOW_SUMMARY) or sweep.csv (SQ_SHOW_SWEEP). */
+int run_shows(const sqRun *run, unsigned which, const char *name);
 /* Apply --set overrides (section.key=value) to a run; prints the error. */
 int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd);
 /* Load a run file and apply --set overrides; prints the error itself. */

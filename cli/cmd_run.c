@@ -354,11 +354,18 @@ fail:
 /* The run's outcome in one line on stderr: the paper's engagement values,
  * or, for a kind without them (the belly), its summary values up to
  * end_reason as they are named in summary.csv. */
+int run_shows(const sqRun *run, unsigned which, const char *name) {
+  const char *const *cols;
+  int nc = sq_run_columns(run, which, &cols);
+  for (int i = 0; i < nc; i++)
+    if (!strcmp(cols[i], name)) return 1;
+  return 0;
+}
+
 static void closing_line(const sqRun *run, const sqRunResult *res) {
   const char *const *cols;
-  int nc = sq_run_columns(run, SQ_SHOW_SUMMARY, &cols), paper = 0;
-  for (int i = 0; i < nc; i++) paper |= !strcmp(cols[i], "max_horizontal_disp_mm");
-  if (paper) {
+  int nc = sq_run_columns(run, SQ_SHOW_SUMMARY, &cols);
+  if (run_shows(run, SQ_SHOW_SUMMARY, "max_horizontal_disp_mm")) {
     fprintf(stderr, "engaged %s, max horizontal displacement %.4g mm, peak F %.4g N, ",
             sq_result_number(res, "engaged") != 0.0 ? "yes" : "no",
             sq_result_number(res, "max_horizontal_disp_mm"), sq_result_number(res, "peak_F_N"));

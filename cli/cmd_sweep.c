@@ -46,16 +46,12 @@ typedef struct {
 /* The run's kind has crests: its sweep rows carry max_horizontal_disp_mm
  * (engagement, glass_arm; not load_cell or belly). */
 static int has_crests(const sqRun *base) {
-  const char *const *cols;
-  int nc = sq_run_columns(base, SQ_SHOW_SWEEP, &cols), has = 0;
-  for (int i = 0; i < nc; i++) has |= !strcmp(cols[i], "max_horizontal_disp_mm");
-  return has;
+  return run_shows(base, SQ_SHOW_SWEEP, "max_horizontal_disp_mm");
 }
 
-/* DIR/crest.csv from the rows (none for a kind without crests); 0 or -1
- * after a message. */
+/* DIR/crest.csv from the rows (the caller knows the kind has crests); 0 or
+ * -1 after a message. */
 static int write_crests(const SweepOut *s, char **rows) {
-  if (!has_crests(s->base)) return 0;
   long nr = 1;
   for (int d = 1; d < sq_sweep_dims(s->sw); d++) nr *= sq_sweep_count(s->sw, d);
   sqSweepCrest *c = malloc(sizeof *c * (size_t)nr);
@@ -106,7 +102,8 @@ static int sweep_finish(void *user, const char *header, char **rows, long n) {
     nfail += strstr(rows[i], ",ok,") == NULL;
   }
   if (out_commit(&o) != 0) return EXIT_RUNTIME;
-  if (write_crests(s, rows) != 0) return EXIT_RUNTIME;
+  int crests = has_crests(s->base);
+  if (crests && write_crests(s, rows) != 0) return EXIT_RUNTIME;
   if (!s->quiet) {
     int lv = sq_sweep_refine_levels(s->sw);
     char refined[128] = "";
@@ -115,7 +112,7 @@ static int sweep_finish(void *user, const char *header, char **rows, long n) {
                sq_sweep_grid_points(s->sw), n - sq_sweep_grid_points(s->sw));
     fprintf(stderr, "sweep: %s/sweep.csv: %ld points%s, %ld failed (their status is in the file)", s->out,
             n, refined, nfail);
-    if (has_crests(s->base)) fprintf(stderr, "; %s/crest.csv", s->out);
+    if (crests) fprintf(stderr, "; %s/crest.csv", s->out);
     fputc('\n', stderr);
   }
   if (s->figures) figures_for(s->out, 0, s->quiet);
