@@ -8,8 +8,11 @@
  *     alpha(0) = 0 (clamped),      alpha'(L) = 0 (no moment at the tip).
  * Solved by shooting on kappa0 = alpha'(0) in [0, PL/EI] (bracketed: the
  * residual alpha'(L) is < 0 at 0 and >= 0 at PL/EI) with Brent's method,
- * each shot integrated by GSL's rk8pd at tight tolerance.  Independent of
- * the discrete chain: nothing here uses segments or springs.
+ * each shot integrated by GSL's rk8pd at tight tolerance.  At large loads
+ * that bracket also holds shots that swing past the horizontal; there the
+ * beam's own root is bracketed from the first integral's closed form in
+ * elliptic integrals (solve_kappa0).  Independent of the discrete chain:
+ * nothing here uses segments or springs.
  *
  * Linear Euler-Bernoulli: x(y) = P y^2 (3L - y) / (6 EI), no shortening.
  */
@@ -18,6 +21,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 #include <gsl/gsl_roots.h>
+#include <gsl/gsl_sf_ellint.h>
 #include <math.h>
 
 typedef struct {
@@ -62,6 +66,84 @@ static double tip_moment(double kappa0, void *params) {
   return u[1];
 }
 
+/* Brent's method on F over [lo, hi] to an interval of tol (absolute);
+ * SQ_ERR_NO_CONVERGENCE if the bracket holds no sign change or does not
+ * close in 200 iterations.  *root is the solver's last estimate. */
+static sqStatus brent(gsl_function *F, double lo, double hi, double tol, double *root) {
+  gsl_root_fsolver *r = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  if (!r) return SQ_ERR_NOMEM;
+  sqStatus st = SQ_ERR_NO_CONVERGENCE;
+  if (gsl_root_fsolver_set(r, F, lo, hi) == GSL_SUCCESS) {
+    for (int it = 0; it < 200; it++) {
+      if (gsl_root_fsolver_iterate(r) != GSL_SUCCESS) break;
+      double a = gsl_root_fsolver_x_lower(r), b = gsl_root_fsolver_x_upper(r);
+      if (gsl_root_test_interval(a, b, 0.0, tol) == GSL_SUCCESS) {
+        st = SQ_OK;
+        break;
+      }
+    }
+  }
+  *root = gsl_root_fsolver_root(r);
+  gsl_root_fsolver_free(r);
+  return st;
+}
+
+/* Brent on the shot's tip moment over [lo, hi] */
+static sqStatus brent_kappa0(ShotCtx *ctx, double lo, double hi, double *kappa0) {
+  gsl_function F = {tip_moment, ctx};
+  return brent(&F, lo, hi, 1e-14, kappa0);
+}
+
+/* The clamped beam's own root, found from its first integral.  With
+ * alpha_L the tip slope, EI alpha'^2 / 2 = P (sin alpha_L - sin alpha), so
+ * kappa0 = sqrt(2 P sin(alpha_L) / EI), and the beam's length fixes alpha_L
+ * in (0, 90 deg) uniquely and monotonically (Bisshopp & Drucker 1945):
+ *     sqrt(P L^2 / EI) = K(k) - F(phi1, k),
+ *     k = sqrt((1 + sin alpha_L) / 2) = cos(pi/4 - alpha_L/2),
+ *     sin(phi1) = 1 / (sqrt(2) k),
+ * with GSL's complete and incomplete elliptic integrals of the first kind.
+ * Written in e = pi/4 - alpha_L/2 in (0, pi/4) so that k near 1 keeps its
+ * digits; e >= 1e-7 reaches P L^2 / EI of about 280, and past it the
+ * solve is refused (SQ_ERR_NO_CONVERGENCE). */
+typedef struct {
+  double target; /* sqrt(P L^2 / EI) */
+  int fail;
+} EllCtx;
+
+static double ell_residual(double e, void *params) {
+  EllCtx *c = params;
+  double k = cos(e);
+  double s1 = 1.0 / (sqrt(2.0) * k);
+  if (s1 > 1.0) s1 = 1.0;
+  gsl_sf_result K, F;
+  if (gsl_sf_ellint_Kcomp_e(k, GSL_PREC_DOUBLE, &K) != GSL_SUCCESS ||
+      gsl_sf_ellint_F_e(asin(s1), k, GSL_PREC_DOUBLE, &F) != GSL_SUCCESS)
+    c->fail = 1;
+  return K.val - F.val - c->target;
+}
+
+static sqStatus tip_slope_elliptic(const Beam *b, double *alpha_L) {
+  EllCtx c = {sqrt(b->P * b->L * b->L / b->EI), 0};
+  gsl_function F = {ell_residual, &c};
+  double e;
+  /* the residual falls from +inf at e -> 0 (alpha_L -> 90 deg) to -target
+   * at e = pi/4 (alpha_L = 0) */
+  sqStatus st = brent(&F, 1e-7, 0.25 * SQ_PI, 1e-15, &e);
+  *alpha_L = 0.5 * SQ_PI - 2.0 * e;
+  return c.fail ? SQ_ERR_SOLVE : st;
+}
+
+/* the clamped beam's slope rises from 0 and stays at most 90 deg, its tip
+ * moves along the load, and its tip slope is the first integral's alpha_L
+ * (a shot that swings past 90 deg and back can end below 90 deg, at
+ * another slope: P L^2/EI = 270 does) */
+static int physical(const Beam *b, double kappa0, double alpha_L) {
+  double u[4];
+  if (shoot(b, kappa0, b->L, u) != GSL_SUCCESS) return 0;
+  if (!(fabs(u[0] - alpha_L) <= 1e-6)) return 0;
+  return u[0] >= 0.0 && u[0] <= 0.5 * SQ_PI + 1e-9 && u[2] > 0.0;
+}
+
 static sqStatus solve_kappa0(const Beam *b, double *kappa0) {
   if (b->P == 0.0) {
     *kappa0 = 0.0;
@@ -71,33 +153,31 @@ static sqStatus solve_kappa0(const Beam *b, double *kappa0) {
   Beam bb = *b;
   bb.P = fabs(b->P); /* mirror symmetry */
   ShotCtx ctx = {&bb, 0};
-  gsl_function F = {tip_moment, &ctx};
-  gsl_root_fsolver *r = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  if (!r) return SQ_ERR_NOMEM;
-  double hi = bb.P * bb.L / bb.EI;
-  sqStatus st = SQ_ERR_NO_CONVERGENCE;
-  if (gsl_root_fsolver_set(r, &F, 0.0, hi) == GSL_SUCCESS) {
-    for (int it = 0; it < 200; it++) {
-      if (gsl_root_fsolver_iterate(r) != GSL_SUCCESS) break;
-      double lo = gsl_root_fsolver_x_lower(r), up = gsl_root_fsolver_x_upper(r);
-      if (gsl_root_test_interval(lo, up, 0.0, 1e-14) == GSL_SUCCESS) {
-        st = SQ_OK;
-        break;
-      }
+  double k0, aL;
+  sqStatus st = tip_slope_elliptic(&bb, &aL);
+  if (st != SQ_OK) return st; /* past P L^2/EI of about 280: out of reach */
+  /* first the whole bracket [0, PL/EI] (the residual is < 0 at 0 and >= 0
+   * at PL/EI), which at small loads holds the beam's root only */
+  st = brent_kappa0(&ctx, 0.0, bb.P * bb.L / bb.EI, &k0);
+  if (st == SQ_ERR_NOMEM) return st;
+  if (ctx.fail) return SQ_ERR_SOLVE;
+  if (st != SQ_OK || !physical(&bb, k0, aL)) {
+    /* past about P L^2 / EI = 6 the bracket holds shots that swing past
+     * the horizontal too, and Brent may land on one: bracket the beam's
+     * own root instead, from the first integral's kappa0, widening until
+     * the shot's residual changes sign across it */
+    double kc = sqrt(2.0 * bb.P * sin(aL) / bb.EI);
+    st = SQ_ERR_NO_CONVERGENCE;
+    for (double w = 1e-9; w < 0.2 && st != SQ_OK; w *= 10.0) {
+      double lo = kc * (1.0 - w), hi = kc * (1.0 + w);
+      if (tip_moment(lo, &ctx) * tip_moment(hi, &ctx) > 0.0) continue;
+      st = brent_kappa0(&ctx, lo, hi, &k0);
+      if (st == SQ_ERR_NOMEM) return st;
     }
+    if (ctx.fail) return SQ_ERR_SOLVE;
   }
-  *kappa0 = sign * gsl_root_fsolver_root(r);
-  gsl_root_fsolver_free(r);
-  if (ctx.fail) st = SQ_ERR_SOLVE;
-  if (st == SQ_OK) {
-    /* the clamped beam's slope rises from 0 and stays at most 90 deg; a
-     * root whose shot swings past that (the bracket [0, PL/EI] holds such
-     * roots too at large loads: 30 N on the paper's pillar) is not the
-     * beam's, and is refused rather than returned */
-    double u[4];
-    if (shoot(&bb, fabs(*kappa0), bb.L, u) != GSL_SUCCESS) return SQ_ERR_SOLVE;
-    if (!(u[0] >= 0.0 && u[0] <= 0.5 * SQ_PI + 1e-9 && u[2] > 0.0)) st = SQ_ERR_NO_CONVERGENCE;
-  }
+  if (st == SQ_OK && !physical(&bb, k0, aL)) st = SQ_ERR_NO_CONVERGENCE;
+  *kappa0 = sign * k0;
   return st;
 }
 
@@ -151,7 +231,10 @@ sqStatus sq_elastica_x_at_height(double L, double EI, double P, double y, double
   double k0, u[4];
   if ((st = solve_kappa0(&b, &k0)) != SQ_OK) return st;
   if (shoot(&b, k0, L, u) != GSL_SUCCESS) return SQ_ERR_SOLVE;
-  /* y(s) is monotone while the slope stays below 90 degrees */
+  /* y(s) is monotone while the slope stays below 90 degrees; a height a
+   * rounding above the tip's (L + tip_dy_mm need not give back y(L) to the
+   * last bit) is the tip */
+  if (y > u[3] && y <= u[3] + 1e-12 * L) y = u[3];
   if (fabs(u[0]) >= 0.5 * SQ_PI || y < 0.0 || y > u[3]) return SQ_ERR_INPUT;
   if (y == 0.0) {
     *x = 0.0;
@@ -159,24 +242,14 @@ sqStatus sq_elastica_x_at_height(double L, double EI, double P, double y, double
   }
   HeightCtx ctx = {&b, k0, y, 0};
   gsl_function F = {height_residual, &ctx};
-  gsl_root_fsolver *r = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  if (!r) return SQ_ERR_NOMEM;
-  st = SQ_ERR_NO_CONVERGENCE;
   double hi = L;
   if (height_residual(hi, &ctx) == 0.0) {
     st = SQ_OK;
-  } else if (gsl_root_fsolver_set(r, &F, 0.0, hi) == GSL_SUCCESS) {
-    for (int it = 0; it < 200; it++) {
-      if (gsl_root_fsolver_iterate(r) != GSL_SUCCESS) break;
-      double lo = gsl_root_fsolver_x_lower(r), up = gsl_root_fsolver_x_upper(r);
-      if (gsl_root_test_interval(lo, up, 0.0, 1e-14) == GSL_SUCCESS) {
-        hi = gsl_root_fsolver_root(r);
-        st = SQ_OK;
-        break;
-      }
-    }
+  } else {
+    double root;
+    st = brent(&F, 0.0, hi, 1e-14, &root);
+    if (st == SQ_OK) hi = root;
   }
-  gsl_root_fsolver_free(r);
   if (st == SQ_OK) {
     if (shoot(&b, k0, hi, u) != GSL_SUCCESS) return SQ_ERR_SOLVE;
     *x = u[2];

@@ -47,17 +47,36 @@ int main(void) {
     CHECK(sq_elastica_x_at_height(L, EI(), p, 2.0, &xh) == SQ_OK, "height");
     CHECK_CLOSE(xh, sq_euler_bernoulli_x(L, EI(), p, 2.0), 1e-5, "elastica at mid-height -> EB");
   }
-  /* a load far past the shooting bracket's reach (P L^2 / EI = 60): the
-   * clamped beam's slope stays below 90 deg and its tip moves along the
-   * load, so a root that swings past the horizontal is refused, not
-   * returned (it gave a tip on the wrong side, -1.66 mm at 30 N) */
+  /* Large loads, past where the shooting bracket [0, PL/EI] also holds
+   * shots that swing past the horizontal (one gave a tip on the wrong
+   * side, -1.66 mm at 30 N): the beam's own root.  Bisshopp & Drucker's
+   * table gives dx/L = 0.8106 at P L^2/EI = 10; at 60 and 200 (30 and
+   * 100 N on the paper's pillar) the slope stays below 90 deg, the tip
+   * moves along the load, and the first integral's closed form holds,
+   * y(L) = sqrt(2 EI sin(alpha_L) / P) (EI alpha'^2 / 2 = P (sin alpha_L
+   * - sin alpha), integrated in y). */
   {
-    double P = 60.0 * EI() / (L * L), x[5], y[5];
+    double x[5], y[5];
     sqElasticaTip tip = {0, 0, 0};
-    sqStatus st = sq_elastica(L, EI(), P, 5, x, y, &tip);
-    CHECK(st != SQ_OK || (tip.tip_dx_mm > 0.0 && tip.tip_angle_rad <= 0.5 * 3.14159265358979 + 1e-9),
-          "elastica at P L^2/EI = 60: status %d, tip dx %.4f mm, angle %.4f rad", (int)st,
-          tip.tip_dx_mm, tip.tip_angle_rad);
+    double P = 10.0 * EI() / (L * L);
+    CHECK(sq_elastica(L, EI(), P, 5, x, y, &tip) == SQ_OK, "elastica at P L^2/EI = 10");
+    CHECK(fabs(tip.tip_dx_mm / L - 0.8106) < 2e-4, "elastica dx/L = %.5f at 10, table 0.8106",
+          tip.tip_dx_mm / L);
+    double big[2] = {60.0, 200.0};
+    for (int k = 0; k < 2; k++) {
+      P = big[k] * EI() / (L * L);
+      sqStatus st = sq_elastica(L, EI(), P, 5, x, y, &tip);
+      CHECK(st == SQ_OK && tip.tip_dx_mm > 0.0 && tip.tip_angle_rad < 0.5 * 3.14159265358979,
+            "elastica at P L^2/EI = %g: status %d, tip dx %.4f mm, angle %.4f rad", big[k], (int)st,
+            tip.tip_dx_mm, tip.tip_angle_rad);
+      double ytip = L + tip.tip_dy_mm, yint = sqrt(2.0 * EI() * sin(tip.tip_angle_rad) / P);
+      CHECK(fabs(ytip - yint) < 1e-9 * L, "elastica at %g: y(L) %.12f, first integral %.12f",
+            big[k], ytip, yint);
+      double xh;
+      CHECK(sq_elastica_x_at_height(L, EI(), P, ytip, &xh) == SQ_OK &&
+                fabs(xh - tip.tip_dx_mm) < 1e-9 * L,
+            "elastica at %g: x at the tip's height %.9f, tip %.9f", big[k], xh, tip.tip_dx_mm);
+    }
   }
 
   /* The implicit method (SUNDIALS ARKODE, its step set by accuracy, far
@@ -124,9 +143,10 @@ int main(void) {
     sq_free(r);
   }
 
-  /* Second-order convergence of the static chain to the elastica. */
-  double Ps[2] = {0.1, 1.0};
-  for (int k = 0; k < 2; k++) {
+  /* Second-order convergence of the static chain to the elastica, at
+   * small, moderate and large deflection (30 N: P L^2/EI = 60). */
+  double Ps[3] = {0.1, 1.0, 30.0};
+  for (int k = 0; k < 3; k++) {
     double e[4];
     int ns[4] = {8, 16, 32, 64};
     for (int i = 0; i < 4; i++) {
