@@ -29,6 +29,11 @@ void sq__err(char *err, size_t err_sz, const char *fmt, ...)
 #endif
     ;
 
+/* The offset of s's first control character (below 0x20 or 0x7f; tab and
+ * carriage return are text, a newline too if allow_newline), or -1: text
+ * with one is refused, never echoed to a terminal in a message. */
+long sq__control_char(const char *s, size_t n, int allow_newline);
+
 /* s without its leading and trailing white space (trailing cut in place). */
 char *sq__trim(char *s);
 

@@ -92,12 +92,11 @@ static int take_line(Scan *sc, int lineno, size_t len, long long offset, int end
     return -1;
   }
   s[len] = '\0';
-  for (size_t i = 0; i < len; i++) {
-    unsigned char ch = (unsigned char)s[i];
-    if (ch < 32 && ch != '\t' && ch != '\r') {
-      sq__err(err, err_sz, "%s:%d: control character 0x%02x: not a text table", sc->path, lineno, ch);
-      return -1;
-    }
+  long bad = sq__control_char(s, len, 0);
+  if (bad >= 0) {
+    sq__err(err, err_sz, "%s:%d: control character 0x%02x: not a text table", sc->path, lineno,
+            (unsigned char)s[bad]);
+    return -1;
   }
   while (len > 0 && s[len - 1] == '\r') s[--len] = '\0';
   char *t = s; /* leading tabs stay: in a tab-separated file they are empty cells */

@@ -51,6 +51,13 @@ static char *reader(char *str, int num, void *stream) {
     c->failed = 1;
     return NULL;
   }
+  long bad = sq__control_char(p, n, 1);
+  if (bad >= 0) {
+    sq__err(c->err, c->err_sz, "%s:%d: control character 0x%02x at column %ld: not a text run file",
+            c->path, c->line, (unsigned char)p[bad], bad + 1);
+    c->failed = 1;
+    return NULL;
+  }
   memcpy(str, p, n);
   str[n] = '\0';
   c->pos += n;

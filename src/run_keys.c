@@ -312,6 +312,17 @@ static int item_key(const char *key, char *section, size_t ns, int *index, const
 }
 
 sqStatus sq_run_set(sqRun *r, const char *key, const char *value, char *err, size_t err_sz) {
+  long bad = sq__control_char(key, strlen(key), 0);
+  if (bad >= 0) {
+    sq__err(err, err_sz, "a key with control character 0x%02x at character %ld: keys are text",
+            (unsigned char)key[bad], bad + 1);
+    return SQ_ERR_INPUT;
+  }
+  if ((bad = sq__control_char(value, strlen(value), 0)) >= 0) {
+    sq__err(err, err_sz, "%s: control character 0x%02x at character %ld of the value: values are text",
+            key, (unsigned char)value[bad], bad + 1);
+    return SQ_ERR_INPUT;
+  }
   char isec[8];
   int idx;
   const char *iname;

@@ -21,6 +21,15 @@ void sq__err(char *err, size_t err_sz, const char *fmt, ...) {
 
 void sq_free(void *p) { free(p); }
 
+long sq__control_char(const char *s, size_t n, int allow_newline) {
+  for (size_t i = 0; i < n; i++) {
+    unsigned char ch = (unsigned char)s[i];
+    if (ch == '\t' || ch == '\r' || (ch == '\n' && allow_newline)) continue;
+    if (ch < 32 || ch == 127) return (long)i;
+  }
+  return -1;
+}
+
 /* GSL's error handler is process-wide; every GSL status is checked in the
  * library, so it is switched off once, thread-safely (sweeps build models
  * on many threads at once), by every entry point that calls GSL first. */

@@ -82,6 +82,9 @@ expect 2 "$SQ" run "$T/bad.ini" --out "$T/b2"
 grep -q "bad.ini:11: pillar.segmnts: unknown key; did you mean pillar.segments" "$T/err" && ok || bad "file:line: key in the message: $(cat "$T/err")"
 expect 2 "$SQ" run "$T/missing.ini" --out "$T/b3"
 expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b4" --set integrator.dt_s=abc
+# a control byte (here an escape sequence) is named by its code, never echoed to the terminal
+expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b5" --set "scale.theta_free_deg=1$(printf '\033')[31m4"
+grep -q "scale.theta_free_deg: control character 0x1b at character 2 of the value" "$T/err" && ! grep -q "$(printf '\033')" "$T/err" && ok || bad "--set with a control byte: $(cat -v "$T/err")"
 expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "" --quiet
 grep -q "a folder needs a name" "$T/err" && ok || bad "--out empty: $(cat "$T/err")"
 expect 0 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b6" --quiet --no-figures --set run.t_end_s=0.01 --set ' run.t_end_s = 0.002 '
