@@ -210,9 +210,9 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
 void csv_value(FILE *f, const sqValue *v);
 
 /* Run the cantilever study for loads into dir (used by reproduce too);
- * prints a table to `table` if non-NULL. */
+ * prints a table to `table` if non-NULL; draws fig3a if `figures`. */
 int cantilever_study(const double *loads, int nloads, int segments, sqIntegratorDef integ,
-                     const char *dir, FILE *table, int argc, char **argv,
+                     const char *dir, FILE *table, int figures, int argc, char **argv,
                      sqCantileverResult ***results_out);
 
 /* ---- squama's own CSV files read back (options.c) ---- */
@@ -244,6 +244,10 @@ enum { FIG_ABOVE = 1, FIG_RIGHT = 2, FIG_STRIP = 3 };
 typedef void (*FigDrawFn)(void *ctx);
 /* DIR/NAME.png, .svg and .pdf, w x h pixels (points for the vector
  * formats); 0 or -1 with err. */
+/* A figure that could not be read or drawn: "squama: figures: ERR" on
+ * stderr.  The figure functions serve run, sweep, cantilever, reproduce
+ * and plot alike, so the line names what failed rather than a command. */
+void cli_figure_error(const char *err);
 int fig_write(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx, char *err,
               size_t err_sz);
 /* DIR/NAME.png only (animation frames) */

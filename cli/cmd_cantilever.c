@@ -13,10 +13,12 @@ static const CliOption cant_opts[] = {
     {"segments", "N", "pillar segments, 2 to 256, default 8", 0},
     {"dt-s", "DT", "fixed RK4 step (s); default 1/omega_max of the chain", 0},
     {"integrator", "NAME", "rk4 (default), rkf45 or rk8pd (GSL, adaptive), implicit (SUNDIALS), auto (implicit and RK4)", 0},
+    {"quiet", NULL, "print nothing but errors (the table is in cantilever_tip.csv)", 0},
+    {"no-figures", NULL, "do not draw fig3a", 0},
 };
 
 static const CliCommand cant_cmd = {
-    "cantilever", "--load-N P[,P...] --out DIR [options]",
+    "cantilever", "--load-N P[,P...] --out DIR [options] [--quiet] [--no-figures]",
     "The cantilever validation of paper 3.6 (Fig. 3a): a vertical pillar clamped\n"
     "at its base under a dead horizontal tip load P, by four models side by side:\n"
     "dynamic (relaxed to rest), discrete_static (direct nonlinear solve),\n"
@@ -25,7 +27,7 @@ static const CliCommand cant_cmd = {
     cant_opts, (int)(sizeof cant_opts / sizeof cant_opts[0]), 0};
 
 int cantilever_study(const double *loads, int nloads, int segments, sqIntegratorDef integ,
-                     const char *dir, FILE *table, int argc, char **argv,
+                     const char *dir, FILE *table, int figures, int argc, char **argv,
                      sqCantileverResult ***results_out) {
   static const char *const names[] = {"cantilever_tip.csv", "cantilever_profile.csv", "run.ini",
                                       "*.png", "*.svg", "*.pdf", NULL};
@@ -104,12 +106,12 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
     goto fail0;
   }
   if (out_commit(&ini) != 0) goto fail0;
-  figures_for(od.tmp, 0, 1); /* they appear with the folder */
+  if (figures) figures_for(od.tmp, 0, 1); /* they appear with the folder */
   if (out_dir_commit(&od) != 0) {
     rc = EXIT_RUNTIME;
     goto fail0;
   }
-  if (table) fprintf(stderr, "figures: %s/*.png, *.svg, *.pdf\n", dir);
+  if (table && figures) fprintf(stderr, "figures: %s/*.png, *.svg, *.pdf\n", dir);
   if (table) {
     fprintf(table, "tip deflection tip_dx_mm (pillar, %d segments)\n", segments);
     fprintf(table, "%10s %14s %16s %16s %14s   %s\n", "load_N", "dynamic", "discrete_static",
@@ -171,7 +173,9 @@ int cmd_cantilever(int argc, char **argv) {
     goto end;
   }
   if (integ.kind != SQ_INTEGRATOR_RK4 && !(integ.dt_s > 0.0)) integ.dt_s = 1e-7;
-  rc = cantilever_study(loads, nloads, segments, integ, out, stdout, argc, argv, NULL);
+  int quiet = cli_opt(&cant_cmd, &a, "quiet") != NULL;
+  rc = cantilever_study(loads, nloads, segments, integ, out, quiet ? NULL : stdout,
+                        cli_opt(&cant_cmd, &a, "no-figures") == NULL, argc, argv, NULL);
 end:
   cli_args_free(&a);
   return rc;

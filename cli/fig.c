@@ -82,6 +82,8 @@ static int write_formats(const char *dir, const char *name, int w, int h, FigDra
   return 0;
 }
 
+void cli_figure_error(const char *err) { fprintf(stderr, "squama: figures: %s\n", err); }
+
 int fig_write(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx, char *err,
               size_t err_sz) {
   return write_formats(dir, name, w, h, draw, ctx, 3, err, err_sz);

@@ -186,11 +186,11 @@ int plot_belly(const char *dir, char labels[][128], char paths[][4096], int n, i
     if (series_read(paths[i], labels[i], &f.s[f.ns], err, sizeof err) == 0) {
       f.ns++;
     } else {
-      fprintf(stderr, "squama plot: %s\n", err);
+      cli_figure_error(err);
       goto out;
     }
   if (fig_write(dir, "belly", PAGE_W, PAGE_H, draw_belly_page, &f, err, sizeof err) != 0) {
-    fprintf(stderr, "squama plot: %s\n", err);
+    cli_figure_error(err);
     goto out;
   }
   if (!quiet) fprintf(stderr, "figure: %s/belly.png, .svg, .pdf\n", dir);

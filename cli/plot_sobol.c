@@ -83,7 +83,7 @@ int plot_sobol(const char *dir, int quiet) {
   snprintf(path, sizeof path, "%s/sobol.csv", dir);
   sqTable *t = NULL;
   if (cli_table_read(path, &t, err, sizeof err) != 0) {
-    fprintf(stderr, "squama plot: %s\n", err);
+    cli_figure_error(err);
     return -1;
   }
   static const char *const names[8] = {"output", "parameter", "S1", "S1_lo", "S1_hi", "ST", "ST_lo", "ST_hi"};
@@ -92,7 +92,7 @@ int plot_sobol(const char *dir, int quiet) {
   memset(&f, 0, sizeof f);
   int rc = -1;
   if (sq_table_require(t, names, col, 8, err, sizeof err) != SQ_OK) {
-    fprintf(stderr, "squama plot: %s\n", err);
+    cli_figure_error(err);
     goto out;
   }
   for (int r = 0; r < sq_table_rows(t); r++) {
@@ -101,7 +101,7 @@ int plot_sobol(const char *dir, int quiet) {
     while (o < f.no && strcmp(f.out[o], on)) o++;
     while (p < f.np && strcmp(f.par[p], pn)) p++;
     if ((o == f.no && f.no == MAXO) || (p == f.np && f.np == MAXP)) {
-      fprintf(stderr, "squama plot: %s:%d: more than %d outputs or %d parameters\n", path,
+      fprintf(stderr, "squama: figures: %s:%d: more than %d outputs or %d parameters\n", path,
               sq_table_line(t, r), MAXO, MAXP);
       goto out;
     }
@@ -116,7 +116,7 @@ int plot_sobol(const char *dir, int quiet) {
   }
   int h = HEAD + f.no * PANEL + (f.no - 1) * GAP + FOOT;
   if (fig_write(dir, "sobol", PAGE_W, h, draw_sobol, &f, err, sizeof err) != 0) {
-    fprintf(stderr, "squama plot: %s\n", err);
+    cli_figure_error(err);
     goto out;
   }
   if (!quiet) fprintf(stderr, "figure: %s/sobol.png, .svg, .pdf\n", dir);

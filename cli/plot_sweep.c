@@ -464,7 +464,7 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
   rc = 1;
   goto out;
 fail:
-  fprintf(stderr, "squama plot: %s\n", err);
+  cli_figure_error(err);
 out:
   free(f.ux);
   free(f.uy);

@@ -197,7 +197,7 @@ static int plot_fig3a(const char *dir, int quiet) {
   return 1;
 fail:
   sq_table_free(f.t);
-  fprintf(stderr, "squama plot: %s\n", err);
+  cli_figure_error(err);
   return -1;
 }
 
@@ -377,7 +377,7 @@ static int plot_runs(const char *dir, char labels[][128], char paths[][4096], in
     int k;
     if (cli_dir_kind(paths[i]) == CLI_KIND_BELLY) continue; /* drawn by plot_belly */
     if (series_read(paths[i], labels[i], &f.s[f.ns], &k, err, sizeof err) != 0) {
-      fprintf(stderr, "squama plot: %s\n", err);
+      cli_figure_error(err);
       goto out;
     }
     if (f.ns > 0 && k != f.kind) {
@@ -396,7 +396,7 @@ static int plot_runs(const char *dir, char labels[][128], char paths[][4096], in
   f.w = 900;
   f.h = f.kind == CLI_KIND_GLASS_ARM ? 600 : f.kind == CLI_KIND_ENGAGEMENT ? 1100 : 800;
   if (fig_write(dir, name, f.w, f.h, fn, &f, err, sizeof err) != 0) {
-    fprintf(stderr, "squama plot: %s\n", err);
+    cli_figure_error(err);
     goto out;
   }
   if (!quiet) fprintf(stderr, "figure: %s/%s.png, .svg, .pdf\n", dir, name);

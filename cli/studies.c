@@ -23,7 +23,7 @@ int study_cantilever(const char *dir, int quick, FILE *md, const Paper *paper, i
   snprintf(sub, sizeof sub, "%s/cantilever", dir);
   sqCantileverResult **res = NULL;
   sqIntegratorDef integ = sq_default_cantilever_def().integrator;
-  int rc = cantilever_study(loads, 3, 8, integ, sub, NULL, argc, argv, &res);
+  int rc = cantilever_study(loads, 3, 8, integ, sub, NULL, 1, argc, argv, &res);
   if (rc != EXIT_OK) return rc;
   fprintf(md,
           "Paper: the dynamic simulation relaxed to equilibrium, Euler-Bernoulli theory and the "

@@ -41,6 +41,11 @@ expect 0 "$SQ" cantilever --load-N 0.01,0.1 --out "$T/c2"
 cmp -s "$T/c/cantilever_tip.csv" "$T/c2/cantilever_tip.csv" && cmp -s "$T/c/cantilever_profile.csv" "$T/c2/cantilever_profile.csv" && ok || bad "bit-identical reruns"
 # a rerun into its own folder replaces it (the figures it wrote are its own)
 expect 0 "$SQ" cantilever --load-N 0.01,0.1 --out "$T/c2"
+# --quiet prints nothing; --no-figures draws none; the numbers are the same
+expect 0 "$SQ" cantilever --load-N 0.01,0.1 --out "$T/c2" --quiet --no-figures
+[ ! -s "$T/out" ] && [ ! -s "$T/err" ] && ok || bad "cantilever --quiet printed: $(cat "$T/out" "$T/err")"
+ls "$T/c2" | grep -q 'fig3a' && bad "cantilever --no-figures drew fig3a" || ok
+cmp -s "$T/c/cantilever_tip.csv" "$T/c2/cantilever_tip.csv" && ok || bad "cantilever --quiet --no-figures: other numbers"
 
 expect 2 "$SQ" cantilever --load-N abc --out "$T/d"
 expect 2 "$SQ" cantilever --load-N 0.1 --segments 1 --out "$T/e"
