@@ -229,9 +229,20 @@ int cmd_scales_needed(int argc, char **argv) {
                 incline, mu_body, r.weight_N, r.load_N, r.share_of_weight, r.scales_needed);
     }
   if (nf > 50) printf("(%d forces: see scales_needed.csv)\n", nf);
-  printf("incline %g deg; the paper: forces of 0.16-0.5 N are about 6 %% of the body weight, so "
-         "about 16 engaged scales hold the snake\n",
-         incline);
+  /* the paper's 16 scales are for its scene: a vertical surface, the
+   * scales alone holding the weight */
+  double share = r.weight_N > 0.0 ? r.load_N / r.weight_N : 0.0; /* the same for every mass */
+  if (incline == 90.0 && mu_body == 0.0)
+    printf("incline 90 deg; the paper: forces of 0.16-0.5 N are about 6 %% of the body weight, so "
+           "about 16 engaged scales hold the snake\n");
+  else if (share <= 0.0)
+    printf("incline %g deg, mu_body %g: the rest of the belly holds the snake (sin A - mu_body cos A "
+           "<= 0), no scale is needed; the paper's 16 scales are for a vertical surface\n",
+           incline, mu_body);
+  else
+    printf("incline %g deg, mu_body %g: the scales carry %.3g of the weight (sin A - mu_body cos A); "
+           "the paper's 16 scales are for a vertical surface (90 deg) with mu_body 0\n",
+           incline, mu_body, share);
   rc = EXIT_OK;
   OutFile ini;
   if (out && out_commit(&o) == 0 && out_dir_file(&od, &ini, "run.ini") == 0) {

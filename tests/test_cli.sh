@@ -138,6 +138,9 @@ head -1 "$T/s/scales_needed.csv" | grep -qx 'force_N,mass_kg,incline_deg,mu_body
 grep -q '^0.5,0.73,90,0,.*,15$' "$T/s/scales_needed.csv" && ok || bad "0.5 N, 0.73 kg: 15 scales"
 expect 0 "$SQ" scales-needed --from "$T/r/summary.csv" --mass-kg 0.73
 expect 2 "$SQ" scales-needed --incline-deg 120
+# the paper's 16 scales are quoted for its vertical surface only
+expect 0 "$SQ" scales-needed --incline-deg 0
+grep -q "no scale is needed" "$T/out" && ! grep -q "16 engaged scales hold" "$T/out" && ok || bad "scales-needed at incline 0: $(tail -1 "$T/out")"
 grep -q '^squama_version = ' "$T/s/run.ini" && grep -qx 'force_N = 0.16, 0.35, 0.5' "$T/s/run.ini" && ok || bad "scales-needed records its inputs and version"
 awk 'BEGIN {print "peak_F_N"; for (i = 0; i <= 100000; i++) print 0.1}' > "$T/forces.csv"
 expect 2 "$SQ" scales-needed --from "$T/forces.csv"
