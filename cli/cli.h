@@ -179,6 +179,7 @@ typedef struct {
    * header and the rows in index order; an exit status */
   int (*finish)(void *user, const char *header, char **rows, long n);
   void *user;
+  const char *const *writes; /* the files it writes, NULL-ended: each must be a file if there */
 } SweepJob;
 /* Run every point (docs/robustness.md: logs, resume, lock, levels) into
  * j->out, then j->finish on rank 0; an exit status, the same on every

@@ -194,8 +194,10 @@ int cmd_sensitivity(int argc, char **argv) {
     goto done;
   }
   SensOut so = {out, s, pts, base, quiet, figures};
+  static const char *const writes[] = {"sensitivity_spec.ini", "sweep.lock", "samples.csv",
+                                       "sobol.csv", "outputs.csv", NULL};
   SweepJob job = {"sensitivity", "sensitivity study", file, out, pts, base, "sensitivity_spec.ini",
-                  spec, threads, quiet, rank, size, mpi, sens_finish, &so};
+                  spec, threads, quiet, rank, size, mpi, sens_finish, &so, writes};
   rc = sweep_run(&job);
 done:
   free(spec);

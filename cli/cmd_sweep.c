@@ -174,8 +174,10 @@ int cmd_sweep(int argc, char **argv) {
     goto done;
   }
   SweepOut so = {out, sw, base, quiet, figures};
+  static const char *const writes[] = {"sweep_spec.ini", "sweep.lock", "sweep.csv", "crest.csv",
+                                       NULL};
   SweepJob job = {"sweep", "sweep", file, out, sw, base, "sweep_spec.ini", spec, threads, quiet,
-                  rank, size, mpi, sweep_finish, &so};
+                  rank, size, mpi, sweep_finish, &so, writes};
   rc = sweep_run(&job);
   free(spec);
 done:

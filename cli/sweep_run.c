@@ -341,6 +341,18 @@ static int prepare_folder(const SweepJob *j, int *lock) {
   char spec_path[4200], one[256];
   snprintf(spec_path, sizeof spec_path, "%s/%s", out, j->spec_name);
   if (out_refuse_file(out, j->cmd)) return EXIT_INPUT;
+  for (int i = 0; j->writes && j->writes[i]; i++) { /* before anything is made or locked */
+    char p[4300];
+    struct stat sb;
+    snprintf(p, sizeof p, "%s/%s", out, j->writes[i]);
+    if (lstat(p, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+      fprintf(stderr,
+              "squama %s: %s is %s, where the %s writes its file of that name; move it, or use "
+              "another --out folder\n",
+              j->cmd, p, S_ISDIR(sb.st_mode) ? "a folder" : "not a regular file", j->what);
+      return EXIT_INPUT;
+    }
+  }
   if (foreign_folder(out, spec_path, one, sizeof one)) {
     fprintf(stderr,
             "squama %s: --out %s holds %s, another squama command's result, and no %s; use a new "

@@ -23,6 +23,12 @@ awk -F, 'NR>1 && $1 != NR-2 {exit 1}' "$T/t1/sweep.csv" && ok || bad "rows sorte
 mkdir -p "$T/other" && echo x > "$T/other/summary.csv"
 "$SQ" sweep "$T/small.ini" --out "$T/other" --quiet 2>"$T/err"; rc=$?
 [ $rc = 2 ] && grep -q "holds summary.csv, another squama command's result, and no sweep_spec.ini" "$T/err" && [ ! -e "$T/other/sweep.lock" ] && ok || bad "sweep into a foreign folder: exit $rc: $(cat "$T/err")"
+# a folder where the sweep writes a file (its spec, its sweep.csv) is refused before it runs
+for f in sweep_spec.ini sweep.csv; do
+  rm -rf "$T/dirs" && mkdir -p "$T/dirs/$f"
+  "$SQ" sweep "$T/small.ini" --out "$T/dirs" --quiet 2>"$T/err"; rc=$?
+  [ $rc = 2 ] && grep -q "dirs/$f is a folder, where the sweep writes its file" "$T/err" && [ ! -e "$T/dirs/sweep.lock" ] && ok || bad "$f as a folder: exit $rc: $(cat "$T/err")"
+done
 # a thread count OpenMP cannot use is bad input, refused before anything is written
 for v in abc 100000 0; do
   OMP_NUM_THREADS=$v "$SQ" sweep "$T/small.ini" --out "$T/omp" --quiet 2>"$T/err"; rc=$?
