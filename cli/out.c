@@ -343,7 +343,11 @@ int out_dir_commit(OutDir *d) {
   d->created = 0;
   f_fsync_path(d->parent); /* the new name on disk; a failure here loses nothing now */
   struct stat sb;
-  if (lstat(d->tmp, &sb) == 0) remove_tree(d->tmp); /* the earlier output */
+  if (lstat(d->tmp, &sb) == 0 && remove_tree(d->tmp) != 0) /* the earlier output */
+    fprintf(stderr,
+            "squama %s: warning: %s is in place, but its earlier contents stay in %s (%s: "
+            "e.g. another owner's files); remove that folder by hand\n",
+            d->cmd, d->dir, d->tmp, strerror(errno));
   return 0;
 }
 
