@@ -155,8 +155,9 @@ static sqStatus set_value(sqRunParams *d, const Key *k, const char *value, char 
       return SQ_ERR_INPUT;
     }
     if (x < k->lo || x > k->hi) {
-      sq__err(err, err_sz, "%s.%s: %s %s is out of range: allowed %g to %g %s", k->section,
-              k->name, value, k->unit, k->lo, k->hi, k->unit);
+      const char *sp = *k->unit ? " " : ""; /* a key without a unit: no blank */
+      sq__err(err, err_sz, "%s.%s: %s%s%s is out of range: allowed %g to %g%s%s", k->section,
+              k->name, value, sp, k->unit, k->lo, k->hi, sp, k->unit);
       return SQ_ERR_INPUT;
     }
     if (k->type == K_INT) {
@@ -331,10 +332,21 @@ sqStatus sq_run_set(sqRun *r, const char *key, const char *value, char *err, siz
   const Key *k = lookup_full(r, key, err, err_sz);
   if (!k) return SQ_ERR_INPUT;
   if (sq__run_key_is_kind(k)) {
-    sq__err(err, err_sz,
-            "run.kind: cannot be changed once a run is made: it selects the keys and their "
-            "defaults (use a run file of kind %s)",
-            value);
+    if (sq__kind_index(value) >= 0) {
+      sq__err(err, err_sz,
+              "run.kind: cannot be changed once a run is made: it selects the keys and their "
+              "defaults (use a run file of kind %s)",
+              value);
+    } else {
+      char kinds[256] = "";
+      for (int i = 0; sq__run_kinds[i]; i++)
+        snprintf(kinds + strlen(kinds), sizeof kinds - strlen(kinds), "%s%s", i ? ", " : "",
+                 sq__run_kinds[i]);
+      sq__err(err, err_sz,
+              "run.kind: cannot be changed once a run is made, and '%.60s' is no kind (the kinds: "
+              "%s)",
+              value, kinds);
+    }
     return SQ_ERR_INPUT;
   }
   return set_key(&r->p, k, value, err, err_sz);
@@ -415,8 +427,9 @@ sqStatus sq_run_validate(const sqRun *r, char *err, size_t err_sz) {
     if (k->type != K_DOUBLE && k->type != K_INT) continue;
     double v = k->type == K_DOUBLE ? get_double(d, k) : get_int(d, k);
     if (!isfinite(v) || v < k->lo || v > k->hi) {
-      sq__err(err, err_sz, "%s.%s: %g %s is out of range: allowed %g to %g %s", k->section,
-              k->name, v, k->unit, k->lo, k->hi, k->unit);
+      const char *sp = *k->unit ? " " : "";
+      sq__err(err, err_sz, "%s.%s: %g%s%s is out of range: allowed %g to %g%s%s", k->section,
+              k->name, v, sp, k->unit, k->lo, k->hi, sp, k->unit);
       return SQ_ERR_INPUT;
     }
   }
