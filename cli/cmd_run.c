@@ -167,15 +167,6 @@ int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd) {
       return EXIT_INPUT;
     }
     snprintf(value, sizeof value, "%.*s", (int)n, v);
-    static const char *const study_sections[] = {"sweep.", "fit.", "sensitivity."};
-    for (size_t k = 0; k < sizeof study_sections / sizeof study_sections[0]; k++)
-      if (!strncmp(key, study_sections[k], strlen(study_sections[k]))) {
-        fprintf(stderr,
-                "squama %s: --set %s: --set changes the keys of the run; the [%.*s] section's "
-                "keys are set in the file\n",
-                cmd, key, (int)strlen(study_sections[k]) - 1, study_sections[k]);
-        return EXIT_INPUT;
-      }
     if (sq_run_set(r, key, value, err, sizeof err) != SQ_OK) {
       fprintf(stderr, "squama %s: --set: %s\n", cmd, err);
       return EXIT_INPUT;

@@ -79,14 +79,17 @@ static void squash(const char *in, char *out, size_t n) {
 }
 
 static void suggest(const char *section, const char *name, int kind, char *out, size_t n) {
-  /* the sections of the files that add to a run file: not keys of a run */
+  /* the sections of the files that add to a run file: not keys of a run
+   * (said for a file given to `run` and for --set alike) */
   static const char *const studies[][2] = {{"sweep", "a sweep (squama sweep)"},
                                            {"fit", "a fit (squama fit)"},
                                            {"sensitivity", "a sensitivity study (squama sensitivity)"}};
   for (size_t i = 0; i < sizeof studies / sizeof studies[0]; i++)
     if (!strcmp(section, studies[i][0])) {
-      snprintf(out, n, "; a [%s] section makes this file %s, not a single run", section,
-               studies[i][1]);
+      snprintf(out, n,
+               "; a [%s] section makes a file %s, not a single run, and its keys are set in "
+               "that file",
+               section, studies[i][1]);
       return;
     }
   char full[160], best[160] = "", sq[160];

@@ -87,6 +87,9 @@ expect 2 "$SQ" run "$T/bad.ini" --out "$T/b2"
 grep -q "bad.ini:11: pillar.segmnts: unknown key; did you mean pillar.segments" "$T/err" && ok || bad "file:line: key in the message: $(cat "$T/err")"
 expect 2 "$SQ" run "$T/missing.ini" --out "$T/b3"
 expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b4" --set integrator.dt_s=abc
+# a [sweep] key is set in the sweep file, not by --set (one message, the library's)
+expect 2 "$SQ" sweep "$EX/fig7_sweep_quick.ini" --out "$T/b7" --set sweep.count1=3
+grep -q "sweep.count1: unknown key; a \[sweep\] section makes a file a sweep (squama sweep), not a single run, and its keys are set in that file" "$T/err" && ok || bad "--set of a [sweep] key: $(cat "$T/err")"
 # a control byte (here an escape sequence) is named by its code, never echoed to the terminal
 expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b5" --set "scale.theta_free_deg=1$(printf '\033')[31m4"
 grep -q "scale.theta_free_deg: control character 0x1b at character 2 of the value" "$T/err" && ! grep -q "$(printf '\033')" "$T/err" && ok || bad "--set with a control byte: $(cat -v "$T/err")"
