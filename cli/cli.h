@@ -220,6 +220,12 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
 int cli_table_read(const char *path, sqTable **t, char *err, size_t err_sz);
 int cli_table_require(const sqTable *t, const char *const *names, int *cols, int n, char *err,
                       size_t err_sz);
+/* The frames of a frames.csv (path, for messages) whose times are in
+ * column t_col: *times the n frame times, *start the first row of each
+ * (start[n] = the row count), both malloc'd; -1 with err (no rows, a time
+ * that is not a number, no memory). */
+int cli_frames_index(const sqTable *fr, int t_col, const char *path, double **times, int **start,
+                     int *n, char *err, size_t err_sz);
 
 /* The kind of a run (its run.ini), for the figures. */
 enum {
@@ -243,12 +249,12 @@ extern const int fig_series_color[FIG_NSERIES];
  * column to its right, or one row at the top of a viewport of its own */
 enum { FIG_ABOVE = 1, FIG_RIGHT = 2, FIG_STRIP = 3 };
 typedef void (*FigDrawFn)(void *ctx);
-/* DIR/NAME.png, .svg and .pdf, w x h pixels (points for the vector
- * formats); 0 or -1 with err. */
 /* A figure that could not be read or drawn: "squama: figures: ERR" on
  * stderr.  The figure functions serve run, sweep, cantilever, reproduce
  * and plot alike, so the line names what failed rather than a command. */
 void cli_figure_error(const char *err);
+/* DIR/NAME.png, .svg and .pdf, w x h pixels (points for the vector
+ * formats); 0 or -1 with err. */
 int fig_write(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx, char *err,
               size_t err_sz);
 /* DIR/NAME.png only (animation frames) */

@@ -182,32 +182,15 @@ static int frames_load(const char *dir, Frames *f, char *err, size_t err_sz) {
   static const char *const ns[5] = {"t_s", "F_N", "W_N", "contact_s_mm", "n_contacts"};
   if (cli_table_require(f->ts, ns, c, 5, err, err_sz) != 0) return -1;
   f->s_t = c[0], f->s_F = c[1], f->s_W = c[2], f->s_cs = c[3], f->s_nc = c[4];
-  if (sq_table_rows(f->fr) == 0) {
-    snprintf(err, err_sz, "%s/frames.csv: no frames", dir);
+  snprintf(p, sizeof p, "%s/frames.csv", dir);
+  if (cli_frames_index(f->fr, f->f_t, p, &f->times, &f->start, &f->nframes, err, err_sz) != 0)
     return -1;
-  }
-  f->times = malloc(sizeof(double) * (size_t)sq_table_rows(f->fr));
-  f->start = malloc(sizeof(int) * (size_t)(sq_table_rows(f->fr) + 1));
-  if (!f->times || !f->start) {
-    snprintf(err, err_sz, "out of memory");
-    return -1;
-  }
   int have_scale = 0, have_pillar = 0;
   for (int r = 0; r < sq_table_rows(f->fr); r++) {
-    double t = sq_table_value(f->fr, r, f->f_t);
-    if (!isfinite(t)) {
-      snprintf(err, err_sz, "%s/frames.csv:%d: t_s is not a number", dir, r + 2);
-      return -1;
-    }
-    if (f->nframes == 0 || t != f->times[f->nframes - 1]) {
-      f->times[f->nframes] = t;
-      f->start[f->nframes++] = r;
-    }
     const char *b = sq_table_text(f->fr, r, f->f_body);
     have_scale |= strcmp(b, "scale") == 0;
     have_pillar |= strcmp(b, "pillar") == 0;
   }
-  f->start[f->nframes] = sq_table_rows(f->fr);
   snprintf(f->target, sizeof f->target, "%s", have_scale && !have_pillar ? "load_cell_arm" : "pillar");
   /* one box for every panel: every body but the floor, over all frames */
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;

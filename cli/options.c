@@ -185,6 +185,40 @@ int cli_table_require(const sqTable *t, const char *const *names, int *cols, int
   return sq_table_require(t, names, cols, n, err, err_sz) == SQ_OK ? 0 : -1;
 }
 
+int cli_frames_index(const sqTable *fr, int t_col, const char *path, double **times, int **start,
+                     int *n, char *err, size_t err_sz) {
+  *times = NULL, *start = NULL, *n = 0;
+  int rows = sq_table_rows(fr);
+  if (rows == 0) {
+    snprintf(err, err_sz, "%s: no frames", path);
+    return -1;
+  }
+  double *ft = malloc(sizeof(double) * (size_t)rows);
+  int *fs = malloc(sizeof(int) * (size_t)(rows + 1)), nf = 0;
+  if (!ft || !fs) {
+    free(ft);
+    free(fs);
+    snprintf(err, err_sz, "out of memory");
+    return -1;
+  }
+  for (int r = 0; r < rows; r++) {
+    double t = sq_table_value(fr, r, t_col);
+    if (!isfinite(t)) {
+      snprintf(err, err_sz, "%s:%d: t_s is not a number", path, r + 2);
+      free(ft);
+      free(fs);
+      return -1;
+    }
+    if (nf == 0 || t != ft[nf - 1]) {
+      ft[nf] = t;
+      fs[nf++] = r;
+    }
+  }
+  fs[nf] = rows;
+  *times = ft, *start = fs, *n = nf;
+  return 0;
+}
+
 int cli_kind(const sqRun *r) {
   static const char *const k[4] = {"engagement", "glass_arm", "load_cell", "belly"};
   for (int i = 0; i < 4; i++)

@@ -276,26 +276,7 @@ static int frames_index(const char *dir, BellyFrames *f, double **ft, int **fs, 
   if (cli_table_read(p, &f->fr, err, err_sz) != 0) return -1;
   static const char *const nf[5] = {"t_s", "body", "node", "x_mm", "y_mm"};
   if (cli_table_require(f->fr, nf, f->c, 5, err, err_sz) != 0) return -1;
-  int rows = sq_table_rows(f->fr);
-  if (rows == 0) {
-    snprintf(err, err_sz, "%s: no frames", p);
-    return -1;
-  }
-  *ft = malloc(sizeof(double) * (size_t)rows);
-  *fs = malloc(sizeof(int) * (size_t)(rows + 1));
-  if (!*ft || !*fs) {
-    snprintf(err, err_sz, "out of memory");
-    return -1;
-  }
-  for (int r = 0; r < rows; r++) {
-    double tt = sq_table_value(f->fr, r, f->c[0]);
-    if (*nft == 0 || tt != (*ft)[*nft - 1]) {
-      (*ft)[*nft] = tt;
-      (*fs)[(*nft)++] = r;
-    }
-  }
-  (*fs)[*nft] = rows;
-  return 0;
+  return cli_frames_index(f->fr, f->c[0], p, ft, fs, nft, err, err_sz);
 }
 
 /* The body's travel at the row of the series nearest t (mm). */
