@@ -140,6 +140,8 @@ double sq__run_default_tol(int method) {
                                                                           : SQ_RUN_TOL_ADAPTIVE;
 }
 
+double sq_default_tolerance(sqIntegratorKind kind) { return sq__run_default_tol((int)kind); }
+
 sqRun *sq_run_copy(const sqRun *r) {
   sqRun *c = malloc(sizeof *c);
   if (c) *c = *r;

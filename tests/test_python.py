@@ -78,6 +78,11 @@ class Runs(unittest.TestCase):
         # and the recorded run.ini gives it back
         self.assertIn("abs_tol = 1e-07", r.to_ini())
         self.assertIn("rel_tol = 1e-09", r.to_ini())
+        # the library's one default, which the world API's integrators use too
+        from squama._lib import lib
+        for method, tol in (("implicit", 1e-6), ("auto", 1e-6), ("rkf45", 1e-9), ("rk4", 1e-9)):
+            k = lib.sq_integrator_kind_from_name(method.encode())
+            self.assertEqual(lib.sq_default_tolerance(k), tol, method)
 
     def test_missing_declarations_are_named(self):
         # a library without its squama_cdef.h beside it is refused with a

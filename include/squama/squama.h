@@ -622,6 +622,12 @@ typedef struct {
 } sqIntegratorDef;
 
 SQ_API sqIntegratorDef sq_default_integrator_def(void);
+/** The tolerance (abs_tol = rel_tol) that run files give a method where
+ * none is set: 1e-6 for implicit and auto (what an engagement needs,
+ * docs/model.md), 1e-9 for rkf45 and rk8pd (and for RK4, which has none).
+ * The Python world API's implicit and auto integrators take it too;
+ * sq_default_integrator_def's 1e-10 is the library's own. */
+SQ_API double sq_default_tolerance(sqIntegratorKind kind);
 /** Parse "rk4", "rkf45", "rk8pd", "implicit", "auto". Returns -1 if unknown. */
 SQ_API int sq_integrator_kind_from_name(const char *name);
 SQ_API const char *sq_integrator_kind_name(sqIntegratorKind k);

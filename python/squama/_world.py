@@ -198,7 +198,7 @@ class Model:
         d.dt_s = dt_s
         if k in (lib.SQ_INTEGRATOR_IMPLICIT, lib.SQ_INTEGRATOR_AUTO):
             # the run files' default for these methods (docs/model.md)
-            d.abs_tol = d.rel_tol = 1e-6
+            d.abs_tol = d.rel_tol = lib.sq_default_tolerance(k)
         _set_fields(d, fields, "sqIntegratorDef")
         out = ffi.new("sqIntegrator **")
         err = ffi.new("char[]", _ERR)
