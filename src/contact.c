@@ -300,6 +300,7 @@ sqStatus sq__contact_ensure(const sqModel *m, sqState *s, sqScratch *w) {
 }
 
 sqStatus sq_state_refresh_contacts(const sqModel *m, sqState *s) {
+  if (!sq__state_of(m, s)) return SQ_ERR_INPUT;
   sqScratch w;
   if (sq__scratch_init(&w, m) != SQ_OK) return SQ_ERR_NOMEM;
   sqStatus st = sq__contact_update(m, s, &w);

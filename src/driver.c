@@ -396,6 +396,10 @@ sqStatus sq_drive(const sqModel *m, sqState *s, const sqDriveDef *d, const sqDri
   res->stable_dt_s = res->min_stable_dt_s = INFINITY;
   snprintf(res->end_reason, sizeof res->end_reason, "t_end");
   sqStatus st = check_def(m, d, err, err_sz);
+  if (st == SQ_OK && !sq__state_of(m, s)) {
+    sq__err(err, err_sz, "drive: the state was made for another model (sq_state_new)");
+    st = SQ_ERR_INPUT;
+  }
   if (st == SQ_OK && d->engagement_count > 0 && !eng) {
     sq__err(err, err_sz, "drive: the result needs room for %d engagements", d->engagement_count);
     st = SQ_ERR_INPUT;

@@ -217,6 +217,33 @@ static sqStatus build_body(const sqBodyDef *d, sqBodyModel *bm, int surface) {
   return SQ_OK;
 }
 
+/* FNV-1a over the integers that size and index a state (sqModel.shape). */
+static uint64_t shape_mix(uint64_t h, int v) {
+  for (int i = 0; i < 4; i++) {
+    h ^= (uint64_t)(((unsigned)v >> (8 * i)) & 0xffu);
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+static uint64_t model_shape(const sqModel *m) {
+  uint64_t h = 14695981039346656037ULL;
+  int top[6] = {m->body_count, m->carrier_count, m->dof, m->angle_dof, m->total_segments,
+                m->total_nodes};
+  for (int i = 0; i < 6; i++) h = shape_mix(h, top[i]);
+  for (int b = 0; b < m->body_count; b++) {
+    const sqBodyModel *bm = &m->bodies[b];
+    int v[6] = {bm->n, bm->kinematic, bm->dof0, bm->seg0, bm->node0, bm->carrier};
+    for (int i = 0; i < 6; i++) h = shape_mix(h, v[i]);
+  }
+  for (int c = 0; c < m->carrier_count; c++) {
+    const sqCarrierModel *cm = &m->carriers[c];
+    int v[3] = {cm->free[0], cm->free[1], cm->dof0};
+    for (int i = 0; i < 3; i++) h = shape_mix(h, v[i]);
+  }
+  return h;
+}
+
 sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t err_sz) {
   *out = NULL;
   sq__gsl_quiet();
@@ -329,6 +356,7 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
   if (def->load_count > 0) memcpy(m->loads, def->loads, sizeof(sqLoadDef) * (size_t)def->load_count);
   m->gravity[0] = def->gravity_mm_s2[0];
   m->gravity[1] = def->gravity_mm_s2[1];
+  m->shape = model_shape(m);
   *out = m;
   return SQ_OK;
 }

@@ -10,6 +10,7 @@
 #include "core.h"
 
 #include <gsl/gsl_interp.h>
+#include <stdint.h>
 
 /* A prescribed motion: the definition and its copied, interpolated table. */
 typedef struct {
@@ -89,6 +90,10 @@ struct sqModel {
   int load_count;
   sqLoadDef *loads;
   double gravity[2];  /* mm/s^2 */
+  /* what a state's arrays and indices depend on (bodies, their segments
+   * and places in the state, carriers, degrees of freedom), hashed: a
+   * state made for one model may be used with another of this shape */
+  uint64_t shape;
 };
 
 /* The contact parameters between bodies a and b. */

@@ -22,6 +22,10 @@ static double contact_energy(const sqModel *m, const sqState *s) {
 
 sqEnergy sq_state_energy(const sqModel *m, const sqState *s) {
   sqEnergy e = {0, 0, 0, 0, 0};
+  if (!sq__state_of(m, s)) {
+    e.kinetic_mJ = e.spring_mJ = e.gravity_mJ = e.load_mJ = e.contact_mJ = NAN;
+    return e;
+  }
   e.contact_mJ = contact_energy(m, s);
   const double *w = s->y + m->dof;
   for (int b = 0; b < m->body_count; b++) {

@@ -9,6 +9,7 @@ sqStatus sq_state_new(const sqModel *m, sqState **out) {
   *out = NULL;
   sqState *s = calloc(1, sizeof *s);
   if (!s) return SQ_ERR_NOMEM;
+  s->shape = m->shape;
   s->dim = 2 * m->dof;
   s->y = calloc((size_t)(s->dim > 0 ? s->dim : 1), sizeof(double));
   s->capcon = 16;
@@ -37,6 +38,7 @@ void sq_state_free(sqState *s) {
 }
 
 void sq_state_reset(const sqModel *m, sqState *s) {
+  if (!sq__state_of(m, s)) return; /* another model's: left as it is */
   s->t = 0.0;
   memset(s->y, 0, sizeof(double) * (size_t)s->dim);
   for (int b = 0; b < m->body_count; b++) {
@@ -84,7 +86,7 @@ sqStatus sq__state_reserve_tracks(sqState *s, int n) {
 }
 
 sqStatus sq_state_copy(const sqModel *m, sqState *dst, const sqState *src) {
-  if (dst->dim != src->dim || dst->dim != 2 * m->dof) return SQ_ERR_INPUT;
+  if (!sq__state_of(m, dst) || !sq__state_of(m, src)) return SQ_ERR_INPUT;
   if (sq__state_reserve_tracks(dst, src->ncon) != SQ_OK) return SQ_ERR_NOMEM;
   if (src->cappairs > dst->cappairs) {
     int *p = realloc(dst->pairs, sizeof(int) * 2 * (size_t)src->cappairs);
@@ -120,7 +122,7 @@ void sq_state_get(const sqModel *m, const sqState *s, double *y) {
 }
 
 sqStatus sq_state_set(const sqModel *m, sqState *s, double t, const double *y) {
-  if (!isfinite(t) || s->dim != 2 * m->dof) return SQ_ERR_INPUT;
+  if (!sq__state_of(m, s) || !isfinite(t)) return SQ_ERR_INPUT;
   for (int i = 0; i < s->dim; i++)
     if (!isfinite(y[i])) return SQ_ERR_INPUT;
   s->t = t;
@@ -132,7 +134,8 @@ sqStatus sq_state_set(const sqModel *m, sqState *s, double t, const double *y) {
 }
 
 sqStatus sq_state_set_angles(const sqModel *m, sqState *s, int body, const double *a) {
-  if (body < 0 || body >= m->body_count || m->bodies[body].kinematic) return SQ_ERR_INPUT;
+  if (!sq__state_of(m, s) || body < 0 || body >= m->body_count || m->bodies[body].kinematic)
+    return SQ_ERR_INPUT;
   const sqBodyModel *bm = &m->bodies[body];
   for (int j = 0; j < bm->n; j++)
     if (!isfinite(a[j]) || (bm->rigid && a[j] != a[0])) return SQ_ERR_INPUT; /* one angle */
@@ -144,11 +147,13 @@ sqStatus sq_state_set_angles(const sqModel *m, sqState *s, int body, const doubl
 }
 
 double sq_state_angle_rad(const sqModel *m, const sqState *s, int body, int seg) {
+  if (!sq__state_of(m, s)) return NAN;
   const sqBodyModel *bm = &m->bodies[body];
   return bm->kinematic ? bm->init_dir : s->y[bm->dof0 + seg - 1];
 }
 
 double sq_state_rate_rad_s(const sqModel *m, const sqState *s, int body, int seg) {
+  if (!sq__state_of(m, s)) return NAN;
   const sqBodyModel *bm = &m->bodies[body];
   return bm->kinematic ? 0.0 : s->y[m->dof + bm->dof0 + seg - 1];
 }

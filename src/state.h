@@ -61,6 +61,7 @@ typedef struct {
 } sqRunMemory;
 
 struct sqState {
+  uint64_t shape;   /* its model's sqModel.shape: every call takes a model of that shape */
   double t;
   int dim;          /* 2 * dof */
   double *y;        /* angles (dof) then rates (dof) */
@@ -75,6 +76,14 @@ struct sqState {
   double max_overlap; /* largest overlap at the last update (mm) */
   sqRunMemory mem;
 };
+
+/* s was made for m or a model of its shape (sq_state_new): its arrays fit
+ * m's bodies, segments and carriers.  A state of another model, even one
+ * of the same size, is refused (SQ_ERR_INPUT) or read as NaN, never
+ * indexed by m. */
+static inline int sq__state_of(const sqModel *m, const sqState *s) {
+  return s && s->shape == m->shape;
+}
 
 /* The state was set from outside: its run starts afresh at the next step. */
 void sq__state_forget(sqState *s);

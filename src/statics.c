@@ -44,6 +44,7 @@ static int static_fdf(const gsl_vector *x, void *params, gsl_vector *f, gsl_matr
 }
 
 sqStatus sq_static_solve(const sqModel *m, sqState *s, double tol, int max_iter) {
+  if (!sq__state_of(m, s)) return SQ_ERR_INPUT;
   int n = m->angle_dof; /* the carriers stay where the state has them */
   if (n == 0) return SQ_OK;
   if (!(tol > 0.0) || max_iter < 1) return SQ_ERR_INPUT;

@@ -581,6 +581,16 @@ class Worlds(unittest.TestCase):
         self.assertTrue(np.array_equal(s2.vector(), y))
         with self.assertRaises(squama.InputError):
             squama.World().build()
+        # a state of another model, of the same size, is refused, not stepped
+        w2 = squama.World()
+        for name in ("a", "b"):
+            w2.add_body([dict(length_mm=1.0, thickness_mm=0.12, width_mm=24.2)] * 2, name=name,
+                        youngs_modulus_MPa=2280, density_kg_m3=1390,
+                        base_stiffness_Nmm_per_rad=5.0)
+        m2 = w2.build()
+        self.assertEqual(m2.dof, m.dof)
+        with self.assertRaises(ValueError):
+            m2.integrator("rk4", dt_s=2.5e-7).step(s, 1.0)
 
 
 class Example(unittest.TestCase):

@@ -208,7 +208,51 @@ static void test_node_from(void) {
   sq_model_free(m);
 }
 
+/* A state belongs to the model it was made for: stepped, set or read
+ * with another model of the same size (16 degrees of freedom as one
+ * 16-segment pillar, or as a scale and a pillar of 8) it is refused or
+ * read as NaN, never indexed by the other model's bodies (which overran
+ * its arrays: a heap corruption). */
+static void test_state_of_another_model(void) {
+  sqModel *two = pairs_world(1, 0.0, 0);
+  sqBodyDef b;
+  sqSegmentDef seg[SQ_MAX_SEGMENTS];
+  char err[256];
+  CHECK(sq_pillar_def(&b, seg, 16, 0.0, err, sizeof err) == SQ_OK, "%s", err);
+  sqWorldDef w = sq_default_world_def();
+  w.body_count = 1;
+  w.bodies = &b;
+  sqModel *one = NULL;
+  CHECK(sq_model_build(&w, &one, err, sizeof err) == SQ_OK, "%s", err);
+  if (!two || !one) return;
+  CHECK(two->dof == one->dof, "the same size: %d and %d dof", two->dof, one->dof);
+  sqState *s1, *s2;
+  CHECK(sq_state_new(one, &s1) == SQ_OK && sq_state_new(two, &s2) == SQ_OK, "states");
+  sqIntegratorDef d = sq_default_integrator_def();
+  d.dt_s = 1e-7;
+  sqIntegrator *in = NULL;
+  CHECK(sq_integrator_new(two, &d, &in, err, sizeof err) == SQ_OK, "%s", err);
+  CHECK(sq_step(two, s1, in, 1.0) == SQ_ERR_INPUT, "sq_step refuses another model's state");
+  CHECK(sq_state_time_s(s1) == 0.0, "and leaves it as it was");
+  CHECK(sq_step(two, s2, in, 1.0) == SQ_OK && sq_state_time_s(s2) > 0.0, "its own state steps");
+  double x = 0, y = 0, q[64] = {0};
+  sq_state_node(two, s1, 1, 8, &x, &y);
+  CHECK(isnan(x) && isnan(y), "a node of another model's state is NaN");
+  CHECK(isnan(sq_state_energy(two, s1).kinetic_mJ), "so is its energy");
+  CHECK(isnan(sq_state_angle_rad(two, s1, 1, 8)), "and an angle");
+  CHECK(sq_state_set(two, s1, 0.0, q) == SQ_ERR_INPUT, "sq_state_set refuses it");
+  CHECK(sq_state_copy(two, s2, s1) == SQ_ERR_INPUT, "sq_state_copy refuses it");
+  CHECK(sq_state_refresh_contacts(two, s1) == SQ_ERR_INPUT, "refresh refuses it");
+  CHECK(sq_static_solve(two, s1, 1e-9, 10) == SQ_ERR_INPUT, "the static solve refuses it");
+  sq_integrator_free(in);
+  sq_state_free(s1);
+  sq_state_free(s2);
+  sq_model_free(one);
+  sq_model_free(two);
+}
+
 int main(void) {
+  test_state_of_another_model();
   test_node_from();
   test_bound_is_a_bound();
   test_independent_pairs();

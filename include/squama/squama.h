@@ -489,6 +489,12 @@ SQ_API sqStatus sq_model_min_frequency(const sqModel *m, double *omega_min_rad_s
 
 typedef struct sqState sqState;
 
+/** A state of model m.  It may be used with m or with any model of the
+ * same shape (the same bodies, segment counts and carriers, e.g. m rebuilt
+ * with other stiffnesses); a function given a model of another shape,
+ * even one with as many degrees of freedom, refuses the state
+ * (SQ_ERR_INPUT), reads it as NaN, or (sq_state_reset) leaves it as it
+ * is. */
 SQ_API sqStatus sq_state_new(const sqModel *m, sqState **out);
 SQ_API void sq_state_free(sqState *s);
 /** Back to t = 0: straight bodies at their initial directions, at rest. */

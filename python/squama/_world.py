@@ -294,14 +294,23 @@ class Integrator:
         self.model = model
         self._ptr = ptr
 
-    def step(self, state, t_max_s):
-        """One step (RK4: dt; adaptive: one accepted step of at most t_max - t)."""
-        st = lib.sq_step(self.model._ptr, state._ptr, self._ptr, t_max_s)
+    @staticmethod
+    def _check(st, state):
+        if st == lib.SQ_ERR_INPUT:
+            # the library refuses a state whose model has another shape
+            raise ValueError("the state does not fit this integrator's model: it was made by "
+                             "a model of another shape (bodies, segments, carriers)")
         if st != lib.SQ_OK:
             raise StepError(status_name(st), state.time_s)
 
+    def step(self, state, t_max_s):
+        """One step (RK4: dt; adaptive: one accepted step of at most t_max - t)."""
+        if not isinstance(state, State):
+            raise TypeError("step: a State, not %s" % type(state).__name__)
+        self._check(lib.sq_step(self.model._ptr, state._ptr, self._ptr, t_max_s), state)
+
     def advance(self, state, t_end_s):
         """Step to t_end_s exactly (the last fixed step is shortened)."""
-        st = lib.sq_advance(self.model._ptr, state._ptr, self._ptr, t_end_s)
-        if st != lib.SQ_OK:
-            raise StepError(status_name(st), state.time_s)
+        if not isinstance(state, State):
+            raise TypeError("advance: a State, not %s" % type(state).__name__)
+        self._check(lib.sq_advance(self.model._ptr, state._ptr, self._ptr, t_end_s), state)
