@@ -35,7 +35,8 @@ void out_provenance(FILE *f, int argc, char **argv) {
   out_command(f, argc, argv);
 }
 
-/* An argument as the shell would need it: bare if it is plain, else in
+/* An argument as the shell would need it: bare if it is plain, in bash's
+ * $'...' (control bytes as \xNN) if it holds a control byte, else in
  * single quotes. */
 static void shell_word(const char *s, char *out, size_t n) {
   int plain = *s != '\0';
@@ -44,6 +45,24 @@ static void shell_word(const char *s, char *out, size_t n) {
             strchr("_-+=.,/:@%", *p);
   if (plain) {
     snprintf(out, n, "%s", s);
+    return;
+  }
+  int control = 0;
+  for (const unsigned char *p = (const unsigned char *)s; *p && !control; p++)
+    control = *p < 0x20 || *p == 0x7f;
+  if (control) { /* bash's $'...', so the record holds no control byte (run files refuse them) */
+    size_t k = 0;
+    if (k + 2 < n) out[k++] = '$', out[k++] = '\'';
+    for (const unsigned char *p = (const unsigned char *)s; *p && k + 6 < n; p++) {
+      if (*p < 0x20 || *p == 0x7f)
+        k += (size_t)snprintf(out + k, n - k, "\\x%02x", *p);
+      else if (*p == '\\' || *p == '\'')
+        out[k++] = '\\', out[k++] = (char)*p;
+      else
+        out[k++] = (char)*p;
+    }
+    if (k + 1 < n) out[k++] = '\'';
+    out[k] = '\0';
     return;
   }
   size_t k = 0;

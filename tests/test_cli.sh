@@ -87,6 +87,12 @@ expect 2 "$SQ" run "$T/bad.ini" --out "$T/b2"
 grep -q "bad.ini:11: pillar.segmnts: unknown key; did you mean pillar.segments" "$T/err" && ok || bad "file:line: key in the message: $(cat "$T/err")"
 expect 2 "$SQ" run "$T/missing.ini" --out "$T/b3"
 expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b4" --set integrator.dt_s=abc
+# a command line with a control byte (a file name may hold one) is recorded as $'..\x01..',
+# so the run.ini runs again and its figures are drawn
+mkdir -p "$T/$(printf 'c\001d')" && cp "$EX/engagement_passive.ini" "$T/$(printf 'c\001d')/e.ini"
+expect 0 "$SQ" run "$T/$(printf 'c\001d')/e.ini" --out "$T/b8" --quiet --set run.t_end_s=0.002
+grep -qF "c\x01d/e.ini'" "$T/b8/run.ini" && [ -e "$T/b8/fig5.svg" ] && ok || bad "a control byte in the command: $(grep command "$T/b8/run.ini" | cat -v)"
+expect 0 "$SQ" run "$T/b8/run.ini" --out "$T/b9" --quiet
 # a [sweep] key is set in the sweep file, not by --set (one message, the library's)
 expect 2 "$SQ" sweep "$EX/fig7_sweep_quick.ini" --out "$T/b7" --set sweep.count1=3
 grep -q "sweep.count1: unknown key; a \[sweep\] section makes a file a sweep (squama sweep), not a single run, and its keys are set in that file" "$T/err" && ok || bad "--set of a [sweep] key: $(cat "$T/err")"
