@@ -99,23 +99,24 @@ static sqStatus brent_kappa0(ShotCtx *ctx, double lo, double hi, double *kappa0)
  * kappa0 = sqrt(2 P sin(alpha_L) / EI), and the beam's length fixes alpha_L
  * in (0, 90 deg) uniquely and monotonically (Bisshopp & Drucker 1945):
  *     sqrt(P L^2 / EI) = K(k) - F(phi1, k),
- *     k = sqrt((1 + sin alpha_L) / 2) = cos(pi/4 - alpha_L/2),
- *     sin(phi1) = 1 / (sqrt(2) k),
+ *     k = sqrt((1 + sin alpha_L) / 2),   sin(phi1) = 1 / (sqrt(2) k),
  * with GSL's complete and incomplete elliptic integrals of the first kind.
- * Written in e = pi/4 - alpha_L/2 in (0, pi/4) so that k near 1 keeps its
- * digits; e >= 1e-7 reaches P L^2 / EI of about 280, and past it the
+ * Written in delta = alpha_L / 2: sqrt(2) k = cos(delta) + sin(delta), so
+ * sin(phi1) = 1 / (cos(delta) + sin(delta)) is exactly 1 at delta = 0 (no
+ * rounding below it at the smallest loads) and k keeps its digits near 1;
+ * delta <= pi/4 - 1e-7 reaches P L^2 / EI of about 276, and past it the
  * solve is refused (SQ_ERR_NO_CONVERGENCE). */
 typedef struct {
   double target; /* sqrt(P L^2 / EI) */
   int fail;
 } EllCtx;
 
-static double ell_residual(double e, void *params) {
+static double ell_residual(double delta, void *params) {
   EllCtx *c = params;
-  double k = cos(e);
-  double s1 = 1.0 / (sqrt(2.0) * k);
+  double cs = cos(delta) + sin(delta), k = cs / sqrt(2.0), s1 = 1.0 / cs;
+  if (k > 1.0) k = 1.0;
   if (s1 > 1.0) s1 = 1.0;
-  gsl_sf_result K, F;
+  gsl_sf_result K = {0.0, 0.0}, F = {0.0, 0.0};
   if (gsl_sf_ellint_Kcomp_e(k, GSL_PREC_DOUBLE, &K) != GSL_SUCCESS ||
       gsl_sf_ellint_F_e(asin(s1), k, GSL_PREC_DOUBLE, &F) != GSL_SUCCESS)
     c->fail = 1;
@@ -125,11 +126,11 @@ static double ell_residual(double e, void *params) {
 static sqStatus tip_slope_elliptic(const Beam *b, double *alpha_L) {
   EllCtx c = {sqrt(b->P * b->L * b->L / b->EI), 0};
   gsl_function F = {ell_residual, &c};
-  double e;
-  /* the residual falls from +inf at e -> 0 (alpha_L -> 90 deg) to -target
-   * at e = pi/4 (alpha_L = 0) */
-  sqStatus st = brent(&F, 1e-7, 0.25 * SQ_PI, 1e-15, &e);
-  *alpha_L = 0.5 * SQ_PI - 2.0 * e;
+  double delta;
+  /* the residual rises from -target at delta = 0 (alpha_L = 0) to +inf at
+   * delta -> pi/4 (alpha_L -> 90 deg) */
+  sqStatus st = brent(&F, 0.0, 0.25 * SQ_PI - 1e-7, 1e-15, &delta);
+  *alpha_L = 2.0 * delta;
   return c.fail ? SQ_ERR_SOLVE : st;
 }
 
@@ -155,7 +156,7 @@ static sqStatus solve_kappa0(const Beam *b, double *kappa0) {
   ShotCtx ctx = {&bb, 0};
   double k0, aL;
   sqStatus st = tip_slope_elliptic(&bb, &aL);
-  if (st != SQ_OK) return st; /* past P L^2/EI of about 280: out of reach */
+  if (st != SQ_OK) return st; /* past P L^2/EI of about 276: out of reach */
   /* first the whole bracket [0, PL/EI] (the residual is < 0 at 0 and >= 0
    * at PL/EI), which at small loads holds the beam's root only */
   st = brent_kappa0(&ctx, 0.0, bb.P * bb.L / bb.EI, &k0);
@@ -166,7 +167,10 @@ static sqStatus solve_kappa0(const Beam *b, double *kappa0) {
      * the horizontal too, and Brent may land on one: bracket the beam's
      * own root instead, from the first integral's kappa0, widening until
      * the shot's residual changes sign across it */
-    double kc = sqrt(2.0 * bb.P * sin(aL) / bb.EI);
+    /* below a slope of 1e-6 rad the first integral's alpha_L has too few
+     * digits (its floor is about 2e-16 rad) and linear theory's PL/EI is
+     * kappa0 to 1e-12 */
+    double kc = aL > 1e-6 ? sqrt(2.0 * bb.P * sin(aL) / bb.EI) : bb.P * bb.L / bb.EI;
     st = SQ_ERR_NO_CONVERGENCE;
     for (double w = 1e-9; w < 0.2 && st != SQ_OK; w *= 10.0) {
       double lo = kc * (1.0 - w), hi = kc * (1.0 + w);

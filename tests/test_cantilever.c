@@ -49,12 +49,14 @@ int main(void) {
   }
   /* Large loads, past where the shooting bracket [0, PL/EI] also holds
    * shots that swing past the horizontal (one gave a tip on the wrong
-   * side, -1.66 mm at 30 N): the beam's own root.  Bisshopp & Drucker's
-   * table gives dx/L = 0.8106 at P L^2/EI = 10; at 60 and 200 (30 and
-   * 100 N on the paper's pillar) the slope stays below 90 deg, the tip
-   * moves along the load, and the first integral's closed form holds,
-   * y(L) = sqrt(2 EI sin(alpha_L) / P) (EI alpha'^2 / 2 = P (sin alpha_L
-   * - sin alpha), integrated in y). */
+   * side, -1.66 mm at 30 N; another, at 52 N, 0.03 mm): the beam's own
+   * root.  Bisshopp & Drucker's table gives dx/L = 0.8106 at P L^2/EI =
+   * 10.  At 60 and 200 (30 and 100 N on the paper's pillar) the references
+   * are computed apart from the library: the first integral
+   * EI alpha'^2/2 = P (sin alpha_L - sin alpha) gives sqrt(2 P L^2/EI) =
+   * int_0^alpha_L da / sqrt(sin alpha_L - sin a), x(L)/L and y(L)/L by
+   * quadrature, solved for alpha_L by bisection in 40-digit mpmath
+   * (tanh-sinh quadrature, the difference of sines as a product). */
   {
     double x[5], y[5];
     sqElasticaTip tip = {0, 0, 0};
@@ -62,21 +64,30 @@ int main(void) {
     CHECK(sq_elastica(L, EI(), P, 5, x, y, &tip) == SQ_OK, "elastica at P L^2/EI = 10");
     CHECK(fabs(tip.tip_dx_mm / L - 0.8106) < 2e-4, "elastica dx/L = %.5f at 10, table 0.8106",
           tip.tip_dx_mm / L);
-    double big[2] = {60.0, 200.0};
+    static const double ref[2][4] = {/* P L^2/EI, alpha_L (rad), dx/L, -dy/L */
+                                     {60.0, 1.569363201885775, 0.9243748157700171,
+                                      0.8174259079098138},
+                                     {200.0, 1.570793936437510, 0.9585786437613125,
+                                      0.9000000000001428}};
     for (int k = 0; k < 2; k++) {
-      P = big[k] * EI() / (L * L);
+      P = ref[k][0] * EI() / (L * L);
       sqStatus st = sq_elastica(L, EI(), P, 5, x, y, &tip);
-      CHECK(st == SQ_OK && tip.tip_dx_mm > 0.0 && tip.tip_angle_rad < 0.5 * 3.14159265358979,
-            "elastica at P L^2/EI = %g: status %d, tip dx %.4f mm, angle %.4f rad", big[k], (int)st,
-            tip.tip_dx_mm, tip.tip_angle_rad);
-      double ytip = L + tip.tip_dy_mm, yint = sqrt(2.0 * EI() * sin(tip.tip_angle_rad) / P);
-      CHECK(fabs(ytip - yint) < 1e-9 * L, "elastica at %g: y(L) %.12f, first integral %.12f",
-            big[k], ytip, yint);
+      CHECK(st == SQ_OK && fabs(tip.tip_angle_rad - ref[k][1]) < 1e-8 &&
+                fabs(tip.tip_dx_mm / L - ref[k][2]) < 1e-8 &&
+                fabs(-tip.tip_dy_mm / L - ref[k][3]) < 1e-8,
+            "elastica at P L^2/EI = %g: status %d, slope %.12f (ref %.12f), dx/L %.12f (ref "
+            "%.12f), -dy/L %.12f (ref %.12f)",
+            ref[k][0], (int)st, tip.tip_angle_rad, ref[k][1], tip.tip_dx_mm / L, ref[k][2],
+            -tip.tip_dy_mm / L, ref[k][3]);
       double xh;
-      CHECK(sq_elastica_x_at_height(L, EI(), P, ytip, &xh) == SQ_OK &&
+      CHECK(sq_elastica_x_at_height(L, EI(), P, L + tip.tip_dy_mm, &xh) == SQ_OK &&
                 fabs(xh - tip.tip_dx_mm) < 1e-9 * L,
-            "elastica at %g: x at the tip's height %.9f, tip %.9f", big[k], xh, tip.tip_dx_mm);
+            "elastica at %g: x at the tip's height %.9f, tip %.9f", ref[k][0], xh, tip.tip_dx_mm);
     }
+    /* and the smallest loads, where the elliptic bracket's end must not round */
+    CHECK(sq_elastica(L, EI(), 1e-18, 5, x, y, &tip) == SQ_OK &&
+              fabs(tip.tip_dx_mm - 1e-18 * L * L * L / (3 * EI())) < 1e-24,
+          "elastica at 1e-18 N: dx %.6g mm", tip.tip_dx_mm);
   }
 
   /* The implicit method (SUNDIALS ARKODE, its step set by accuracy, far
