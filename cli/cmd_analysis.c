@@ -240,8 +240,8 @@ int cmd_scales_needed(int argc, char **argv) {
            "<= 0), no scale is needed; the paper's 16 scales are for a vertical surface\n",
            incline, mu_body);
   else
-    printf("incline %g deg, mu_body %g: the scales carry %.3g of the weight (sin A - mu_body cos A); "
-           "the paper's 16 scales are for a vertical surface (90 deg) with mu_body 0\n",
+    printf("incline %g deg, mu_body %g: the scales must carry m g (sin A - mu_body cos A) = %.3g m g "
+           "(load_N); the paper's 16 scales are for a vertical surface (90 deg) with mu_body 0\n",
            incline, mu_body, share);
   rc = EXIT_OK;
   OutFile ini;

@@ -157,7 +157,9 @@ static int rm_entry(const char *path, const struct stat *sb, int type, struct FT
   (void)sb;
   (void)ftw;
   if (out_fault() != 0) return -1;
-  return type == FTW_DP ? rmdir(path) : unlink(path);
+  /* a folder it could not read (FTW_DNR) is removed as a folder too, so a
+   * failure says why (not empty, no permission) rather than "Is a directory" */
+  return type == FTW_DP || type == FTW_DNR ? rmdir(path) : unlink(path);
 }
 
 /* Remove a folder and everything in it, not following links. */
