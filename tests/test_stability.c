@@ -226,7 +226,7 @@ static void test_state_of_another_model(void) {
   CHECK(sq_model_build(&w, &one, err, sizeof err) == SQ_OK, "%s", err);
   if (!two || !one) return;
   CHECK(two->dof == one->dof, "the same size: %d and %d dof", two->dof, one->dof);
-  sqState *s1, *s2;
+  sqState *s1 = NULL, *s2 = NULL;
   CHECK(sq_state_new(one, &s1) == SQ_OK && sq_state_new(two, &s2) == SQ_OK, "states");
   sqIntegratorDef d = sq_default_integrator_def();
   d.dt_s = 1e-7;
