@@ -117,7 +117,10 @@ double sq_state_time_s(const sqState *s) { return s->t; }
 sqStats sq_state_stats(const sqState *s) { return s->stats; }
 
 void sq_state_get(const sqModel *m, const sqState *s, double *y) {
-  (void)m;
+  if (!sq__state_of(m, s)) { /* y holds m's state size: NaN, and no more */
+    for (int i = 0; i < 2 * m->dof; i++) y[i] = NAN;
+    return;
+  }
   memcpy(y, s->y, sizeof(double) * (size_t)s->dim);
 }
 

@@ -240,6 +240,8 @@ static void test_state_of_another_model(void) {
   CHECK(isnan(x) && isnan(y), "a node of another model's state is NaN");
   CHECK(isnan(sq_state_energy(two, s1).kinetic_mJ), "so is its energy");
   CHECK(isnan(sq_state_angle_rad(two, s1, 1, 8)), "and an angle");
+  sq_state_get(two, s1, q);
+  CHECK(isnan(q[0]) && isnan(q[2 * two->dof - 1]), "and its vector, m's size of NaN");
   CHECK(sq_state_set(two, s1, 0.0, q) == SQ_ERR_INPUT, "sq_state_set refuses it");
   CHECK(sq_state_copy(two, s2, s1) == SQ_ERR_INPUT, "sq_state_copy refuses it");
   CHECK(sq_state_refresh_contacts(two, s1) == SQ_ERR_INPUT, "refresh refuses it");
