@@ -170,7 +170,8 @@ void sq__node_from(const sqModel *m, const sqScratch *w, const double *y, double
 }
 
 void sq_state_node(const sqModel *m, const sqState *s, int body, int node, double *x, double *y) {
-  if (!sq__state_of(m, s)) {
+  if (!sq__state_of(m, s) || body < 0 || body >= m->body_count || node < 0 ||
+      node > m->bodies[body].n) { /* another model's state, or no such node */
     *x = *y = NAN;
     return;
   }

@@ -149,14 +149,20 @@ sqStatus sq_state_set_angles(const sqModel *m, sqState *s, int body, const doubl
   return SQ_OK;
 }
 
+/* body and segment seg (1..n) exist in m, and s is a state of m's shape */
+static int has_segment(const sqModel *m, const sqState *s, int body, int seg) {
+  return sq__state_of(m, s) && body >= 0 && body < m->body_count && seg >= 1 &&
+         seg <= m->bodies[body].n;
+}
+
 double sq_state_angle_rad(const sqModel *m, const sqState *s, int body, int seg) {
-  if (!sq__state_of(m, s)) return NAN;
+  if (!has_segment(m, s, body, seg)) return NAN;
   const sqBodyModel *bm = &m->bodies[body];
   return bm->kinematic ? bm->init_dir : s->y[bm->dof0 + seg - 1];
 }
 
 double sq_state_rate_rad_s(const sqModel *m, const sqState *s, int body, int seg) {
-  if (!sq__state_of(m, s)) return NAN;
+  if (!has_segment(m, s, body, seg)) return NAN;
   const sqBodyModel *bm = &m->bodies[body];
   return bm->kinematic ? 0.0 : s->y[m->dof + bm->dof0 + seg - 1];
 }

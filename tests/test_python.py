@@ -591,6 +591,13 @@ class Worlds(unittest.TestCase):
         self.assertEqual(m2.dof, m.dof)
         with self.assertRaises(ValueError):
             m2.integrator("rk4", dt_s=2.5e-7).step(s, 1.0)
+        # a body, node or segment the model does not have is an IndexError
+        # (the library reads NaN; it indexed past its arrays before)
+        for call in (lambda: s.node(1, 0), lambda: s.node(0, 5), lambda: s.node(-1, 0),
+                     lambda: s.angle_rad(0, 0), lambda: s.angle_rad(0, 5)):
+            with self.assertRaises(IndexError):
+                call()
+        self.assertEqual(s.node(np.int64(0), np.int64(4)), s.node(0, 4))
 
 
 class Example(unittest.TestCase):

@@ -240,6 +240,18 @@ static void test_state_of_another_model(void) {
   CHECK(isnan(x) && isnan(y), "a node of another model's state is NaN");
   CHECK(isnan(sq_state_energy(two, s1).kinetic_mJ), "so is its energy");
   CHECK(isnan(sq_state_angle_rad(two, s1, 1, 8)), "and an angle");
+  /* and in its own model, a body, node or segment it does not have */
+  sq_state_node(two, s2, 2, 0, &x, &y);
+  CHECK(isnan(x), "node of body 2 of 2 bodies: NaN");
+  sq_state_node(two, s2, 0, 9, &x, &y);
+  CHECK(isnan(x), "node 9 of 8 segments: NaN");
+  sq_state_node(two, s2, -1, 0, &x, &y);
+  CHECK(isnan(x), "body -1: NaN");
+  CHECK(isnan(sq_state_angle_rad(two, s2, 0, 0)) && isnan(sq_state_rate_rad_s(two, s2, 0, 9)) &&
+            isnan(sq_state_angle_rad(two, s2, 5, 1)),
+        "segments 0 and 9 of 8, body 5: NaN");
+  sq_state_node(two, s2, 0, 8, &x, &y);
+  CHECK(isfinite(x) && isfinite(sq_state_angle_rad(two, s2, 0, 8)), "the last node and segment");
   sq_state_get(two, s1, q);
   CHECK(isnan(q[0]) && isnan(q[2 * two->dof - 1]), "and its vector, m's size of NaN");
   CHECK(sq_state_set(two, s1, 0.0, q) == SQ_ERR_INPUT, "sq_state_set refuses it");

@@ -515,11 +515,13 @@ SQ_API sqStatus sq_state_set(const sqModel *m, sqState *s, double t_s, const dou
  * body's angles and rates must be equal among its segments. */
 SQ_API sqStatus sq_state_set_angles(const sqModel *m, sqState *s, int body,
                                     const double *angles_rad);
-/** Segment direction (rad, CCW from +x), seg 1..n. */
+/** Segment direction (rad, CCW from +x), seg 1..n; NaN for a body or
+ * segment the model does not have. */
 SQ_API double sq_state_angle_rad(const sqModel *m, const sqState *s, int body, int seg);
-/** Segment angular velocity (rad/s), seg 1..n. */
+/** Segment angular velocity (rad/s), seg 1..n; NaN as above. */
 SQ_API double sq_state_rate_rad_s(const sqModel *m, const sqState *s, int body, int seg);
-/** Position of node 0..n of a body (mm) at the state's time. */
+/** Position of node 0..n of a body (mm) at the state's time; NaN for a
+ * body or node the model does not have. */
 SQ_API void sq_state_node(const sqModel *m, const sqState *s, int body, int node,
                    double *x_mm, double *y_mm);
 /** Position (mm) and velocity (mm/s) of a carrier's reference point. */

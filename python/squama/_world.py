@@ -10,6 +10,7 @@ sq_integrator_*, sq_step, without run files.
     rk4.advance(s, 20e-3)
     x, y = s.node(p, 8)
 """
+import operator
 import numpy as np
 
 from ._lib import ffi, lib
@@ -219,8 +220,21 @@ class State:
     def time_s(self):
         return lib.sq_state_time_s(self._ptr)
 
+    def _index(self, body, k, lo, what):
+        """body and k as ints (numpy's too), each in range, or IndexError
+        (the library reads NaN for an index it does not have)."""
+        body, k = operator.index(body), operator.index(k)
+        nb = lib.sq_model_body_count(self.model._ptr)
+        if not 0 <= body < nb:
+            raise IndexError("body %d: the model has bodies 0 to %d" % (body, nb - 1))
+        n = lib.sq_model_segment_count(self.model._ptr, body)
+        if not lo <= k <= n:
+            raise IndexError("%s %d of body %d: %d to %d" % (what, k, body, lo, n))
+        return body, k
+
     def node(self, body, node):
         """(x_mm, y_mm) of node 0..n of a body."""
+        body, node = self._index(body, node, 0, "node")
         x = ffi.new("double *")
         y = ffi.new("double *")
         lib.sq_state_node(self.model._ptr, self._ptr, body, node, x, y)
@@ -233,6 +247,8 @@ class State:
         return np.array([p[0] for p in pts]), np.array([p[1] for p in pts])
 
     def angle_rad(self, body, seg):
+        """The direction (rad) of segment 1..n of a body."""
+        body, seg = self._index(body, seg, 1, "segment")
         return lib.sq_state_angle_rad(self.model._ptr, self._ptr, body, seg)
 
     def vector(self):
