@@ -595,6 +595,7 @@ int sq__integrator_mid_step(const sqIntegrator *in, const sqState *s) {
 }
 
 sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end) {
+  if (!isfinite(t_end)) return SQ_ERR_INPUT; /* infinity would never end */
   while (s->t < t_end) {
     sqStatus st = sq_step(m, s, in, t_end);
     if (st != SQ_OK) return st;

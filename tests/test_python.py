@@ -598,6 +598,12 @@ class Worlds(unittest.TestCase):
             with self.assertRaises(IndexError):
                 call()
         self.assertEqual(s.node(np.int64(0), np.int64(4)), s.node(0, 4))
+        # a time or value that is not finite is a ValueError (advance to
+        # infinity never ended; a NaN in set_vector said only SQ_ERR_INPUT)
+        with self.assertRaises(ValueError):
+            rk4.advance(s, float("inf"))
+        with self.assertRaises(ValueError):
+            s.set_vector(0.0, [float("nan")] * len(y))
 
 
 class Example(unittest.TestCase):

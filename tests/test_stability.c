@@ -235,6 +235,9 @@ static void test_state_of_another_model(void) {
   CHECK(sq_step(two, s1, in, 1.0) == SQ_ERR_INPUT, "sq_step refuses another model's state");
   CHECK(sq_state_time_s(s1) == 0.0, "and leaves it as it was");
   CHECK(sq_step(two, s2, in, 1.0) == SQ_OK && sq_state_time_s(s2) > 0.0, "its own state steps");
+  CHECK(sq_advance(two, s2, in, INFINITY) == SQ_ERR_INPUT &&
+            sq_advance(two, s2, in, NAN) == SQ_ERR_INPUT,
+        "sq_advance to infinity or NaN is refused, not an endless loop");
   double x = 0, y = 0, q[64] = {0};
   sq_state_node(two, s1, 1, 8, &x, &y);
   CHECK(isnan(x) && isnan(y), "a node of another model's state is NaN");

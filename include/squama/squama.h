@@ -670,7 +670,8 @@ SQ_API void sq_integrator_free(sqIntegrator *in);
  */
 SQ_API sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max_s);
 
-/** Advance to t_end_s exactly (the last fixed step is shortened). */
+/** Advance to t_end_s exactly (the last fixed step is shortened); a
+ * t_end_s that is not finite is SQ_ERR_INPUT (infinity would never end). */
 SQ_API sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end_s);
 
 /** The largest stable RK4 step at the last check (s); Inf before any. */

@@ -263,6 +263,9 @@ class State:
         y = [float(v) for v in y]
         if len(y) != n:
             raise ValueError("the state vector has %d values, not %d" % (n, len(y)))
+        if not (np.isfinite(t_s) and all(np.isfinite(y))):
+            raise ValueError("set_vector: the time (s) and every angle (rad) and rate (rad/s) "
+                             "must be finite numbers")
         st = lib.sq_state_set(self.model._ptr, self._ptr, t_s, ffi.new("double[]", y))
         if st != lib.SQ_OK:
             raise Error(status_name(st), status_name(st))
@@ -327,6 +330,8 @@ class Integrator:
 
     def advance(self, state, t_end_s):
         """Step to t_end_s exactly (the last fixed step is shortened)."""
+        if not np.isfinite(t_end_s):
+            raise ValueError("advance: t_end_s = %r s: a finite time" % (t_end_s,))
         if not isinstance(state, State):
             raise TypeError("advance: a State, not %s" % type(state).__name__)
         self._check(lib.sq_advance(self.model._ptr, state._ptr, self._ptr, t_end_s), state)
