@@ -342,9 +342,6 @@ fail:
   return EXIT_RUNTIME;
 }
 
-/* The run's outcome in one line on stderr: the paper's engagement values,
- * or, for a kind without them (the belly), its summary values up to
- * end_reason as they are named in summary.csv. */
 int run_shows(const sqRun *run, unsigned which, const char *name) {
   const char *const *cols;
   int nc = sq_run_columns(run, which, &cols);
@@ -353,6 +350,9 @@ int run_shows(const sqRun *run, unsigned which, const char *name) {
   return 0;
 }
 
+/* The run's outcome in one line on stderr: the paper's engagement values,
+ * or, for a kind without them (the belly), its summary values up to
+ * end_reason as they are named in summary.csv. */
 static void closing_line(const sqRun *run, const sqRunResult *res) {
   const char *const *cols;
   int nc = sq_run_columns(run, SQ_SHOW_SUMMARY, &cols);

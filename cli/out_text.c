@@ -38,6 +38,8 @@ void out_provenance(FILE *f, int argc, char **argv) {
 /* An argument as the shell would need it: bare if it is plain, in bash's
  * $'...' (control bytes as \xNN) if it holds a control byte, else in
  * single quotes. */
+static int control_byte(unsigned char c) { return c < 0x20 || c == 0x7f; }
+
 static void shell_word(const char *s, char *out, size_t n) {
   int plain = *s != '\0';
   for (const char *p = s; *p && plain; p++)
@@ -49,12 +51,12 @@ static void shell_word(const char *s, char *out, size_t n) {
   }
   int control = 0;
   for (const unsigned char *p = (const unsigned char *)s; *p && !control; p++)
-    control = *p < 0x20 || *p == 0x7f;
+    control = control_byte(*p);
   if (control) { /* bash's $'...', so the record holds no control byte (run files refuse them) */
     size_t k = 0;
     if (k + 2 < n) out[k++] = '$', out[k++] = '\'';
     for (const unsigned char *p = (const unsigned char *)s; *p && k + 6 < n; p++) {
-      if (*p < 0x20 || *p == 0x7f)
+      if (control_byte(*p))
         k += (size_t)snprintf(out + k, n - k, "\\x%02x", *p);
       else if (*p == '\\' || *p == '\'')
         out[k++] = '\\', out[k++] = (char)*p;

@@ -162,14 +162,14 @@ static sqStatus solve_kappa0(const Beam *b, double *kappa0) {
   st = brent_kappa0(&ctx, 0.0, bb.P * bb.L / bb.EI, &k0);
   if (st == SQ_ERR_NOMEM) return st;
   if (ctx.fail) return SQ_ERR_SOLVE;
-  if (st != SQ_OK || !physical(&bb, k0, aL)) {
+  int ok = st == SQ_OK && physical(&bb, k0, aL);
+  if (!ok) {
     /* past about P L^2 / EI = 6 the bracket holds shots that swing past
      * the horizontal too, and Brent may land on one: bracket the beam's
      * own root instead, from the first integral's kappa0, widening until
-     * the shot's residual changes sign across it */
-    /* below a slope of 1e-6 rad the first integral's alpha_L has too few
-     * digits (its floor is about 2e-16 rad) and linear theory's PL/EI is
-     * kappa0 to 1e-12 */
+     * the shot's residual changes sign across it.  Below a slope of 1e-6
+     * rad the first integral's alpha_L has too few digits (its floor is
+     * about 2e-16 rad) and linear theory's PL/EI is kappa0 to 1e-12. */
     double kc = aL > 1e-6 ? sqrt(2.0 * bb.P * sin(aL) / bb.EI) : bb.P * bb.L / bb.EI;
     st = SQ_ERR_NO_CONVERGENCE;
     for (double w = 1e-9; w < 0.2 && st != SQ_OK; w *= 10.0) {
@@ -179,8 +179,9 @@ static sqStatus solve_kappa0(const Beam *b, double *kappa0) {
       if (st == SQ_ERR_NOMEM) return st;
     }
     if (ctx.fail) return SQ_ERR_SOLVE;
+    ok = st == SQ_OK && physical(&bb, k0, aL);
   }
-  if (st == SQ_OK && !physical(&bb, k0, aL)) st = SQ_ERR_NO_CONVERGENCE;
+  if (st == SQ_OK && !ok) st = SQ_ERR_NO_CONVERGENCE;
   *kappa0 = sign * k0;
   return st;
 }

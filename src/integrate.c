@@ -507,8 +507,8 @@ static int auto_rescue(sqState *s, sqStatus st) {
 
 /* The model and state this call works on: the same for every method. */
 static sqStatus bind(const sqModel *m, sqState *s, sqIntegrator *in) {
-  if (!sq__state_of(m, s) || s->dim != in->dim || 2 * m->dof != in->dim || m->total_segments > in->w.total_segments ||
-      m->max_n > in->w.max_n)
+  if (!sq__state_of(m, s) || s->dim != in->dim || 2 * m->dof != in->dim ||
+      m->total_segments > in->w.total_segments || m->max_n > in->w.max_n)
     return SQ_ERR_INPUT;
   if (m != in->m) in->w.key_valid = in->w_eps.key_valid = 0; /* another model: not its nodes */
   in->m = m;

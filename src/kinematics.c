@@ -181,7 +181,8 @@ void sq_state_node(const sqModel *m, const sqState *s, int body, int node, doubl
 void sq_state_carrier(const sqModel *m, const sqState *s, int c, double *x, double *y, double *vx,
                       double *vy) {
   double p[2] = {NAN, NAN}, v[2] = {NAN, NAN}, a[2];
-  if (sq__state_of(m, s) && c >= 0 && c < m->carrier_count) sq__carrier_eval(m, c, s->t, s->y, p, v, a);
+  if (sq__state_of(m, s) && c >= 0 && c < m->carrier_count)
+    sq__carrier_eval(m, c, s->t, s->y, p, v, a);
   if (x) *x = p[0];
   if (y) *y = p[1];
   if (vx) *vx = v[0];

@@ -341,10 +341,8 @@ sqStatus sq_run_set(sqRun *r, const char *key, const char *value, char *err, siz
               "defaults (use a run file of kind %s)",
               value);
     } else {
-      char kinds[256] = "";
-      for (int i = 0; sq__run_kinds[i]; i++)
-        snprintf(kinds + strlen(kinds), sizeof kinds - strlen(kinds), "%s%s", i ? ", " : "",
-                 sq__run_kinds[i]);
+      char kinds[256];
+      kinds_of(k, kinds, sizeof kinds); /* run.kind belongs to every kind */
       sq__err(err, err_sz,
               "run.kind: cannot be changed once a run is made, and '%.60s' is no kind (the kinds: "
               "%s)",
