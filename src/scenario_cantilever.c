@@ -115,7 +115,8 @@ static sqCantileverResult *result_new(int nodes) {
 sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult **out, char *err,
                            size_t err_sz) {
   *out = NULL;
-  /* below 1e-9 N the elastica's shooting underflows; 0 is the unloaded pillar */
+  /* 0 is the unloaded pillar; 1e-9 to 100 N the range the cantilever keeps
+   * (the elastica itself solves any load to P L^2/EI = 276, docs/model.md) */
   if (!isfinite(def->load_N) || fabs(def->load_N) > 100.0 ||
       (def->load_N != 0.0 && fabs(def->load_N) < 1e-9)) {
     sq__err(err, err_sz, "cantilever: load = %g N: must be 0 or 1e-9 <= |P| <= 100 N", def->load_N);
