@@ -229,25 +229,22 @@ static double height_residual(double s, void *params) {
   return u[3] - c->y;
 }
 
-sqStatus sq_elastica_x_at_height(double L, double EI, double P, double y, double *x) {
-  sqStatus st = check(L, EI, P);
-  if (st != SQ_OK) return st;
-  Beam b = {L, EI, P};
-  double k0, u[4];
-  if ((st = solve_kappa0(&b, &k0)) != SQ_OK) return st;
-  if (shoot(&b, k0, L, u) != GSL_SUCCESS) return SQ_ERR_SOLVE;
+/* x at height y of the solved beam (k0, its tip state utip) */
+static sqStatus x_at_height(const Beam *b, double k0, const double *utip, double y, double *x) {
+  double L = b->L, u[4];
   /* y(s) is monotone while the slope stays below 90 degrees; a height a
    * rounding above the tip's (L + tip_dy_mm need not give back y(L) to the
    * last bit) is the tip */
-  if (y > u[3] && y <= u[3] + 1e-12 * L) y = u[3];
-  if (fabs(u[0]) >= 0.5 * SQ_PI || y < 0.0 || y > u[3]) return SQ_ERR_INPUT;
+  if (y > utip[3] && y <= utip[3] + 1e-12 * L) y = utip[3];
+  if (fabs(utip[0]) >= 0.5 * SQ_PI || !(y >= 0.0) || y > utip[3]) return SQ_ERR_INPUT;
   if (y == 0.0) {
     *x = 0.0;
     return SQ_OK;
   }
-  HeightCtx ctx = {&b, k0, y, 0};
+  HeightCtx ctx = {b, k0, y, 0};
   gsl_function F = {height_residual, &ctx};
   double hi = L;
+  sqStatus st;
   if (height_residual(hi, &ctx) == 0.0) {
     st = SQ_OK;
   } else {
@@ -256,11 +253,30 @@ sqStatus sq_elastica_x_at_height(double L, double EI, double P, double y, double
     if (st == SQ_OK) hi = root;
   }
   if (st == SQ_OK) {
-    if (shoot(&b, k0, hi, u) != GSL_SUCCESS) return SQ_ERR_SOLVE;
+    if (shoot(b, k0, hi, u) != GSL_SUCCESS) return SQ_ERR_SOLVE;
     *x = u[2];
   }
   if (ctx.fail) st = SQ_ERR_SOLVE;
   return st;
+}
+
+sqStatus sq_elastica_x_at_heights(double L, double EI, double P, int n, const double *y,
+                                  double *x) {
+  sqStatus st = check(L, EI, P);
+  if (st != SQ_OK) return st;
+  if (n < 0 || (n > 0 && (!y || !x))) return SQ_ERR_INPUT;
+  if (n == 0) return SQ_OK;
+  Beam b = {L, EI, P};
+  double k0, u[4];
+  if ((st = solve_kappa0(&b, &k0)) != SQ_OK) return st; /* once for every height */
+  if (shoot(&b, k0, L, u) != GSL_SUCCESS) return SQ_ERR_SOLVE;
+  for (int i = 0; i < n; i++)
+    if ((st = x_at_height(&b, k0, u, y[i], &x[i])) != SQ_OK) return st;
+  return SQ_OK;
+}
+
+sqStatus sq_elastica_x_at_height(double L, double EI, double P, double y, double *x) {
+  return sq_elastica_x_at_heights(L, EI, P, 1, &y, x);
 }
 
 double sq_euler_bernoulli_x(double L, double EI, double P, double y) {

@@ -197,20 +197,20 @@ sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult **out,
   }
   res->model[SQ_CANT_ELASTICA].tip_dx_mm = tip.tip_dx_mm;
   res->model[SQ_CANT_ELASTICA].tip_dy_mm = tip.tip_dy_mm;
+  /* the nodes' heights, a discrete node that sits a hair above the
+   * elastica's tip height taken at the tip; one solve for all of them */
+  double ytop = L + tip.tip_dy_mm;
   for (int i = 0; i <= n; i++) {
-    double y = sy[i], x = 0.0;
-    /* a discrete node may sit a hair above the elastica's tip height */
-    double ytop = L + tip.tip_dy_mm;
+    double y = sy[i];
     if (y > ytop) y = ytop;
     if (y < 0.0) y = 0.0;
-    st = sq_elastica_x_at_height(L, EI, def->load_N, y, &x);
-    if (st != SQ_OK) { /* slope past 90 degrees: heights are ambiguous */
-      sq__err(err, err_sz, "cantilever: elastica height lookup failed at y = %g mm: %s", y,
-              sq_status_message(st));
-      goto done;
-    }
     res->model[SQ_CANT_ELASTICA].node_y_mm[i] = y;
-    res->model[SQ_CANT_ELASTICA].node_x_mm[i] = x;
+  }
+  st = sq_elastica_x_at_heights(L, EI, def->load_N, n + 1, res->model[SQ_CANT_ELASTICA].node_y_mm,
+                                res->model[SQ_CANT_ELASTICA].node_x_mm);
+  if (st != SQ_OK) { /* slope past 90 degrees: heights are ambiguous */
+    sq__err(err, err_sz, "cantilever: elastica height lookup failed: %s", sq_status_message(st));
+    goto done;
   }
   /* the discrete models' dense curves are their nodes */
   for (int mk = 0; mk < 2; mk++)

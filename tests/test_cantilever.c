@@ -83,6 +83,16 @@ int main(void) {
       CHECK(sq_elastica_x_at_height(L, EI(), P, L + tip.tip_dy_mm, &xh) == SQ_OK &&
                 fabs(xh - tip.tip_dx_mm) < 1e-9 * L,
             "elastica at %g: x at the tip's height %.9f, tip %.9f", ref[k][0], xh, tip.tip_dx_mm);
+      /* the heights of the curve's points at equal arc length, looked up
+       * in one call, give back the curve's own x (the height search is a
+       * root of y(s), found apart from the points' shooting) */
+      double xs[5], ybad[2] = {0.5 * L, 1.01 * L}, xbad[2];
+      CHECK(sq_elastica_x_at_heights(L, EI(), P, 5, y, xs) == SQ_OK, "heights at %g", ref[k][0]);
+      for (int i = 0; i < 5; i++)
+        CHECK(fabs(xs[i] - x[i]) < 1e-9 * L, "elastica at %g: x at height %.6f = %.12f, the point's %.12f",
+              ref[k][0], y[i], xs[i], x[i]);
+      CHECK(sq_elastica_x_at_heights(L, EI(), P, 2, ybad, xbad) == SQ_ERR_INPUT,
+            "a height above the tip is refused");
     }
     /* and the smallest loads, where the elliptic bracket's end must not round */
     CHECK(sq_elastica(L, EI(), 1e-18, 5, x, y, &tip) == SQ_OK &&

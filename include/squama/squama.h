@@ -912,6 +912,12 @@ SQ_API sqStatus sq_elastica(double length_mm, double EI_Nmm2, double load_N, int
 SQ_API sqStatus sq_elastica_x_at_height(double length_mm, double EI_Nmm2, double load_N,
                                         double y_mm, double *x_mm);
 
+/** The same at n heights y_mm[0..n-1] (mm, each 0..tip), into x_mm[0..n-1]:
+ * the beam is solved once for all of them.  SQ_ERR_INPUT for a height
+ * outside the beam (x_mm then holds the heights before it). */
+SQ_API sqStatus sq_elastica_x_at_heights(double length_mm, double EI_Nmm2, double load_N, int n,
+                                         const double *y_mm, double *x_mm);
+
 /** Linear Euler-Bernoulli deflection x(y) of that cantilever (mm). */
 SQ_API double sq_euler_bernoulli_x(double length_mm, double EI_Nmm2, double load_N, double y_mm);
 
