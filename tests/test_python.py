@@ -594,10 +594,13 @@ class Worlds(unittest.TestCase):
         # a body, node or segment the model does not have is an IndexError
         # (the library reads NaN; it indexed past its arrays before)
         for call in (lambda: s.node(1, 0), lambda: s.node(0, 5), lambda: s.node(-1, 0),
-                     lambda: s.angle_rad(0, 0), lambda: s.angle_rad(0, 5)):
+                     lambda: s.angle_rad(0, 0), lambda: s.angle_rad(0, 5),
+                     lambda: m.segment_count(9), lambda: m.body_name(9),
+                     lambda: m.body_name(-1), lambda: m.segment(1, 1)):
             with self.assertRaises(IndexError):
                 call()
         self.assertEqual(s.node(np.int64(0), np.int64(4)), s.node(0, 4))
+        self.assertEqual(m.segment_count(np.int64(0)), 4)
         # a time or value that is not finite is a ValueError (advance to
         # infinity never ended; a NaN in set_vector said only SQ_ERR_INPUT)
         with self.assertRaises(ValueError):

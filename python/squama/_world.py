@@ -150,17 +150,27 @@ class Model:
     def dof(self):
         return lib.sq_model_dof(self._ptr)
 
+    def _body(self, body):
+        """body as an int (numpy's too) in range, or IndexError (the C
+        functions give 0 or "" for a body the model lacks)."""
+        body = operator.index(body)
+        nb = lib.sq_model_body_count(self._ptr)
+        if not 0 <= body < nb:
+            raise IndexError("body %d: the model has bodies 0 to %d" % (body, nb - 1))
+        return body
+
     def body_name(self, body):
-        return _s(lib.sq_model_body_name(self._ptr, body))
+        return _s(lib.sq_model_body_name(self._ptr, self._body(body)))
 
     def find_body(self, name):
         return lib.sq_model_find_body(self._ptr, name.encode())
 
     def segment_count(self, body):
-        return lib.sq_model_segment_count(self._ptr, body)
+        return lib.sq_model_segment_count(self._ptr, self._body(body))
 
     def segment(self, body, seg):
         """Derived properties of segment seg (1..n): mass_kg, k_joint_Nmm_per_rad, ..."""
+        body, seg = self._body(body), operator.index(seg)
         p = ffi.new("sqSegmentProps *")
         if lib.sq_model_segment(self._ptr, body, seg, p) != lib.SQ_OK:
             raise IndexError("body %d has no segment %d" % (body, seg))
@@ -223,10 +233,7 @@ class State:
     def _index(self, body, k, lo, what):
         """body and k as ints (numpy's too), each in range, or IndexError
         (the library reads NaN for an index it does not have)."""
-        body, k = operator.index(body), operator.index(k)
-        nb = lib.sq_model_body_count(self.model._ptr)
-        if not 0 <= body < nb:
-            raise IndexError("body %d: the model has bodies 0 to %d" % (body, nb - 1))
+        body, k = self.model._body(body), operator.index(k)
         n = lib.sq_model_segment_count(self.model._ptr, body)
         if not lo <= k <= n:
             raise IndexError("%s %d of body %d: %d to %d" % (what, k, body, lo, n))
