@@ -60,6 +60,16 @@ void cli_help(const CliCommand *c, FILE *f);
 int cli_number(const CliCommand *c, const char *opt, const char *v, double *out);
 int cli_int(const CliCommand *c, const char *opt, const char *v, int lo, int hi, int *out);
 
+/* A message on stderr, as fprintf(stderr, ...) would write it, except
+ * that a control byte other than a newline or a tab (from a path, a file
+ * name or a value the user gave) is written as \xNN: a message never puts
+ * an escape sequence on the terminal (docs/robustness.md). */
+void cli_err(const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+
 /* A progress display on stderr.  On a terminal it is one line, redrawn
  * with a carriage return; cli_progress_done() ends that line (a newline)
  * if one is open, so that whatever is printed next (the result, a warning,

@@ -32,7 +32,7 @@ int cmd_estimate_k(int argc, char **argv) {
   cli_args_free(&a);
   if (bad) return EXIT_INPUT;
   if (!file || !out) {
-    fprintf(stderr, "squama estimate-k: a table and --out are required (squama estimate-k --help)\n");
+    cli_err("squama estimate-k: a table and --out are required (squama estimate-k --help)\n");
     return EXIT_INPUT;
   }
   sqLoadCellRow *rows;
@@ -40,7 +40,7 @@ int cmd_estimate_k(int argc, char **argv) {
   char err[1024];
   sqStatus st = sq_read_load_cell_table(file, &rows, &n, err, sizeof err);
   if (st != SQ_OK) {
-    fprintf(stderr, "squama estimate-k: %s\n", err);
+    cli_err("squama estimate-k: %s\n", err);
     return st == SQ_ERR_NOMEM ? EXIT_RUNTIME : EXIT_INPUT;
   }
   sqStiffnessEstimate *k = calloc((size_t)n, sizeof *k);
@@ -48,7 +48,7 @@ int cmd_estimate_k(int argc, char **argv) {
   int ok;
   st = k ? sq_estimate_k(rows, n, mu, k, &lo, &hi, &ok, err, sizeof err) : SQ_ERR_NOMEM;
   if (st != SQ_OK) {
-    fprintf(stderr, "squama estimate-k: %s: %s\n", file, err);
+    cli_err("squama estimate-k: %s: %s\n", file, err);
     sq_free(rows);
     free(k);
     return cli_exit_for(st);
@@ -162,10 +162,10 @@ static int forces_from(const char *file, double *out, int max) {
   d.max_rows = 100000000L;
   d.max_line_bytes = 1 << 16;
   if (sq_table_scan(file, &d, force_row, &c, err, sizeof err) != SQ_OK) {
-    fprintf(stderr, "squama scales-needed: %s\n", err);
+    cli_err("squama scales-needed: %s\n", err);
     return -1;
   }
-  if (c.n == 0) fprintf(stderr, "squama scales-needed: %s: no positive forces in the column\n", file);
+  if (c.n == 0) cli_err("squama scales-needed: %s: no positive forces in the column\n", file);
   return c.n > 0 ? c.n : -1;
 }
 
@@ -185,12 +185,12 @@ int cmd_scales_needed(int argc, char **argv) {
   const char *out = cli_opt(&s_cmd, &a, "out"), *v;
   rc = EXIT_INPUT;
   if ((v = cli_opt(&s_cmd, &a, "force-N")) && (nf = sq_parse_number_list(v, forces, 1000)) <= 0) {
-    fprintf(stderr, "squama scales-needed: --force-N: '%s' is not a list of numbers\n", v);
+    cli_err("squama scales-needed: --force-N: '%s' is not a list of numbers\n", v);
     goto end;
   }
   if ((v = cli_opt(&s_cmd, &a, "from")) && (nf = forces_from(v, forces, MAX_FORCES)) <= 0) goto end;
   if ((v = cli_opt(&s_cmd, &a, "mass-kg")) && (nm = sq_parse_number_list(v, masses, 64)) <= 0) {
-    fprintf(stderr, "squama scales-needed: --mass-kg: '%s' is not a list of numbers\n", v);
+    cli_err("squama scales-needed: --mass-kg: '%s' is not a list of numbers\n", v);
     goto end;
   }
   if ((v = cli_opt(&s_cmd, &a, "incline-deg")) && !cli_number(&s_cmd, "incline-deg", v, &incline))
@@ -200,7 +200,7 @@ int cmd_scales_needed(int argc, char **argv) {
   for (int i = 0; i < nf; i++)
     for (int j = 0; j < nm; j++)
       if (sq_scales_needed(forces[i], masses[j], incline, mu_body, &r) != SQ_OK) {
-        fprintf(stderr,
+        cli_err(
                 "squama scales-needed: force %g N, mass %g kg, incline %g deg, mu_body %g: forces "
                 "and masses must be > 0, the incline in [0, 90] deg, mu_body >= 0\n",
                 forces[i], masses[j], incline, mu_body);

@@ -51,7 +51,7 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
     sqStatus st = sq_cantilever_run(&def, &res[k], err, sizeof err);
     if (st != SQ_OK) {
       cli_signals_release();
-      fprintf(stderr, "squama cantilever: load %g N: %s [%s]\n", loads[k], err, sq_status_name(st));
+      cli_err("squama cantilever: load %g N: %s [%s]\n", loads[k], err, sq_status_name(st));
       rc = st == SQ_ERR_INTERRUPTED ? EXIT_RUNTIME : cli_exit_for(st);
       goto fail0;
     }
@@ -111,7 +111,7 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
     rc = EXIT_RUNTIME;
     goto fail0;
   }
-  if (table && figures) fprintf(stderr, "figures: %s/*.png, *.svg, *.pdf\n", dir);
+  if (table && figures) cli_err("figures: %s/*.png, *.svg, *.pdf\n", dir);
   if (table) {
     fprintf(table, "tip deflection tip_dx_mm (pillar, %d segments)\n", segments);
     fprintf(table, "%10s %14s %16s %16s %14s   %s\n", "load_N", "dynamic", "discrete_static",
@@ -151,25 +151,25 @@ int cmd_cantilever(int argc, char **argv) {
   sqIntegratorDef integ = sq_default_cantilever_def().integrator;
   rc = EXIT_INPUT;
   if ((v = cli_opt(&cant_cmd, &a, "load-N")) && (nloads = sq_parse_number_list(v, loads, MAX_LOADS)) <= 0) {
-    fprintf(stderr, "squama cantilever: --load-N: '%s' is not a comma list of numbers (N)\n", v);
+    cli_err("squama cantilever: --load-N: '%s' is not a comma list of numbers (N)\n", v);
     goto end;
   }
   if ((v = cli_opt(&cant_cmd, &a, "segments")) && !cli_int(&cant_cmd, "segments", v, 2, SQ_MAX_SEGMENTS, &segments))
     goto end;
   if ((v = cli_opt(&cant_cmd, &a, "dt-s")) && (!sq_parse_number(v, &integ.dt_s) || integ.dt_s <= 0.0)) {
-    fprintf(stderr, "squama cantilever: --dt-s: '%s' is not a positive number (s)\n", v);
+    cli_err("squama cantilever: --dt-s: '%s' is not a positive number (s)\n", v);
     goto end;
   }
   if ((v = cli_opt(&cant_cmd, &a, "integrator"))) {
     int k = sq_integrator_kind_from_name(v);
     if (k < 0) {
-      fprintf(stderr, "squama cantilever: --integrator: '%s' is not rk4, rkf45, rk8pd, implicit or auto\n", v);
+      cli_err("squama cantilever: --integrator: '%s' is not rk4, rkf45, rk8pd, implicit or auto\n", v);
       goto end;
     }
     integ.kind = (sqIntegratorKind)k;
   }
   if (nloads <= 0 || !out) {
-    fprintf(stderr, "squama cantilever: --load-N and --out are required (squama cantilever --help)\n");
+    cli_err("squama cantilever: --load-N and --out are required (squama cantilever --help)\n");
     goto end;
   }
   if (integ.kind != SQ_INTEGRATOR_RK4 && !(integ.dt_s > 0.0)) integ.dt_s = 1e-7;

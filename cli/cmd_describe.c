@@ -35,7 +35,7 @@ int cmd_describe(int argc, char **argv) {
     goto end;
   if (kb && !cli_number(&describe_cmd, "k-base-Nmm-per-rad", kb, &kbase)) goto end;
   if (!body) {
-    fprintf(stderr, "squama describe: --body is required (scale or pillar)\n");
+    cli_err("squama describe: --body is required (scale or pillar)\n");
     goto end;
   }
   sqBodyDef def;
@@ -46,13 +46,13 @@ int cmd_describe(int argc, char **argv) {
     st = sq_scale_def(&def, seg, segments, 0.0, kbase, err, sizeof err);
   } else if (strcmp(body, "pillar") == 0) {
     if (kb) {
-      fprintf(stderr, "squama describe: --k-base-Nmm-per-rad: the pillar's base spring follows the "
+      cli_err("squama describe: --k-base-Nmm-per-rad: the pillar's base spring follows the "
                       "zero-slope rule (paper 3.6); the option is the scale's\n");
       goto end;
     }
     st = sq_pillar_def(&def, seg, segments, 0.0, err, sizeof err);
   } else {
-    fprintf(stderr, "squama describe: --body: '%s' is not scale or pillar\n", body);
+    cli_err("squama describe: --body: '%s' is not scale or pillar\n", body);
     goto end;
   }
   sqModel *m = NULL;
@@ -63,7 +63,7 @@ int cmd_describe(int argc, char **argv) {
     st = sq_model_build(&w, &m, err, sizeof err);
   }
   if (st != SQ_OK) {
-    fprintf(stderr, "squama describe: %s\n", err);
+    cli_err("squama describe: %s\n", err);
     rc = cli_exit_for(st);
     goto end;
   }

@@ -54,7 +54,7 @@ static void on_eval(void *user, int evals, int budget, double obj, double best, 
     cli_progress_line("  evaluation %d of at most %d, objective %.4g, best %.4g   ", evals, budget,
                       obj, best);
   else if (evals % 20 == 0)
-    fprintf(stderr, "  evaluation %d of at most %d, best objective %.4g\n", evals, budget, best);
+    cli_err("  evaluation %d of at most %d, best objective %.4g\n", evals, budget, best);
 }
 
 /* The unit of a run key, from the key table. */
@@ -82,7 +82,7 @@ int cmd_fit(int argc, char **argv) {
       run_flags = RUN_QUIET | (cli_opt(&fit_cmd, &a, "no-figures") ? RUN_NO_FIGURES : 0);
   const char **sets = cli_opts(&fit_cmd, &a, "set", &nsets);
   if (!file || !out) {
-    fprintf(stderr, "squama fit: a fit file and --out are required (squama fit --help)\n");
+    cli_err("squama fit: a fit file and --out are required (squama fit --help)\n");
     cli_args_free(&a);
     return EXIT_INPUT;
   }
@@ -91,7 +91,7 @@ int cmd_fit(int argc, char **argv) {
   char err[1024] = "";
   sqStatus st = sq_fit_load(file, &base, &f, err, sizeof err);
   if (st != SQ_OK) {
-    fprintf(stderr, "squama fit: %s\n", err);
+    cli_err("squama fit: %s\n", err);
     cli_args_free(&a);
     return st == SQ_ERR_NOMEM ? EXIT_RUNTIME : EXIT_INPUT;
   }
@@ -99,7 +99,7 @@ int cmd_fit(int argc, char **argv) {
   int nk = 0, which, i;
   for (; nk < f.nparam && nk < SQ_FIT_MAX; nk++) keys[nk] = f.param[nk];
   if ((i = set_assigning(sets, nsets, keys, nk, &which)) >= 0) {
-    fprintf(stderr, "squama fit: --set %s: %s is a fitted parameter; change its bounds in %s\n",
+    cli_err("squama fit: --set %s: %s is a fitted parameter; change its bounds in %s\n",
             sets[i], keys[which], file);
     cli_args_free(&a);
     sq_run_free(base);
@@ -141,7 +141,7 @@ int cmd_fit(int argc, char **argv) {
   cli_progress_done(); /* the messages below on lines of their own */
   if (out_commit(&ev) != 0) goto fail;
   if (st != SQ_OK && r.evals == 0) {
-    fprintf(stderr, "squama fit: %s\n", err);
+    cli_err("squama fit: %s\n", err);
     out_dir_abort(&od);
     sq_run_free(base);
     return cli_exit_for(st);
@@ -197,16 +197,16 @@ int cmd_fit(int argc, char **argv) {
              r.simulated[t], target_unit(f.target[t]));
   }
   if (st == SQ_ERR_INTERRUPTED) {
-    fprintf(stderr, "squama fit: interrupted after %d evaluations; the best so far is written\n", r.evals);
+    cli_err("squama fit: interrupted after %d evaluations; the best so far is written\n", r.evals);
     rc = EXIT_RUNTIME;
   } else if (st != SQ_OK) {
-    fprintf(stderr, "squama fit: %s\n", err);
+    cli_err("squama fit: %s\n", err);
     rc = cli_exit_for(st);
   }
   sq_run_free(base);
   return rc;
 fail:
-  fprintf(stderr, "squama fit: %s is as it was before this fit\n", out);
+  cli_err("squama fit: %s is as it was before this fit\n", out);
   out_dir_abort(&od);
   sq_run_free(base);
   return EXIT_RUNTIME;

@@ -73,10 +73,10 @@ static int start(const CliCommand *c, int argc, char **argv, CliArgs *a) {
     return -1;
   }
   if (a->npos != 1) {
-    fprintf(stderr, "squama %s: DIR is required (squama %s --help)\n", c->cmd, c->cmd);
+    cli_err("squama %s: DIR is required (squama %s --help)\n", c->cmd, c->cmd);
     rc = EXIT_INPUT;
   } else if (!is_dir(a->pos[0])) {
-    fprintf(stderr, "squama %s: %s: no such folder\n", c->cmd, a->pos[0]);
+    cli_err("squama %s: %s: no such folder\n", c->cmd, a->pos[0]);
     rc = EXIT_INPUT;
   }
   if (rc != EXIT_OK) cli_args_free(a);
@@ -92,7 +92,7 @@ int cmd_plot(int argc, char **argv) {
   rc = EXIT_OK;
   if (n < 0) rc = EXIT_INPUT;
   if (n == 0) {
-    fprintf(stderr, "squama plot: %s holds no results squama can draw (cantilever_profile.csv, "
+    cli_err("squama plot: %s holds no results squama can draw (cantilever_profile.csv, "
                     "sweep.csv, sobol.csv, or run folders with timeseries.csv and run.ini)\n", dir);
     rc = EXIT_INPUT;
   }
@@ -109,12 +109,12 @@ int cmd_draw(int argc, char **argv) {
   int nt = 0;
   rc = EXIT_INPUT;
   if ((v = cli_opt(&draw_cmd, &a, "at")) && (nt = sq_parse_number_list(v, t, 16)) < 1) {
-    fprintf(stderr, "squama draw: --at '%s': give 1 to 16 times in s, comma separated\n", v);
+    cli_err("squama draw: --at '%s': give 1 to 16 times in s, comma separated\n", v);
     goto end;
   }
   if ((v = cli_opt(&draw_cmd, &a, "name"))) {
     if (!*v || strchr(v, '/') || strlen(v) > 64) {
-      fprintf(stderr, "squama draw: --name '%s': a file name without folders, 1-64 characters\n", v);
+      cli_err("squama draw: --name '%s': a file name without folders, 1-64 characters\n", v);
       goto end;
     }
     name = v;
@@ -134,7 +134,7 @@ int cmd_animate(int argc, char **argv) {
   int maxf = 400;
   rc = EXIT_INPUT;
   if ((v = cli_opt(&animate_cmd, &a, "fps")) && (!sq_parse_number(v, &fps) || fps < 1 || fps > 120)) {
-    fprintf(stderr, "squama animate: --fps '%s': a number from 1 to 120\n", v);
+    cli_err("squama animate: --fps '%s': a number from 1 to 120\n", v);
     goto end;
   }
   if ((v = cli_opt(&animate_cmd, &a, "max-frames")) &&

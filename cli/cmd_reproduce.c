@@ -231,14 +231,14 @@ int cmd_reproduce(int argc, char **argv) {
   int quick = cli_opt(&repro_cmd, &a, "quick") != NULL;
   cli_args_free(&a);
   if (!out) {
-    fprintf(stderr, "squama reproduce: --out is required (squama reproduce --help)\n");
+    cli_err("squama reproduce: --out is required (squama reproduce --help)\n");
     return EXIT_INPUT;
   }
   if (out_refuse_file(out, "reproduce")) return EXIT_INPUT;
   Paper paper;
   char perr[1024];
   if (paper_load(&paper, perr, sizeof perr) != 0) {
-    fprintf(stderr, "squama reproduce: the paper's numbers: %s\n", perr);
+    cli_err("squama reproduce: the paper's numbers: %s\n", perr);
     return EXIT_INPUT;
   }
   int want[NSTUDIES];
@@ -252,9 +252,9 @@ int cmd_reproduce(int argc, char **argv) {
       for (int k = 0; k < NSTUDIES; k++)
         if (strlen(studies[k].name) == n && strncmp(studies[k].name, p, n) == 0) want[k] = found = 1;
       if (!found) {
-        fprintf(stderr, "squama reproduce: --studies: unknown study '%.*s'; the studies are", (int)n, p);
-        for (int k = 0; k < NSTUDIES; k++) fprintf(stderr, " %s", studies[k].name);
-        fprintf(stderr, "\n");
+        cli_err("squama reproduce: --studies: unknown study '%.*s'; the studies are", (int)n, p);
+        for (int k = 0; k < NSTUDIES; k++) cli_err(" %s", studies[k].name);
+        cli_err("\n");
         paper_free(&paper);
         return EXIT_INPUT;
       }
@@ -266,10 +266,10 @@ int cmd_reproduce(int argc, char **argv) {
   size_t mdlen = 0;
   FILE *md = NULL;
   if (out_mkdir_p(out) != 0) {
-    fprintf(stderr, "squama reproduce: cannot create folder %s: %s\n", out, out_reason());
+    cli_err("squama reproduce: cannot create folder %s: %s\n", out, out_reason());
   } else {
     out_clean_stale(out); /* the report's temporary files of a killed reproduce */
-    if (!(md = open_memstream(&mdtext, &mdlen))) fprintf(stderr, "squama reproduce: out of memory\n");
+    if (!(md = open_memstream(&mdtext, &mdlen))) cli_err("squama reproduce: out of memory\n");
   }
   if (!md) {
     paper_free(&paper);
@@ -301,7 +301,7 @@ int cmd_reproduce(int argc, char **argv) {
       interrupted++;
       continue;
     }
-    fprintf(stderr, "[%d/%d] %s ...\n", ++i, nrun, st->title);
+    cli_err("[%d/%d] %s ...\n", ++i, nrun, st->title);
     fprintf(md, "## %s\n\n", st->title);
     char why[4096];
     rc = run_captured(st, out, quick, md, &paper, argc, argv, why, sizeof why);
@@ -313,7 +313,7 @@ int cmd_reproduce(int argc, char **argv) {
               rc == EXIT_INPUT ? "bad input" : rc == EXIT_NUMERICAL ? "numerical failure" : "runtime error",
               why[0] ? " Its messages:" : " It printed no message.");
       if (why[0]) fprintf(md, "```\n%s```\n\n", why);
-      fprintf(stderr, "[%d/%d] %s FAILED (exit %d)\n", i, nrun, st->name, rc);
+      cli_err("[%d/%d] %s FAILED (exit %d)\n", i, nrun, st->name, rc);
       continue;
     }
     char sub[4200];
@@ -354,7 +354,7 @@ int cmd_reproduce(int argc, char **argv) {
   if (!werr) werr = report_html(out, mdtext, mdlen) != 0;
   free(mdtext);
   if (werr) return EXIT_RUNTIME;
-  fprintf(stderr, "report: %s/report.md, %s/report.html (%d of %d studies ok%s%s%s)\n", out, out,
+  cli_err("report: %s/report.md, %s/report.html (%d of %d studies ok%s%s%s)\n", out, out,
           nrun - failed - interrupted, nrun, failed ? "; failed: " : "", failed_names, not_run);
   return interrupted || cli_interrupted ? EXIT_RUNTIME : failed ? EXIT_NUMERICAL : EXIT_OK;
 }

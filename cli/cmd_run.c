@@ -113,7 +113,7 @@ static void on_progress(void *user, double t, double t_end) {
     if (f >= 1) fputc('\n', stderr);
     cli_progress_open(f < 1);
   } else if (f - o->last_print >= 0.1 || f >= 1) {
-    fprintf(stderr, "  %3.0f%%  t = %.4f s\n", 100 * f, t);
+    cli_err("  %3.0f%%  t = %.4f s\n", 100 * f, t);
     o->last_print = f;
   }
 }
@@ -156,24 +156,24 @@ int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd) {
     char key[256], value[1024];
     const char *v;
     if (!set_split(sets[i], key, sizeof key, &v)) {
-      fprintf(stderr, "squama %s: --set '%s': expected section.key=value\n", cmd, sets[i]);
+      cli_err("squama %s: --set '%s': expected section.key=value\n", cmd, sets[i]);
       return EXIT_INPUT;
     }
     size_t n = strlen(v);
     while (n > 0 && isspace((unsigned char)v[n - 1])) n--;
     if (n >= sizeof value) {
-      fprintf(stderr, "squama %s: --set %s: the value is longer than %zu characters\n", cmd, key,
+      cli_err("squama %s: --set %s: the value is longer than %zu characters\n", cmd, key,
               sizeof value - 1);
       return EXIT_INPUT;
     }
     snprintf(value, sizeof value, "%.*s", (int)n, v);
     if (sq_run_set(r, key, value, err, sizeof err) != SQ_OK) {
-      fprintf(stderr, "squama %s: --set: %s\n", cmd, err);
+      cli_err("squama %s: --set: %s\n", cmd, err);
       return EXIT_INPUT;
     }
   }
   if (sq_run_validate(r, err, sizeof err) != SQ_OK) {
-    fprintf(stderr, "squama %s: %s\n", cmd, err);
+    cli_err("squama %s: %s\n", cmd, err);
     return EXIT_INPUT;
   }
   return EXIT_OK;
@@ -185,7 +185,7 @@ int pin_path_table(sqRun *run, const char *cmd, int say) {
   if (sq_run_get_text(run, "path.sha256", given, sizeof given) == SQ_OK && given[0]) return EXIT_OK;
   if (sq_file_sha256(file, sha, err, sizeof err) != SQ_OK ||
       sq_run_set(run, "path.sha256", sha, err, sizeof err) != SQ_OK) {
-    if (say) fprintf(stderr, "squama %s: path.file: %s\n", cmd, err);
+    if (say) cli_err("squama %s: path.file: %s\n", cmd, err);
     return EXIT_INPUT;
   }
   return EXIT_OK;
@@ -196,7 +196,7 @@ int load_run_with_sets(const char *file, const char **sets, int nsets, sqRun **r
   char err[1024] = "";
   sqStatus st = sq_run_load(file, run, err, sizeof err);
   if (st != SQ_OK) {
-    fprintf(stderr, "squama %s: %s\n", cmd, err);
+    cli_err("squama %s: %s\n", cmd, err);
     return st == SQ_ERR_IO ? EXIT_INPUT : cli_exit_for(st); /* an unreadable input is bad input */
   }
   int rc = apply_sets(*run, sets, nsets, cmd);
@@ -240,7 +240,7 @@ static int write_run_ini(const sqRun *run, OutDir *od, int argc, char **argv) {
     char name[64], sha[65];
     snprintf(name, sizeof name, "path_table%.16s", dot && strlen(dot) <= 16 ? dot : "");
     if (out_copy(file, od, name, err, sizeof err) != 0) {
-      fprintf(stderr, "squama run: %s\n", err);
+      cli_err("squama run: %s\n", err);
       sq_run_free(copy);
       return -1;
     }
@@ -249,7 +249,7 @@ static int write_run_ini(const sqRun *run, OutDir *od, int argc, char **argv) {
     if (sq_file_sha256(copied, sha, err, sizeof err) != SQ_OK ||
         sq_run_set(copy, "path.file", name, err, sizeof err) != SQ_OK ||
         sq_run_set(copy, "path.sha256", sha, err, sizeof err) != SQ_OK) {
-      fprintf(stderr, "squama run: %s\n", err);
+      cli_err("squama run: %s\n", err);
       sq_run_free(copy);
       return -1;
     }
@@ -273,13 +273,13 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
   char cerr[1024] = "";
   sqStatus cst = sq_run_check(run, cerr, sizeof cerr);
   if (cst != SQ_OK) { /* refused before anything is written */
-    fprintf(stderr, "squama run: %s\n", cerr);
+    cli_err("squama run: %s\n", cerr);
     return cli_exit_for(cst);
   }
   char notes[4096]; /* header units applied, frames skipped or dropped: said, not refused */
   if (sq_run_notes(run, notes, sizeof notes) > 0)
     for (char *l = strtok(notes, "\n"); l; l = strtok(NULL, "\n"))
-      fprintf(stderr, "squama run: note: %s\n", l);
+      cli_err("squama run: note: %s\n", l);
   OutDir od;
   int rc = out_dir_begin(&od, dir, "run", run_names);
   if (rc != EXIT_OK) return rc;
@@ -310,7 +310,7 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
     out_abort(&fr);
     for (int k = 0; k < o.ntables; k++) out_abort(&o.tables[k]);
     out_dir_abort(&od);
-    fprintf(stderr, "squama run: %s\n", err);
+    cli_err("squama run: %s\n", err);
     return cli_exit_for(st);
   }
   /* a failed write stopped the run (the callbacks said so): nothing of it is kept */
@@ -329,15 +329,15 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
   int figs = st != SQ_ERR_INTERRUPTED && !(flags & RUN_NO_FIGURES);
   if (figs) figures_for(od.tmp, 1, 1); /* into the new folder, which appears with them */
   if (out_dir_commit(&od) != 0) return EXIT_RUNTIME;
-  if (figs && !(flags & RUN_QUIET)) fprintf(stderr, "figures: %s/*.png, *.svg, *.pdf\n", dir);
+  if (figs && !(flags & RUN_QUIET)) cli_err("figures: %s/*.png, *.svg, *.pdf\n", dir);
   if (res_out) *res_out = res;
   if (st != SQ_OK) {
-    fprintf(stderr, "squama run: %s: %s\n", sq_status_name(st), res.message);
+    cli_err("squama run: %s: %s\n", sq_status_name(st), res.message);
     return st == SQ_ERR_INTERRUPTED ? EXIT_RUNTIME : EXIT_NUMERICAL;
   }
   return EXIT_OK;
 fail:
-  fprintf(stderr, "squama run: %s is as it was before this run\n", dir);
+  cli_err("squama run: %s is as it was before this run\n", dir);
   out_dir_abort(&od);
   return EXIT_RUNTIME;
 }
@@ -357,7 +357,7 @@ static void closing_line(const sqRun *run, const sqRunResult *res) {
   const char *const *cols;
   int nc = sq_run_columns(run, SQ_SHOW_SUMMARY, &cols);
   if (run_shows(run, SQ_SHOW_SUMMARY, "max_horizontal_disp_mm")) {
-    fprintf(stderr, "engaged %s, max horizontal displacement %.4g mm, peak F %.4g N, ",
+    cli_err("engaged %s, max horizontal displacement %.4g mm, peak F %.4g N, ",
             sq_result_number(res, "engaged") != 0.0 ? "yes" : "no",
             sq_result_number(res, "max_horizontal_disp_mm"), sq_result_number(res, "peak_F_N"));
   } else {
@@ -365,14 +365,14 @@ static void closing_line(const sqRun *run, const sqRunResult *res) {
       const sqValue *v = sq_result_find(res, cols[i]);
       if (!v) continue;
       if (v->kind == SQ_VALUE_BOOL)
-        fprintf(stderr, "%s %s, ", cols[i], v->number != 0.0 ? "yes" : "no");
+        cli_err("%s %s, ", cols[i], v->number != 0.0 ? "yes" : "no");
       else if (v->kind == SQ_VALUE_TEXT)
-        fprintf(stderr, "%s %s, ", cols[i], v->text);
+        cli_err("%s %s, ", cols[i], v->text);
       else
-        fprintf(stderr, "%s %.4g, ", cols[i], v->number);
+        cli_err("%s %.4g, ", cols[i], v->number);
     }
   }
-  fprintf(stderr, "end: %s (%.0f steps, %.2f s)\n", res->end_reason,
+  cli_err("end: %s (%.0f steps, %.2f s)\n", res->end_reason,
           sq_result_number(res, "steps"), res->wall_s);
 }
 
@@ -410,7 +410,7 @@ int cmd_run(int argc, char **argv) {
   int flags = (cli_opt(&run_cmd, &a, "quiet") ? RUN_QUIET : 0) |
               (cli_opt(&run_cmd, &a, "no-figures") ? RUN_NO_FIGURES : 0);
   if (a.npos != 1 || !out) {
-    fprintf(stderr, "squama run: a run file and --out are required (squama run --help)\n");
+    cli_err("squama run: a run file and --out are required (squama run --help)\n");
     cli_args_free(&a);
     return EXIT_INPUT;
   }

@@ -85,7 +85,7 @@ static int sens_finish(void *user, const char *header, char **rows, long n) {
   fprintf(so.f, "output,parameter,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi\n");
   fprintf(oo.f, "output,mean,min,max,runs,runs_with_value,base_samples_used\n");
   if (!c->quiet)
-    fprintf(stderr, "%-24s %-28s %8s %19s %8s %19s\n", "output", "parameter", "S1", "interval",
+    cli_err("%-24s %-28s %8s %19s %8s %19s\n", "output", "parameter", "S1", "interval",
             "ST", "interval");
   for (int o = 0; o < no; o++) {
     sqSobolIndex ix[SQ_SOBOL_MAX_PARAMS];
@@ -93,7 +93,7 @@ static int sens_finish(void *user, const char *header, char **rows, long n) {
     char err[1024];
     if (sq_sensitivity_analyse(c->s, c->pts, c->base, (const char *const *)rows, outs[o], ix, &st,
                                err, sizeof err) != SQ_OK) {
-      fprintf(stderr, "squama sensitivity: %s\n", err);
+      cli_err("squama sensitivity: %s\n", err);
       out_abort(&so);
       out_abort(&oo);
       return EXIT_RUNTIME;
@@ -109,12 +109,12 @@ static int sens_finish(void *user, const char *header, char **rows, long n) {
       for (int m = 0; m < 6; m++) csv_cell(so.f, v[m]);
       fputc('\n', so.f);
       if (!c->quiet)
-        fprintf(stderr, "%-24s %-28s %8.3f [%8.3f, %8.3f] %8.3f [%8.3f, %8.3f]\n", outs[o],
+        cli_err("%-24s %-28s %8.3f [%8.3f, %8.3f] %8.3f [%8.3f, %8.3f]\n", outs[o],
                 sq_sensitivity_param(c->s, i), ix[i].S1, ix[i].S1_lo, ix[i].S1_hi, ix[i].ST,
                 ix[i].ST_lo, ix[i].ST_hi);
     }
     if (!c->quiet && st.used < sq_sensitivity_samples(c->s))
-      fprintf(stderr, "sensitivity: %s: %ld of %ld base samples kept (the others had a failed run)\n",
+      cli_err("sensitivity: %s: %ld of %ld base samples kept (the others had a failed run)\n",
               outs[o], st.used, sq_sensitivity_samples(c->s));
   }
   if (out_commit(&so) != 0) {
@@ -123,9 +123,9 @@ static int sens_finish(void *user, const char *header, char **rows, long n) {
   }
   if (out_commit(&oo) != 0 || write_samples(c, header, rows, n) != 0) return EXIT_RUNTIME;
   if (!c->quiet)
-    fprintf(stderr, "sensitivity: %s/sobol.csv, outputs.csv, samples.csv: %ld runs\n", c->out, n);
+    cli_err("sensitivity: %s/sobol.csv, outputs.csv, samples.csv: %ld runs\n", c->out, n);
   if (c->figures && plot_sobol(c->out, c->quiet) < 0)
-    fprintf(stderr, "squama sensitivity: warning: the figure could not be drawn; the CSV files are the result\n");
+    cli_err("squama sensitivity: warning: the figure could not be drawn; the CSV files are the result\n");
   return EXIT_OK;
 }
 
@@ -144,7 +144,7 @@ int cmd_sensitivity(int argc, char **argv) {
     return EXIT_INPUT;
   }
   if (!file || !out) {
-    fprintf(stderr, "squama sensitivity: a sensitivity file and --out are required (squama sensitivity --help)\n");
+    cli_err("squama sensitivity: a sensitivity file and --out are required (squama sensitivity --help)\n");
     cli_args_free(&a);
     return EXIT_INPUT;
   }
@@ -157,14 +157,14 @@ int cmd_sensitivity(int argc, char **argv) {
   char err[1024] = "";
   sqStatus st = sq_sensitivity_load(file, &base, &s, err, sizeof err);
   if (st != SQ_OK) {
-    if (rank == 0) fprintf(stderr, "squama sensitivity: %s\n", err);
+    if (rank == 0) cli_err("squama sensitivity: %s\n", err);
     rc = st == SQ_ERR_NOMEM ? EXIT_RUNTIME : EXIT_INPUT;
     goto done;
   }
   const char *outs[4];
   if (sq_sensitivity_outputs(base, outs, 4) == 0) {
     if (rank == 0)
-      fprintf(stderr, "squama sensitivity: %s: a %s run has none of max_horizontal_disp_mm, peak_F_N, engaged\n",
+      cli_err("squama sensitivity: %s: a %s run has none of max_horizontal_disp_mm, peak_F_N, engaged\n",
               file, sq_run_kind(base));
     rc = EXIT_INPUT;
     goto done;
@@ -176,20 +176,20 @@ int cmd_sensitivity(int argc, char **argv) {
       keys[nk] = sq_sensitivity_param(s, nk);
     if ((i = set_assigning(sets, nsets, keys, nk, &which)) >= 0) {
       if (rank == 0)
-        fprintf(stderr, "squama sensitivity: --set %s: %s is a parameter of the design; change its range in %s\n",
+        cli_err("squama sensitivity: --set %s: %s is a parameter of the design; change its range in %s\n",
                 sets[i], keys[which], file);
       rc = EXIT_INPUT;
     }
     if (rc == EXIT_OK) rc = apply_sets(base, sets, nsets, "sensitivity");
     if (rc == EXIT_OK && sq_sensitivity_check(s, base, file, err, sizeof err) != SQ_OK) {
-      if (rank == 0) fprintf(stderr, "squama sensitivity: %s\n", err);
+      if (rank == 0) cli_err("squama sensitivity: %s\n", err);
       rc = EXIT_INPUT;
     }
     if (rc != EXIT_OK) goto done;
   }
   if ((rc = pin_path_table(base, "sensitivity", rank == 0)) != EXIT_OK) goto done;
   if (!(pts = sq_sensitivity_points(s)) || !(spec = sweep_spec_text(base, sq_sensitivity_to_ini(s)))) {
-    fprintf(stderr, "squama sensitivity: out of memory\n");
+    cli_err("squama sensitivity: out of memory\n");
     rc = EXIT_RUNTIME;
     goto done;
   }

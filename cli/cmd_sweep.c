@@ -57,7 +57,7 @@ static int write_crests(const SweepOut *s, char **rows) {
   sqSweepCrest *c = malloc(sizeof *c * (size_t)nr);
   char err[1024], hdr[1024];
   if (!c || sq_sweep_crests(s->sw, s->base, (const char *const *)rows, c, nr, err, sizeof err) < 0) {
-    fprintf(stderr, "squama sweep: crest.csv: %s\n", c ? err : "out of memory");
+    cli_err("squama sweep: crest.csv: %s\n", c ? err : "out of memory");
     free(c);
     return -1;
   }
@@ -110,9 +110,9 @@ static int sweep_finish(void *user, const char *header, char **rows, long n) {
     if (lv > 0)
       snprintf(refined, sizeof refined, " (%ld on the grid, %ld from refinement)",
                sq_sweep_grid_points(s->sw), n - sq_sweep_grid_points(s->sw));
-    fprintf(stderr, "sweep: %s/sweep.csv: %ld points%s, %ld failed (their status is in the file)", s->out,
+    cli_err("sweep: %s/sweep.csv: %ld points%s, %ld failed (their status is in the file)", s->out,
             n, refined, nfail);
-    if (crests) fprintf(stderr, "; %s/crest.csv", s->out);
+    if (crests) cli_err("; %s/crest.csv", s->out);
     fputc('\n', stderr);
   }
   if (s->figures) figures_for(s->out, 0, s->quiet);
@@ -134,7 +134,7 @@ int cmd_sweep(int argc, char **argv) {
     return EXIT_INPUT;
   }
   if (!file || !out) {
-    fprintf(stderr, "squama sweep: a sweep file and --out are required (squama sweep --help)\n");
+    cli_err("squama sweep: a sweep file and --out are required (squama sweep --help)\n");
     cli_args_free(&a);
     return EXIT_INPUT;
   }
@@ -145,7 +145,7 @@ int cmd_sweep(int argc, char **argv) {
   char err[1024] = "";
   sqStatus st = sq_sweep_load(file, &base, &sw, err, sizeof err);
   if (st != SQ_OK) {
-    if (rank == 0) fprintf(stderr, "squama sweep: %s\n", err);
+    if (rank == 0) cli_err("squama sweep: %s\n", err);
     rc = st == SQ_ERR_NOMEM ? EXIT_RUNTIME : EXIT_INPUT;
     goto done;
   }
@@ -155,13 +155,13 @@ int cmd_sweep(int argc, char **argv) {
     for (; nk < sq_sweep_dims(sw) && nk < SQ_SWEEP_MAX_DIMS; nk++) keys[nk] = sq_sweep_param(sw, nk);
     if ((i = set_assigning(sets, nsets, keys, nk, &which)) >= 0) {
       if (rank == 0)
-        fprintf(stderr, "squama sweep: --set %s: %s is swept (param%d); change its values in %s\n",
+        cli_err("squama sweep: --set %s: %s is swept (param%d); change its values in %s\n",
                 sets[i], keys[which], which + 1, file);
       rc = EXIT_INPUT;
     }
     if (rc == EXIT_OK) rc = apply_sets(base, sets, nsets, "sweep");
     if (rc == EXIT_OK && sq_sweep_check(sw, base, file, err, sizeof err) != SQ_OK) {
-      if (rank == 0) fprintf(stderr, "squama sweep: %s\n", err);
+      if (rank == 0) cli_err("squama sweep: %s\n", err);
       rc = EXIT_INPUT;
     }
     if (rc != EXIT_OK) goto done;

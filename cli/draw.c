@@ -230,7 +230,7 @@ int draw_frames(const char *dir, const double *t, int n, const char *name, int q
   int sel[16];
   int rc = EXIT_INPUT;
   if (frames_load(dir, &f, err, sizeof err) != 0) {
-    fprintf(stderr, "squama draw: %s\n", err);
+    cli_err("squama draw: %s\n", err);
     goto out;
   }
   int ns = 0;
@@ -252,7 +252,7 @@ int draw_frames(const char *dir, const double *t, int n, const char *name, int q
         rc = EXIT_OK;
         goto out;
       }
-      fprintf(stderr, "squama draw: %s: the bodies never touch; give the times with --at\n", dir);
+      cli_err("squama draw: %s: the bodies never touch; give the times with --at\n", dir);
       goto out;
     }
     if (!isfinite(td)) td = 0.5 * (tf + tl);
@@ -267,14 +267,14 @@ int draw_frames(const char *dir, const double *t, int n, const char *name, int q
   f.sel = sel;
   f.nsel = ns;
   if (fig_write(dir, name, page_w(ns), page_h(&f), draw_fig4, &f, err, sizeof err) != 0) {
-    fprintf(stderr, "squama draw: %s\n", err);
+    cli_err("squama draw: %s\n", err);
     rc = EXIT_RUNTIME;
     goto out;
   }
   if (!quiet) {
-    fprintf(stderr, "figure: %s/%s.png, .svg, .pdf at t =", dir, name);
-    for (int i = 0; i < ns; i++) fprintf(stderr, " %.6g", f.times[sel[i]]);
-    fprintf(stderr, " s\n");
+    cli_err("figure: %s/%s.png, .svg, .pdf at t =", dir, name);
+    for (int i = 0; i < ns; i++) cli_err(" %.6g", f.times[sel[i]]);
+    cli_err(" s\n");
   }
   rc = EXIT_OK;
 out:
@@ -289,7 +289,7 @@ static void progress_bar(const char *what, int done, int total) {
                       done, total);
     if (done == total) cli_progress_done();
   } else if (done == total || done % 50 == 0) {
-    fprintf(stderr, "  %s: %d/%d frames\n", what, done, total);
+    cli_err("  %s: %d/%d frames\n", what, done, total);
   }
 }
 
@@ -352,7 +352,7 @@ static int animate_source(const char *dir, const char *name_out, const AnimSourc
   char fdir[4096];
   snprintf(fdir, sizeof fdir, "%s/animation_frames", dir);
   if (out_mkdir_p(fdir) != 0) {
-    fprintf(stderr, "squama animate: cannot create %s\n", fdir);
+    cli_err("squama animate: cannot create %s\n", fdir);
     return EXIT_RUNTIME;
   }
   int n = src->nframes < max_frames ? src->nframes : max_frames;
@@ -365,7 +365,7 @@ static int animate_source(const char *dir, const char *name_out, const AnimSourc
   for (int i = 0; i < n; i++) {
     if (cli_interrupted) {
       cli_progress_done();
-      fprintf(stderr, "squama animate: interrupted after %d of %d frames\n", i, n);
+      cli_err("squama animate: interrupted after %d of %d frames\n", i, n);
       rc = EXIT_RUNTIME;
       goto out;
     }
@@ -374,14 +374,14 @@ static int animate_source(const char *dir, const char *name_out, const AnimSourc
     snprintf(name, sizeof name, "frame_%05d", i);
     if (fig_write_png(fdir, name, src->w, src->h, src->draw, src->ctx, err, sizeof err) != 0) {
       cli_progress_done();
-      fprintf(stderr, "squama animate: %s\n", err);
+      cli_err("squama animate: %s\n", err);
       rc = EXIT_RUNTIME;
       goto out;
     }
     if (!quiet) progress_bar("animate", i + 1, n);
   }
   if (!have_ffmpeg) {
-    fprintf(stderr,
+    cli_err(
             "squama animate: ffmpeg was not found on PATH, so no animation was made; the %d "
             "frames are in %s/frame_NNNNN.png. Install it (apt-get install ffmpeg) and run "
             "squama animate again.\n",
@@ -404,11 +404,11 @@ static int animate_source(const char *dir, const char *name_out, const AnimSourc
     int st = run_prog(gif ? gf : mp4);
     if (st != 0 || rename(tmp, dst) != 0) {
       remove(tmp);
-      fprintf(stderr, "squama animate: ffmpeg failed (status %d); the frames are in %s\n", st, fdir);
+      cli_err("squama animate: ffmpeg failed (status %d); the frames are in %s\n", st, fdir);
       rc = EXIT_RUNTIME;
       goto out;
     }
-    if (!quiet) fprintf(stderr, "animation: %s (%d frames at %g frames/s)\n", dst, n, fps);
+    if (!quiet) cli_err("animation: %s (%d frames at %g frames/s)\n", dst, n, fps);
     /* the frames were a means: remove them */
     for (int i = 0; i < n; i++) {
       char p[4200];
@@ -429,7 +429,7 @@ int animate_frames(const char *dir, double fps, int max_frames, int gif, int qui
     AnimSource src = {0, 0, 0, belly_select, belly_anim_draw, NULL};
     BellyAnim *a = belly_anim_open(dir, &src.nframes, &src.w, &src.h, err, sizeof err);
     if (!a) {
-      fprintf(stderr, "squama animate: %s\n", err);
+      cli_err("squama animate: %s\n", err);
       return EXIT_INPUT;
     }
     src.ctx = a;
@@ -439,7 +439,7 @@ int animate_frames(const char *dir, double fps, int max_frames, int gif, int qui
   }
   ScaleAnim a;
   if (frames_load(dir, &a.f, err, sizeof err) != 0) {
-    fprintf(stderr, "squama animate: %s\n", err);
+    cli_err("squama animate: %s\n", err);
     frames_free(&a.f);
     return EXIT_INPUT;
   }

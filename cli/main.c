@@ -77,7 +77,7 @@ static int bad_thread_env(const char *cmd) {
     if (*p == '\0') return 0;
     if (*p++ != ',') break;
   }
-  fprintf(stderr,
+  cli_err(
           "squama %s: OMP_NUM_THREADS = '%.60s': a whole number of threads from 1 to 1024 (or a "
           "list of them, one per nesting level); correct or unset it\n",
           cmd, v);
@@ -101,7 +101,7 @@ int main(int argc, char **argv) {
         char *av[] = {argv[0], argv[2], "--help", NULL};
         return commands[i].fn(3, av);
       }
-    fprintf(stderr, "squama help: unknown command '%s' (squama --help lists them)\n", argv[2]);
+    cli_err("squama help: unknown command '%s' (squama --help lists them)\n", argv[2]);
     return EXIT_INPUT;
   }
   for (int i = 0; i < NCOMMANDS; i++)
@@ -113,6 +113,6 @@ int main(int argc, char **argv) {
       if (threaded && bad_thread_env(c)) return EXIT_INPUT;
       return commands[i].fn(argc, argv);
     }
-  fprintf(stderr, "squama: unknown command '%s' (squama --help lists them)\n", c);
+  cli_err("squama: unknown command '%s' (squama --help lists them)\n", c);
   return EXIT_INPUT;
 }

@@ -63,7 +63,7 @@ int cli_parse(const CliCommand *c, int argc, char **argv, CliArgs *a) {
   if (!lo || !a->value || !a->list || !a->count || !a->pos || n > 63) {
     free(lo);
     cli_args_free(a);
-    fprintf(stderr, "squama %s: out of memory\n", c->cmd);
+    cli_err("squama %s: out of memory\n", c->cmd);
     return EXIT_RUNTIME;
   }
   for (int i = 0; i < n; i++)
@@ -81,16 +81,16 @@ int cli_parse(const CliCommand *c, int argc, char **argv, CliArgs *a) {
       a->help = 1;
     } else if (ch == 1) { /* a positional argument, in order */
       if (a->npos >= c->max_positional) {
-        fprintf(stderr, "squama %s: unexpected argument '%s'\n", c->cmd, optarg);
+        cli_err("squama %s: unexpected argument '%s'\n", c->cmd, optarg);
         rc = EXIT_INPUT;
       } else {
         a->pos[a->npos++] = optarg;
       }
     } else if (ch == ':') {
-      fprintf(stderr, "squama %s: %s needs a value\n", c->cmd, sub[optind - 1]);
+      cli_err("squama %s: %s needs a value\n", c->cmd, sub[optind - 1]);
       rc = EXIT_INPUT;
     } else if (ch == '?') {
-      fprintf(stderr, "squama %s: unknown option '%s' (squama %s --help lists them)\n", c->cmd,
+      cli_err("squama %s: unknown option '%s' (squama %s --help lists them)\n", c->cmd,
               sub[optind - 1], c->cmd);
       rc = EXIT_INPUT;
     } else {
@@ -105,7 +105,7 @@ int cli_parse(const CliCommand *c, int argc, char **argv, CliArgs *a) {
         l[a->count[i]] = optarg;
         a->list[i] = l;
       } else if (a->count[i] > 0) {
-        fprintf(stderr, "squama %s: --%s given twice\n", c->cmd, c->opts[i].name);
+        cli_err("squama %s: --%s given twice\n", c->cmd, c->opts[i].name);
         rc = EXIT_INPUT;
       }
       a->count[i]++;
@@ -114,7 +114,7 @@ int cli_parse(const CliCommand *c, int argc, char **argv, CliArgs *a) {
   free(lo);
   for (; rc == EXIT_OK && optind < sub_argc; optind++) { /* after "--" */
     if (a->npos >= c->max_positional) {
-      fprintf(stderr, "squama %s: unexpected argument '%s'\n", c->cmd, sub[optind]);
+      cli_err("squama %s: unexpected argument '%s'\n", c->cmd, sub[optind]);
       rc = EXIT_INPUT;
     } else {
       a->pos[a->npos++] = sub[optind];
@@ -138,7 +138,7 @@ const char **cli_opts(const CliCommand *c, const CliArgs *a, const char *name, i
 
 int cli_number(const CliCommand *c, const char *opt, const char *v, double *out) {
   if (sq_parse_number(v, out)) return 1;
-  fprintf(stderr, "squama %s: --%s: '%s' is not a number\n", c->cmd, opt, v);
+  cli_err("squama %s: --%s: '%s' is not a number\n", c->cmd, opt, v);
   return 0;
 }
 
@@ -148,9 +148,46 @@ int cli_int(const CliCommand *c, const char *opt, const char *v, int lo, int hi,
     *out = (int)x;
     return 1;
   }
-  fprintf(stderr, "squama %s: --%s: '%s' must be a whole number from %d to %d\n", c->cmd, opt, v,
+  cli_err("squama %s: --%s: '%s' must be a whole number from %d to %d\n", c->cmd, opt, v,
           lo, hi);
   return 0;
+}
+
+static int control_byte(unsigned char c) { return (c < 0x20 && c != '\n' && c != '\t') || c == 0x7f; }
+
+void cli_err(const char *fmt, ...) {
+  char buf[2048], *p = buf;
+  va_list ap, aq;
+  va_start(ap, fmt);
+  va_copy(aq, ap);
+  int n = vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  if (n >= (int)sizeof buf && (p = malloc((size_t)n + 1)) != NULL)
+    vsnprintf(p, (size_t)n + 1, fmt, aq);
+  else if (!p)
+    p = buf; /* out of memory: the message cut short */
+  va_end(aq);
+  if (n < 0) return;
+  size_t len = strlen(p), bad = 0;
+  for (size_t i = 0; i < len; i++) bad += control_byte((unsigned char)p[i]);
+  char *q = bad ? malloc(len + 3 * bad + 1) : NULL;
+  if (q) {
+    char *o = q;
+    for (size_t i = 0; i < len; i++) {
+      unsigned char c = (unsigned char)p[i];
+      if (control_byte(c))
+        o += sprintf(o, "\\x%02x", c);
+      else
+        *o++ = (char)c;
+    }
+    *o = '\0';
+  } else {
+    for (size_t i = 0; i < len; i++) /* out of memory: a '?' for each */
+      if (control_byte((unsigned char)p[i])) p[i] = '?';
+  }
+  fputs(q ? q : p, stderr); /* one write, so that threads' messages never mix */
+  free(q);
+  if (p != buf) free(p);
 }
 
 static int progress_open; /* a progress line without its newline is on stderr */

@@ -43,7 +43,7 @@
 static long fault_ops, fault_fail_at = -1, fault_kill_at = -1;
 static int fault_persistent, fault_ready;
 
-static void fault_report(void) { fprintf(stderr, "squama-io: %ld operations\n", fault_ops); }
+static void fault_report(void) { cli_err("squama-io: %ld operations\n", fault_ops); }
 
 int out_fault(void) {
   if (!fault_ready) {
@@ -135,12 +135,12 @@ int out_mkdir_p(const char *dir) {
 
 int out_refuse_file(const char *dir, const char *cmd) {
   if (!dir[0]) {
-    fprintf(stderr, "squama %s: --out '': a folder needs a name\n", cmd);
+    cli_err("squama %s: --out '': a folder needs a name\n", cmd);
     return 1;
   }
   struct stat sb;
   if (stat(dir, &sb) == 0 && !S_ISDIR(sb.st_mode)) {
-    fprintf(stderr, "squama %s: --out %s is a file, not a folder\n", cmd, dir);
+    cli_err("squama %s: --out %s is a file, not a folder\n", cmd, dir);
     return 1;
   }
   return 0;
@@ -234,26 +234,26 @@ int out_dir_begin(OutDir *d, const char *dir, const char *cmd, const char *const
   snprintf(d->cmd, sizeof d->cmd, "%s", cmd);
   if (out_refuse_file(dir, cmd)) return EXIT_INPUT; /* an empty name, or a file */
   if (snprintf(d->dir, sizeof d->dir, "%s", dir) >= (int)sizeof d->dir - 64) {
-    fprintf(stderr, "squama %s: --out %.80s...: the name is too long\n", cmd, dir);
+    cli_err("squama %s: --out %.80s...: the name is too long\n", cmd, dir);
     return EXIT_INPUT;
   }
   struct stat sb;
   int existed = stat(dir, &sb) == 0;
   if (existed && !S_ISDIR(sb.st_mode)) {
-    fprintf(stderr, "squama %s: --out %s is a file, not a folder\n", cmd, dir);
+    cli_err("squama %s: --out %s is a file, not a folder\n", cmd, dir);
     return EXIT_INPUT;
   }
   if (existed) { /* it may hold only what an earlier `squama CMD` wrote there */
     DIR *dd = opendir(dir);
     if (!dd) {
-      fprintf(stderr, "squama %s: cannot read folder %s: %s\n", cmd, dir, strerror(errno));
+      cli_err("squama %s: cannot read folder %s: %s\n", cmd, dir, strerror(errno));
       return EXIT_RUNTIME;
     }
     struct dirent *e;
     int foreign = 0;
     while (!foreign && (e = readdir(dd)))
       if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") && !known_name(e->d_name, names)) {
-        fprintf(stderr,
+        cli_err(
                 "squama %s: --out %s holds %s, which squama %s does not write: the folder "
                 "would be replaced as a whole; choose another folder, or empty this one\n",
                 cmd, dir, e->d_name, cmd);
@@ -262,26 +262,26 @@ int out_dir_begin(OutDir *d, const char *dir, const char *cmd, const char *const
     closedir(dd);
     if (foreign) return EXIT_INPUT;
   } else if (out_mkdir_p(dir) != 0) {
-    fprintf(stderr, "squama %s: cannot create folder %s: %s\n", cmd, dir, out_reason());
+    cli_err("squama %s: cannot create folder %s: %s\n", cmd, dir, out_reason());
     return EXIT_RUNTIME;
   } else {
     d->created = 1;
   }
   char real[PATH_MAX];
   if (!realpath(dir, real)) {
-    fprintf(stderr, "squama %s: --out %s: %s\n", cmd, dir, strerror(errno));
+    cli_err("squama %s: --out %s: %s\n", cmd, dir, strerror(errno));
     out_dir_abort(d);
     return EXIT_RUNTIME;
   }
   if (strcmp(real, "/") == 0) {
-    fprintf(stderr, "squama %s: --out %s: the root folder cannot be an output folder\n", cmd, dir);
+    cli_err("squama %s: --out %s: the root folder cannot be an output folder\n", cmd, dir);
     out_dir_abort(d);
     return EXIT_INPUT;
   }
   char *slash = strrchr(real, '/');
   if (snprintf(d->real, sizeof d->real, "%s", real) >= (int)sizeof d->real ||
       snprintf(d->base, sizeof d->base, "%s", slash + 1) >= (int)sizeof d->base) {
-    fprintf(stderr, "squama %s: --out %s: the name is too long\n", cmd, dir);
+    cli_err("squama %s: --out %s: the name is too long\n", cmd, dir);
     out_dir_abort(d);
     return EXIT_INPUT;
   }
@@ -294,7 +294,7 @@ int out_dir_begin(OutDir *d, const char *dir, const char *cmd, const char *const
   struct stat tb;
   if (lstat(d->tmp, &tb) == 0) remove_tree(d->tmp); /* this process's own, from a failure */
   if (out_fault() != 0 || mkdir(d->tmp, 0777) != 0) {
-    fprintf(stderr, "squama %s: cannot write in %s: %s\n", cmd, d->parent, strerror(errno));
+    cli_err("squama %s: cannot write in %s: %s\n", cmd, d->parent, strerror(errno));
     d->tmp[0] = '\0';
     out_dir_abort(d);
     return EXIT_RUNTIME;
@@ -336,7 +336,7 @@ static int swap_in(OutDir *d) {
 int out_dir_commit(OutDir *d) {
   if (!d->open) return -1;
   if (f_fsync_path(d->tmp) != 0 || swap_in(d) != 0) {
-    fprintf(stderr, "squama %s: cannot write %s: %s; the folder is as it was\n", d->cmd, d->dir,
+    cli_err("squama %s: cannot write %s: %s; the folder is as it was\n", d->cmd, d->dir,
             strerror(errno));
     out_dir_abort(d);
     return -1;
@@ -346,7 +346,7 @@ int out_dir_commit(OutDir *d) {
   f_fsync_path(d->parent); /* the new name on disk; a failure here loses nothing now */
   struct stat sb;
   if (lstat(d->tmp, &sb) == 0 && remove_tree(d->tmp) != 0) /* the earlier output */
-    fprintf(stderr,
+    cli_err(
             "squama %s: warning: %s is in place, but its earlier contents stay in %s (%s: "
             "e.g. another owner's files); remove that folder by hand\n",
             d->cmd, d->dir, d->tmp, strerror(errno));
@@ -392,7 +392,7 @@ int out_open(OutFile *o, const char *dir, const char *name) {
   if (snprintf(o->path, sizeof o->path, "%s/%s", dir, name) >= (int)sizeof o->path ||
       snprintf(o->tmp, sizeof o->tmp, "%s/.%s.tmp.%ld", dir, name, (long)getpid()) >=
           (int)sizeof o->tmp) {
-    fprintf(stderr, "squama: cannot write %s/%s: the name is too long\n", dir, name);
+    cli_err("squama: cannot write %s/%s: the name is too long\n", dir, name);
     return -1;
   }
   snprintf(o->shown, sizeof o->shown, "%s", o->path);
@@ -400,7 +400,7 @@ int out_open(OutFile *o, const char *dir, const char *name) {
   int fd = -1;
   if (!s || out_fault() != 0 ||
       (fd = open(o->tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666)) < 0) {
-    fprintf(stderr, "squama: cannot write %s: %s\n", o->shown, strerror(s ? errno : ENOMEM));
+    cli_err("squama: cannot write %s: %s\n", o->shown, strerror(s ? errno : ENOMEM));
     free(s);
     return -1;
   }
@@ -412,7 +412,7 @@ int out_open(OutFile *o, const char *dir, const char *name) {
     close(fd);
     free(s);
     remove(o->tmp);
-    fprintf(stderr, "squama: cannot write %s: %s\n", o->shown, strerror(ENOMEM));
+    cli_err("squama: cannot write %s: %s\n", o->shown, strerror(ENOMEM));
     return -1;
   }
   o->sink = s;
@@ -438,7 +438,7 @@ int out_commit(OutFile *o) {
     e = errno;
   }
   if (bad) {
-    fprintf(stderr, "squama: cannot write %s: %s\n", o->shown, strerror(e ? e : EIO));
+    cli_err("squama: cannot write %s: %s\n", o->shown, strerror(e ? e : EIO));
     unlink(o->tmp);
     return -1;
   }

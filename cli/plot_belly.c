@@ -193,7 +193,7 @@ int plot_belly(const char *dir, char labels[][128], char paths[][4096], int n, i
     cli_figure_error(err);
     goto out;
   }
-  if (!quiet) fprintf(stderr, "figure: %s/belly.png, .svg, .pdf\n", dir);
+  if (!quiet) cli_err("figure: %s/belly.png, .svg, .pdf\n", dir);
   rc = 1;
 out:
   for (int i = 0; i < f.ns; i++) series_free(&f.s[i]);
@@ -389,7 +389,7 @@ int draw_belly(const char *dir, const double *t, int n, const char *name, int qu
   memset(&f, 0, sizeof f);
   int rc = EXIT_INPUT;
   if (series_read(dir, "", &s, err, sizeof err) != 0) {
-    fprintf(stderr, "squama draw: %s\n", err);
+    cli_err("squama draw: %s\n", err);
     return EXIT_INPUT;
   }
   double at[16];
@@ -416,22 +416,22 @@ int draw_belly(const char *dir, const double *t, int n, const char *name, int qu
   }
   if (na == 0) {
     rc = n < 0 ? EXIT_OK : EXIT_INPUT;
-    if (n >= 0) fprintf(stderr, "squama draw: %s: the drive never started; give --at\n", dir);
+    if (n >= 0) cli_err("squama draw: %s: the drive never started; give --at\n", dir);
     goto out;
   }
   if (belly_frames_load(dir, &f, at, na, &s, err, sizeof err) != 0) {
-    fprintf(stderr, "squama draw: %s\n", err);
+    cli_err("squama draw: %s\n", err);
     goto out;
   }
   if (fig_write(dir, name, FR_W, frames_page_h(f.nsel), draw_frames_belly, &f, err, sizeof err) != 0) {
-    fprintf(stderr, "squama draw: %s\n", err);
+    cli_err("squama draw: %s\n", err);
     rc = EXIT_RUNTIME;
     goto out;
   }
   if (!quiet) {
-    fprintf(stderr, "figure: %s/%s.png, .svg, .pdf at t =", dir, name);
-    for (int i = 0; i < f.nsel; i++) fprintf(stderr, " %.6g", f.times[i]);
-    fprintf(stderr, " s\n");
+    cli_err("figure: %s/%s.png, .svg, .pdf at t =", dir, name);
+    for (int i = 0; i < f.nsel; i++) cli_err(" %.6g", f.times[i]);
+    cli_err(" s\n");
   }
   rc = EXIT_OK;
 out:

@@ -101,7 +101,7 @@ int plot_sobol(const char *dir, int quiet) {
     while (o < f.no && strcmp(f.out[o], on)) o++;
     while (p < f.np && strcmp(f.par[p], pn)) p++;
     if ((o == f.no && f.no == MAXO) || (p == f.np && f.np == MAXP)) {
-      fprintf(stderr, "squama: figures: %s:%d: more than %d outputs or %d parameters\n", path,
+      cli_err("squama: figures: %s:%d: more than %d outputs or %d parameters\n", path,
               sq_table_line(t, r), MAXO, MAXP);
       goto out;
     }
@@ -110,7 +110,7 @@ int plot_sobol(const char *dir, int quiet) {
     for (int c = 0; c < 6; c++) f.v[o][p][c] = sq_table_value(t, r, col[2 + c]);
   }
   if (f.no == 0) {
-    if (!quiet) fprintf(stderr, "plot: %s: no rows\n", path);
+    if (!quiet) cli_err("plot: %s: no rows\n", path);
     rc = 0;
     goto out;
   }
@@ -119,7 +119,7 @@ int plot_sobol(const char *dir, int quiet) {
     cli_figure_error(err);
     goto out;
   }
-  if (!quiet) fprintf(stderr, "figure: %s/sobol.png, .svg, .pdf\n", dir);
+  if (!quiet) cli_err("figure: %s/sobol.png, .svg, .pdf\n", dir);
   rc = 1;
 out:
   sq_table_free(t);

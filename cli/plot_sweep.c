@@ -375,7 +375,7 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
   f.np = f.c_status - 1;
   f.c_end = sq_table_column(f.t, "end_reason");
   if (f.np > 2) {
-    if (!quiet) fprintf(stderr, "plot: %s: a %d-parameter sweep has no map; plot two at a time\n", path, f.np);
+    if (!quiet) cli_err("plot: %s: a %d-parameter sweep has no map; plot two at a time\n", path, f.np);
     sq_table_free(f.t);
     return 0;
   }
@@ -460,7 +460,7 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
   }
   if (!isfinite(f.lo)) f.lo = 0, f.hi = 1;
   if (fig_write(dir, "fig7", 1000, 720, draw_fig7, &f, err, sizeof err) != 0) goto fail;
-  if (!quiet) fprintf(stderr, "figure: %s/fig7.png, .svg, .pdf\n", dir);
+  if (!quiet) cli_err("figure: %s/fig7.png, .svg, .pdf\n", dir);
   rc = 1;
   goto out;
 fail:

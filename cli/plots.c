@@ -193,7 +193,7 @@ static int plot_fig3a(const char *dir, int quiet) {
                 sizeof err) != 0)
     goto fail;
   sq_table_free(f.t);
-  if (!quiet) fprintf(stderr, "figure: %s/fig3a.png, .svg, .pdf\n", dir);
+  if (!quiet) cli_err("figure: %s/fig3a.png, .svg, .pdf\n", dir);
   return 1;
 fail:
   sq_table_free(f.t);
@@ -399,7 +399,7 @@ static int plot_runs(const char *dir, char labels[][128], char paths[][4096], in
     cli_figure_error(err);
     goto out;
   }
-  if (!quiet) fprintf(stderr, "figure: %s/%s.png, .svg, .pdf\n", dir, name);
+  if (!quiet) cli_err("figure: %s/%s.png, .svg, .pdf\n", dir, name);
   rc = 1;
 out:
   for (int i = 0; i < f.ns; i++) series_free(&f.s[i]);
@@ -487,5 +487,5 @@ int plot_runs_together(const char *dir, int quiet) { return plot_walk(dir, NULL,
 void figures_for(const char *dir, int is_run, int quiet) {
   int n = plot_dir(dir, NULL, quiet);
   if (is_run && n >= 0 && draw_frames(dir, NULL, -1, "fig4", quiet) != EXIT_OK) n = -1;
-  if (n < 0) fprintf(stderr, "squama: the figures of %s could not all be drawn; the CSV files are complete\n", dir);
+  if (n < 0) cli_err("squama: the figures of %s could not all be drawn; the CSV files are complete\n", dir);
 }

@@ -246,7 +246,7 @@ static int fig7_summary(const char *csv, const Paper *paper, Fig7Sum *o) {
   sqTable *t;
   memset(o, 0, sizeof *o);
   if (cli_table_read(csv, &t, err, sizeof err) != 0) {
-    fprintf(stderr, "squama reproduce: %s\n", err);
+    cli_err("squama reproduce: %s\n", err);
     return -1;
   }
   int c_th = 1, c_k = 2, c_st = sq_table_column(t, "status"), c_end = sq_table_column(t, "end_reason");
@@ -359,7 +359,7 @@ int study_spawn(char *const *av) {
   pid_t pid;
   int status;
   if (posix_spawnp(&pid, av[0], NULL, NULL, av, environ) != 0) {
-    fprintf(stderr, "squama reproduce: cannot start %s %s\n", av[0], av[1]);
+    cli_err("squama reproduce: cannot start %s %s\n", av[0], av[1]);
     return EXIT_RUNTIME;
   }
   while (waitpid(pid, &status, 0) < 0)
@@ -381,7 +381,7 @@ int study_fig7(const char *dir, int quick, FILE *md, const Paper *paper, int arg
   OutFile o;
   if (!in || out_open(&o, fdir, "fig7_sweep_surface.ini") != 0) {
     if (in) fclose(in);
-    fprintf(stderr, "squama reproduce: cannot write %s\n", sfile);
+    cli_err("squama reproduce: cannot write %s\n", sfile);
     return EXIT_RUNTIME;
   }
   char line[1024];

@@ -21,7 +21,7 @@ static int sweep_into(const char *dir, const char *sub, const char *file, const 
   snprintf(path, sizeof path, "%s/%s", examples_dir(), file);
   snprintf(out, out_sz, "%s/%s", dir, sub);
   if (out_mkdir_p(out) != 0) {
-    fprintf(stderr, "squama reproduce: cannot create %s: %s\n", out, out_reason());
+    cli_err("squama reproduce: cannot create %s: %s\n", out, out_reason());
     return EXIT_RUNTIME;
   }
   char *av[24] = {argv[0], "sweep", path, "--out", out, "--quiet", "--no-figures"};
@@ -40,7 +40,7 @@ static sqTable *sweep_table(const char out[4200], const char *const *names, int 
   snprintf(csv, sizeof csv, "%s/sweep.csv", out);
   sqTable *t;
   if (cli_table_read(csv, &t, err, sizeof err) != 0) {
-    fprintf(stderr, "squama reproduce: %s\n", err);
+    cli_err("squama reproduce: %s\n", err);
     return NULL;
   }
   for (int i = 0; i < n; i++) cols[i] = sq_table_column(t, names[i]);
@@ -238,7 +238,7 @@ int study_anisotropy(const char *dir, int quick, FILE *md, const Paper *paper, i
   if (!tb || !tf || sq_table_rows(tb) != sq_table_rows(tf) || sq_table_rows(tb) > ANI_MAX) {
     sq_table_free(tb);
     sq_table_free(tf);
-    fprintf(stderr, "squama reproduce: the anisotropy sweeps do not match point for point\n");
+    cli_err("squama reproduce: the anisotropy sweeps do not match point for point\n");
     return EXIT_RUNTIME;
   }
   Aniso a;
@@ -285,7 +285,7 @@ int study_anisotropy(const char *dir, int quick, FILE *md, const Paper *paper, i
   if (!(hi > lo)) lo = -1, hi = 1;
   AniFig fig = {&a, lo, hi};
   if (fig_write(adir, "anisotropy", 1100, 520, draw_aniso, &fig, err, sizeof err) != 0)
-    fprintf(stderr, "squama reproduce: %s\n", err);
+    cli_err("squama reproduce: %s\n", err);
   /* the report */
   double h4 = 4.0, p10 = 10.0, lit = paper_claim(paper, "belly", "rearward_over_forward_friction");
   double act = paper_claim(paper, "belly", "conscious_over_unconscious_friction");

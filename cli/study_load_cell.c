@@ -14,7 +14,7 @@ static int load_fit_example(const char *name, sqRun **base, sqFitDef *f) {
   char file[4096], err[1024];
   snprintf(file, sizeof file, "%s/%s.ini", examples_dir(), name);
   if (sq_fit_load(file, base, f, err, sizeof err) != SQ_OK) {
-    fprintf(stderr, "squama reproduce: %s\n", err);
+    cli_err("squama reproduce: %s\n", err);
     return EXIT_INPUT;
   }
   return EXIT_OK;
@@ -96,7 +96,7 @@ int study_table2(const char *dir, int quick, FILE *md, const Paper *paper, int a
   sqLoadCellRow *rows;
   int n;
   if (sq_read_load_cell_table(file, &rows, &n, err, sizeof err) != SQ_OK) {
-    fprintf(stderr, "squama reproduce: %s\n", err);
+    cli_err("squama reproduce: %s\n", err);
     return EXIT_INPUT;
   }
   sqStiffnessEstimate k[64];
@@ -133,7 +133,7 @@ static int table3_fit(const char *name, int budget, int local_evals, const char 
   if (f->algorithm >= 4) f->local_evals = local_evals;
   sqStatus st = sq_fit_run(f, base, NULL, NULL, &cli_interrupted, r, err, sizeof err);
   if (st != SQ_OK) {
-    fprintf(stderr, "squama reproduce: %s: %s\n", name, err);
+    cli_err("squama reproduce: %s: %s\n", name, err);
     sq_run_free(base);
     return cli_exit_for(st);
   }

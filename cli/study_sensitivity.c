@@ -26,7 +26,7 @@ static int copy_example(const char *name, const char *dir, const char *as, const
   OutFile o;
   if (!in || out_mkdir_p(dir) != 0 || out_open(&o, dir, as) != 0) {
     if (in) fclose(in);
-    fprintf(stderr, "squama reproduce: cannot copy %s into %s\n", src, dir);
+    cli_err("squama reproduce: cannot copy %s into %s\n", src, dir);
     return -1;
   }
   char line[1024];
@@ -42,7 +42,7 @@ static sqTable *read_csv(const char *dir, const char *name) {
   snprintf(path, sizeof path, "%s/%s", dir, name);
   sqTable *t;
   if (cli_table_read(path, &t, err, sizeof err) != 0) {
-    fprintf(stderr, "squama reproduce: %s\n", err);
+    cli_err("squama reproduce: %s\n", err);
     return NULL;
   }
   return t;
@@ -90,7 +90,7 @@ int study_fig7_refined(const char *dir, int quick, FILE *md, const Paper *paper,
   int c[7];
   char err[1024];
   if (sq_table_require(cr, names, c, 7, err, sizeof err) != SQ_OK) {
-    fprintf(stderr, "squama reproduce: %s\n", err);
+    cli_err("squama reproduce: %s\n", err);
     sq_table_free(sw);
     sq_table_free(cr);
     return EXIT_RUNTIME;

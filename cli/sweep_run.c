@@ -196,7 +196,7 @@ static int lock_folder(const char *dir, const char *cmd) {
   snprintf(path, sizeof path, "%s/sweep.lock", dir);
   int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) {
-    fprintf(stderr, "squama %s: cannot write %s: %s\n", cmd, path, strerror(errno));
+    cli_err("squama %s: cannot write %s: %s\n", cmd, path, strerror(errno));
     return -1;
   }
   if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
@@ -204,7 +204,7 @@ static int lock_folder(const char *dir, const char *cmd) {
     ssize_t n = read(fd, pid, sizeof pid - 1);
     pid[n > 0 ? n : 0] = '\0';
     pid[strcspn(pid, "\n")] = '\0';
-    fprintf(stderr,
+    cli_err(
             "squama %s: %s is in use by another sweep%s%s%s; wait for it to end, or use "
             "another --out folder\n",
             cmd, dir, pid[0] ? " (process " : "", pid, pid[0] ? ")" : "");
@@ -233,7 +233,7 @@ static void progress(long done, long total, double t0, int tty, double *last) {
     if (done == total) fputc('\n', stderr);
     cli_progress_open(done != total);
   } else if (el - *last >= 10.0 || done == total) {
-    fprintf(stderr, "  %ld/%ld points, %.2f points/s, %.0f s left\n", done, total, rate, left);
+    cli_err("  %ld/%ld points, %.2f points/s, %.0f s left\n", done, total, rate, left);
     *last = el;
   }
 }
@@ -346,7 +346,7 @@ static int prepare_folder(const SweepJob *j, int *lock) {
     struct stat sb;
     snprintf(p, sizeof p, "%s/%s", out, j->writes[i]);
     if (lstat(p, &sb) == 0 && !S_ISREG(sb.st_mode)) {
-      fprintf(stderr,
+      cli_err(
               "squama %s: %s is %s, where the %s writes its file of that name; move it, or use "
               "another --out folder\n",
               j->cmd, p, S_ISDIR(sb.st_mode) ? "a folder" : "not a regular file", j->what);
@@ -354,14 +354,14 @@ static int prepare_folder(const SweepJob *j, int *lock) {
     }
   }
   if (foreign_folder(out, spec_path, one, sizeof one)) {
-    fprintf(stderr,
+    cli_err(
             "squama %s: --out %s holds %s, another squama command's result, and no %s; use a new "
             "or empty folder\n",
             j->cmd, out, one, j->spec_name);
     return EXIT_INPUT;
   }
   if (out_mkdir_p(out) != 0) {
-    fprintf(stderr, "squama %s: cannot create folder %s: %s\n", j->cmd, out, out_reason());
+    cli_err("squama %s: cannot create folder %s: %s\n", j->cmd, out, out_reason());
     return EXIT_RUNTIME;
   }
   if ((*lock = lock_folder(out, j->cmd)) < 0) return EXIT_RUNTIME;
@@ -371,7 +371,7 @@ static int prepare_folder(const SweepJob *j, int *lock) {
   char *old = read_at_most(spec_path, n + 1);
   if (old && strcmp(old, j->spec) != 0) {
     if (strcmp(old + spec_body(old), j->spec + spec_body(j->spec)) == 0)
-      fprintf(stderr,
+      cli_err(
               "squama %s: %s was started by another squama (its %s names the version and "
               "revision), and one folder holds the rows of one squama only; use another "
               "--out folder, or delete it to start over\n",
@@ -379,7 +379,7 @@ static int prepare_folder(const SweepJob *j, int *lock) {
     else {
       char diff[400];
       first_difference(old, j->spec, diff, sizeof diff);
-      fprintf(stderr,
+      cli_err(
               "squama %s: %s holds a different %s (%s differs from %s, first at its %s); use "
               "another --out folder, or delete it to start over\n",
               j->cmd, out, j->what, spec_path, j->file, diff);
@@ -413,7 +413,7 @@ int sweep_run(const SweepJob *j) {
   Results res = {0, NULL};
   long *todo = NULL;
   if (results_room(&res, sq_sweep_points(sw)) != 0) {
-    fprintf(stderr, "squama %s: out of memory for %ld points\n", j->cmd, sq_sweep_points(sw));
+    cli_err("squama %s: out of memory for %ld points\n", j->cmd, sq_sweep_points(sw));
     if (lock >= 0) close(lock);
     return EXIT_RUNTIME;
   }
@@ -423,7 +423,7 @@ int sweep_run(const SweepJob *j) {
   snprintf(log_path, sizeof log_path, "%s/points.%d.log", out, rank);
   int fd = open(log_path, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0 || ftruncate(fd, (off_t)log_size) != 0) {
-    fprintf(stderr, "squama %s: cannot write %s: %s\n", j->cmd, log_path, strerror(errno));
+    cli_err("squama %s: cannot write %s: %s\n", j->cmd, log_path, strerror(errno));
     if (fd >= 0) close(fd);
     rc = EXIT_RUNTIME;
     goto done;
@@ -440,7 +440,7 @@ int sweep_run(const SweepJob *j) {
     long npoints = sq_sweep_points(sw), ntodo = 0, before = 0;
     long *t = realloc(todo, sizeof(long) * (size_t)(npoints + 1));
     if (!t || results_room(&res, npoints) != 0) {
-      fprintf(stderr, "squama %s: out of memory for %ld points\n", j->cmd, npoints);
+      cli_err("squama %s: out of memory for %ld points\n", j->cmd, npoints);
       rc = EXIT_RUNTIME;
       break;
     }
@@ -452,10 +452,10 @@ int sweep_run(const SweepJob *j) {
     double t0 = now_s(), last = 0;
     if (show && (level == 0 || before < npoints)) {
       if (levels > 0)
-        fprintf(stderr, "%s: level %d of %d: %ld points, %ld done before, %ld to run here (%d process%s)\n",
+        cli_err("%s: level %d of %d: %ld points, %ld done before, %ld to run here (%d process%s)\n",
                 j->cmd, level, levels, npoints, before, ntodo, size, size > 1 ? "es" : "");
       else
-        fprintf(stderr, "%s: %ld points, %ld done before, %ld to run here (%d process%s)\n", j->cmd,
+        cli_err("%s: %ld points, %ld done before, %ld to run here (%d process%s)\n", j->cmd,
                 npoints, before, ntodo, size, size > 1 ? "es" : "");
     }
 #pragma omp parallel for schedule(dynamic, 1)
@@ -526,7 +526,7 @@ int sweep_run(const SweepJob *j) {
     long added = 0;
     char err[1024];
     if (sq_sweep_refine(sw, j->base, (const char *const *)res.rows, &added, err, sizeof err) != SQ_OK) {
-      if (rank == 0) fprintf(stderr, "squama %s: %s\n", j->cmd, err);
+      if (rank == 0) cli_err("squama %s: %s\n", j->cmd, err);
       rc = EXIT_RUNTIME;
       break;
     }
@@ -539,11 +539,11 @@ int sweep_run(const SweepJob *j) {
   cli_signals_release();
   cli_progress_done();
   if (n_refused > 0) /* the status column says SQ_ERR_INPUT; here is why (each rank its own) */
-    fprintf(stderr, "squama %s: %ld point%s refused as bad input; point %ld: %s\n", j->cmd,
+    cli_err("squama %s: %ld point%s refused as bad input; point %ld: %s\n", j->cmd,
             n_refused, n_refused == 1 ? "" : "s", first_refused, refused_why);
   if (write_failed) {
     if (rank == 0)
-      fprintf(stderr,
+      cli_err(
               "squama %s: cannot write %s: %s; the points done are kept: run the same command "
               "again to finish\n",
               j->cmd, log_path, strerror(write_errno ? write_errno : EIO));
@@ -556,7 +556,7 @@ int sweep_run(const SweepJob *j) {
     if (complete && have == npoints) {
       rc = j->finish(j->user, header, res.rows, npoints);
     } else {
-      fprintf(stderr,
+      cli_err(
               "squama %s: %s: %ld of %ld points%s done; run the same command again to finish\n",
               j->cmd, interrupted ? "interrupted" : "incomplete", have, npoints,
               levels > 0 ? " (of the levels reached so far)" : "");

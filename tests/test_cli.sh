@@ -99,6 +99,9 @@ grep -q "sweep.count1: unknown key; a \[sweep\] section makes a file a sweep (sq
 # a control byte (here an escape sequence) is named by its code, never echoed to the terminal
 expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b5" --set "scale.theta_free_deg=1$(printf '\033')[31m4"
 grep -q "scale.theta_free_deg: control character 0x1b at character 2 of the value" "$T/err" && ! grep -q "$(printf '\033')" "$T/err" && ok || bad "--set with a control byte: $(cat -v "$T/err")"
+# nor is one in a path the message names (a file name may hold an escape sequence)
+expect 2 "$SQ" run "$T/no$(printf '\033')[31mfile.ini" --out "$T/b5"
+grep -qF 'no\x1b[31mfile.ini: cannot open' "$T/err" && ! grep -q "$(printf '\033')" "$T/err" && ok || bad "a path with a control byte: $(cat -v "$T/err")"
 expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "" --quiet
 grep -q "a folder needs a name" "$T/err" && ok || bad "--out empty: $(cat "$T/err")"
 expect 0 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b6" --quiet --no-figures --set run.t_end_s=0.01 --set ' run.t_end_s = 0.002 '
