@@ -674,10 +674,13 @@ SQ_API sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t
  * t_end_s that is not finite is SQ_ERR_INPUT (infinity would never end). */
 SQ_API sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end_s);
 
-/** The largest stable RK4 step at the last check (s); Inf before any. */
+/** The largest stable RK4 step at the integrator's last check (s); Inf
+ * before any.  Unlike the rest of a run's memory these two belong to the
+ * integrator, not to a state: an integrator that steps several states
+ * reports the last check of any of them. */
 SQ_API double sq_integrator_stable_dt_s(const sqIntegrator *in);
-/** The smallest of those over every check so far (s): how close the run's
- * step came to RK4's limit. */
+/** The smallest of those over every check so far (s), over every state the
+ * integrator stepped: how close the runs' step came to RK4's limit. */
 SQ_API double sq_integrator_min_stable_dt_s(const sqIntegrator *in);
 
 /**
