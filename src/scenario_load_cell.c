@@ -184,8 +184,19 @@ sqStatus sq__scene_load_cell(const sqRun *r, sqScene *sc, char *err, size_t err_
       ty[i] = i <= n1 ? (ym - y0) * u : (ym - y0) + (y1 - ym) * u;
     }
   }
+  /* the run ends at the measurement's frame: a run.t_end_s before it would
+   * give final_* values of a scale still on its way, under the name of
+   * the measurement */
   double t_end = t_stop + d->lc_settle_s;
-  sc->t_end_s = t_end < d->t_end_s ? t_end : d->t_end_s;
+  if (d->t_end_s < t_end) {
+    sq__err(err, err_sz,
+            "run.t_end_s = %g s ends before the load-cell measurement: the approach takes %.6g s "
+            "and load_cell.settle_s = %g s, so the run needs run.t_end_s >= %.6g s (it ends "
+            "there by itself; the shipped files give 1 s)",
+            d->t_end_s, t_stop, d->lc_settle_s, t_end);
+    return SQ_ERR_INPUT;
+  }
+  sc->t_end_s = t_end;
   sqPathDef *p = &sb->path;
   p->kind = SQ_PATH_TABLE;
   p->table = (sqPathTable){n, tt, tx, ty};
