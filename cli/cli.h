@@ -228,6 +228,8 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
 
 /* ---- squama's own CSV files read back (options.c) ---- */
 int cli_table_read(const char *path, sqTable **t, char *err, size_t err_sz);
+/* The columns cols[0..n-1] hold numbers or nothing (sq_table_check_numbers); -1 with err. */
+int cli_table_numbers(const sqTable *t, const int *cols, int n, char *err, size_t err_sz);
 int cli_table_require(const sqTable *t, const char *const *names, int *cols, int n, char *err,
                       size_t err_sz);
 /* The frames of a frames.csv (path, for messages) whose times are in

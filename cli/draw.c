@@ -175,12 +175,16 @@ static int frames_load(const char *dir, Frames *f, char *err, size_t err_sz) {
   if (cli_table_read(p, &f->fr, err, err_sz) != 0) return -1;
   static const char *const nf[4] = {"t_s", "body", "x_mm", "y_mm"};
   int c[5];
-  if (cli_table_require(f->fr, nf, c, 4, err, err_sz) != 0) return -1;
+  if (cli_table_require(f->fr, nf, c, 4, err, err_sz) != 0 ||
+      cli_table_numbers(f->fr, (const int[]){c[0], c[2], c[3]}, 3, err, err_sz) != 0)
+    return -1;
   f->f_t = c[0], f->f_body = c[1], f->f_x = c[2], f->f_y = c[3];
   snprintf(p, sizeof p, "%s/timeseries.csv", dir);
   if (cli_table_read(p, &f->ts, err, err_sz) != 0) return -1;
   static const char *const ns[5] = {"t_s", "F_N", "W_N", "contact_s_mm", "n_contacts"};
-  if (cli_table_require(f->ts, ns, c, 5, err, err_sz) != 0) return -1;
+  if (cli_table_require(f->ts, ns, c, 5, err, err_sz) != 0 ||
+      cli_table_numbers(f->ts, c, 5, err, err_sz) != 0)
+    return -1;
   f->s_t = c[0], f->s_F = c[1], f->s_W = c[2], f->s_cs = c[3], f->s_nc = c[4];
   snprintf(p, sizeof p, "%s/frames.csv", dir);
   if (cli_frames_index(f->fr, f->f_t, p, &f->times, &f->start, &f->nframes, err, err_sz) != 0)

@@ -222,6 +222,10 @@ int cli_table_require(const sqTable *t, const char *const *names, int *cols, int
   return sq_table_require(t, names, cols, n, err, err_sz) == SQ_OK ? 0 : -1;
 }
 
+int cli_table_numbers(const sqTable *t, const int *cols, int n, char *err, size_t err_sz) {
+  return sq_table_check_numbers(t, cols, n, err, err_sz) == SQ_OK ? 0 : -1;
+}
+
 int cli_frames_index(const sqTable *fr, int t_col, const char *path, double **times, int **start,
                      int *n, char *err, size_t err_sz) {
   *times = NULL, *start = NULL, *n = 0;

@@ -69,7 +69,7 @@ static int series_read(const char *dir, const char *label, BellySeries *s, char 
   static const char *const need[6] = {"t_s",        "body_x_mm",      "resisting_F_N",
                                       "normal_W_N", "engaged_scales", "anchored_scales"};
   int c[6];
-  if (cli_table_require(t, need, c, 6, err, err_sz) != 0) {
+  if (cli_table_require(t, need, c, 6, err, err_sz) != 0 || cli_table_numbers(t, c, 6, err, err_sz) != 0) {
     sq_table_free(t);
     return -1;
   }
@@ -275,7 +275,9 @@ static int frames_index(const char *dir, BellyFrames *f, double **ft, int **fs, 
   snprintf(p, sizeof p, "%s/frames.csv", dir);
   if (cli_table_read(p, &f->fr, err, err_sz) != 0) return -1;
   static const char *const nf[5] = {"t_s", "body", "node", "x_mm", "y_mm"};
-  if (cli_table_require(f->fr, nf, f->c, 5, err, err_sz) != 0) return -1;
+  if (cli_table_require(f->fr, nf, f->c, 5, err, err_sz) != 0 ||
+      cli_table_numbers(f->fr, (const int[]){f->c[0], f->c[2], f->c[3], f->c[4]}, 4, err, err_sz) != 0)
+    return -1;
   return cli_frames_index(f->fr, f->c[0], p, ft, fs, nft, err, err_sz);
 }
 

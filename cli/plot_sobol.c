@@ -91,7 +91,8 @@ int plot_sobol(const char *dir, int quiet) {
   SobolFig f;
   memset(&f, 0, sizeof f);
   int rc = -1;
-  if (sq_table_require(t, names, col, 8, err, sizeof err) != SQ_OK) {
+  if (sq_table_require(t, names, col, 8, err, sizeof err) != SQ_OK ||
+      sq_table_check_numbers(t, col + 2, 6, err, sizeof err) != SQ_OK) {
     cli_figure_error(err);
     goto out;
   }

@@ -379,18 +379,26 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
     sq_table_free(f.t);
     return 0;
   }
+  for (int k = 0; k < f.np; k++) {
+    f.c_p[k] = 1 + k;
+    label_of(sq_table_name(f.t, 1 + k), f.plab[k], sizeof f.plab[k]);
+  }
   const char *m = metric ? metric : default_metric(f.t);
   f.c_metric = sq_table_column(f.t, m);
   if (f.c_metric < 0) {
     snprintf(err, sizeof err, "%s: no column '%s' to map (--metric names one of the result columns)", path, m);
     goto fail;
   }
+  if (f.c_metric <= f.np || sq_table_check_numbers(f.t, &f.c_metric, 1, err, sizeof err) != SQ_OK) {
+    snprintf(err, sizeof err,
+             "%s: --metric %s: not a numeric result column (the map's value must be a number, "
+             "e.g. max_horizontal_disp_mm)",
+             path, m);
+    goto fail;
+  }
+  if (sq_table_check_numbers(f.t, f.c_p, f.np, err, sizeof err) != SQ_OK) goto fail;
   label_of(m, f.mlab, sizeof f.mlab);
   f.fig7 = !strcmp(m, "max_horizontal_disp_mm");
-  for (int k = 0; k < f.np; k++) {
-    f.c_p[k] = 1 + k;
-    label_of(sq_table_name(f.t, 1 + k), f.plab[k], sizeof f.plab[k]);
-  }
   size_t n = (size_t)(sq_table_rows(f.t) > 0 ? sq_table_rows(f.t) : 1);
   f.ux = malloc(sizeof(double) * n);
   f.uy = malloc(sizeof(double) * n);

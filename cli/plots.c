@@ -175,7 +175,9 @@ static int plot_fig3a(const char *dir, int quiet) {
   if (cli_table_read(path, &f.t, err, sizeof err) != 0) goto fail;
   static const char *const need[4] = {"model", "load_N", "y_mm", "x_mm"};
   int c[4];
-  if (cli_table_require(f.t, need, c, 4, err, sizeof err) != 0) goto fail;
+  if (cli_table_require(f.t, need, c, 4, err, sizeof err) != 0 ||
+      cli_table_numbers(f.t, c + 1, 3, err, sizeof err) != 0)
+    goto fail;
   f.c_model = c[0], f.c_load = c[1], f.c_y = c[2], f.c_x = c[3];
   f.nloads = 0;
   for (int r = 0; r < sq_table_rows(f.t); r++) {
@@ -242,7 +244,7 @@ static int series_read(const char *dir, const char *label, Series *s, int *kind,
   static const char *const need[8] = {"t_s", "base_disp_mm", "base_angle_deg", "pillar_tip_dx_mm",
                                       "overlap_mm", "F_N", "n_contacts", "contact_s_mm"};
   int c[8];
-  if (cli_table_require(t, need, c, 8, err, err_sz) != 0) {
+  if (cli_table_require(t, need, c, 8, err, err_sz) != 0 || cli_table_numbers(t, c, 8, err, err_sz) != 0) {
     sq_table_free(t);
     return -1;
   }

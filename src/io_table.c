@@ -330,6 +330,22 @@ int sq_table_line(const sqTable *t, int row) {
   return row >= 0 && row < t->nrow ? t->line[row] : 0;
 }
 
+sqStatus sq_table_check_numbers(const sqTable *t, const int *cols, int n, char *err,
+                               size_t err_sz) {
+  for (int r = 0; r < t->nrow; r++)
+    for (int i = 0; i < n; i++) {
+      const char *v = sq_table_text(t, r, cols[i]);
+      char *end;
+      if (!*v) continue; /* empty: no value (NaN) */
+      strtod(v, &end);   /* any number, also one past double's range, or inf and nan */
+      if (end != v && *end == '\0') continue;
+      sq__err(err, err_sz, "%s:%d: %s: '%.40s' is not a number", t->path, t->line[r],
+              sq_table_name(t, cols[i]), v);
+      return SQ_ERR_INPUT;
+    }
+  return SQ_OK;
+}
+
 sqStatus sq_table_require(const sqTable *t, const char *const *names, int *cols, int n, char *err,
                           size_t err_sz) {
   for (int i = 0; i < n; i++) {

@@ -116,6 +116,12 @@ mkdir -p "$T/empty"; "$SQ" plot "$T/empty" 2>"$T/err"; [ $? = 2 ] && grep -q "no
 # a truncated CSV is an error naming the file and line, not a crash
 mkdir -p "$T/trunc"; cp "$T/act/run.ini" "$T/trunc/"; head -c 300 "$T/act/timeseries.csv" > "$T/trunc/timeseries.csv"
 "$SQ" plot "$T/trunc" 2>"$T/err"; [ $? = 2 ] && grep -q "timeseries.csv:[0-9]*: .* fields" "$T/err" && ok || bad "truncated timeseries: $(cat "$T/err")"
+# a cell that is not a number, in a column the figure draws, is named too (it was drawn as a gap)
+mkdir -p "$T/nan"; cp "$T/act/run.ini" "$T/nan/"
+awk -F, 'BEGIN{OFS=","} NR==1{for(i=1;i<=NF;i++) if($i=="F_N") c=i} NR==5{$c="abc"} {print}' "$T/act/timeseries.csv" > "$T/nan/timeseries.csv"
+"$SQ" plot "$T/nan" 2>"$T/err"; [ $? = 2 ] && grep -q "timeseries.csv:[0-9]*: F_N: 'abc' is not a number" "$T/err" && ok || bad "a cell that is not a number: $(cat "$T/err")"
+# a sweep's map is of a numeric column, not of end_reason or engaged
+"$SQ" plot "$T/swf" --metric end_reason 2>"$T/err"; [ $? = 2 ] && grep -q "end_reason: not a numeric result column" "$T/err" && ok || bad "--metric end_reason: $(cat "$T/err")"
 
 # a file of comments only (found by fuzz_csv) is refused, not read past its end
 mkdir -p "$T/cm"; printf '#a,#2 cobxA' > "$T/cm/sweep.csv"

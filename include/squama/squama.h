@@ -169,6 +169,11 @@ SQ_API int sq_table_line(const sqTable *t, int row);
  * "FILE: no column 'NAME'". */
 SQ_API sqStatus sq_table_require(const sqTable *t, const char *const *names, int *cols, int n,
                                  char *err, size_t err_sz);
+/** Every field of the columns cols[0..n-1] is a number or empty (no
+ * value), or SQ_ERR_INPUT with err "FILE:LINE: NAME: 'TEXT' is not a
+ * number": sq_table_value reads NaN for both, this tells them apart. */
+SQ_API sqStatus sq_table_check_numbers(const sqTable *t, const int *cols, int n, char *err,
+                                       size_t err_sz);
 
 /** SHA-256 of n bytes as 64 lowercase hexadecimal digits. */
 SQ_API void sq_sha256_hex(const void *data, size_t n, char hex[65]);
