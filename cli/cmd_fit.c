@@ -175,7 +175,11 @@ int cmd_fit(int argc, char **argv) {
   cli_interrupted = 0;
   sqRun *best = sq_run_copy(base);
   if (!best) goto fail;
-  sq_fit_apply(&f, r.x, best, err, sizeof err);
+  if (sq_fit_apply(&f, r.x, best, err, sizeof err) != SQ_OK) { /* the best point is in the box */
+    cli_err("squama fit: %s\n", err);
+    sq_run_free(best);
+    goto fail;
+  }
   char sub[sizeof od.tmp + 8];
   snprintf(sub, sizeof sub, "%s/best", od.tmp);
   int brc = run_to_dir(best, sub, run_flags, argc, argv, NULL);

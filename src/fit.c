@@ -455,6 +455,7 @@ typedef struct {
   sqFitResult *res;
   sqFitProgress progress;
   void *user;
+  int have_best; /* an evaluation is recorded as the best (even one whose objective overflowed) */
 } FitRunCtx;
 
 sqStatus sq_fit_apply(const sqFitDef *f, const double *x, sqRun *run, char *err, size_t err_sz) {
@@ -493,7 +494,8 @@ static double fit_eval(void *user, const double *x, int eval) {
   double obj = sq_fit_objective(c->f, c->base, x, sim, &run, &st);
   r->evals = eval;
   if (st != SQ_OK) r->failed_evals++;
-  if (obj < r->objective) {
+  if (!c->have_best || obj < r->objective) {
+    c->have_best = 1;
     r->objective = obj;
     memcpy(r->x, x, sizeof(double) * SQ_FIT_MAX);
     memcpy(r->simulated, sim, sizeof sim);
@@ -507,7 +509,7 @@ sqStatus sq_fit_run(const sqFitDef *f, const sqRun *base, sqFitProgress progress
                     volatile int *interrupt, sqFitResult *res, char *err, size_t err_sz) {
   memset(res, 0, sizeof *res);
   res->objective = HUGE_VAL;
-  FitRunCtx c = {f, base, res, progress, user};
+  FitRunCtx c = {f, base, res, progress, user, 0};
   sqSearchResult sr;
   sqStatus st = sq__search(f, fit_eval, &c, interrupt, &sr, err, err_sz);
   res->evals = sr.evals;
@@ -516,8 +518,27 @@ sqStatus sq_fit_run(const sqFitDef *f, const sqRun *base, sqFitProgress progress
   res->interrupted = sr.stopped;
   if (st != SQ_OK) return st;
   if (res->interrupted) return SQ_ERR_INTERRUPTED;
-  if (!isfinite(res->objective) || res->objective >= 1e12) {
+  if (res->evals > 0 && res->failed_evals == res->evals) {
     sq__err(err, err_sz, "every run of the fit failed; see the run's own messages (squama run)");
+    return SQ_ERR_NO_CONVERGENCE;
+  }
+  if (!isfinite(res->objective) || res->objective >= 1e12) {
+    /* the runs ran, but none came near: a target with no value in them
+     * (scored 1e12), or residuals of 1e6 tolerances and more */
+    int none = -1;
+    for (int t = 0; t < f->ntarget && none < 0; t++)
+      if (!isfinite(res->simulated[t])) none = t;
+    if (none >= 0)
+      sq__err(err, err_sz,
+              "no usable fit: %s has no value in the best run (%d of %d runs failed); is it a "
+              "result of this kind of run, and does it apply here (e.g. lost_contact_t_s of a "
+              "scale that never lets go)?",
+              f->target[none], res->failed_evals, res->evals);
+    else
+      sq__err(err, err_sz,
+              "no usable fit: the best objective, %.3g, is 1e12 or more (%d of %d runs failed): "
+              "the residuals are a million tolerances or more; check measured and tolerance",
+              res->objective, res->failed_evals, res->evals);
     return SQ_ERR_NO_CONVERGENCE;
   }
   return SQ_OK;

@@ -69,6 +69,18 @@ static void test_recovery(void) {
   sqFitResult r2;
   sq_fit_run(&f, base, NULL, NULL, NULL, &r2, err, sizeof err);
   CHECK(r2.x[0] == r.x[0] && r2.x[1] == r.x[1] && r2.evals == r.evals, "deterministic");
+  /* a fit whose every objective overflows (tolerances of 1e-160) still
+   * reports a point it evaluated, inside the box, and says why it is no
+   * fit; every run succeeded, so not "every run failed" (it reported
+   * x = 0, outside the box, before) */
+  sqFitDef g = f;
+  g.tolerance[0] = g.tolerance[1] = 1e-160;
+  g.max_evals = 3;
+  st = sq_fit_run(&g, base, NULL, NULL, NULL, &r2, err, sizeof err);
+  CHECK(st == SQ_ERR_NO_CONVERGENCE && r2.failed_evals == 0 && strstr(err, "no usable fit") &&
+            r2.x[0] >= g.lower[0] && r2.x[0] <= g.upper[0] && r2.x[1] >= g.lower[1] &&
+            r2.x[1] <= g.upper[1],
+        "an overflowing objective: %s, x = (%g, %g): %s", sq_status_name(st), r2.x[0], r2.x[1], err);
   sq_run_free(base);
 }
 
