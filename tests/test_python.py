@@ -175,6 +175,14 @@ class Runs(unittest.TestCase):
         self.assertEqual(run.kind, "engagement")
         run["scale.k_base_Nmm_per_rad"] = 5.12
         self.assertEqual(run["scale.k_base_Nmm_per_rad"], 5.12)
+        # each key as its own type (a choice read as 0.0 before)
+        self.assertEqual((run["path.kind"], run["scale.segments"], run["run.stop_on_lost_contact"]),
+                         ("constant_velocity", 8, True))
+        self.assertIsInstance(run["scale.segments"], int)
+        with self.assertRaises(KeyError):
+            run["scale.no_such_key"]
+        # a negative zero is written as 0, as the CLI writes it
+        self.assertEqual((squama._run.csv_number(-0.0), squama._run.csv_number(0.0)), ("0", "0"))
         self.assertIn("scale.theta_free_deg", run.keys())
         names = [k for k, _, _ in squama.keys()]
         self.assertIn("path.length_unit_mm", names)
@@ -196,8 +204,15 @@ class Runs(unittest.TestCase):
             calls.append(t)
             if t > 0.005:
                 raise RuntimeError("stop here")
-        with self.assertRaises(RuntimeError):
-            squama.run(os.path.join(EX, "engagement_active.ini"), progress=progress)
+        seen = []  # what cffi would print as "Exception ignored" (a TypeError before)
+        old_hook = sys.unraisablehook
+        sys.unraisablehook = lambda u: seen.append(u.exc_type.__name__)
+        try:
+            with self.assertRaises(RuntimeError):
+                squama.run(os.path.join(EX, "engagement_active.ini"), progress=progress)
+        finally:
+            sys.unraisablehook = old_hook
+        self.assertEqual(seen, [], "tracebacks printed besides the exception raised")
         self.assertLess(calls[-1], 0.01, "the run went on after the exception")
         self.assertEqual(sum(1 for t in calls if t > 0.005), 1)
 

@@ -92,7 +92,9 @@ def value_text(v):
 
 def csv_number(x):
     """A number as squama's CSV files print it: %.10g, empty for NaN."""
-    return "" if x is None or (isinstance(x, float) and math.isnan(x)) else "%.10g" % x
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return ""
+    return "0" if x == 0 else "%.10g" % x  # a negative zero as 0, as the CLI writes it
 
 
 def _typed(v):
@@ -169,10 +171,39 @@ class Run:
             _raise(st, err)
 
     def __getitem__(self, key):
+        """A key's value: a float for a real number, an int for a whole
+        number, a bool for a switch, a str for a choice ("table") or a text
+        (path.file); KeyError if the kind has no such key."""
+        k = _c_text(key, "key")
         v = ffi.new("double *")
-        if lib.sq_run_get(self._ptr, _c_text(key, "key"), v) != lib.SQ_OK:
-            raise KeyError("%s: not a numeric key of kind %s" % (key, self.kind))
-        return v[0]
+        if lib.sq_run_get(self._ptr, k, v) == lib.SQ_OK:
+            if lib.sq_run_key_is_real(self._ptr, k):
+                return v[0]
+            text = self._resolved(key)  # sq_run_get reads a choice as its index
+            if text in ("true", "false"):
+                return text == "true"
+            try:
+                return int(text)
+            except ValueError:
+                return text
+        buf = ffi.new("char[]", 8192)
+        if lib.sq_run_get_text(self._ptr, k, buf, 8192) == lib.SQ_OK:
+            return _s(buf)
+        raise KeyError("%s: no such key of kind %s" % (key, self.kind))
+
+    def _resolved(self, key):
+        """The text of key's value in to_ini()."""
+        section, _, name = key.partition(".")
+        current = None
+        for line in self.to_ini().splitlines():
+            line = line.strip()
+            if line.startswith("["):
+                current = line.strip("[]")
+            elif current == section and "=" in line and not line.startswith("#"):
+                k, _, val = line.partition("=")
+                if k.strip() == name:
+                    return val.split(";")[0].strip()
+        raise KeyError("%s: no such key of kind %s" % (key, self.kind))
 
     def update(self, values):
         """Set several keys ({"scale.k_base_Nmm_per_rad": 5.12, ...}), then
@@ -311,6 +342,9 @@ def _execute(run, want_frames, progress, check):
         stop[0] = 1  # the run stops at its next step (progress returns nothing to say so)
         return 1
 
+    def on_error_void(exc, val, tb):
+        on_error(exc, val, tb)  # a void callback's onerror returns None (cffi refuses a value)
+
     def sample(user, row):
         n = row.count
         if c.names is None:
@@ -346,7 +380,7 @@ def _execute(run, want_frames, progress, check):
     cb_sample = ffi.callback("int(void *, const sqRow *)", sample, onerror=on_error)
     cb_frame = ffi.callback("int(void *, const sqModel *, const sqState *)", frame,
                             onerror=on_error)
-    cb_prog = ffi.callback("void(void *, double, double)", prog, onerror=on_error)
+    cb_prog = ffi.callback("void(void *, double, double)", prog, onerror=on_error_void)
     cb = ffi.new("sqRunCallbacks *")
     cb.sample = cb_sample
     cb.interrupt = ffi.cast("volatile int *", stop)
