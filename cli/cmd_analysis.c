@@ -31,6 +31,10 @@ int cmd_estimate_k(int argc, char **argv) {
   int bad = (v = cli_opt(&k_cmd, &a, "mu")) && !cli_number(&k_cmd, "mu", v, &mu);
   cli_args_free(&a);
   if (bad) return EXIT_INPUT;
+  if (!(mu >= 0.0 && mu <= 10.0)) { /* the library's range, named by the option (not the table) */
+    cli_err("squama estimate-k: --mu %g: must be in [0, 10]\n", mu);
+    return EXIT_INPUT;
+  }
   if (!file || !out) {
     cli_err("squama estimate-k: a table and --out are required (squama estimate-k --help)\n");
     return EXIT_INPUT;

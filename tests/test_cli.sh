@@ -104,6 +104,8 @@ expect 2 "$SQ" run "$T/no$(printf '\033')[31mfile.ini" --out "$T/b5"
 grep -qF 'no\x1b[31mfile.ini: cannot open' "$T/err" && ! grep -q "$(printf '\033')" "$T/err" && ok || bad "a path with a control byte: $(cat -v "$T/err")"
 expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "" --quiet
 grep -q "a folder needs a name" "$T/err" && ok || bad "--out empty: $(cat "$T/err")"
+expect 2 "$SQ" estimate-k "$EX/table2.csv" --out "$T/kmu" --mu -1
+grep -q "estimate-k: --mu -1: must be in \[0, 10\]" "$T/err" && [ ! -e "$T/kmu" ] && ok || bad "--mu -1: $(cat "$T/err")"
 expect 0 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b6" --quiet --no-figures --set run.t_end_s=0.01 --set ' run.t_end_s = 0.002 '
 grep -q "^t_end_s = 0.002 " "$T/b6/run.ini" && ok || bad "--set with blanks around the key and value, the last of two"
 # numerical failure: exit 3 with the time and what to change
