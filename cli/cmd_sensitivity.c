@@ -84,6 +84,7 @@ static int sens_finish(void *user, const char *header, char **rows, long n) {
   }
   fprintf(so.f, "output,parameter,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi\n");
   fprintf(oo.f, "output,mean,min,max,runs,runs_with_value,base_samples_used\n");
+  long most_used = 0; /* of any output: 0 means the study has no estimate at all */
   if (!c->quiet)
     cli_err("%-24s %-28s %8s %19s %8s %19s\n", "output", "parameter", "S1", "interval",
             "ST", "interval");
@@ -103,6 +104,7 @@ static int sens_finish(void *user, const char *header, char **rows, long n) {
     csv_cell(oo.f, st.min);
     csv_cell(oo.f, st.max);
     fprintf(oo.f, ",%ld,%ld,%ld\n", st.runs, st.finite, st.used);
+    if (st.used > most_used) most_used = st.used;
     for (int i = 0; i < k; i++) {
       fprintf(so.f, "%s,%s", outs[o], sq_sensitivity_param(c->s, i));
       const double v[6] = {ix[i].S1, ix[i].S1_lo, ix[i].S1_hi, ix[i].ST, ix[i].ST_lo, ix[i].ST_hi};
@@ -124,6 +126,12 @@ static int sens_finish(void *user, const char *header, char **rows, long n) {
   if (out_commit(&oo) != 0 || write_samples(c, header, rows, n) != 0) return EXIT_RUNTIME;
   if (!c->quiet)
     cli_err("sensitivity: %s/sobol.csv, outputs.csv, samples.csv: %ld runs\n", c->out, n);
+  if (most_used == 0) { /* the files are the record of why; the study has no result */
+    cli_err("squama sensitivity: no estimate: no base sample has a value of any output in all its "
+            "runs (each had a failed run, or the outputs do not apply); samples.csv gives every "
+            "run's status\n");
+    return EXIT_NUMERICAL;
+  }
   if (c->figures && plot_sobol(c->out, c->quiet) < 0)
     cli_err("squama sensitivity: warning: the figure could not be drawn; the CSV files are the result\n");
   return EXIT_OK;

@@ -106,6 +106,9 @@ for case in 's/^samples = 8/samples = 1/|samples' 's/^lower = 0.05, 2, 2/lower =
 done
 "$SQ" sensitivity "$T/s.ini" --out "$T/bx" --set start.F0_N=0.2 2>"$T/err"; rc=$?
 [ "$rc" = 2 ] && grep -q "is a parameter of the design" "$T/err" && [ ! -e "$T/bx" ] && ok || bad "--set on a parameter (rc $rc)"
+# a study whose every run fails has no estimate: exit 3, with the files as the record (it exited 0)
+"$SQ" sensitivity "$T/s.ini" --out "$T/fails" --quiet --no-figures --set integrator.dt_s=4e-5 2>"$T/err"; rc=$?
+[ "$rc" = 3 ] && grep -q "no estimate" "$T/err" && [ -s "$T/fails/samples.csv" ] && ok || bad "every run failing (rc $rc): $(cat "$T/err")"
 "$SQ" sensitivity --help | grep -q "sobol.csv" && ok || bad "--help"
 echo "sensitivity_cli: $((n-fail)) passed, $fail failed"
 [ "$fail" = 0 ]
