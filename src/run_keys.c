@@ -392,6 +392,15 @@ int sq_run_key_is_real(const sqRun *r, const char *key) {
   return k && sq__run_key_real(k);
 }
 
+int sq__run_key_numeric(const sqRun *r, const char *key) {
+  char isec[8];
+  int idx;
+  const char *iname;
+  if (item_key(key, isec, sizeof isec, &idx, &iname)) return sq__run_item_real(r, isec, iname);
+  const Key *k = lookup_full(r, key, NULL, 0);
+  return k && (sq__run_key_real(k) || k->type == K_INT);
+}
+
 int sq_run_key(const char *kind, int i, char *name, size_t name_sz, const char **unit,
                const char **doc) {
   int want = kind ? sq__kind_index(kind) : -1;

@@ -169,6 +169,8 @@ sqStatus sq__run_params_get(const sqRunParams *p, const void *k, double *value);
 const char *sq__run_key_unit(const void *k);
 const char *sq__run_key_name(const void *k); /* after its section: "theta_free_deg" */
 int sq__run_key_real(const void *k);
+/* 1 if key is a number a sweep can step: real or whole (not a switch or a choice). */
+int sq__run_key_numeric(const sqRun *r, const char *key);
 
 /* Per-scale and per-pillar values (run_items.c).  "scale.N" / "pillar.N":
  * 1 with its section ("scale") and N, else 0. */

@@ -109,6 +109,14 @@ static sqStatus sweep_key(void *user, const sqRun *run, const char *key, const c
   double x;
   switch (which) {
   case 0:
+    if (strlen(value) < sizeof sw->param[d] && sq_run_get(run, value, &x) == SQ_OK &&
+        !sq__run_key_numeric(run, value)) {
+      sq__err(err, err_sz,
+              "%s is a switch or a choice, not a number: a sweep steps real or whole-numbered "
+              "keys (sweep a choice by one run file per value)",
+              value);
+      return SQ_ERR_INPUT;
+    }
     if (strlen(value) >= sizeof sw->param[d] || sq_run_get(run, value, &x) != SQ_OK) {
       char hint[300] = "";
       sq__run_key_hint(run, value, hint, sizeof hint);
