@@ -383,22 +383,30 @@ sqStatus sq_run_get_text(const sqRun *r, const char *key, char *buf, size_t n) {
   return w >= 0 && (size_t)w < n ? SQ_OK : SQ_ERR_INPUT; /* cut short: buf too small */
 }
 
-int sq_run_key_is_real(const sqRun *r, const char *key) {
+/* key's table entry, or NULL; for an item key ("scale.3.x") NULL, with
+ * *item its realness (else *item = -1) */
+static const Key *key_of(const sqRun *r, const char *key, int *item) {
   char isec[8];
   int idx;
   const char *iname;
-  if (item_key(key, isec, sizeof isec, &idx, &iname)) return sq__run_item_real(r, isec, iname);
-  const Key *k = lookup_full(r, key, NULL, 0);
-  return k && sq__run_key_real(k);
+  *item = -1;
+  if (item_key(key, isec, sizeof isec, &idx, &iname)) {
+    *item = sq__run_item_real(r, isec, iname);
+    return NULL;
+  }
+  return lookup_full(r, key, NULL, 0);
+}
+
+int sq_run_key_is_real(const sqRun *r, const char *key) {
+  int item;
+  const Key *k = key_of(r, key, &item);
+  return item >= 0 ? item : k && sq__run_key_real(k);
 }
 
 int sq__run_key_numeric(const sqRun *r, const char *key) {
-  char isec[8];
-  int idx;
-  const char *iname;
-  if (item_key(key, isec, sizeof isec, &idx, &iname)) return sq__run_item_real(r, isec, iname);
-  const Key *k = lookup_full(r, key, NULL, 0);
-  return k && (sq__run_key_real(k) || k->type == K_INT);
+  int item;
+  const Key *k = key_of(r, key, &item);
+  return item >= 0 ? item : k && (sq__run_key_real(k) || k->type == K_INT);
 }
 
 int sq_run_key(const char *kind, int i, char *name, size_t name_sz, const char **unit,
