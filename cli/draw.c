@@ -346,6 +346,16 @@ static void scale_select(void *ctx, int k) { ((ScaleAnim *)ctx)->sel[0] = k; }
 
 static void belly_select(void *ctx, int k) { belly_anim_select(ctx, k); }
 
+/* Frames 0..n-1 of the folder removed, and the folder if that empties it. */
+static void remove_frames(const char *fdir, int n) {
+  for (int i = 0; i < n; i++) {
+    char p[4200];
+    snprintf(p, sizeof p, "%s/frame_%05d.png", fdir, i);
+    remove(p);
+  }
+  rmdir(fdir);
+}
+
 /* The frames of src (at most max_frames, evenly spaced) as PNGs, joined by
  * ffmpeg into DIR/NAME.mp4 (.gif); an exit status. */
 static int animate_source(const char *dir, const char *name_out, const AnimSource *src, double fps,
@@ -370,6 +380,7 @@ static int animate_source(const char *dir, const char *name_out, const AnimSourc
     if (cli_interrupted) {
       cli_progress_done();
       cli_err("squama animate: interrupted after %d of %d frames\n", i, n);
+      remove_frames(fdir, i); /* a part of the frames is nothing to keep */
       rc = EXIT_RUNTIME;
       goto out;
     }
@@ -379,6 +390,7 @@ static int animate_source(const char *dir, const char *name_out, const AnimSourc
     if (fig_write_png(fdir, name, src->w, src->h, src->draw, src->ctx, err, sizeof err) != 0) {
       cli_progress_done();
       cli_err("squama animate: %s\n", err);
+      remove_frames(fdir, i);
       rc = EXIT_RUNTIME;
       goto out;
     }
@@ -396,7 +408,12 @@ static int animate_source(const char *dir, const char *name_out, const AnimSourc
   {
     char rate[32], in[4200], tmp[4200], dst[4200];
     snprintf(rate, sizeof rate, "%g", fps);
-    snprintf(in, sizeof in, "%s/frame_%%05d.png", fdir);
+    size_t k = 0; /* ffmpeg's image pattern: a '%' of the folder's name doubled */
+    for (const char *c = fdir; *c && k + 24 < sizeof in; c++) {
+      if (*c == '%') in[k++] = '%';
+      in[k++] = *c;
+    }
+    snprintf(in + k, sizeof in - k, "/frame_%%05d.png");
     const char *ext = gif ? "gif" : "mp4";
     snprintf(tmp, sizeof tmp, "%s/.%s.tmp.%ld.%s", dir, name_out, (long)getpid(), ext);
     snprintf(dst, sizeof dst, "%s/%s.%s", dir, name_out, ext);
@@ -413,13 +430,7 @@ static int animate_source(const char *dir, const char *name_out, const AnimSourc
       goto out;
     }
     if (!quiet) cli_err("animation: %s (%d frames at %g frames/s)\n", dst, n, fps);
-    /* the frames were a means: remove them */
-    for (int i = 0; i < n; i++) {
-      char p[4200];
-      snprintf(p, sizeof p, "%s/frame_%05d.png", fdir, i);
-      remove(p);
-    }
-    rmdir(fdir);
+    remove_frames(fdir, n); /* the frames were a means */
     rc = EXIT_OK;
   }
 out:

@@ -136,6 +136,9 @@ if command -v ffmpeg >/dev/null; then
   [ "$(stat -c %s "$T/act/engagement.mp4" 2>/dev/null || echo 0)" -gt 2000 ] && ok || bad "engagement.mp4"
   [ ! -e "$T/act/animation_frames" ] && ok || bad "frames left after a made animation"
   "$SQ" animate "$T/act" --quiet --gif --max-frames 5 && [ -s "$T/act/engagement.gif" ] && ok || bad "engagement.gif"
+  # a folder whose name holds a '%' (ffmpeg's image pattern took it for a field)
+  cp -r "$T/act" "$T/p%dq"
+  "$SQ" animate "$T/p%dq" --quiet --max-frames 3 2>"$T/err" && [ -s "$T/p%dq/engagement.mp4" ] && ok || bad "animate of a folder with a %: $(cat "$T/err")"
 else
   echo "test_figures: ffmpeg not installed: the MP4 and GIF checks were skipped" >&2
 fi
