@@ -106,7 +106,7 @@ typedef struct {
   char parent[4096];
   char base[1024];
   char tmp[5200];    /* PARENT/.BASE.tmp.PID, where the files are written */
-  int open, created;
+  int open;
 } OutDir;
 
 /* Start writing folder dir for `squama cmd`.  dir may be missing, empty,
@@ -115,6 +115,11 @@ typedef struct {
  * anything else, is refused (EXIT_INPUT, with a message); leftovers of
  * killed processes beside it are removed.  Returns an exit status. */
 int out_dir_begin(OutDir *d, const char *dir, const char *cmd, const char *const *names);
+/* An existing folder DIR may hold only the names (fnmatch patterns) CMD
+ * writes there, and leftovers of a killed command; else a message naming
+ * the first other file and why (EXIT_INPUT), EXIT_RUNTIME if unreadable. */
+int out_refuse_foreign(const char *dir, const char *cmd, const char *const *names,
+                       const char *why);
 /* Open NAME inside the folder being written. */
 int out_dir_file(const OutDir *d, OutFile *o, const char *name);
 /* Put the folder in place (everything in it appears at once); on failure

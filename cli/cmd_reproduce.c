@@ -262,6 +262,23 @@ int cmd_reproduce(int argc, char **argv) {
       p = c + 1;
     }
   }
+  /* an earlier report may be there (its studies' folders are replaced
+   * one by one), nothing else: not a run's folder, not the user's files */
+  const char *own[NSTUDIES + 5];
+  int nown = 0;
+  own[nown++] = "report.md";
+  own[nown++] = "report.html";
+  own[nown++] = "*_faithful"; /* table3's and load_cell's second reading */
+  for (int k = 0; k < NSTUDIES; k++) own[nown++] = studies[k].name;
+  own[nown] = NULL;
+  struct stat osb;
+  if (stat(out, &osb) == 0 && S_ISDIR(osb.st_mode) &&
+      (rc = out_refuse_foreign(out, "reproduce", own,
+                               "a report folder holds report.md, report.html and its studies' "
+                               "folders only")) != EXIT_OK) {
+    paper_free(&paper);
+    return rc;
+  }
   char *mdtext = NULL;
   size_t mdlen = 0;
   FILE *md = NULL;

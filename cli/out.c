@@ -229,6 +229,26 @@ static int known_name(const char *name, const char *const *names) {
   return 0;
 }
 
+int out_refuse_foreign(const char *dir, const char *cmd, const char *const *names,
+                       const char *why) {
+  DIR *dd = opendir(dir);
+  if (!dd) {
+    cli_err("squama %s: cannot read folder %s: %s\n", cmd, dir, strerror(errno));
+    return EXIT_RUNTIME;
+  }
+  struct dirent *e;
+  int foreign = 0;
+  while (!foreign && (e = readdir(dd)))
+    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") && !known_name(e->d_name, names)) {
+      cli_err("squama %s: --out %s holds %s, which squama %s does not write: %s; choose another "
+              "folder, or empty this one\n",
+              cmd, dir, e->d_name, cmd, why);
+      foreign = 1;
+    }
+  closedir(dd);
+  return foreign ? EXIT_INPUT : EXIT_OK;
+}
+
 int out_dir_begin(OutDir *d, const char *dir, const char *cmd, const char *const *names) {
   memset(d, 0, sizeof *d);
   snprintf(d->cmd, sizeof d->cmd, "%s", cmd);
@@ -243,35 +263,43 @@ int out_dir_begin(OutDir *d, const char *dir, const char *cmd, const char *const
     cli_err("squama %s: --out %s is a file, not a folder\n", cmd, dir);
     return EXIT_INPUT;
   }
+  char real[PATH_MAX];
   if (existed) { /* it may hold only what an earlier `squama CMD` wrote there */
-    DIR *dd = opendir(dir);
-    if (!dd) {
-      cli_err("squama %s: cannot read folder %s: %s\n", cmd, dir, strerror(errno));
+    int rc = out_refuse_foreign(dir, cmd, names, "the folder would be replaced as a whole");
+    if (rc != EXIT_OK) return rc;
+    if (!realpath(dir, real)) {
+      cli_err("squama %s: --out %s: %s\n", cmd, dir, strerror(errno));
       return EXIT_RUNTIME;
     }
-    struct dirent *e;
-    int foreign = 0;
-    while (!foreign && (e = readdir(dd)))
-      if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") && !known_name(e->d_name, names)) {
-        cli_err(
-                "squama %s: --out %s holds %s, which squama %s does not write: the folder "
-                "would be replaced as a whole; choose another folder, or empty this one\n",
-                cmd, dir, e->d_name, cmd);
-        foreign = 1;
-      }
-    closedir(dd);
-    if (foreign) return EXIT_INPUT;
-  } else if (out_mkdir_p(dir) != 0) {
-    cli_err("squama %s: cannot create folder %s: %s\n", cmd, dir, out_reason());
-    return EXIT_RUNTIME;
-  } else {
-    d->created = 1;
-  }
-  char real[PATH_MAX];
-  if (!realpath(dir, real)) {
-    cli_err("squama %s: --out %s: %s\n", cmd, dir, strerror(errno));
-    out_dir_abort(d);
-    return EXIT_RUNTIME;
+  } else { /* the folder itself appears at the commit, whole: only its parents now */
+    char parent[PATH_MAX];
+    snprintf(parent, sizeof parent, "%s", dir);
+    size_t len = strlen(parent);
+    while (len > 1 && parent[len - 1] == '/') parent[--len] = '\0';
+    char *sl = strrchr(parent, '/'), base[NAME_MAX + 1];
+    if (snprintf(base, sizeof base, "%s", sl ? sl + 1 : parent) >= (int)sizeof base) {
+      cli_err("squama %s: --out %s: the name is too long\n", cmd, dir);
+      return EXIT_INPUT;
+    }
+    if (sl == parent)
+      parent[1] = '\0'; /* "/name" */
+    else if (sl)
+      *sl = '\0';
+    else
+      snprintf(parent, sizeof parent, ".");
+    char rp[PATH_MAX];
+    if (out_mkdir_p(parent) != 0) {
+      cli_err("squama %s: cannot create folder %s: %s\n", cmd, parent, out_reason());
+      return EXIT_RUNTIME;
+    }
+    if (!realpath(parent, rp)) {
+      cli_err("squama %s: --out %s: %s\n", cmd, dir, strerror(errno));
+      return EXIT_RUNTIME;
+    }
+    if (snprintf(real, sizeof real, "%s/%s", strcmp(rp, "/") ? rp : "", base) >= (int)sizeof real) {
+      cli_err("squama %s: --out %s: the name is too long\n", cmd, dir);
+      return EXIT_INPUT;
+    }
   }
   if (strcmp(real, "/") == 0) {
     cli_err("squama %s: --out %s: the root folder cannot be an output folder\n", cmd, dir);
@@ -342,7 +370,6 @@ int out_dir_commit(OutDir *d) {
     return -1;
   }
   d->open = 0;
-  d->created = 0;
   f_fsync_path(d->parent); /* the new name on disk; a failure here loses nothing now */
   struct stat sb;
   if (lstat(d->tmp, &sb) == 0 && remove_tree(d->tmp) != 0) /* the earlier output */
@@ -358,9 +385,7 @@ void out_dir_abort(OutDir *d) {
     struct stat sb;
     if (lstat(d->tmp, &sb) == 0) remove_tree(d->tmp);
   }
-  if (d->created) rmdir(d->real[0] ? d->real : d->dir); /* only if still empty */
   d->open = 0;
-  d->created = 0;
 }
 
 /* ---- files ------------------------------------------------------------ */

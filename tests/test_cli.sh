@@ -257,6 +257,9 @@ expect 0 "$SQ" run "$EX/engagement_active.ini" --out "$T/whole" --quiet --set ru
 echo "notes" > "$T/whole/notes.txt"
 expect 2 "$SQ" run "$EX/engagement_active.ini" --out "$T/whole" --quiet --set run.t_end_s=0.002
 grep -q "holds notes.txt, which squama run does not write" "$T/err" && [ -f "$T/whole/notes.txt" ] && ok || bad "a folder holding other files: $(cat "$T/err")"
+# so is reproduce: a report goes into a new folder or an earlier report's, not among other files
+expect 2 "$SQ" reproduce --out "$T/whole" --studies table2
+grep -q "holds [a-z.]*, which squama reproduce does not write" "$T/err" && [ ! -e "$T/whole/report.md" ] && ok || bad "reproduce into a folder of other files: $(cat "$T/err")"
 mkdir -p "$T/empty"
 expect 0 "$SQ" run "$EX/engagement_active.ini" --out "$T/empty" --quiet --no-figures --set run.t_end_s=0.002
 # stale temporary folders and files of a killed process are removed by the next run
