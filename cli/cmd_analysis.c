@@ -113,7 +113,7 @@ static const CliOption s_opts[] = {
     {"mass-kg", "LIST", "body mass, default 0.73,0.85 (the paper's two snakes)", 0},
     {"incline-deg", "A", "default 90 (a vertical surface)", 0},
     {"mu-body", "MU", "Coulomb friction of the rest of the belly, default 0", 0},
-    {"out", "DIR", "also write DIR/scales_needed.csv", 0},
+    {"out", "DIR", "also write DIR/scales_needed.csv and DIR/run.ini", 0},
 };
 
 static const CliCommand s_cmd = {

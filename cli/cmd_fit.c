@@ -23,7 +23,7 @@ static const CliCommand fit_cmd = {
     "Writes DIR/fit.csv (parameter,value,unit,lower,upper), DIR/targets.csv\n"
     "(target,measured,simulated,residual), DIR/evals.csv (every evaluation),\n"
     "DIR/fit.ini (the resolved fit, version and revision), and the best run in\n"
-    "DIR/best/ (timeseries.csv, summary.csv, frames.csv, run.ini).  The folder\n"
+    "DIR/best/ (the run's files and figures, as squama run writes them).  The folder\n"
     "appears complete at the end, or not at all.\n",
     fit_opts, (int)(sizeof fit_opts / sizeof fit_opts[0]), 1};
 

@@ -21,6 +21,8 @@ static const CliCommand plot_cmd = {
     "  glass-arm run folders             fig3b: force vs arm travel, slide-off marked\n"
     "  engagement run folders            fig5: base angle, overlap, pillar tip vs travel\n"
     "  load-cell run folders             load_cell: force and opening vs time\n"
+    "  belly run folders                 belly: resisting force, normal load, engaged\n"
+    "                                    and anchored scales vs travel\n"
     "  sweep.csv                         fig7: heat map of a 2-parameter sweep (a line\n"
     "                                    for 1), colour bar, failed points grey with x\n"
     "  sobol.csv                         sobol: Sobol indices S1 and ST with intervals\n"
@@ -39,7 +41,8 @@ static const CliCommand draw_cmd = {
     "the frames nearest the given times (s), with the contact force on the pillar\n"
     "(or arm) as an arrow, into DIR/NAME.png, .svg and .pdf (Fig. 4). Without --at:\n"
     "first contact, deepest engagement (lowest contact on the pillar) and last\n"
-    "contact.\n",
+    "contact.  A belly run is drawn on its surface, one panel a time, into\n"
+    "DIR/belly_frames (default name).\n",
     draw_opts, (int)(sizeof draw_opts / sizeof draw_opts[0]), 1};
 
 static const CliOption animate_opts[] = {
