@@ -269,6 +269,7 @@ sqStatus sq_fit_load(const char *path, sqRun **base, sqFitDef *f, char *err, siz
       char v[40], msg[512];
       snprintf(v, sizeof v, "%.17g", e ? f->upper[i] : f->lower[i]);
       sqStatus ps = probe ? sq_run_set(probe, f->param[i], v, msg, sizeof msg) : SQ_ERR_NOMEM;
+      if (ps == SQ_OK) ps = sq_run_validate(probe, msg, sizeof msg); /* with the other keys */
       sq_run_free(probe);
       if (ps != SQ_OK) {
         sq__err(err, err_sz, "%s: [fit]: %s bound: %s", path, e ? "upper" : "lower", msg);

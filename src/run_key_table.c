@@ -83,7 +83,7 @@ const Key sq__run_keys[] = {
     {"path", "sha256", K_SHA256, F(path_sha256), 0, 0, "", "SHA-256 the file must have (squama's run.ini), empty = any", NULL, KE},
     {"path", "time_unit_s", K_DOUBLE, F(path_time_unit_s), 0, 1e3, "s", "seconds per time unit of the file; 0: its header's (t (ms)), else s", NULL, KE},
     {"path", "length_unit_mm", K_DOUBLE, F(path_length_unit_mm), 0, 1e6, "mm", "mm per length unit of the file; 0: its header's (x (m)), else mm", NULL, KE},
-    {"glass_arm", "contact_height_mm", K_DOUBLE, F(arm_contact_height_mm), 0.05, 3.99, "mm", "height a of the arm's tip", NULL, KG},
+    {"glass_arm", "contact_height_mm", K_DOUBLE, F(arm_contact_height_mm), 0.05, 1000, "mm", "height a of the arm's tip, below pillar.length_mm", NULL, KG},
     {"glass_arm", "speed_mm_s", K_DOUBLE, F(arm_speed_mm_s), 1e-6, 1e4, "mm/s", "arm speed, +x", NULL, KG},
     {"glass_arm", "gap_mm", K_DOUBLE, F(arm_gap_mm), 0, 10, "mm", "initial gap to the pillar face", NULL, KG},
     {"glass_arm", "length_mm", K_DOUBLE, F(arm_length_mm), 0.1, 100, "mm", "arm length above its tip", NULL, KG},

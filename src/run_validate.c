@@ -101,6 +101,13 @@ sqStatus sq__run_check(const sqRunParams *d, char *err, size_t err_sz) {
       return SQ_ERR_INPUT;
     }
   }
+  if (d->kind == SQ_KIND_GLASS_ARM && !(d->arm_contact_height_mm <= d->pillar_shape.length_mm - 0.01)) {
+    sq__err(err, err_sz,
+            "glass_arm.contact_height_mm = %g mm must be below the pillar's top, pillar.length_mm "
+            "= %g mm, by 0.01 mm at least: an arm above the pillar passes over it",
+            d->arm_contact_height_mm, d->pillar_shape.length_mm);
+    return SQ_ERR_INPUT;
+  }
   if (d->kind == SQ_KIND_ENGAGEMENT && d->path_kind == SQ_RUNPATH_TABLE && !d->path_file[0]) {
     sq__err(err, err_sz, "path.file: missing; path.kind = table needs it");
     return SQ_ERR_INPUT;
