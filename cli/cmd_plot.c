@@ -95,8 +95,10 @@ int cmd_plot(int argc, char **argv) {
   rc = EXIT_OK;
   if (n < 0) rc = EXIT_INPUT;
   if (n == 0) {
-    cli_err("squama plot: %s holds no results squama can draw (cantilever_profile.csv, "
-                    "sweep.csv, sobol.csv, or run folders with timeseries.csv and run.ini)\n", dir);
+    cli_err("squama plot: nothing drawn from %s: squama draws cantilever_profile.csv, a "
+            "sweep.csv of 1 or 2 parameters, a sobol.csv with rows, and run folders with "
+            "timeseries.csv and run.ini\n",
+            dir);
     rc = EXIT_INPUT;
   }
   cli_args_free(&a);

@@ -471,8 +471,26 @@ static int plot_walk(const char *dir, const char *metric, int quiet, int depth, 
       count += r;
     }
   }
-  if (nr >= 2) {
-    r = plot_runs(dir, lab, paths, nr, quiet);
+  /* a figure of the runs together: of the kind most of them are (the
+   * first such alphabetically), if two or more are */
+  int kinds[MAXSER], best = -1, most = 0;
+  for (int i = 0; i < nr; i++) kinds[i] = cli_dir_kind(paths[i]);
+  for (int i = 0; i < nr; i++) {
+    int c = 0;
+    for (int j = 0; j < nr; j++) c += kinds[j] == kinds[i];
+    if (c > most) most = c, best = kinds[i];
+  }
+  if (most >= 2) {
+    int m = 0;
+    for (int i = 0; i < nr; i++)
+      if (kinds[i] == best) {
+        if (m != i) {
+          memcpy(lab[m], lab[i], sizeof lab[m]);
+          memcpy(paths[m], paths[i], sizeof paths[m]);
+        }
+        m++;
+      }
+    r = plot_runs(dir, lab, paths, m, quiet);
     count = r < 0 ? -1 : count + r;
   }
 out:

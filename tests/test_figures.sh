@@ -112,7 +112,7 @@ png "$T/act/two.png" 1060 "$h4"
 "$SQ" draw "$T/nowhere" 2>"$T/err"; [ $? = 2 ] && grep -q "no such folder" "$T/err" && ok || bad "draw of a missing folder"
 "$SQ" draw "$T/c" 2>"$T/err"; [ $? = 2 ] && grep -q "frames.csv" "$T/err" && ok || bad "draw without frames.csv: $(cat "$T/err")"
 "$SQ" plot "$T/nowhere" 2>"$T/err"; [ $? = 2 ] && ok || bad "plot of a missing folder"
-mkdir -p "$T/empty"; "$SQ" plot "$T/empty" 2>"$T/err"; [ $? = 2 ] && grep -q "no results" "$T/err" && ok || bad "plot of an empty folder"
+mkdir -p "$T/empty"; "$SQ" plot "$T/empty" 2>"$T/err"; [ $? = 2 ] && grep -q "nothing drawn from" "$T/err" && ok || bad "plot of an empty folder"
 # a truncated CSV is an error naming the file and line, not a crash
 mkdir -p "$T/trunc"; cp "$T/act/run.ini" "$T/trunc/"; head -c 300 "$T/act/timeseries.csv" > "$T/trunc/timeseries.csv"
 "$SQ" plot "$T/trunc" 2>"$T/err"; [ $? = 2 ] && grep -q "timeseries.csv:[0-9]*: .* fields" "$T/err" && ok || bad "truncated timeseries: $(cat "$T/err")"
