@@ -108,14 +108,6 @@ sqStatus sq__scene_load_cell(const sqRun *r, sqScene *sc, char *err, size_t err_
   }
 #undef LC_FACE_X
   sc->bodies[arm].initial_direction_deg = 90.0 - phi / SQ_DEG;
-  if (!(x1 > x0 + 1e-6)) {
-    sq__err(err, err_sz,
-            "load_cell.scale_base_x_mm = %g mm is not past the start x0 = %g mm where the tip "
-            "first touches the arm at load_cell.initial_opening_deg = %g: raise it or lower "
-            "the initial opening",
-            x1, x0, d->lc_initial_opening_deg);
-    return SQ_ERR_INPUT;
-  }
   if ((kind == SQ_LC_APPROACH_X_THEN_Y || kind == SQ_LC_APPROACH_Y_THEN_X) &&
       fabs(y1 - y0) < 1e-9)
     kind = SQ_LC_APPROACH_LINE; /* a level approach has one leg */
@@ -140,6 +132,16 @@ sqStatus sq__scene_load_cell(const sqRun *r, sqScene *sc, char *err, size_t err_
               names[kind], d->lc_approach_angle_deg);
       return SQ_ERR_INPUT;
     }
+  }
+  /* after the heights: a base above the arm moves the start x0 too, and
+   * the height is then what to change */
+  if (!(x1 > x0 + 1e-6)) {
+    sq__err(err, err_sz,
+            "load_cell.scale_base_x_mm = %g mm is not past the start x0 = %g mm where the tip "
+            "first touches the arm at load_cell.initial_opening_deg = %g: raise it or lower "
+            "the initial opening",
+            x1, x0, d->lc_initial_opening_deg);
+    return SQ_ERR_INPUT;
   }
   sqBodyDef *sb = &sc->bodies[scale];
   sb->path.x0_mm = x0;
