@@ -432,6 +432,9 @@ sqStatus sq__search(const sqFitDef *f, sqSearchFn fn, void *user, volatile int *
     }
     int per = f->max_evals / f->starts;
     if (per < 2 * n + 2) per = 2 * n + 2;
+    double h0[SQ_FIT_MAX];
+    if (!f->have_start) /* the sequence's first point is the centre, the first start already */
+      gsl_qrng_get(q, h0);
     for (int s = 0; s < f->starts && res->evals < f->max_evals && !res->stopped && st == SQ_OK;
          s++) {
       double h[SQ_FIT_MAX];

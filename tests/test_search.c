@@ -136,7 +136,34 @@ static void test_interrupt(void) {
   CHECK(r.stopped && r.evals == 25, "stopped after %d evaluations", r.evals);
 }
 
+/* several starts without a given start: the first at the centre, the
+ * second elsewhere (the Halton sequence's first point is the centre too,
+ * and the second start repeated the first, evaluation for evaluation) */
+static double first_points[4][2];
+static int npoints;
+static double recorder(void *user, const double *x, int eval) {
+  (void)user;
+  (void)eval;
+  if (npoints < 4 && eval == 1 + npoints * 40) /* each start's first evaluation */
+    first_points[npoints][0] = x[0], first_points[npoints][1] = x[1], npoints++;
+  return (x[0] - 0.3) * (x[0] - 0.3) + (x[1] - 0.7) * (x[1] - 0.7);
+}
+
+static void test_starts(void) {
+  char err[256];
+  sqSearchResult r;
+  sqFitDef f = box(2, 0, 1, 0, 80, 0);
+  f.starts = 2;
+  f.xtol_rel = 1e-300; /* each start spends its 40 evaluations */
+  CHECK(sq__search(&f, recorder, NULL, NULL, &r, err, sizeof err) == SQ_OK, "%s", err);
+  CHECK(npoints == 2 && first_points[0][0] == 0.5 && first_points[0][1] == 0.5 &&
+            first_points[1][0] != 0.5 && first_points[1][1] != 0.5,
+        "two starts from (%g, %g) and (%g, %g)", first_points[0][0], first_points[0][1],
+        first_points[1][0], first_points[1][1]);
+}
+
 int main(void) {
+  test_starts();
   test_rastrigin();
   test_branin();
   test_planted();
