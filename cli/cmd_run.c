@@ -13,7 +13,8 @@ static const CliOption run_opts[] = {
     {"set", "K=V", "override a key, e.g. --set scale.k_base_Nmm_per_rad=5.12", 1},
     {"quiet", NULL, "no progress display", 0},
     {"no-figures", NULL, "do not draw the run's figures (fig4, fig5, fig3b, load_cell, belly, belly_frames)", 0},
-    {"keys", NULL, "list every run-file key with its unit and meaning, and exit", 0},
+    {"keys", NULL, "list every run-file key with its unit, range and meaning, and exit", 0},
+    {"defaults", "KIND", "print a kind's defaults as a run file (every key), and exit", 0},
 };
 
 static const CliCommand run_cmd = {
@@ -387,7 +388,7 @@ int cmd_run(int argc, char **argv) {
     /* each kind by the upper-case first letter of its name */
     char name[128], other[128];
     const char *unit, *doc;
-    printf("%-34s %-10s %-6s %s\n", "key", "unit", "kinds", "meaning");
+    printf("%-34s %-10s %-6s %-18s %s\n", "key", "unit", "kinds", "range", "meaning");
     for (int i = 0; sq_run_key(NULL, i, name, sizeof name, &unit, &doc); i++) {
       char in[16] = "";
       for (int k = 0; sq_run_kind_name(k) && k < 15; k++)
@@ -396,7 +397,10 @@ int cmd_run(int argc, char **argv) {
             in[strlen(in)] = (char)toupper((unsigned char)sq_run_kind_name(k)[0]);
             break;
           }
-      printf("%-34s %-10s %-6s %s\n", name, *unit ? unit : "-", in, doc);
+      char range[48] = "-";
+      double lo, hi;
+      if (sq_run_key_range(name, &lo, &hi)) snprintf(range, sizeof range, "%g..%g", lo, hi);
+      printf("%-34s %-10s %-6s %-18s %s\n", name, *unit ? unit : "-", in, range, doc);
     }
     printf("kinds:");
     for (int k = 0; sq_run_kind_name(k); k++)
@@ -405,6 +409,22 @@ int cmd_run(int argc, char **argv) {
     printf("\n");
     cli_args_free(&a);
     return EXIT_OK;
+  }
+  const char *dk = cli_opt(&run_cmd, &a, "defaults");
+  if (dk) { /* a kind's defaults, as sq_run_new makes them */
+    sqRun *r = NULL;
+    char err[512];
+    if (sq_run_new(dk, ".", &r, err, sizeof err) != SQ_OK) {
+      cli_err("squama run: --defaults: %s\n", err);
+      cli_args_free(&a);
+      return EXIT_INPUT;
+    }
+    char *ini = sq_run_to_ini(r);
+    if (ini) fputs(ini, stdout);
+    sq_free(ini);
+    sq_run_free(r);
+    cli_args_free(&a);
+    return ini ? EXIT_OK : EXIT_RUNTIME;
   }
   const char *out = cli_opt(&run_cmd, &a, "out");
   int flags = (cli_opt(&run_cmd, &a, "quiet") ? RUN_QUIET : 0) |

@@ -423,6 +423,19 @@ int sq_run_key(const char *kind, int i, char *name, size_t name_sz, const char *
   return 0;
 }
 
+int sq_run_key_range(const char *key, double *lo, double *hi) {
+  for (int j = 0; key && j < NKEYS; j++) {
+    const Key *k = &keys[j];
+    size_t ns = strlen(k->section);
+    if (strncmp(key, k->section, ns) || key[ns] != '.' || strcmp(key + ns + 1, k->name)) continue;
+    if (k->type != K_DOUBLE && k->type != K_INT && k->type != K_ANGLE_OR_INITIAL) return 0;
+    if (lo) *lo = k->lo;
+    if (hi) *hi = k->hi;
+    return 1;
+  }
+  return 0;
+}
+
 /* The required keys of a kind: common ones, then the kind's. */
 const char *sq__run_required(int kind, int i) {
   int nc = 0;

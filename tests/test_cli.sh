@@ -104,6 +104,15 @@ expect 2 "$SQ" run "$T/no$(printf '\033')[31mfile.ini" --out "$T/b5"
 grep -qF 'no\x1b[31mfile.ini: cannot open' "$T/err" && ! grep -q "$(printf '\033')" "$T/err" && ok || bad "a path with a control byte: $(cat -v "$T/err")"
 expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "" --quiet
 grep -q "a folder needs a name" "$T/err" && ok || bad "--out empty: $(cat "$T/err")"
+# a kind's defaults, as a run file that runs
+expect 0 "$SQ" run --defaults glass_arm
+cp "$T/out" "$T/gdef.ini"
+grep -qx 'kind = glass_arm' "$T/gdef.ini" && ok || bad "--defaults: $(head -3 "$T/gdef.ini")"
+expect 0 "$SQ" run "$T/gdef.ini" --out "$T/gdef" --quiet --no-figures --set run.t_end_s=0.002
+expect 2 "$SQ" run --defaults bogus
+# --keys gives each numeric key's range
+expect 0 "$SQ" run --keys
+grep -q '^glass_arm.contact_height_mm  *mm  *G  *0.05..1000 ' "$T/out" && ok || bad "--keys range: $(grep contact_height "$T/out")"
 expect 2 "$SQ" estimate-k "$EX/table2.csv" --out "$T/kmu" --mu -1
 grep -q "estimate-k: --mu -1: must be in \[0, 10\]" "$T/err" && [ ! -e "$T/kmu" ] && ok || bad "--mu -1: $(cat "$T/err")"
 expect 0 "$SQ" run "$EX/engagement_passive.ini" --out "$T/b6" --quiet --no-figures --set run.t_end_s=0.01 --set ' run.t_end_s = 0.002 '

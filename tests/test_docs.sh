@@ -6,7 +6,7 @@ set -u
 SQ="$1"; SRC="$(cd "$(dirname "$0")/.." && pwd)"
 . "$(dirname "$0")/lib.sh"
 "$SRC/tools/keys-table.sh" "$SQ" > "$T/table.md"
-awk '/^\| key \| unit \| kinds \| meaning \|/,/prints this table\)\.$/' "$SRC/docs/run-files.md" > "$T/docs.md"
+awk '/^\| key \| unit \| kinds \| range \| meaning \|/,/prints this table\)\.$/' "$SRC/docs/run-files.md" > "$T/docs.md"
 if diff -u "$T/docs.md" "$T/table.md" > "$T/diff"; then ok; else bad "docs/run-files.md's key table differs from squama run --keys (tools/keys-table.sh): $(head -20 "$T/diff")"; fi
 for e in "$SRC"/examples/*.ini; do
   ex=$(basename "$e" .ini); fam=${ex%[0-9]}

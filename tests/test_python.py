@@ -179,6 +179,8 @@ class Runs(unittest.TestCase):
         self.assertEqual((run["path.kind"], run["scale.segments"], run["run.stop_on_lost_contact"]),
                          ("constant_velocity", 8, True))
         self.assertIsInstance(run["scale.segments"], int)
+        self.assertEqual(squama.key_range("glass_arm.contact_height_mm"), (0.05, 1000.0))
+        self.assertIsNone(squama.key_range("path.kind"))
         with self.assertRaises(KeyError):
             run["scale.no_such_key"]
         # a negative zero is written as 0, as the CLI writes it

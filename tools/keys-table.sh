@@ -4,12 +4,13 @@
 # tests/test_docs.sh checks that the docs hold exactly this.
 set -eu
 "$1" run --keys | awk '
-  NR == 1 { print "| key | unit | kinds | meaning |"; print "|---|---|---|---|"; next }
+  NR == 1 { print "| key | unit | kinds | range | meaning |"; print "|---|---|---|---|---|"; next }
   /^kinds:/ { sub(/^kinds: /, ""); kinds = $0; next }
   {
-    key = $1; unit = $2; k = $3
-    $1 = ""; $2 = ""; $3 = ""; sub(/^ +/, "")
+    key = $1; unit = $2; k = $3; range = $4
+    $1 = ""; $2 = ""; $3 = ""; $4 = ""; sub(/^ +/, "")
     if (unit == "-") unit = ""
-    printf "| `%s` | %s | %s | %s |\n", key, unit, k, $0
+    if (range == "-") range = ""; else sub(/\.\./, " to ", range)
+    printf "| `%s` | %s | %s | %s | %s |\n", key, unit, k, range, $0
   }
   END { printf "\nKinds: %s (`squama run --keys` prints this table).\n", kinds }'

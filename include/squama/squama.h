@@ -1054,6 +1054,11 @@ SQ_API char *sq_run_to_ini(const sqRun *r);
  * returns 0 past the last key.  kind NULL: every kind's keys. */
 SQ_API int sq_run_key(const char *kind, int i, char *name, size_t name_sz, const char **unit,
                       const char **doc);
+/** The inclusive range of a numeric key ("section.key", in its unit) into
+ * lo and hi; returns 1, or 0 for a switch, a choice, a text or no such
+ * key.  Keys may also be bounded by each other (e.g. an arm below the
+ * pillar's top): sq_run_validate checks those. */
+SQ_API int sq_run_key_range(const char *key, double *lo, double *hi);
 
 /** The result of a run: its status and named values (docs/formats.md). */
 #define SQ_RESULT_MAX_VALUES 32

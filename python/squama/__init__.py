@@ -14,12 +14,12 @@ same inputs give the command's numbers.  World, Model, State and Integrator
 build and step any world without a run file.  docs/python.md has the rest.
 """
 from ._lib import ffi, lib, library as _library
-from ._run import (Error, InputError, NumericalError, Result, Run, SweepResult, keys, run,
-                   status_name, sweep)
+from ._run import (Error, InputError, NumericalError, Result, Run, SweepResult, key_range,
+                   keys, run, status_name, sweep)
 from ._sensitivity import SensitivityResult, sensitivity
 from ._world import MATERIALS, Integrator, Model, State, StepError, World
 
-__all__ = ["run", "sweep", "sensitivity", "keys", "Run", "Result", "SweepResult",
+__all__ = ["run", "sweep", "sensitivity", "keys", "key_range", "Run", "Result", "SweepResult",
            "SensitivityResult", "World", "Model", "State",
            "Integrator", "Error", "InputError", "NumericalError", "StepError", "version",
            "git_revision", "library_path", "MATERIALS"]

@@ -252,6 +252,17 @@ class Run:
         return _execute(self, frames, progress, check)
 
 
+def key_range(name):
+    """(lo, hi), the inclusive range of a numeric run-file key in its unit
+    (as `squama run --keys` prints it), or None for a switch, a choice, a
+    text or an unknown key."""
+    lo = ffi.new("double *")
+    hi = ffi.new("double *")
+    if not lib.sq_run_key_range(_c_text(name, "key"), lo, hi):
+        return None
+    return (lo[0], hi[0])
+
+
 def keys(kind=None):
     """(name, unit, meaning) of every run-file key of `kind` (None: all)."""
     out = []
