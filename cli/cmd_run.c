@@ -358,9 +358,12 @@ static void closing_line(const sqRun *run, const sqRunResult *res) {
   const char *const *cols;
   int nc = sq_run_columns(run, SQ_SHOW_SUMMARY, &cols);
   if (run_shows(run, SQ_SHOW_SUMMARY, "max_horizontal_disp_mm")) {
-    cli_err("engaged %s, max horizontal displacement %.4g mm, peak F %.4g N, ",
-            sq_result_number(res, "engaged") != 0.0 ? "yes" : "no",
-            sq_result_number(res, "max_horizontal_disp_mm"), sq_result_number(res, "peak_F_N"));
+    double dx = sq_result_number(res, "max_horizontal_disp_mm"), pf = sq_result_number(res, "peak_F_N");
+    if (isnan(dx) && isnan(pf)) /* no contact: nothing to give (not 'nan mm') */
+      cli_err("engaged %s, no contact, ", sq_result_number(res, "engaged") != 0.0 ? "yes" : "no");
+    else
+      cli_err("engaged %s, max horizontal displacement %.4g mm, peak F %.4g N, ",
+              sq_result_number(res, "engaged") != 0.0 ? "yes" : "no", dx, pf);
   } else {
     for (int i = 0; i < nc && strcmp(cols[i], "end_reason"); i++) {
       const sqValue *v = sq_result_find(res, cols[i]);

@@ -94,6 +94,12 @@ int main(int argc, char **argv) {
     fputs(usage, stdout);
     return EXIT_OK;
   }
+  if (strcmp(c, "version") == 0 && argc > 2 &&
+      (strcmp(argv[2], "--help") == 0 || strcmp(argv[2], "-h") == 0)) {
+    printf("usage: squama version\nPrints the version, the git revision and the features built "
+           "in (openmp, mpi).\n");
+    return EXIT_OK;
+  }
   if (strcmp(c, "version") == 0 || strcmp(c, "--version") == 0) return version();
   if (strcmp(c, "help") == 0) { /* squama help CMD: CMD --help */
     for (int i = 0; i < NCOMMANDS; i++)
