@@ -322,10 +322,10 @@ sqStatus sq_sensitivity_load(const char *path, sqRun **base, sqSensitivity **out
   s->k = k;
   for (int i = 0; i < k; i++) {
     if (strlen(items[i]) >= sizeof s->param[i] || !sq_run_key_is_real(run, items[i])) {
-      sq__err(err, err_sz,
-              "%s: sensitivity.parameters: '%.96s' is not a real-valued key of the %s kind (squama "
-              "run --keys)",
-              path, items[i], sq_run_kind(run));
+      char hint[300] = ""; /* the nearest key, as the sweep's and the run file's messages give */
+      if (strlen(items[i]) < sizeof s->param[i]) sq__run_key_hint(run, items[i], hint, sizeof hint);
+      sq__err(err, err_sz, "%s: sensitivity.parameters: '%.96s' is not a real-valued key of the %s kind (%s)",
+              path, items[i], sq_run_kind(run), hint[0] ? hint : "squama run --keys");
       goto fail;
     }
     snprintf(s->param[i], sizeof s->param[i], "%s", items[i]);
