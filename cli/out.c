@@ -223,7 +223,7 @@ void out_clean_stale(const char *dir) { clean_stale(dir, ".", 1); }
 
 /* Whether name is one of the patterns (fnmatch), or a leftover. */
 static int known_name(const char *name, const char *const *names) {
-  if (name[0] == '.' && strstr(name, ".tmp.")) return 1;
+  if (name[0] == '.' && (strstr(name, ".tmp.") || strstr(name, ".old."))) return 1; /* a kill's */
   for (int i = 0; names && names[i]; i++)
     if (fnmatch(names[i], name, FNM_PERIOD) == 0) return 1;
   return 0;
@@ -264,14 +264,8 @@ int out_dir_begin(OutDir *d, const char *dir, const char *cmd, const char *const
     return EXIT_INPUT;
   }
   char real[PATH_MAX];
-  if (existed) { /* it may hold only what an earlier `squama CMD` wrote there */
-    int rc = out_refuse_foreign(dir, cmd, names, "the folder would be replaced as a whole");
-    if (rc != EXIT_OK) return rc;
-    if (!realpath(dir, real)) {
-      cli_err("squama %s: --out %s: %s\n", cmd, dir, strerror(errno));
-      return EXIT_RUNTIME;
-    }
-  } else { /* the folder itself appears at the commit, whole: only its parents now */
+  real[0] = '\0';
+  if (!existed) { /* the folder itself appears at the commit, whole: only its parents now */
     char parent[PATH_MAX];
     snprintf(parent, sizeof parent, "%s", dir);
     size_t len = strlen(parent);
@@ -287,19 +281,49 @@ int out_dir_begin(OutDir *d, const char *dir, const char *cmd, const char *const
       *sl = '\0';
     else
       snprintf(parent, sizeof parent, ".");
-    char rp[PATH_MAX];
-    if (out_mkdir_p(parent) != 0) {
-      cli_err("squama %s: cannot create folder %s: %s\n", cmd, parent, out_reason());
-      return EXIT_RUNTIME;
+    if (!strcmp(base, ".") || !strcmp(base, "..")) {
+      /* NEW/. or missing/..: made as written, then taken as it resolves */
+      if (out_mkdir_p(dir) != 0) {
+        cli_err("squama %s: cannot create folder %s: %s\n", cmd, dir, out_reason());
+        return EXIT_RUNTIME;
+      }
+      existed = 1;
+    } else {
+      char rp[PATH_MAX];
+      struct stat rb;
+      if (out_mkdir_p(parent) != 0) {
+        cli_err("squama %s: cannot create folder %s: %s\n", cmd, parent, out_reason());
+        return EXIT_RUNTIME;
+      }
+      if (!realpath(parent, rp)) {
+        cli_err("squama %s: --out %s: %s\n", cmd, dir, strerror(errno));
+        return EXIT_RUNTIME;
+      }
+      if (snprintf(real, sizeof real, "%s/%s", strcmp(rp, "/") ? rp : "", base) >= (int)sizeof real) {
+        cli_err("squama %s: --out %s: the name is too long\n", cmd, dir);
+        return EXIT_INPUT;
+      }
+      /* the name may resolve to what exists (missing/../DIR, a dangling link) */
+      if (lstat(real, &rb) == 0) {
+        if (!S_ISDIR(rb.st_mode)) {
+          cli_err("squama %s: --out %s is %s, not a folder\n", cmd, dir,
+                  S_ISLNK(rb.st_mode) ? "a link to nothing" : "a file");
+          return EXIT_INPUT;
+        }
+        existed = 1;
+      }
     }
-    if (!realpath(parent, rp)) {
+  }
+  if (existed) { /* it may hold only what an earlier `squama CMD` wrote there */
+    const char *at = real[0] ? real : dir;
+    int rc = out_refuse_foreign(at, cmd, names, "the folder would be replaced as a whole");
+    if (rc != EXIT_OK) return rc;
+    char rr[PATH_MAX];
+    if (!realpath(at, rr)) {
       cli_err("squama %s: --out %s: %s\n", cmd, dir, strerror(errno));
       return EXIT_RUNTIME;
     }
-    if (snprintf(real, sizeof real, "%s/%s", strcmp(rp, "/") ? rp : "", base) >= (int)sizeof real) {
-      cli_err("squama %s: --out %s: the name is too long\n", cmd, dir);
-      return EXIT_INPUT;
-    }
+    snprintf(real, sizeof real, "%s", rr);
   }
   if (strcmp(real, "/") == 0) {
     cli_err("squama %s: --out %s: the root folder cannot be an output folder\n", cmd, dir);

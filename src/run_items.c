@@ -199,6 +199,13 @@ int sq__run_item_real(const sqRun *r, const char *section, const char *name) {
   return ik ? 1 : sq__run_key_real(k);
 }
 
+int sq__run_item_numeric(const sqRun *r, const char *section, const char *name) {
+  const void *k;
+  const ItemKey *ik;
+  if (resolve(r, section, 1, name, &k, &ik, NULL, 0) != SQ_OK) return 0;
+  return ik ? 1 : sq__run_key_real(k) || sq__run_key_whole(k);
+}
+
 sqStatus sq__run_items_check(const sqRun *r, char *err, size_t err_sz) {
   const sqRunParams *d = &r->p;
   for (int i = 0; i < r->nitems; i++) {

@@ -278,6 +278,8 @@ int sq__run_key_real(const void *key) {
   return k->type == K_DOUBLE || k->type == K_ANGLE_OR_INITIAL;
 }
 
+int sq__run_key_whole(const void *key) { return ((const Key *)key)->type == K_INT; }
+
 /* 1 if key k is run.kind. */
 int sq__run_key_is_kind(const void *k) { return ((const Key *)k)->off == offsetof(sqRunParams, kind); }
 
@@ -384,14 +386,15 @@ sqStatus sq_run_get_text(const sqRun *r, const char *key, char *buf, size_t n) {
 }
 
 /* key's table entry, or NULL; for an item key ("scale.3.x") NULL, with
- * *item its realness (else *item = -1) */
-static const Key *key_of(const sqRun *r, const char *key, int *item) {
+ * *item from the item function (else *item = -1) */
+static const Key *key_of(const sqRun *r, const char *key, int *item,
+                         int (*item_fn)(const sqRun *, const char *, const char *)) {
   char isec[8];
   int idx;
   const char *iname;
   *item = -1;
   if (item_key(key, isec, sizeof isec, &idx, &iname)) {
-    *item = sq__run_item_real(r, isec, iname);
+    *item = item_fn(r, isec, iname);
     return NULL;
   }
   return lookup_full(r, key, NULL, 0);
@@ -399,13 +402,13 @@ static const Key *key_of(const sqRun *r, const char *key, int *item) {
 
 int sq_run_key_is_real(const sqRun *r, const char *key) {
   int item;
-  const Key *k = key_of(r, key, &item);
+  const Key *k = key_of(r, key, &item, sq__run_item_real);
   return item >= 0 ? item : k && sq__run_key_real(k);
 }
 
 int sq__run_key_numeric(const sqRun *r, const char *key) {
   int item;
-  const Key *k = key_of(r, key, &item);
+  const Key *k = key_of(r, key, &item, sq__run_item_numeric);
   return item >= 0 ? item : k && (sq__run_key_real(k) || k->type == K_INT);
 }
 

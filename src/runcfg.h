@@ -169,6 +169,7 @@ sqStatus sq__run_params_get(const sqRunParams *p, const void *k, double *value);
 const char *sq__run_key_unit(const void *k);
 const char *sq__run_key_name(const void *k); /* after its section: "theta_free_deg" */
 int sq__run_key_real(const void *k);
+int sq__run_key_whole(const void *k); /* a whole number (K_INT) */
 /* 1 if key is a number a sweep can step: real or whole (not a switch or a choice). */
 int sq__run_key_numeric(const sqRun *r, const char *key);
 
@@ -184,6 +185,8 @@ sqStatus sq__run_item_get(const sqRun *r, const char *section, int index, const 
                           double *value);
 /* 1 if key `name` of an item section is a real number. */
 int sq__run_item_real(const sqRun *r, const char *section, const char *name);
+/* ... or a whole number (what a sweep can step) */
+int sq__run_item_numeric(const sqRun *r, const char *section, const char *name);
 /* Item (section, index)'s parameters: r's with its values applied; its item
  * keys into extra[] (NAN where not given). */
 void sq__run_item_params(const sqRun *r, const char *section, int index, sqRunParams *out,

@@ -266,6 +266,14 @@ expect 0 "$SQ" run "$EX/engagement_active.ini" --out "$T/whole" --quiet --set ru
 echo "notes" > "$T/whole/notes.txt"
 expect 2 "$SQ" run "$EX/engagement_active.ini" --out "$T/whole" --quiet --set run.t_end_s=0.002
 grep -q "holds notes.txt, which squama run does not write" "$T/err" && [ -f "$T/whole/notes.txt" ] && ok || bad "a folder holding other files: $(cat "$T/err")"
+# by any spelling: a missing folder and .. (the check was skipped, and the folder replaced)
+expect 2 "$SQ" run "$EX/engagement_active.ini" --out "$T/nowhere/../whole" --quiet --set run.t_end_s=0.002
+[ -f "$T/whole/notes.txt" ] && ok || bad "--out missing/../DIR replaced DIR's files"
+# a new folder spelt NEW/. is made; a link to nothing is refused before the run
+expect 0 "$SQ" run "$EX/engagement_active.ini" --out "$T/newdot/." --quiet --no-figures --set run.t_end_s=0.002
+[ -s "$T/newdot/summary.csv" ] && ok || bad "--out NEW/.: $(ls -a "$T/newdot" 2>&1)"
+ln -s "$T/nothing_here" "$T/dangling"
+expect 2 "$SQ" run "$EX/engagement_active.ini" --out "$T/dangling" --quiet --set run.t_end_s=0.002
 # so is reproduce: a report goes into a new folder or an earlier report's, not among other files
 expect 2 "$SQ" reproduce --out "$T/whole" --studies table2
 grep -q "holds [a-z.]*, which squama reproduce does not write" "$T/err" && [ ! -e "$T/whole/report.md" ] && ok || bad "reproduce into a folder of other files: $(cat "$T/err")"

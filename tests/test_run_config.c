@@ -301,8 +301,35 @@ static void test_path_units(void) {
   sq_run_free(r);
 }
 
+/* A sweep steps real and whole-numbered keys, of the file and of a
+ * numbered scale, and refuses a switch or a choice at its paramD line. */
+static void test_sweep_keys(void) {
+  static const char *const ok[] = {"scale.3.segments", "scale.3.theta_free_deg", "belly.scales",
+                                   "belly.pitch_mm"};
+  static const char *const no[] = {"contact.geometry", "belly.normal", "drive.kind"};
+  char text[2048], err[512];
+  for (int pass = 0; pass < 2; pass++)
+    for (int i = 0; i < (pass ? 3 : 4); i++) {
+      const char *key = pass ? no[i] : ok[i];
+      snprintf(text, sizeof text,
+               "[run]\nkind = belly\nt_end_s = 0.1\n[integrator]\ndt_s = 1e-6\n[sweep]\nparam1 = "
+               "%s\nvalues1 = 4, 6\n",
+               key);
+      const char *p = write_file("sweepkey.ini", text, 0);
+      sqRun *b = NULL;
+      sqSweep *sw = NULL;
+      sqStatus st = sq_sweep_load(p, &b, &sw, err, sizeof err);
+      int refused_as_choice = st != SQ_OK && strstr(err, "is a switch or a choice");
+      CHECK(pass ? refused_as_choice : !refused_as_choice, "sweep of %s: %s", key,
+            st == SQ_OK ? "loaded" : err);
+      sq_sweep_free(sw);
+      sq_run_free(b);
+    }
+}
+
 int main(void) {
   if (!mkdtemp(dir)) return 1;
+  test_sweep_keys();
   test_run_files();
   test_paths();
   test_path_units();
