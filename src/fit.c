@@ -269,12 +269,32 @@ sqStatus sq_fit_load(const char *path, sqRun **base, sqFitDef *f, char *err, siz
       char v[40], msg[512];
       snprintf(v, sizeof v, "%.17g", e ? f->upper[i] : f->lower[i]);
       sqStatus ps = probe ? sq_run_set(probe, f->param[i], v, msg, sizeof msg) : SQ_ERR_NOMEM;
-      if (ps == SQ_OK) ps = sq_run_validate(probe, msg, sizeof msg); /* with the other keys */
       sq_run_free(probe);
       if (ps != SQ_OK) {
         sq__err(err, err_sz, "%s: [fit]: %s bound: %s", path, e ? "upper" : "lower", msg);
         goto fail;
       }
+    }
+  }
+  /* the box's corners of every lower and every upper bound, with the run's
+   * other keys: bounds that keys bound each other by (an arm below the
+   * pillar's top) must hold there too */
+  for (int e = 0; e < 2; e++) {
+    sqRun *probe = sq_run_copy(run);
+    char msg[512] = "";
+    sqStatus ps = probe ? SQ_OK : SQ_ERR_NOMEM;
+    for (int i = 0; i < f->nparam && ps == SQ_OK; i++) {
+      char v[40];
+      snprintf(v, sizeof v, "%.17g", e ? f->upper[i] : f->lower[i]);
+      ps = sq_run_set(probe, f->param[i], v, msg, sizeof msg);
+    }
+    if (ps == SQ_OK) ps = sq_run_validate(probe, msg, sizeof msg);
+    sq_run_free(probe);
+    if (ps != SQ_OK) {
+      sq__err(err, err_sz, "%s: [fit]: at every parameter's %s bound: %s", path,
+              e ? "upper" : "lower", msg);
+      st = ps;
+      goto fail;
     }
   }
   *base = run;
@@ -532,7 +552,13 @@ sqStatus sq_fit_run(const sqFitDef *f, const sqRun *base, sqFitProgress progress
     int none = -1;
     for (int t = 0; t < f->ntarget && none < 0; t++)
       if (!isfinite(res->simulated[t])) none = t;
-    if (none >= 0)
+    if (res->best.status != SQ_OK)
+      sq__err(err, err_sz,
+              "no usable fit: the best objective, %.3g, is a failed run's (%s; %d of %d runs "
+              "failed) and the runs that ran scored worse (residuals of a million tolerances "
+              "or more); check measured and tolerance",
+              res->objective, sq_status_name(res->best.status), res->failed_evals, res->evals);
+    else if (none >= 0)
       sq__err(err, err_sz,
               "no usable fit: %s has no value in the best run (%d of %d runs failed); is it a "
               "result of this kind of run, and does it apply here (e.g. lost_contact_t_s of a "

@@ -236,7 +236,35 @@ static void test_table3_reproducing(void) {
   }
 }
 
+/* Bounds that keys bound each other by are checked at the box's corners
+ * with every fitted key set, not against the file's value of another
+ * fitted key: a fit of pillar length 2.9-6 mm and arm height 1-2 mm is
+ * valid everywhere, though the file's height (3 mm) is above the shortest
+ * pillar; one of height 3-4.5 mm over 2.9-4 mm is not (its corners are not). */
+static void test_bounds_together(void) {
+  char path[256], err[1024] = "";
+  snprintf(path, sizeof path, "/tmp/squama_test_fit_%ld.ini", (long)getpid());
+  for (int k = 0; k < 2; k++) {
+    FILE *f = fopen(path, "w");
+    if (!f) return;
+    fprintf(f, "[run]\nkind = glass_arm\nt_end_s = 0.05\n[integrator]\ndt_s = 5e-7\n"
+               "[glass_arm]\ncontact_height_mm = 3\nspeed_mm_s = 100\n[fit]\n"
+               "parameters = pillar.length_mm, glass_arm.contact_height_mm\n%s\n"
+               "targets = peak_F_N\nmeasured = 0.9\n",
+            k ? "lower = 2.9, 3\nupper = 4, 4.5" : "lower = 2.9, 1\nupper = 6, 2");
+    fclose(f);
+    sqRun *base = NULL;
+    sqFitDef fd;
+    sqStatus st = sq_fit_load(path, &base, &fd, err, sizeof err);
+    CHECK(k ? st == SQ_ERR_INPUT && strstr(err, "must be below the pillar") : st == SQ_OK, "bounds together %d: %s",
+          k, st == SQ_OK ? "loaded" : err);
+    if (st == SQ_OK) sq_run_free(base);
+  }
+  remove(path);
+}
+
 int main(void) {
+  test_bounds_together();
   test_table3_reproducing();
   test_table2();
   test_scales_needed();

@@ -179,6 +179,11 @@ class Runs(unittest.TestCase):
         self.assertEqual((run["path.kind"], run["scale.segments"], run["run.stop_on_lost_contact"]),
                          ("constant_velocity", 8, True))
         self.assertIsInstance(run["scale.segments"], int)
+        run["scale.theta_free_deg"] = "initial"  # read back as set, not as the angle it resolves to
+        self.assertEqual(run["scale.theta_free_deg"], "initial")
+        belly = squama.Run(os.path.join(EX, "belly_drag_backward.ini"))
+        belly["scale.3.segments"] = 4  # a numbered scale's key
+        self.assertEqual(belly["scale.3.segments"], 4)
         self.assertEqual(squama.key_range("glass_arm.contact_height_mm"), (0.05, 1000.0))
         self.assertIsNone(squama.key_range("path.kind"))
         with self.assertRaises(KeyError):

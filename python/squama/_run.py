@@ -177,23 +177,29 @@ class Run:
         k = _c_text(key, "key")
         v = ffi.new("double *")
         if lib.sq_run_get(self._ptr, k, v) == lib.SQ_OK:
-            if lib.sq_run_key_is_real(self._ptr, k):
-                return v[0]
-            text = self._resolved(key)  # sq_run_get reads a choice as its index
+            # sq_run_get reads a choice as its index, and 'initial' (an
+            # angle key's start) as the angle it resolves to: the text says
+            text = self._resolved(key)
             if text in ("true", "false"):
                 return text == "true"
+            if lib.sq_run_key_is_real(self._ptr, k):
+                try:
+                    float(text)
+                    return v[0]
+                except (TypeError, ValueError):
+                    return text if text is not None else v[0]
             try:
                 return int(text)
-            except ValueError:
-                return text
+            except (TypeError, ValueError):
+                return text if text is not None else v[0]
         buf = ffi.new("char[]", 8192)
         if lib.sq_run_get_text(self._ptr, k, buf, 8192) == lib.SQ_OK:
             return _s(buf)
         raise KeyError("%s: no such key of kind %s" % (key, self.kind))
 
     def _resolved(self, key):
-        """The text of key's value in to_ini()."""
-        section, _, name = key.partition(".")
+        """The text of key's value in to_ini() (None if it is not there)."""
+        section, _, name = key.rpartition(".")  # "scale.3.segments": [scale.3] segments
         current = None
         for line in self.to_ini().splitlines():
             line = line.strip()
@@ -203,7 +209,7 @@ class Run:
                 k, _, val = line.partition("=")
                 if k.strip() == name:
                     return val.split(";")[0].strip()
-        raise KeyError("%s: no such key of kind %s" % (key, self.kind))
+        return None
 
     def update(self, values):
         """Set several keys ({"scale.k_base_Nmm_per_rad": 5.12, ...}), then
