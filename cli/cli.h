@@ -61,7 +61,8 @@ int cli_number(const CliCommand *c, const char *opt, const char *v, double *out)
 int cli_int(const CliCommand *c, const char *opt, const char *v, int lo, int hi, int *out);
 
 /* A message on stderr, as fprintf(stderr, ...) would write it, except
- * that a control byte other than a newline or a tab (from a path, a file
+ * that a control byte other than a newline or a tab, a C1 control
+ * (U+0080-U+009F) or a byte that is not valid UTF-8 (from a path, a file
  * name or a value the user gave) is written as \xNN: a message never puts
  * an escape sequence on the terminal (docs/robustness.md). */
 void cli_err(const char *fmt, ...)

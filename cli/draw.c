@@ -314,10 +314,12 @@ static int on_path(const char *prog) {
   return 0;
 }
 
-static int run_prog(char *const argv[]) {
+/* argv run in the folder cwd (NULL: this one); its exit status, or -1. */
+static int run_prog(char *const argv[], const char *cwd) {
   pid_t pid = fork();
   if (pid < 0) return -1;
   if (pid == 0) {
+    if (cwd && chdir(cwd) != 0) _exit(126);
     execvp(argv[0], argv);
     _exit(127);
   }
@@ -406,23 +408,21 @@ static int animate_source(const char *dir, const char *name_out, const AnimSourc
     goto out;
   }
   {
-    char rate[32], in[4200], tmp[4200], dst[4200];
+    char rate[32], in[] = "frame_%05d.png", tmp[4200], rel[256], dst[4200];
     snprintf(rate, sizeof rate, "%g", fps);
-    size_t k = 0; /* ffmpeg's image pattern: a '%' of the folder's name doubled */
-    for (const char *c = fdir; *c && k + 24 < sizeof in; c++) {
-      if (*c == '%') in[k++] = '%';
-      in[k++] = *c;
-    }
-    snprintf(in + k, sizeof in - k, "/frame_%%05d.png");
     const char *ext = gif ? "gif" : "mp4";
+    /* ffmpeg runs in the frames' folder with names relative to it: the
+     * run folder's own name (a '%', a ':' that ffmpeg reads as a protocol)
+     * never reaches its command line */
+    snprintf(rel, sizeof rel, "../.%s.tmp.%ld.%s", name_out, (long)getpid(), ext);
     snprintf(tmp, sizeof tmp, "%s/.%s.tmp.%ld.%s", dir, name_out, (long)getpid(), ext);
     snprintf(dst, sizeof dst, "%s/%s.%s", dir, name_out, ext);
     char *mp4[] = {"ffmpeg", "-y", "-loglevel", "error", "-framerate", rate, "-i", in,
                    "-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "scale=trunc(iw/2)*2:trunc(ih/2)*2",
-                   tmp, NULL};
+                   rel, NULL};
     char *gf[] = {"ffmpeg", "-y", "-loglevel", "error", "-framerate", rate, "-i", in, "-vf",
-                  "split[a][b];[a]palettegen[p];[b][p]paletteuse", "-loop", "0", tmp, NULL};
-    int st = run_prog(gif ? gf : mp4);
+                  "split[a][b];[a]palettegen[p];[b][p]paletteuse", "-loop", "0", rel, NULL};
+    int st = run_prog(gif ? gf : mp4, fdir);
     if (st != 0 || rename(tmp, dst) != 0) {
       remove(tmp);
       cli_err("squama animate: ffmpeg failed (status %d); the frames are in %s\n", st, fdir);

@@ -153,7 +153,21 @@ int cli_int(const CliCommand *c, const char *opt, const char *v, int lo, int hi,
   return 0;
 }
 
-static int control_byte(unsigned char c) { return (c < 0x20 && c != '\n' && c != '\t') || c == 0x7f; }
+/* The bytes of p[i..] to write as \xNN (n of them), or 0 to copy *len
+ * bytes: C0 controls but newline and tab, DEL, the C1 controls U+0080 to
+ * U+009F (UTF-8 C2 80 to C2 9F: a terminal may take U+009B as CSI), and
+ * any byte that is not part of valid UTF-8 (an 8-bit terminal may). */
+static int escaped(const unsigned char *p, size_t *len) {
+  unsigned char c = p[0];
+  *len = 1;
+  if (c < 0x80) return ((c < 0x20 && c != '\n' && c != '\t') || c == 0x7f) ? 1 : 0;
+  size_t n = c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3 : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
+  for (size_t i = 1; i < n; i++)
+    if ((p[i] & 0xc0) != 0x80) n = 0; /* a cut or broken sequence (p[i] may be the end) */
+  if (n == 0) return 1;
+  *len = n;
+  return c == 0xc2 && p[1] < 0xa0 ? 2 : 0;
+}
 
 void cli_err(const char *fmt, ...) {
   char buf[2048], *p = buf;
@@ -168,22 +182,22 @@ void cli_err(const char *fmt, ...) {
     p = buf; /* out of memory: the message cut short */
   va_end(aq);
   if (n < 0) return;
-  size_t len = strlen(p), bad = 0;
-  for (size_t i = 0; i < len; i++) bad += control_byte((unsigned char)p[i]);
+  const unsigned char *u = (const unsigned char *)p;
+  size_t len = strlen(p), bad = 0, k;
+  for (size_t i = 0; i < len; i += k) bad += (size_t)escaped(u + i, &k);
   char *q = bad ? malloc(len + 3 * bad + 1) : NULL;
   if (q) {
     char *o = q;
-    for (size_t i = 0; i < len; i++) {
-      unsigned char c = (unsigned char)p[i];
-      if (control_byte(c))
-        o += sprintf(o, "\\x%02x", c);
-      else
-        *o++ = (char)c;
+    for (size_t i = 0; i < len; i += k) {
+      int e = escaped(u + i, &k);
+      for (int j = 0; j < e; j++) o += sprintf(o, "\\x%02x", u[i + (size_t)j]);
+      if (!e) memcpy(o, p + i, k), o += k;
+      else k = (size_t)e;
     }
     *o = '\0';
-  } else {
-    for (size_t i = 0; i < len; i++) /* out of memory: a '?' for each */
-      if (control_byte((unsigned char)p[i])) p[i] = '?';
+  } else if (bad) {
+    for (size_t i = 0; i < len; i += k) /* out of memory: a '?' for each */
+      if (escaped(u + i, &k)) p[i] = '?', k = 1;
   }
   fputs(q ? q : p, stderr); /* one write, so that threads' messages never mix */
   free(q);

@@ -29,6 +29,15 @@
 #include <math.h>
 #include <stdlib.h>
 
+/* x rounded up to `digits` significant digits: a bound that, given back
+ * as printed, holds. */
+static double ceil_sig(double x, int digits) {
+  if (!(x > 0.0)) return x;
+  double p = pow(10.0, digits - 1 - (int)floor(log10(x)));
+  double y = ceil(x * p) / p;
+  return y >= x ? y : nextafter(y, INFINITY);
+}
+
 /* Points of a table path (the pivot's arc, the legs' dense points). */
 #define LC_PATH_POINTS 257
 
@@ -193,9 +202,9 @@ sqStatus sq__scene_load_cell(const sqRun *r, sqScene *sc, char *err, size_t err_
   if (d->t_end_s < t_end) {
     sq__err(err, err_sz,
             "run.t_end_s = %g s ends before the load-cell measurement: the approach takes %.6g s "
-            "and load_cell.settle_s = %g s, so the run needs run.t_end_s >= %.6g s (it ends "
+            "and load_cell.settle_s = %g s, so the run needs run.t_end_s >= %.9g s (it ends "
             "there by itself; the shipped files give 1 s)",
-            d->t_end_s, t_stop, d->lc_settle_s, t_end);
+            d->t_end_s, t_stop, d->lc_settle_s, ceil_sig(t_end, 6));
     return SQ_ERR_INPUT;
   }
   sc->t_end_s = t_end;

@@ -102,6 +102,9 @@ grep -q "scale.theta_free_deg: control character 0x1b at character 2 of the valu
 # nor is one in a path the message names (a file name may hold an escape sequence)
 expect 2 "$SQ" run "$T/no$(printf '\033')[31mfile.ini" --out "$T/b5"
 grep -qF 'no\x1b[31mfile.ini: cannot open' "$T/err" && ! grep -q "$(printf '\033')" "$T/err" && ok || bad "a path with a control byte: $(cat -v "$T/err")"
+# the C1 control CSI (U+009B, UTF-8 c2 9b) too, while other UTF-8 stays as it is
+expect 2 "$SQ" run "$T/n$(printf '\303\251')$(printf '\302\233')31m.ini" --out "$T/b5"
+grep -qF "n$(printf '\303\251')\xc2\x9b31m.ini: cannot open" "$T/err" && ok || bad "a path with a C1 control: $(cat -v "$T/err")"
 expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "" --quiet
 grep -q "a folder needs a name" "$T/err" && ok || bad "--out empty: $(cat "$T/err")"
 # a kind's defaults, as a run file that runs

@@ -87,6 +87,10 @@ tail -1 "$T/err" | grep -q '^held no, mu_eff [0-9.]*, peak_resisting_F_N ' && ! 
 PATH=/nonexistent "$SQ" animate "$T/be" --quiet 2>"$T/err"; [ $? = 1 ] && grep -q "ffmpeg was not found" "$T/err" && ok || bad "animate of a belly: $(cat "$T/err")"
 png "$T/be/animation_frames/frame_00000.png" 1200 340
 [ "$(ls "$T/be/animation_frames" | wc -l)" = "$(cut -d, -f1 "$T/be/frames.csv" | sed 1d | uniq | wc -l)" ] && ok || bad "a page per frame of the belly"
+# runs of several kinds together: one figure of the kind two or more are, none of a lone belly
+mkdir -p "$T/mix"; cp -r "$T/be" "$T/mix/a_belly"; cp -r "$T/act" "$T/mix/e1"; cp -r "$T/act" "$T/mix/e2"
+rm -rf "$T/mix/a_belly/animation_frames"
+"$SQ" plot "$T/mix" --quiet 2>"$T/err" && [ -s "$T/mix/fig5.png" ] && [ ! -e "$T/mix/belly.png" ] && ok || bad "runs of two kinds together: $(ls "$T/mix") $(cat "$T/err")"
 { cat "$EX/belly_drag_backward.ini"; printf '\n[sweep]\nparam1 = surface.height_mm\nvalues1 = 3, 4\n'; } > "$T/bsw.ini"
 "$SQ" sweep "$T/bsw.ini" --set run.t_end_s=0.05 --set belly.scales=2 --out "$T/bsw" 2>"$T/err" || bad "belly sweep: $(cat "$T/err")"
 png "$T/bsw/fig7.png" 1000 720
@@ -136,9 +140,11 @@ if command -v ffmpeg >/dev/null; then
   [ "$(stat -c %s "$T/act/engagement.mp4" 2>/dev/null || echo 0)" -gt 2000 ] && ok || bad "engagement.mp4"
   [ ! -e "$T/act/animation_frames" ] && ok || bad "frames left after a made animation"
   "$SQ" animate "$T/act" --quiet --gif --max-frames 5 && [ -s "$T/act/engagement.gif" ] && ok || bad "engagement.gif"
-  # a folder whose name holds a '%' (ffmpeg's image pattern took it for a field)
+  # a folder whose name holds a % (an image pattern field to ffmpeg) or a : (a protocol)
   cp -r "$T/act" "$T/p%dq"
   "$SQ" animate "$T/p%dq" --quiet --max-frames 3 2>"$T/err" && [ -s "$T/p%dq/engagement.mp4" ] && ok || bad "animate of a folder with a %: $(cat "$T/err")"
+  cp -r "$T/act" "$T/an:x"
+  (SQR=$(realpath "$SQ"); cd "$T" && "$SQR" animate "an:x" --quiet --max-frames 3 2>"$T/err") && [ -s "$T/an:x/engagement.mp4" ] && ok || bad "animate of a folder an:x: $(cat "$T/err")"
 else
   echo "test_figures: ffmpeg not installed: the MP4 and GIF checks were skipped" >&2
 fi
