@@ -34,6 +34,13 @@ int cmd_describe(int argc, char **argv) {
       !cli_int(&describe_cmd, "segments", v, 1, SQ_MAX_SEGMENTS, &segments))
     goto end;
   if (kb && !cli_number(&describe_cmd, "k-base-Nmm-per-rad", kb, &kbase)) goto end;
+  double klo, khi; /* the run key's range, as a run file would check it */
+  if (kb && sq_run_key_range("scale.k_base_Nmm_per_rad", &klo, &khi) && !(kbase >= klo && kbase <= khi)) {
+    cli_err("squama describe: --k-base-Nmm-per-rad: %g N*mm/rad is out of range: allowed %g to %g "
+            "(scale.k_base_Nmm_per_rad)\n",
+            kbase, klo, khi);
+    goto end;
+  }
   if (!body) {
     cli_err("squama describe: --body is required (scale or pillar)\n");
     goto end;

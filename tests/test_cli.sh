@@ -25,6 +25,8 @@ expect 2 "$SQ" describe --body wing
 grep -q "wing" "$T/err" && ok || bad "describe names the bad value"
 expect 2 "$SQ" describe --body scale --segments 7
 expect 2 "$SQ" describe --body pillar --segments x
+expect 2 "$SQ" describe --body scale --k-base-Nmm-per-rad 1e300
+grep -q "out of range: allowed 1e-06 to 1e+06" "$T/err" && ok || bad "describe --k-base 1e300: $(cat "$T/err")"
 
 expect 0 "$SQ" cantilever --load-N 0.01,0.1 --out "$T/c"
 head -1 "$T/c/cantilever_tip.csv" | grep -qx 'model,load_N,segments,tip_dx_mm,tip_dy_mm' && ok || bad "tip header"
