@@ -264,34 +264,19 @@ sqStatus sq_fit_load(const char *path, sqRun **base, sqFitDef *f, char *err, siz
               f->start[i], f->lower[i], f->upper[i]);
       goto fail;
     }
-    for (int e = 0; e < 2; e++) { /* both bounds must be valid settings */
-      sqRun *probe = sq_run_copy(run);
-      char v[40], msg[512];
-      snprintf(v, sizeof v, "%.17g", e ? f->upper[i] : f->lower[i]);
-      sqStatus ps = probe ? sq_run_set(probe, f->param[i], v, msg, sizeof msg) : SQ_ERR_NOMEM;
-      sq_run_free(probe);
-      if (ps != SQ_OK) {
-        sq__err(err, err_sz, "%s: [fit]: %s bound: %s", path, e ? "upper" : "lower", msg);
-        goto fail;
-      }
-    }
   }
-  /* the box's corners of every lower and every upper bound, with the run's
-   * other keys: bounds that keys bound each other by (an arm below the
-   * pillar's top) must hold there too */
+  /* each bound a valid setting, and the box's corners of every lower and
+   * every upper bound valid runs with the file's other keys: bounds that
+   * keys bound each other by (an arm below the pillar's top) hold there */
   for (int e = 0; e < 2; e++) {
     sqRun *probe = sq_run_copy(run);
     char msg[512] = "";
-    sqStatus ps = probe ? SQ_OK : SQ_ERR_NOMEM;
-    for (int i = 0; i < f->nparam && ps == SQ_OK; i++) {
-      char v[40];
-      snprintf(v, sizeof v, "%.17g", e ? f->upper[i] : f->lower[i]);
-      ps = sq_run_set(probe, f->param[i], v, msg, sizeof msg);
-    }
-    if (ps == SQ_OK) ps = sq_run_validate(probe, msg, sizeof msg);
+    sqStatus ps = probe ? sq_fit_apply(f, e ? f->upper : f->lower, probe, msg, sizeof msg) : SQ_ERR_NOMEM;
+    int set = ps == SQ_OK;
+    if (set) ps = sq_run_validate(probe, msg, sizeof msg);
     sq_run_free(probe);
     if (ps != SQ_OK) {
-      sq__err(err, err_sz, "%s: [fit]: at every parameter's %s bound: %s", path,
+      sq__err(err, err_sz, "%s: [fit]: %s%s bound: %s", path, set ? "at every parameter's " : "",
               e ? "upper" : "lower", msg);
       st = ps;
       goto fail;

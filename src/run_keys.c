@@ -409,7 +409,7 @@ int sq_run_key_is_real(const sqRun *r, const char *key) {
 int sq__run_key_numeric(const sqRun *r, const char *key) {
   int item;
   const Key *k = key_of(r, key, &item, sq__run_item_numeric);
-  return item >= 0 ? item : k && (sq__run_key_real(k) || k->type == K_INT);
+  return item >= 0 ? item : k && (sq__run_key_real(k) || sq__run_key_whole(k));
 }
 
 int sq_run_key(const char *kind, int i, char *name, size_t name_sz, const char **unit,
@@ -427,16 +427,13 @@ int sq_run_key(const char *kind, int i, char *name, size_t name_sz, const char *
 }
 
 int sq_run_key_range(const char *key, double *lo, double *hi) {
-  for (int j = 0; key && j < NKEYS; j++) {
-    const Key *k = &keys[j];
-    size_t ns = strlen(k->section);
-    if (strncmp(key, k->section, ns) || key[ns] != '.' || strcmp(key + ns + 1, k->name)) continue;
-    if (k->type != K_DOUBLE && k->type != K_INT && k->type != K_ANGLE_OR_INITIAL) return 0;
-    if (lo) *lo = k->lo;
-    if (hi) *hi = k->hi;
-    return 1;
-  }
-  return 0;
+  char section[64];
+  const char *name;
+  const Key *k = key && split_key(key, section, sizeof section, &name) ? find_key(section, name) : NULL;
+  if (!k || !(sq__run_key_real(k) || sq__run_key_whole(k))) return 0;
+  if (lo) *lo = k->lo;
+  if (hi) *hi = k->hi;
+  return 1;
 }
 
 /* The required keys of a kind: common ones, then the kind's. */
