@@ -180,18 +180,15 @@ class Run:
             # sq_run_get reads a choice as its index, and 'initial' (an
             # angle key's start) as the angle it resolves to: the text says
             text = self._resolved(key)
+            if text is None:
+                return v[0]
             if text in ("true", "false"):
                 return text == "true"
-            if lib.sq_run_key_is_real(self._ptr, k):
-                try:
-                    float(text)
-                    return v[0]
-                except (TypeError, ValueError):
-                    return text if text is not None else v[0]
             try:
-                return int(text)
-            except (TypeError, ValueError):
-                return text if text is not None else v[0]
+                float(text)
+            except ValueError:
+                return text  # a choice's name, or 'initial'
+            return v[0] if lib.sq_run_key_is_real(self._ptr, k) else int(v[0])
         buf = ffi.new("char[]", 8192)
         if lib.sq_run_get_text(self._ptr, k, buf, 8192) == lib.SQ_OK:
             return _s(buf)
