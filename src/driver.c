@@ -218,7 +218,7 @@ static int watch(const sqModel *m, const sqState *s, const sqScratch *w, const s
         r->anchor_s_mm = ps->arc_mean;
         r->anchor_F_N = F;
         r->engaged_time_s += s->t - mon[i].start;
-        anchored += e->stop_when_over;
+        anchored += e->stop_when_over || e->stop_when_anchored;
       }
     } else {
       window_clear(&mon[i].aw); /* the window holds only an unbroken contact */

@@ -232,6 +232,10 @@ sqStatus sq__scene_belly(const sqRun *r, sqScene *sc, char *err, size_t err_sz) 
     e->anchor_force_N = d->anchor_force_N; /* a scale that holds (docs/model.md#anchoring) */
     e->anchor_travel_mm = d->anchor_travel_mm;
     e->anchor_slide_mm = d->anchor_slide_mm;
+    /* dragged on a prescribed path, a belly whose scale holds could go no
+     * farther: the run ends there, as an engagement's does, rather than
+     * drive the held scale into its pillar until the contact fails */
+    e->stop_when_anchored = d->drive_kind == SQ_DRIVE_VELOCITY;
   }
   return SQ_OK;
 }

@@ -3,7 +3,8 @@
  * times one pair; on the bare floor the belly slides at the floor's mu;
  * on a level surface without a pull the body stays put; on a wall a light
  * body holds and a heavy one slides; a scale or pillar given its own values
- * ([scale.N], [pillar.N]) is the single pair with those values. */
+ * ([scale.N], [pillar.N]) is the single pair with those values; dragged
+ * on a prescribed path, a belly whose scale anchors ends there. */
 #include "check.h"
 
 #include <squama/squama.h>
@@ -174,7 +175,38 @@ static void test_own_values(void) {
         sp.row[0][3], sb.row[0][3]);
 }
 
+/* One pair, held, dragged backward on its prescribed path until the scale
+ * wedges at its pillar's root: the belly is held (docs/model.md#anchoring),
+ * so the run ends there, anchored, status ok; with anchoring off the same
+ * drag goes on past that time, through the same states. */
+static void test_velocity_anchors(void) {
+  static const char *const pair[] = {"belly.scales", "1", "surface.pillars", "1",
+                                     "belly.pitch_mm", "30", "surface.pitch_mm", "30",
+                                     "belly.x0_mm", "-0.5", "run.t_end_s", "0.18", NULL};
+  static const char *const on[] = {"belly.scales", "1", "surface.pillars", "1",
+                                   "belly.pitch_mm", "30", "surface.pitch_mm", "30",
+                                   "belly.x0_mm", "-0.5", "run.t_end_s", "0.16",
+                                   "run.anchor_force_N", "0", NULL};
+  Scales sa, so;
+  sqRunResult a = run(&sa, pair), o = run(&so, on);
+  double slide = sq_result_number(&a, "slide_mm"), slide_on = sq_result_number(&o, "slide_mm");
+  CHECK(strcmp(a.end_reason, "anchored") == 0, "anchored pair: end_reason %s", a.end_reason);
+  CHECK(sq_result_number(&a, "held") == 1 && sq_result_number(&a, "anchored_scales") == 1,
+        "anchored pair: held, one scale anchored");
+  CHECK(sa.n == 1 && sa.row[0][4] == 1, "scales.csv: the scale anchored");
+  /* it stopped short of t_end, at 26.2 mm/s: 0.18 s would be 4.2 mm */
+  CHECK(slide > 1.0 && slide < 26.2 * 0.16 - 0.5, "anchored pair: slide %g mm", slide);
+  CHECK(strcmp(o.end_reason, "t_end") == 0, "anchoring off: end_reason %s", o.end_reason);
+  CHECK(sq_result_number(&o, "held") == 0 && sq_result_number(&o, "anchored_scales") == 0,
+        "anchoring off: not held");
+  CHECK(slide_on > slide + 0.1, "anchoring off: the drag went on (%g mm against %g)", slide_on, slide);
+  CHECK(sq_result_number(&o, "peak_resisting_F_N") >= sq_result_number(&a, "peak_resisting_F_N"),
+        "anchoring off: the same drag, on to a larger force (%g N against %g)",
+        sq_result_number(&o, "peak_resisting_F_N"), sq_result_number(&a, "peak_resisting_F_N"));
+}
+
 int main(void) {
+  test_velocity_anchors();
   test_independent_pairs();
   test_own_values();
   test_bare_floor();

@@ -777,9 +777,10 @@ typedef struct {
  * stayed at or above anchor_force_N throughout, and it is now above its
  * value at the window's start: the driver has stopped following the target
  * while it keeps coming and the holding force keeps rising.  An anchored
- * monitor with stop_when_over ends the run at once (end_reason "anchored",
- * status SQ_OK): a driver on a prescribed path keeps coming, so what the
- * world does after it is held is not the physics of a held body.  The
+ * monitor with stop_when_over or stop_when_anchored ends the run at once
+ * (end_reason "anchored", status SQ_OK): a driver on a prescribed path keeps
+ * coming, so what the world does after it is held is not the physics of a
+ * held body.  The
  * window is measured in travel: a travel that goes back by more than
  * anchor_travel_mm / 32 (a force-driven carrier may) starts it again.
  */
@@ -803,6 +804,9 @@ typedef struct {
   double anchor_travel_mm;      /**< anchoring: the driver's x travel the window spans (mm), e.g. 0.5 */
   double anchor_slide_mm;       /**< anchoring: the contact moved at most this along the target in
                                      the window (mm), e.g. 0.25 */
+  int stop_when_anchored;       /**< 1: the run ends when this monitor anchors, whether or not
+                                     it has stop_when_over (a belly dragged on a prescribed path:
+                                     the drag cannot go on once a scale holds) */
 } sqEngagementDef;
 
 /** What one engagement monitor saw. */
