@@ -206,7 +206,8 @@ int cmd_scales_needed(int argc, char **argv) {
       if (sq_scales_needed(forces[i], masses[j], incline, mu_body, &r) != SQ_OK) {
         cli_err(
                 "squama scales-needed: force %g N, mass %g kg, incline %g deg, mu_body %g: forces "
-                "and masses must be > 0, the incline in [0, 90] deg, mu_body >= 0\n",
+                "and masses must be > 0, the incline in [0, 90] deg, mu_body >= 0, and the count "
+                "at most 2147483647 scales\n",
                 forces[i], masses[j], incline, mu_body);
         goto end;
       }

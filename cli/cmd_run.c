@@ -182,7 +182,12 @@ int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd) {
 
 int pin_path_table(sqRun *run, const char *cmd, int say) {
   char file[4200], sha[65], err[1024], given[80] = "";
-  if (!sq_run_table_file(run, file, sizeof file)) return EXIT_OK;
+  int tf = sq_run_table_file(run, file, sizeof file);
+  if (tf == 0) return EXIT_OK;
+  if (tf < 0) {
+    if (say) cli_err("squama %s: path.file: %s...: the name is too long\n", cmd, file);
+    return EXIT_INPUT;
+  }
   if (sq_run_get_text(run, "path.sha256", given, sizeof given) == SQ_OK && given[0]) return EXIT_OK;
   if (sq_file_sha256(file, sha, err, sizeof err) != SQ_OK ||
       sq_run_set(run, "path.sha256", sha, err, sizeof err) != SQ_OK) {
@@ -234,7 +239,7 @@ static int write_run_ini(const sqRun *run, OutDir *od, int argc, char **argv) {
   sqRun *copy = sq_run_copy(run);
   if (!copy) return -1;
   char file[4200], err[1024];
-  if (sq_run_table_file(run, file, sizeof file)) {
+  if (sq_run_table_file(run, file, sizeof file) > 0) {
     const char *base = strrchr(file, '/'), *dot;
     base = base ? base + 1 : file;
     dot = strrchr(base, '.');

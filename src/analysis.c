@@ -17,6 +17,7 @@
  */
 #include "core.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -37,6 +38,11 @@ sqStatus sq_estimate_k(const sqLoadCellRow *rows, int n, double mu, sqStiffnessE
   double lo = -INFINITY, hi = INFINITY;
   for (int i = 0; i < n; i++) {
     const sqLoadCellRow *r = &rows[i];
+    if (!isfinite(r->F_N) || !isfinite(r->d1_mm) || !isfinite(r->d2_mm)) {
+      sq__err(err, err_sz, "scale %s: F = %g N, d1 = %g mm, d2 = %g mm: must be finite", r->scale,
+              r->F_N, r->d1_mm, r->d2_mm);
+      return SQ_ERR_INPUT;
+    }
     double th = r->theta_o_deg * SQ_DEG;
     if (!(th > 0.0) || !isfinite(th)) {
       sq__err(err, err_sz, "scale %s: theta_o = %g deg: must be > 0", r->scale, r->theta_o_deg);
@@ -72,7 +78,9 @@ sqStatus sq_scales_needed(double F, double m, double incline_deg, double mu_body
   double load = o->weight_N * (sin(a) - mu_body * cos(a));
   o->load_N = load > 0.0 ? load : 0.0;
   o->share_of_weight = F / o->weight_N;
-  o->scales_needed = o->load_N > 0.0 ? (int)ceil(o->load_N / F - 1e-12) : 0;
+  double n = o->load_N > 0.0 ? ceil(o->load_N / F - 1e-12) : 0.0;
+  if (!(n <= (double)INT_MAX)) return SQ_ERR_INPUT; /* more scales than an int counts */
+  o->scales_needed = (int)n;
   return SQ_OK;
 }
 

@@ -246,20 +246,45 @@ static int at_rest(const sqModel *m, const sqState *s, const sqDriveDef *d) {
 }
 
 static sqStatus check_def(const sqModel *m, const sqDriveDef *d, char *err, size_t err_sz) {
+  /* each field refused by name, with its value */
   if (!(d->t_end_s > 0.0) || !isfinite(d->t_end_s) || !(d->output_interval_s > 0.0) ||
-      !(d->frame_interval_s > 0.0) || !(d->max_wall_s >= 0.0) || !(d->max_steps >= 0.0) ||
-      !(d->rest_rate_rad_s >= 0.0) || !isfinite(d->rest_after_s) ||
-      d->stop_observer >= d->observer_count || d->stop_observer < -1 ||
-      (d->stop_observer >= 0 && !isfinite(d->stop_at))) {
+      !(d->frame_interval_s > 0.0)) {
     sq__err(err, err_sz,
-            "drive: t_end %g s, output interval %g s and frame interval %g s must be > 0, "
-            "budgets >= 0",
+            "drive: t_end %g s, output interval %g s and frame interval %g s must be > 0 "
+            "(t_end finite)",
             d->t_end_s, d->output_interval_s, d->frame_interval_s);
+    return SQ_ERR_INPUT;
+  }
+  if (!(d->max_wall_s >= 0.0) || !(d->max_steps >= 0.0)) {
+    sq__err(err, err_sz, "drive: budgets max_wall %g s and max_steps %g must be >= 0 (0: none)",
+            d->max_wall_s, d->max_steps);
+    return SQ_ERR_INPUT;
+  }
+  if (!(d->rest_rate_rad_s >= 0.0) || !isfinite(d->rest_after_s)) {
+    sq__err(err, err_sz,
+            "drive: rest rate %g rad/s must be >= 0 (0: off) and rest_after %g s finite",
+            d->rest_rate_rad_s, d->rest_after_s);
     return SQ_ERR_INPUT;
   }
   if (d->observer_count < 0 || (d->observer_count > 0 && !d->observers) ||
       d->engagement_count < 0 || (d->engagement_count > 0 && !d->engagements)) {
-    sq__err(err, err_sz, "drive: observer or engagement count without a table");
+    sq__err(err, err_sz, "drive: %d observers and %d engagements: a count must be >= 0, with its table",
+            d->observer_count, d->engagement_count);
+    return SQ_ERR_INPUT;
+  }
+  if (d->stop_observer >= d->observer_count || d->stop_observer < -1) {
+    sq__err(err, err_sz, "drive: stop_observer %d: must be -1 (none) or an observer, 0 to %d",
+            d->stop_observer, d->observer_count - 1);
+    return SQ_ERR_INPUT;
+  }
+  if (d->stop_observer >= 0 && d->observers[d->stop_observer].kind == SQ_OBSERVE_PAIR_STATE) {
+    sq__err(err, err_sz, "drive: stop_observer %d (%s): a label, not a value to stop at",
+            d->stop_observer,
+            d->observers[d->stop_observer].name ? d->observers[d->stop_observer].name : "(unnamed)");
+    return SQ_ERR_INPUT;
+  }
+  if (d->stop_observer >= 0 && !isfinite(d->stop_at)) {
+    sq__err(err, err_sz, "drive: stop_at %g: must be finite", d->stop_at);
     return SQ_ERR_INPUT;
   }
   for (int i = 0; i < d->observer_count; i++) {

@@ -411,10 +411,90 @@ static sqStatus search_once(SearchCtx *c, int a, double *u, int budget, double s
   return SQ_OK;
 }
 
+/* A caller's fit, checked as sq_fit_load checks a file's: the box and the
+ * search's settings (a struct filled by hand reaches NLopt and the arrays
+ * only in range). */
+static sqStatus search_check(const sqFitDef *f, char *err, size_t err_sz) {
+  if (f->nparam < 1 || f->nparam > SQ_FIT_MAX) {
+    sq__err(err, err_sz, "fit: nparam = %d: must be from 1 to %d", f->nparam, SQ_FIT_MAX);
+    return SQ_ERR_INPUT;
+  }
+  for (int i = 0; i < f->nparam; i++) {
+    if (!(isfinite(f->lower[i]) && isfinite(f->upper[i]) && f->lower[i] < f->upper[i])) {
+      sq__err(err, err_sz, "fit: parameter %d: lower %g must be below upper %g, both finite",
+              i + 1, f->lower[i], f->upper[i]);
+      return SQ_ERR_INPUT;
+    }
+    if (f->have_start && !(f->start[i] >= f->lower[i] && f->start[i] <= f->upper[i])) {
+      sq__err(err, err_sz, "fit: parameter %d: start %g is outside [%g, %g]", i + 1, f->start[i],
+              f->lower[i], f->upper[i]);
+      return SQ_ERR_INPUT;
+    }
+  }
+  if (f->algorithm < 0 || f->algorithm > 8 || f->local < 0 || f->local >= FIT_LOCAL_ALGOS) {
+    sq__err(err, err_sz,
+            "fit: algorithm %d must be from 0 to 8 (sbplx ... mlsl) and local %d from 0 to 3 "
+            "(sbplx, neldermead, bobyqa, cobyla)",
+            f->algorithm, f->local);
+    return SQ_ERR_INPUT;
+  }
+  if (f->starts < 1 || f->starts > 100 || !(f->xtol_rel > 0.0 && f->xtol_rel <= 1.0) ||
+      f->max_evals < 1 || f->max_evals > 10000000 || f->local_evals < 0 ||
+      f->local_evals >= f->max_evals) {
+    sq__err(err, err_sz,
+            "fit: starts %d must be from 1 to 100, xtol_rel %g in (0, 1], max_evals %d from 1 "
+            "to 1e7 and local_evals %d from 0 to below max_evals",
+            f->starts, f->xtol_rel, f->max_evals, f->local_evals);
+    return SQ_ERR_INPUT;
+  }
+  return SQ_OK;
+}
+
+/* The run side of a caller's fit: its keys real-valued keys of base's kind,
+ * each once, its targets result values, and (with scored) their
+ * measurements and tolerances numbers: an objective may be evaluated before
+ * the measurements are known, for its simulated values. */
+static sqStatus fit_check(const sqFitDef *f, const sqRun *base, int scored, char *err,
+                          size_t err_sz) {
+  if (f->nparam < 1 || f->nparam > SQ_FIT_MAX || f->ntarget < 1 || f->ntarget > SQ_FIT_MAX) {
+    sq__err(err, err_sz, "fit: nparam = %d and ntarget = %d: each must be from 1 to %d",
+            f->nparam, f->ntarget, SQ_FIT_MAX);
+    return SQ_ERR_INPUT;
+  }
+  for (int i = 0; i < f->nparam; i++) {
+    if (!memchr(f->param[i], '\0', sizeof f->param[i]) || !sq_run_key_is_real(base, f->param[i])) {
+      sq__err(err, err_sz, "fit: parameter %d, '%.*s': not a real-valued run key of kind %s", i + 1,
+              (int)sizeof f->param[i], f->param[i], sq_run_kind(base));
+      return SQ_ERR_INPUT;
+    }
+    for (int j = 0; j < i; j++)
+      if (!strcmp(f->param[i], f->param[j])) {
+        sq__err(err, err_sz, "fit: parameter '%s' is given twice", f->param[i]);
+        return SQ_ERR_INPUT;
+      }
+  }
+  for (int t = 0; t < f->ntarget; t++) {
+    if (!memchr(f->target[t], '\0', sizeof f->target[t]) || !is_target(base, f->target[t])) {
+      sq__err(err, err_sz, "fit: target %d, '%.*s': not a result value a fit can match", t + 1,
+              (int)sizeof f->target[t], f->target[t]);
+      return SQ_ERR_INPUT;
+    }
+    if (scored &&
+        (!isfinite(f->measured[t]) || !(isfinite(f->tolerance[t]) && f->tolerance[t] > 0.0))) {
+      sq__err(err, err_sz, "fit: target %s: measured %g must be finite and tolerance %g > 0",
+              f->target[t], f->measured[t], f->tolerance[t]);
+      return SQ_ERR_INPUT;
+    }
+  }
+  return SQ_OK;
+}
+
 sqStatus sq__search(const sqFitDef *f, sqSearchFn fn, void *user, volatile int *interrupt,
                     sqSearchResult *res, char *err, size_t err_sz) {
   memset(res, 0, sizeof *res);
   res->best_f = HUGE_VAL;
+  sqStatus chk = search_check(f, err, err_sz);
+  if (chk != SQ_OK) return chk;
   int n = f->nparam;
   SearchCtx c = {f, fn, user, interrupt, res, NULL};
   double u[SQ_FIT_MAX];
@@ -468,7 +548,16 @@ typedef struct {
 } FitRunCtx;
 
 sqStatus sq_fit_apply(const sqFitDef *f, const double *x, sqRun *run, char *err, size_t err_sz) {
+  if (f->nparam < 1 || f->nparam > SQ_FIT_MAX) {
+    sq__err(err, err_sz, "fit: nparam = %d: must be from 1 to %d", f->nparam, SQ_FIT_MAX);
+    return SQ_ERR_INPUT;
+  }
   for (int i = 0; i < f->nparam; i++) {
+    if (!memchr(f->param[i], '\0', sizeof f->param[i])) {
+      sq__err(err, err_sz, "fit: parameter %d: its name has no end within %d bytes", i + 1,
+              (int)sizeof f->param[i]);
+      return SQ_ERR_INPUT;
+    }
     char v[40];
     snprintf(v, sizeof v, "%.17g", x[i]);
     sqStatus st = sq_run_set(run, f->param[i], v, err, err_sz);
@@ -479,9 +568,10 @@ sqStatus sq_fit_apply(const sqFitDef *f, const double *x, sqRun *run, char *err,
 
 double sq_fit_objective(const sqFitDef *f, const sqRun *base, const double *x, double *sim,
                         sqRunResult *res, sqStatus *st) {
-  sqRun *d = sq_run_copy(base);
   char err[512];
   memset(res, 0, sizeof *res);
+  if ((*st = fit_check(f, base, 0, err, sizeof err)) != SQ_OK) return HUGE_VAL;
+  sqRun *d = sq_run_copy(base);
   *st = d ? sq_fit_apply(f, x, d, err, sizeof err) : SQ_ERR_NOMEM;
   if (*st == SQ_OK) *st = sq_run_execute(d, NULL, res, err, sizeof err);
   sq_run_free(d);
@@ -518,6 +608,8 @@ sqStatus sq_fit_run(const sqFitDef *f, const sqRun *base, sqFitProgress progress
                     volatile int *interrupt, sqFitResult *res, char *err, size_t err_sz) {
   memset(res, 0, sizeof *res);
   res->objective = HUGE_VAL;
+  sqStatus chk = fit_check(f, base, 1, err, err_sz);
+  if (chk != SQ_OK) return chk;
   FitRunCtx c = {f, base, res, progress, user, 0};
   sqSearchResult sr;
   sqStatus st = sq__search(f, fit_eval, &c, interrupt, &sr, err, err_sz);

@@ -20,6 +20,7 @@
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -575,6 +576,10 @@ static sqStatus step_state(const sqModel *m, sqState *s, sqIntegrator *in, doubl
  * is not the one this integrator stepped last (or was set since) has GSL's
  * or ARKODE's own memory started again, from the state's own step. */
 sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max) {
+  if (isnan(t_max)) return SQ_ERR_INPUT;
+  /* no limit: one step of the method's own size (an infinite stop time
+   * would put the implicit method's state at t = inf) */
+  if (t_max > DBL_MAX) t_max = DBL_MAX;
   sqStatus st = bind(m, s, in);
   if (st != SQ_OK) return st;
   sqRunMemory *r = &s->mem;

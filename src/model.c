@@ -265,7 +265,8 @@ sqStatus sq_model_build(const sqWorldDef *def, sqModel **out, char *err, size_t 
     if (!isfinite(ld->r_mm) || ld->r_mm < 0.0 || ld->r_mm > ds || !isfinite(ld->fx_N) ||
         !isfinite(ld->fy_N) || !isfinite(ld->ramp_s) || ld->ramp_s < 0.0) {
       sq__err(err, err_sz,
-              "load %d: r = %g mm must be in [0, %g], forces finite, ramp >= 0 s", l, ld->r_mm, ds);
+              "load %d: r = %g mm must be in [0, %g], forces (%g, %g) N finite, ramp %g s >= 0",
+              l, ld->r_mm, ds, ld->fx_N, ld->fy_N, ld->ramp_s);
       return SQ_ERR_INPUT;
     }
   }
@@ -438,7 +439,7 @@ int sq_model_body_kinematic(const sqModel *m, int body) {
 }
 
 double sq_model_body_length_mm(const sqModel *m, int body) {
-  if (body < 0 || body >= m->body_count) return 0.0;
+  if (body < 0 || body >= m->body_count) return NAN; /* as every reading of a body it lacks */
   return m->bodies[body].length;
 }
 

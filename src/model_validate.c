@@ -80,7 +80,8 @@ static sqStatus validate_contact(const sqWorldDef *w, char *err, size_t err_sz) 
 static sqStatus validate_path(const sqPathDef *p, const char *what, char *err, size_t err_sz) {
   if (!isfinite(p->x0_mm) || !isfinite(p->y0_mm) || !isfinite(p->vx_mm_s) ||
       !isfinite(p->vy_mm_s)) {
-    sq__err(err, err_sz, "%s: path values must be finite", what);
+    sq__err(err, err_sz, "%s: path x0 %g mm, y0 %g mm, vx %g mm/s, vy %g mm/s: must be finite",
+            what, p->x0_mm, p->y0_mm, p->vx_mm_s, p->vy_mm_s);
     return SQ_ERR_INPUT;
   }
   if (p->kind != SQ_PATH_FIXED && p->kind != SQ_PATH_CONSTANT_VELOCITY &&
@@ -191,7 +192,8 @@ static sqStatus validate_body(const sqBodyDef *d, int b, int nmat, int ncar, cha
     }
   }
   if (!isfinite(d->rest_direction_deg) || !isfinite(d->initial_direction_deg)) {
-    sq__err(err, err_sz, "body %d (%s): angles must be finite", b, nm);
+    sq__err(err, err_sz, "body %d (%s): rest direction %g deg and initial direction %g deg: must be finite",
+            b, nm, d->rest_direction_deg, d->initial_direction_deg);
     return SQ_ERR_INPUT;
   }
   char what[96];

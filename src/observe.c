@@ -256,8 +256,8 @@ sqStatus sq__observer_check(const sqModel *m, const sqObserverDef *o, int i, int
       o->since_engagement < -1 || !isfinite(o->scale) || !isfinite(o->offset)) {
     sq__err(err, err_sz,
             "observer %d (%s): minus %d must name an earlier observer, since_engagement %d a "
-            "monitor, scale and offset be finite",
-            i, nm, o->minus, o->since_engagement);
+            "monitor, scale %g and offset %g be finite",
+            i, nm, o->minus, o->since_engagement, o->scale, o->offset);
     return SQ_ERR_INPUT;
   }
   return SQ_OK;

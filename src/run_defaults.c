@@ -156,8 +156,10 @@ const char *sq_run_kind_name(int i) { return i >= 0 && i < SQ_KIND_COUNT ? sq__k
 int sq_run_table_file(const sqRun *r, char *path, size_t n) {
   if (r->p.kind != SQ_KIND_ENGAGEMENT || r->p.path_kind != SQ_RUNPATH_TABLE || !r->p.path_file[0])
     return 0;
-  sq__run_path(r, r->p.path_file, path, n);
-  return 1;
+  char full[sizeof r->base_dir + sizeof r->p.path_file + 1];
+  sq__run_path(r, r->p.path_file, full, sizeof full);
+  if (n > 0) snprintf(path, n, "%s", full);
+  return strlen(full) < n ? 1 : -1; /* -1: it does not fit; path holds its first n - 1 bytes */
 }
 
 void sq__run_path(const sqRun *r, const char *file, char *out, size_t n) {

@@ -127,7 +127,9 @@ sqStatus sq_cantilever_run(const sqCantileverDef *def, sqCantileverResult **out,
     return SQ_ERR_INPUT;
   }
   if (!(def->relax_tol_rel > 0.0) || !(def->t_max_s > 0.0) || !(def->load_ramp_s >= 0.0)) {
-    sq__err(err, err_sz, "cantilever: relax_tol_rel, t_max and load_ramp must be positive");
+    sq__err(err, err_sz,
+            "cantilever: relax_tol_rel %g and t_max %g s must be > 0, load_ramp %g s >= 0",
+            def->relax_tol_rel, def->t_max_s, def->load_ramp_s);
     return SQ_ERR_INPUT;
   }
   sqBodyDef pillar;

@@ -347,6 +347,7 @@ static void derived_name(const sqRun *base, const char *param, const char *what,
 
 void sq_sweep_crest_header(const sqSweep *sw, const sqRun *base, char *buf, size_t n) {
   size_t k = 0;
+  if (n == 0) return; /* as every (buf, n) writer: nothing to write into */
   buf[0] = '\0';
   for (int d = 1; d < sw->dims && k < n; d++) {
     const char *name = strchr(sw->param[d], '.');

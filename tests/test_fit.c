@@ -168,6 +168,68 @@ static void test_scales_needed(void) {
   sq_scales_needed(0.5, 0.73, 10, 0.3, &r);
   CHECK(r.scales_needed == 0 && r.load_N == 0, "body friction alone holds a shallow incline");
   CHECK(sq_scales_needed(-1, 0.73, 90, 0, &r) == SQ_ERR_INPUT, "negative force refused");
+  /* 8.5e12 scales: more than an int counts, refused rather than wrapped */
+  r.scales_needed = 7;
+  CHECK(sq_scales_needed(1e-6, 1e6, 60, 0, &r) == SQ_ERR_INPUT && r.scales_needed == 7,
+        "a count beyond INT_MAX refused (%d)", r.scales_needed);
+  CHECK(sq_scales_needed(1e-300, 1e300, 90, 0, &r) == SQ_ERR_INPUT, "an infinite count refused");
+}
+
+/* A fit filled by the caller, not read from a file: every field out of its
+ * range is refused by name before a run or an NLopt call (an index past
+ * the arrays used to read and write out of bounds). */
+static void test_caller_fit(void) {
+  char path[1024], err[1024];
+  snprintf(path, sizeof path, "%s/examples/table3_scale1_rigid_frictionless.ini", SQUAMA_SOURCE_DIR);
+  sqRun *base;
+  sqFitDef good;
+  CHECK(sq_fit_load(path, &base, &good, err, sizeof err) == SQ_OK, "%s", err);
+  struct {
+    const char *what, *says;
+    void (*spoil)(sqFitDef *);
+  } cases[] = {
+      {"algorithm 42", "algorithm 42", NULL}, {"local 9", "local 9", NULL},
+      {"nparam 99", "nparam = 99", NULL},     {"ntarget 99", "ntarget = 99", NULL},
+      {"max_evals 0", "max_evals 0", NULL},   {"tolerance 0", "tolerance 0", NULL},
+      {"lower > upper", "must be below upper", NULL}, {"unknown key", "not a real-valued", NULL},
+      {"unknown target", "not a result value", NULL}, {"starts 0", "starts 0", NULL},
+      {"xtol NaN", "xtol_rel nan", NULL},     {"unterminated key", "not a real-valued", NULL},
+  };
+  int nc = (int)(sizeof cases / sizeof cases[0]);
+  for (int c = 0; c < nc; c++) {
+    sqFitDef f = good;
+    switch (c) {
+    case 0: f.algorithm = 42; break;
+    case 1: f.local = 9; break;
+    case 2: f.nparam = 99; break;
+    case 3: f.ntarget = 99; break;
+    case 4: f.max_evals = 0; break;
+    case 5: f.tolerance[0] = 0.0; break;
+    case 6: f.lower[0] = f.upper[0] + 1.0; f.have_start = 0; break;
+    case 7: snprintf(f.param[0], sizeof f.param[0], "scale.no_such_key"); break;
+    case 8: snprintf(f.target[0], sizeof f.target[0], "no_such_value"); break;
+    case 9: f.starts = 0; break;
+    case 10: f.xtol_rel = NAN; break;
+    default: memset(f.param[0], 'a', sizeof f.param[0]); break;
+    }
+    sqFitResult res;
+    int evals = 0;
+    err[0] = '\0';
+    sqStatus st = sq_fit_run(&f, base, NULL, NULL, NULL, &res, err, sizeof err);
+    evals = res.evals;
+    CHECK(st == SQ_ERR_INPUT && strstr(err, cases[c].says) && evals == 0,
+          "%s: %s, %d runs: %s", cases[c].what, sq_status_name(st), evals, err);
+    if (c == 2 || c == 3 || c == 7 || c == 8 || c == 11) { /* what an evaluation reads */
+      double sim[SQ_FIT_MAX];
+      sqRunResult rr;
+      sq_fit_objective(&f, base, f.start, sim, &rr, &st);
+      CHECK(st == SQ_ERR_INPUT, "%s: sq_fit_objective %s", cases[c].what, sq_status_name(st));
+    }
+  }
+  sqFitDef f = good;
+  f.nparam = -1;
+  CHECK(sq_fit_apply(&f, good.start, base, err, sizeof err) == SQ_ERR_INPUT, "apply: nparam -1");
+  sq_run_free(base);
 }
 
 static void test_bad_tables(void) {
@@ -264,6 +326,7 @@ static void test_bounds_together(void) {
 }
 
 int main(void) {
+  test_caller_fit();
   test_bounds_together();
   test_table3_reproducing();
   test_table2();

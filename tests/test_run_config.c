@@ -327,8 +327,40 @@ static void test_sweep_keys(void) {
     }
 }
 
+/* The (buf, n) writers write nothing into n = 0 and say when a name does
+ * not fit: sq_run_table_file gives -1 with a cut name, not 1. */
+static void test_short_buffers(void) {
+  char err[512], buf[8];
+  write_file("tbl_long_name.csv", "t,x,y\n0,0,0\n1,1,0\n", 0);
+  char ini[1024];
+  snprintf(ini, sizeof ini,
+           "%s[path]\nkind = table\nfile = tbl_long_name.csv\n[sweep]\nparam1 = "
+           "scale.theta_free_deg\nvalues1 = 10, 12\nparam2 = scale.k_base_Nmm_per_rad\n"
+           "values2 = 4, 5\n",
+           good);
+  const char *p = write_file("tbl.ini", ini, 0);
+  sqRun *b = NULL;
+  sqSweep *sw = NULL;
+  CHECK(sq_sweep_load(p, &b, &sw, err, sizeof err) == SQ_OK, "%s", err);
+  if (!b || !sw) return;
+  char full[2200];
+  CHECK(sq_run_table_file(b, full, sizeof full) == 1 && strstr(full, "tbl_long_name.csv"), "%s", full);
+  memset(buf, 'x', sizeof buf);
+  CHECK(sq_run_table_file(b, buf, 5) == -1 && strlen(buf) == 4 && buf[5] == 'x',
+        "a name cut to 4 bytes is -1: '%s'", buf);
+  memset(buf, 'x', sizeof buf);
+  sq_sweep_crest_header(sw, b, buf, 0);
+  sq_sweep_header(sw, b, buf, 0);
+  CHECK(buf[0] == 'x', "n = 0: nothing written");
+  sq_sweep_crest_header(sw, b, buf, sizeof buf);
+  CHECK(strlen(buf) == sizeof buf - 1, "a crest header cut to its buffer");
+  sq_sweep_free(sw);
+  sq_run_free(b);
+}
+
 int main(void) {
   if (!mkdtemp(dir)) return 1;
+  test_short_buffers();
   test_sweep_keys();
   test_run_files();
   test_paths();

@@ -268,7 +268,89 @@ static void test_state_of_another_model(void) {
   sq_model_free(two);
 }
 
+/* sq_step's limit for every method: +Inf is no limit (one ordinary step;
+ * the implicit and automatic methods used to put the state at t = inf and
+ * say SQ_OK), NaN is refused, a limit at the state's time takes no step. */
+static void test_step_limits(void) {
+  sqModel *m = pairs_world(1, 0.0, 0);
+  if (!m) return;
+  static const sqIntegratorKind kinds[] = {SQ_INTEGRATOR_RK4, SQ_INTEGRATOR_RKF45,
+                                           SQ_INTEGRATOR_RK8PD, SQ_INTEGRATOR_IMPLICIT,
+                                           SQ_INTEGRATOR_AUTO};
+  for (int k = 0; k < 5; k++) {
+    char err[256];
+    sqIntegratorDef d = sq_default_integrator_def();
+    d.kind = kinds[k];
+    d.dt_s = 1e-7;
+    d.abs_tol = d.rel_tol = 1e-6;
+    sqIntegrator *in = NULL;
+    sqState *s = NULL;
+    CHECK(sq_integrator_new(m, &d, &in, err, sizeof err) == SQ_OK && sq_state_new(m, &s) == SQ_OK,
+          "%s", err);
+    if (!in || !s) continue;
+    for (int i = 0; i < 3; i++) {
+      double t0 = sq_state_time_s(s);
+      sqStatus st = sq_step(m, s, in, INFINITY);
+      double t = sq_state_time_s(s), x = NAN, y = NAN;
+      sq_state_node(m, s, 0, 0, &x, &y);
+      CHECK(st == SQ_OK && isfinite(t) && t > t0 && t < 1.0 && isfinite(x) && isfinite(y),
+            "method %d, step %d to +Inf: %s, t = %g s, base (%g, %g)", k, i, sq_status_name(st),
+            t, x, y);
+    }
+    double t = sq_state_time_s(s);
+    CHECK(sq_step(m, s, in, NAN) == SQ_ERR_INPUT && sq_state_time_s(s) == t,
+          "method %d: NaN refused, the state kept", k);
+    CHECK(sq_step(m, s, in, t) == SQ_OK && sq_state_time_s(s) == t, "method %d: no step to t", k);
+    sq_state_free(s);
+    sq_integrator_free(in);
+  }
+  CHECK(isnan(sq_model_body_length_mm(m, 2)) && isnan(sq_model_body_length_mm(m, -1)) &&
+            sq_model_body_length_mm(m, 0) > 0.0,
+        "a body the model lacks has no length");
+  sq_model_free(m);
+}
+
+/* sq_drive names the field at fault, with its value. */
+static void test_drive_messages(void) {
+  sqModel *m = pairs_world(1, 0.0, 0);
+  sqState *s = NULL;
+  if (!m || sq_state_new(m, &s) != SQ_OK) return;
+  sqObserverDef obs[2];
+  memset(obs, 0, sizeof obs);
+  obs[0].name = "t_s";
+  obs[0].kind = SQ_OBSERVE_TIME;
+  obs[1].name = "pair_state";
+  obs[1].kind = SQ_OBSERVE_PAIR_STATE;
+  obs[1].body = 0;
+  obs[1].other = 1;
+  for (int i = 0; i < 2; i++) obs[i].minus = obs[i].since_engagement = -1, obs[i].scale = 1.0;
+  for (int c = 0; c < 5; c++) {
+    sqDriveDef d = sq_default_drive_def();
+    d.t_end_s = 1e-4;
+    d.integrator.dt_s = 1e-7;
+    d.observer_count = 2;
+    d.observers = obs;
+    const char *want = "";
+    switch (c) {
+    case 0: d.stop_observer = 9; want = "stop_observer 9"; break;
+    case 1: d.stop_observer = 0; d.stop_at = NAN; want = "stop_at nan"; break;
+    case 2: d.rest_rate_rad_s = NAN; want = "rest rate nan"; break;
+    case 3: d.observer_count = -1; want = "-1 observers"; break;
+    default: d.stop_observer = 1; d.stop_at = 0.0; want = "a label"; break;
+    }
+    char err[512] = "";
+    sqDriveResult res;
+    sqStatus st = sq_drive(m, s, &d, NULL, &res, err, sizeof err);
+    CHECK(st == SQ_ERR_INPUT && strstr(err, want) && sq_state_time_s(s) == 0.0,
+          "drive case %d: %s: '%s' should say '%s'", c, sq_status_name(st), err, want);
+  }
+  sq_state_free(s);
+  sq_model_free(m);
+}
+
 int main(void) {
+  test_step_limits();
+  test_drive_messages();
   test_state_of_another_model();
   test_node_from();
   test_bound_is_a_bound();

@@ -459,14 +459,15 @@ SQ_API int sq_model_dof(const sqModel *m);
 SQ_API int sq_model_state_size(const sqModel *m);
 SQ_API int sq_model_carrier_count(const sqModel *m);
 SQ_API const char *sq_model_carrier_name(const sqModel *m, int carrier);
-/** The carrier body `body` rides, or -1. */
+/** The carrier body `body` rides, or -1 (also for a body the model lacks). */
 SQ_API int sq_model_body_carrier(const sqModel *m, int body);
 SQ_API const char *sq_model_body_name(const sqModel *m, int body);
 /** Index of the body named `name`, or -1. */
 SQ_API int sq_model_find_body(const sqModel *m, const char *name);
-/** Whether a body is kinematic (moved only by its path). */
+/** Whether a body is kinematic (moved only by its path); 0 for a body the
+ * model lacks. */
 SQ_API int sq_model_body_kinematic(const sqModel *m, int body);
-/** Total length of a body (mm). */
+/** Total length of a body (mm); NaN for a body the model lacks. */
 SQ_API double sq_model_body_length_mm(const sqModel *m, int body);
 /** Derived properties of segment `seg` (1..n) of `body`. */
 SQ_API sqStatus sq_model_segment(const sqModel *m, int body, int seg, sqSegmentProps *out);
@@ -508,8 +509,9 @@ SQ_API void sq_state_reset(const sqModel *m, sqState *s);
  * src to dst; both made for the same model. */
 SQ_API sqStatus sq_state_copy(const sqModel *m, sqState *dst, const sqState *src);
 SQ_API double sq_state_time_s(const sqState *s);
-/** The state vector (sq_model_state_size values: angles in rad, then rates
- * in rad/s) into y. */
+/** The state vector (sq_model_state_size values: the coordinates, angles
+ * in rad then carrier coordinates in mm, then their rates in rad/s and
+ * mm/s) into y. */
 SQ_API void sq_state_get(const sqModel *m, const sqState *s, double *y);
 /** Set time and state vector; the contact history is cleared and rebuilt
  * before the next step. */
@@ -667,16 +669,20 @@ SQ_API sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, 
 SQ_API void sq_integrator_free(sqIntegrator *in);
 
 /**
- * Advance the state by one step (RK4: dt; adaptive: one accepted step of
- * at most t_max - t), then update the contact history at the accepted
- * state.  If the step itself fails, the state is left at the last good
- * step; a check of the new state (RK4's energy check, the contact's
- * penetration limit) that fails leaves it at that state, where it failed.
+ * Advance the state by one step (RK4: dt, or t_max - t if that is shorter;
+ * adaptive: one accepted step of at most t_max - t), then update the
+ * contact history at the accepted state.  t_max_s = +Inf sets no limit; a
+ * t_max_s at or before the state's time takes no step and returns SQ_OK
+ * (a loop of sq_step must move t_max_s on); NaN is SQ_ERR_INPUT.  If the
+ * step itself fails, the state is left at the last good step; a check of
+ * the new state (RK4's energy check, the contact's penetration limit)
+ * that fails leaves it at that state, where it failed.
  */
 SQ_API sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t_max_s);
 
 /** Advance to t_end_s exactly (the last fixed step is shortened); a
- * t_end_s that is not finite is SQ_ERR_INPUT (infinity would never end). */
+ * t_end_s that is not finite is SQ_ERR_INPUT (infinity would never end),
+ * and one at or before the state's time returns SQ_OK without moving. */
 SQ_API sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end_s);
 
 /** The largest stable RK4 step at the integrator's last check (s); Inf
@@ -690,8 +696,10 @@ SQ_API double sq_integrator_min_stable_dt_s(const sqIntegrator *in);
 
 /**
  * The right-hand side at the state's time and configuration: dydt gets
- * sq_model_state_size values (the rates, then the angular accelerations in
- * rad/s^2).  Counts as one evaluation in the state's statistics.
+ * sq_model_state_size values (the rates, rad/s and mm/s, then the angular
+ * accelerations in rad/s^2 and the carriers' in mm/s^2), in the state
+ * vector's order.  dydt NULL evaluates into the integrator's own scratch.
+ * Counts as one evaluation in the state's statistics.
  */
 SQ_API sqStatus sq_eval_rhs(const sqModel *m, sqState *s, sqIntegrator *in, double *dydt);
 
@@ -845,7 +853,8 @@ typedef struct {
                                      when every flexible segment turns slower than this (rad/s) */
   double rest_after_s;          /**< see rest_rate_rad_s (s) */
   int stop_observer;            /**< >= 0: stop at an output time once this observer's value
-                                     (scale and offset applied) reaches stop_at; -1 (default) none */
+                                     (scale and offset applied) reaches stop_at; -1 (default) none;
+                                     a label (SQ_OBSERVE_PAIR_STATE) is refused */
   double stop_at;               /**< see stop_observer, in the observer's unit */
   int stop_below;               /**< 1: stop when the value falls to stop_at or below instead */
   const char *stop_reason;      /**< the end_reason then (default "limit"); copied */
@@ -1044,7 +1053,9 @@ SQ_API int sq_run_key_is_real(const sqRun *r, const char *key);
  * 2 million steps, about 10 minutes of the paper's engagement on one core. */
 #define SQ_RUN_DEFAULT_MAX_STEPS 1e8
 /** 1 if the run reads its base path from a table file (path.kind =
- * table), with that file's name resolved from the run file's folder. */
+ * table), with that file's name resolved from the run file's folder in
+ * path; 0 if it does not; -1 if the name does not fit in n bytes (path then
+ * holds its first n - 1). */
 SQ_API int sq_run_table_file(const sqRun *r, char *path, size_t n);
 /** Cross-key checks (after all keys are set), and the step budget: a
  * fixed-step run of more than run.max_steps steps (t_end_s / dt_s) is
@@ -1208,6 +1219,8 @@ typedef struct {
   int scales_needed;      /**< ceil(load / F); 0 if no load */
 } sqScalesNeeded;
 
+/** SQ_ERR_INPUT for a force or mass not finite and > 0, an incline outside
+ * [0, 90] deg, a mu_body not finite and >= 0, or a count beyond INT_MAX. */
 SQ_API sqStatus sq_scales_needed(double force_N, double mass_kg, double incline_deg, double mu_body,
                                  sqScalesNeeded *out);
 
@@ -1385,7 +1398,11 @@ SQ_API sqStatus sq_sensitivity_analyse(const sqSensitivity *s, const sqSweep *po
 
 #define SQ_FIT_MAX 8
 
-/** A fit: run keys to vary within bounds, targets (result values) to match. */
+/** A fit: run keys to vary within bounds, targets (result values) to match.
+ * One filled by hand rather than by sq_fit_load is checked by sq_fit_run
+ * (and sq_fit_objective, sq_fit_apply, for what they read) as a file's:
+ * a count, choice, bound, budget or name out of range is SQ_ERR_INPUT naming
+ * the field, before any run. */
 typedef struct {
   int nparam;
   char param[SQ_FIT_MAX][96];      /**< real-valued run keys, each once */
