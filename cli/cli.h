@@ -130,6 +130,10 @@ int out_dir_commit(OutDir *d);
 void out_dir_abort(OutDir *d);
 /* Copy a file into the folder being written as NAME; 0 or -1 with err. */
 int out_copy(const char *from, OutDir *d, const char *name, char *err, size_t err_sz);
+/* The same into folder dir (named `shown` in messages), written whole or
+ * not at all. */
+int out_copy_into(const char *from, const char *dir, const char *shown, const char *name,
+                  char *err, size_t err_sz);
 /* Remove leftovers of killed processes (.NAME.tmp.PID) in dir. */
 void out_clean_stale(const char *dir);
 
@@ -210,6 +214,15 @@ int set_assigning(const char **sets, int nsets, const char *const *keys, int nke
  * table and a resume with another is refused; an exit status (said on
  * stderr if say). */
 int pin_path_table(sqRun *run, const char *cmd, int say);
+/* A folder's copy of the run's path table, so that what the folder records
+ * reruns there alone: the table's file and the copy's name (path_table.EXT);
+ * 1, or 0 if the run reads no table. */
+int path_table_copy(const sqRun *run, char *file, size_t fn, char *name, size_t nn);
+/* A copy of run that reads its path table from the folder's copy: path.file
+ * = name, path.sha256 that of the file at `copied` (the copy's path now);
+ * NULL with err. */
+sqRun *run_reading_copy(const sqRun *run, const char *name, const char *copied, char *err,
+                        size_t err_sz);
 /* 1 if the run's kind shows the value `name` in summary.csv
  * (SQ_SHOW_SUMMARY) or sweep.csv (SQ_SHOW_SWEEP). */
 int run_shows(const sqRun *run, unsigned which, const char *name);

@@ -188,13 +188,51 @@ int pin_path_table(sqRun *run, const char *cmd, int say) {
     if (say) cli_err("squama %s: path.file: %s...: the name is too long\n", cmd, file);
     return EXIT_INPUT;
   }
-  if (sq_run_get_text(run, "path.sha256", given, sizeof given) == SQ_OK && given[0]) return EXIT_OK;
-  if (sq_file_sha256(file, sha, err, sizeof err) != SQ_OK ||
-      sq_run_set(run, "path.sha256", sha, err, sizeof err) != SQ_OK) {
+  if (sq_file_sha256(file, sha, err, sizeof err) != SQ_OK) {
+    if (say) cli_err("squama %s: path.file: %s\n", cmd, err);
+    return EXIT_INPUT;
+  }
+  /* a given hash is checked now, not at every point: a table that is
+   * missing or another is refused before anything is written */
+  if (sq_run_get_text(run, "path.sha256", given, sizeof given) == SQ_OK && given[0]) {
+    if (strcmp(given, sha) == 0) return EXIT_OK;
+    if (say)
+      cli_err("squama %s: path.sha256: %s has SHA-256 %.12s..., not the %.12s... path.sha256 "
+              "names: the table changed since the run file was made\n",
+              cmd, file, sha, given);
+    return EXIT_INPUT;
+  }
+  if (sq_run_set(run, "path.sha256", sha, err, sizeof err) != SQ_OK) {
     if (say) cli_err("squama %s: path.file: %s\n", cmd, err);
     return EXIT_INPUT;
   }
   return EXIT_OK;
+}
+
+int path_table_copy(const sqRun *run, char *file, size_t fn, char *name, size_t nn) {
+  if (sq_run_table_file(run, file, fn) <= 0) return 0;
+  const char *base = strrchr(file, '/'), *dot;
+  base = base ? base + 1 : file;
+  dot = strrchr(base, '.');
+  snprintf(name, nn, "path_table%.16s", dot && strlen(dot) <= 16 ? dot : "");
+  return 1;
+}
+
+sqRun *run_reading_copy(const sqRun *run, const char *name, const char *copied, char *err,
+                        size_t err_sz) {
+  sqRun *copy = sq_run_copy(run);
+  char sha[65];
+  if (!copy) {
+    snprintf(err, err_sz, "out of memory");
+    return NULL;
+  }
+  if (sq_file_sha256(copied, sha, err, err_sz) != SQ_OK ||
+      sq_run_set(copy, "path.file", name, err, err_sz) != SQ_OK ||
+      sq_run_set(copy, "path.sha256", sha, err, err_sz) != SQ_OK) {
+    sq_run_free(copy);
+    return NULL;
+  }
+  return copy;
 }
 
 int load_run_with_sets(const char *file, const char **sets, int nsets, sqRun **run,
@@ -236,29 +274,18 @@ static const char *const run_names[] = {"timeseries.csv", "frames.csv",  "summar
 /* run.ini: provenance, then the run; a path table is copied beside it as
  * path_table.EXT and named by its sha256, so OUT/run.ini reruns alone. */
 static int write_run_ini(const sqRun *run, OutDir *od, int argc, char **argv) {
-  sqRun *copy = sq_run_copy(run);
-  if (!copy) return -1;
-  char file[4200], err[1024];
-  if (sq_run_table_file(run, file, sizeof file) > 0) {
-    const char *base = strrchr(file, '/'), *dot;
-    base = base ? base + 1 : file;
-    dot = strrchr(base, '.');
-    char name[64], sha[65];
-    snprintf(name, sizeof name, "path_table%.16s", dot && strlen(dot) <= 16 ? dot : "");
-    if (out_copy(file, od, name, err, sizeof err) != 0) {
-      cli_err("squama run: %s\n", err);
-      sq_run_free(copy);
-      return -1;
-    }
+  sqRun *copy = NULL;
+  char file[4200], name[64], err[1024];
+  if (path_table_copy(run, file, sizeof file, name, sizeof name)) {
     char copied[8400];
     snprintf(copied, sizeof copied, "%s/%s", od->tmp, name);
-    if (sq_file_sha256(copied, sha, err, sizeof err) != SQ_OK ||
-        sq_run_set(copy, "path.file", name, err, sizeof err) != SQ_OK ||
-        sq_run_set(copy, "path.sha256", sha, err, sizeof err) != SQ_OK) {
+    if (out_copy(file, od, name, err, sizeof err) != 0 ||
+        !(copy = run_reading_copy(run, name, copied, err, sizeof err))) {
       cli_err("squama run: %s\n", err);
-      sq_run_free(copy);
       return -1;
     }
+  } else if (!(copy = sq_run_copy(run))) {
+    return -1;
   }
   OutFile ini;
   char *text = sq_run_to_ini(copy);

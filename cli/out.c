@@ -502,17 +502,23 @@ void out_abort(OutFile *o) {
 }
 
 int out_copy(const char *from, OutDir *d, const char *name, char *err, size_t err_sz) {
+  return out_copy_into(from, d->tmp, d->dir, name, err, err_sz);
+}
+
+int out_copy_into(const char *from, const char *dir, const char *shown, const char *name,
+                  char *err, size_t err_sz) {
   FILE *in = fopen(from, "rb");
   if (!in) {
     snprintf(err, err_sz, "%s: cannot open: %s", from, strerror(errno));
     return -1;
   }
   OutFile o;
-  if (out_dir_file(d, &o, name) != 0) {
+  if (out_open(&o, dir, name) != 0) {
     fclose(in);
-    snprintf(err, err_sz, "cannot write %s/%s", d->dir, name);
+    snprintf(err, err_sz, "cannot write %s/%s", shown, name);
     return -1;
   }
+  snprintf(o.shown, sizeof o.shown, "%s/%s", shown, name);
   char buf[65536];
   size_t n;
   while ((n = fread(buf, 1, sizeof buf, in)) > 0) fwrite(buf, 1, n, o.f);
@@ -524,7 +530,7 @@ int out_copy(const char *from, OutDir *d, const char *name, char *err, size_t er
     return -1;
   }
   if (out_commit(&o) != 0) {
-    snprintf(err, err_sz, "cannot write %s/%s", d->dir, name);
+    snprintf(err, err_sz, "cannot write %s/%s", shown, name);
     return -1;
   }
   return 0;

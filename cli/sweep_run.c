@@ -161,7 +161,18 @@ static void read_logs(const char *dir, Results *r, int fields, int own, long lon
 }
 
 char *sweep_spec_text(const sqRun *base, char *grid) {
-  char *run = sq_run_to_ini(base), *buf = NULL;
+  /* a path table by the folder's copy (prepare_folder makes it), with the
+   * same bytes and so the same path.sha256: the spec reruns there alone */
+  char file[4200], name[64], err[256];
+  sqRun *rec = NULL;
+  if (path_table_copy(base, file, sizeof file, name, sizeof name) &&
+      (!(rec = sq_run_copy(base)) || sq_run_set(rec, "path.file", name, err, sizeof err) != SQ_OK)) {
+    sq_run_free(rec);
+    sq_free(grid);
+    return NULL;
+  }
+  char *run = sq_run_to_ini(rec ? rec : base), *buf = NULL;
+  sq_run_free(rec);
   if (run && grid) {
     const char *fmt = "[provenance]\nsquama_version = %s\ngit_revision = %s\n\n%s%s";
     int n = snprintf(NULL, 0, fmt, sq_version(), sq_git_revision(), run, grid);
@@ -334,6 +345,24 @@ static int foreign_folder(const char *out, const char *spec_path, char *one, siz
   return 0;
 }
 
+/* The folder's copy of the run's path table, which its spec reads
+ * (sweep_spec_text): made unless it is there with the pinned bytes (a
+ * resume, or a rerun of the folder's own spec into it); 0 or -1 after a
+ * message. */
+static int copy_table(const SweepJob *j) {
+  char file[4200], name[64], dest[4400], sha[65], want[80] = "", err[1024];
+  if (!path_table_copy(j->base, file, sizeof file, name, sizeof name)) return 0;
+  snprintf(dest, sizeof dest, "%s/%s", j->out, name);
+  if (sq_run_get_text(j->base, "path.sha256", want, sizeof want) == SQ_OK && want[0] &&
+      sq_file_sha256(dest, sha, err, sizeof err) == SQ_OK && strcmp(sha, want) == 0)
+    return 0;
+  if (out_copy_into(file, j->out, j->out, name, err, sizeof err) != 0) {
+    cli_err("squama %s: path.file: %s\n", j->cmd, err);
+    return -1;
+  }
+  return 0;
+}
+
 /* Rank 0: the folder made, locked, its spec checked or written; an exit
  * status (and *lock). */
 static int prepare_folder(const SweepJob *j, int *lock) {
@@ -385,6 +414,8 @@ static int prepare_folder(const SweepJob *j, int *lock) {
               j->cmd, out, j->what, spec_path, j->file, diff);
     }
     rc = EXIT_INPUT;
+  } else if (rc == EXIT_OK && copy_table(j) != 0) {
+    rc = EXIT_RUNTIME; /* before the spec: a folder with a spec has its table */
   } else if (!old) {
     OutFile o;
     if (out_open(&o, out, j->spec_name) != 0) {

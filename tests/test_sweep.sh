@@ -240,5 +240,36 @@ done
 "$SQ" sweep "$T/rb.ini" --out "$T/rb" --quiet 2>"$T/err"; rc=$?
 [ "$rc" = 2 ] && grep -q "scale.segments cannot be refined" "$T/err" && ok || bad "refining a whole-number key (rc $rc): $(cat "$T/err")"
 
+# --- a path table: each study's folder keeps a copy, so its spec reruns there alone ---
+mkdir -p "$T/pt/sub" "$T/elsewhere"
+printf 't_s,x_mm,y_mm\n0,0,0\n0.01,0.26,0\n0.02,0.52,0.01\n0.05,1.3,0.02\n' > "$T/pt/sub/path.csv"
+sed -e 's/^kind = constant_velocity/kind = table\nfile = sub\/path.csv/' -e '/^vx_mm_s/d' \
+  -e 's/^theta_free_deg = initial/theta_free_deg = 5/' -e 's/^t_end_s = .*/t_end_s = 0.01/' "$EX/engagement_passive.ini" > "$T/pt/e.ini"
+{ cat "$T/pt/e.ini"; printf '[sweep]\nparam1 = scale.theta_free_deg\nvalues1 = 0, 10\n'; } > "$T/pt/sw.ini"
+{ cat "$T/pt/e.ini"; printf '[fit]\nparameters = scale.k_base_Nmm_per_rad\nlower = 3\nupper = 8\ntargets = peak_F_N\nmeasured = 0.2\nmax_evals = 3\nstarts = 1\n'; } > "$T/pt/fit.ini"
+{ cat "$T/pt/e.ini"; printf '[sensitivity]\nparameters = scale.k_base_Nmm_per_rad, start.F0_N\nlower = 3, 0.1\nupper = 8, 0.2\nsamples = 2\nbootstrap = 0\n'; } > "$T/pt/se.ini"
+"$SQ" sweep "$T/pt/sw.ini" --out "$T/psw1" --quiet --threads 1 || bad "sweep with a path table"
+"$SQ" fit "$T/pt/fit.ini" --out "$T/pfit1" --quiet 2>/dev/null || bad "fit with a path table"
+"$SQ" sensitivity "$T/pt/se.ini" --out "$T/pse1" --quiet --threads 1 --no-figures 2>/dev/null || bad "sensitivity with a path table"
+for d in psw1 pfit1 pse1; do
+  cmp -s "$T/pt/sub/path.csv" "$T/$d/path_table.csv" && ok || bad "$d: the table is copied into the folder"
+done
+grep -qx "file = path_table.csv" "$T/psw1/sweep_spec.ini" && grep -qx "file = path_table.csv" "$T/pfit1/fit.ini" &&
+  grep -qx "file = path_table.csv" "$T/pse1/sensitivity_spec.ini" && ok || bad "each spec reads the folder's copy"
+rm -rf "$T/pt/sub" # the original gone: the folders rerun from what they hold, from elsewhere
+(cd "$T/elsewhere" && "$SQ" sweep ../psw1/sweep_spec.ini --out ../psw2 --quiet --threads 2) &&
+  cmp -s "$T/psw1/sweep.csv" "$T/psw2/sweep.csv" && ! grep -q SQ_ERR "$T/psw2/sweep.csv" && ok || bad "the sweep's spec reruns its folder"
+(cd "$T/elsewhere" && "$SQ" fit ../pfit1/fit.ini --out ../pfit2 --quiet 2>/dev/null) &&
+  cmp -s "$T/pfit1/fit.csv" "$T/pfit2/fit.csv" && cmp -s "$T/pfit1/evals.csv" "$T/pfit2/evals.csv" && ok || bad "the fit's fit.ini reruns its folder"
+(cd "$T/elsewhere" && "$SQ" sensitivity ../pse1/sensitivity_spec.ini --out ../pse2 --quiet --threads 2 --no-figures 2>/dev/null) &&
+  cmp -s "$T/pse1/samples.csv" "$T/pse2/samples.csv" && cmp -s "$T/pse1/sobol.csv" "$T/pse2/sobol.csv" && ok || bad "the sensitivity spec reruns its folder"
+"$SQ" sweep "$T/psw1/sweep_spec.ini" --out "$T/psw1" --quiet --threads 1 && ok || bad "a resume from the folder's own spec"
+# a table named by its SHA-256 but missing is refused before anything is written (it ran every point into SQ_ERR_INPUT)
+"$SQ" sweep "$T/psw1/sweep_spec.ini" --out "$T/psw3" --quiet --set path.file=nope.csv 2>"$T/err"; rc=$?
+[ "$rc" = 2 ] && grep -q "nope.csv: cannot open" "$T/err" && [ ! -e "$T/psw3" ] && ok || bad "a missing table with its sha256 (rc $rc): $(cat "$T/err")"
+echo "0.06,1.5,0.02" >> "$T/psw2/path_table.csv"
+"$SQ" sweep "$T/psw2/sweep_spec.ini" --out "$T/psw4" --quiet 2>"$T/err"; rc=$?
+[ "$rc" = 2 ] && grep -q "path.sha256: .* has SHA-256" "$T/err" && [ ! -e "$T/psw4" ] && ok || bad "another table than the sha256's (rc $rc): $(cat "$T/err")"
+
 echo "sweep: $((n-fail)) passed, $fail failed"
 [ "$fail" = 0 ]
