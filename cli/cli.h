@@ -398,9 +398,11 @@ int study_spawn(char *const *av);
 /* DIR/report.html from the markdown text (report_html.c); 0 or -1. */
 int report_html(const char *dir, const char *md_text, size_t len);
 
-/* A command's own figures of its output folder (plot_dir, and Fig. 4 for a
- * run); a failure is a warning: the CSV files are the result. */
-void figures_for(const char *dir, int is_run, int quiet);
+/* A command's own figures of its output folder dir (plot_dir, and Fig. 4
+ * for a run), its curves labelled by the folder's name `shown` (dir may be
+ * the temporary folder it is written in); a failure is a warning: the CSV
+ * files are the result. */
+void figures_for(const char *dir, const char *shown, int is_run, int quiet);
 
 int cmd_plot(int argc, char **argv);
 int cmd_draw(int argc, char **argv);

@@ -257,7 +257,8 @@ int cmd_scales_needed(int argc, char **argv) {
     if ((v = cli_opt(&s_cmd, &a, "from"))) fprintf(ini.f, "from = %s\n", v);
     out_numbers(ini.f, "force_N", forces, nf);
     out_numbers(ini.f, "mass_kg", masses, nm);
-    fprintf(ini.f, "incline_deg = %.17g\nmu_body = %.17g\n", incline, mu_body);
+    out_numbers(ini.f, "incline_deg", &incline, 1);
+    out_numbers(ini.f, "mu_body", &mu_body, 1);
     if (out_commit(&ini) != 0) rc = EXIT_RUNTIME;
   } else if (out) {
     rc = EXIT_RUNTIME;

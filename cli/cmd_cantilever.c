@@ -106,7 +106,7 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
     goto fail0;
   }
   if (out_commit(&ini) != 0) goto fail0;
-  if (figures) figures_for(od.tmp, 0, 1); /* they appear with the folder */
+  if (figures) figures_for(od.tmp, od.dir, 0, 1); /* they appear with the folder */
   if (out_dir_commit(&od) != 0) {
     rc = EXIT_RUNTIME;
     goto fail0;

@@ -115,7 +115,7 @@ static int sweep_finish(void *user, const char *header, char **rows, long n) {
     if (crests) cli_err("; %s/crest.csv", s->out);
     fputc('\n', stderr);
   }
-  if (s->figures) figures_for(s->out, 0, s->quiet);
+  if (s->figures) figures_for(s->out, s->out, 0, s->quiet);
   return EXIT_OK;
 }
 

@@ -65,6 +65,41 @@ static int render(const char *dev, const char *tmp, int w, int h, FigDrawFn draw
   return stat(tmp, &sb) == 0 && sb.st_size > 0 ? 0 : -1;
 }
 
+/* cairo 1.16 stamps a PDF with the time it was made (/CreationDate in the
+ * document information at its end: D:YYYYMMDDHHMMSS then Z, or an offset
+ * +HH'MM in a time zone other than UTC), and honours no SOURCE_DATE_EPOCH:
+ * the stamp is set to the epoch, in place and at the same length, so that
+ * the cross-reference offsets hold and the same inputs give the same bytes.
+ * 0, or -1 if the file cannot be rewritten. */
+static int pdf_fixed_date(const char *path) {
+  FILE *f = fopen(path, "r+b");
+  if (!f) return -1;
+  static const char key[] = "/CreationDate (D:";
+  static const char *const fixed[3] = {"19700101000000Z", "19700101000000+00'00",
+                                       "19700101000000+00'00'"};
+  char buf[65536];
+  long start = 0;
+  if (fseek(f, 0, SEEK_END) == 0) {
+    long size = ftell(f);
+    start = size > (long)sizeof buf ? size - (long)sizeof buf : 0;
+  }
+  size_t n = fseek(f, start, SEEK_SET) == 0 ? fread(buf, 1, sizeof buf, f) : 0, klen = sizeof key - 1;
+  int rc = ferror(f) ? -1 : 0;
+  for (size_t i = 0; rc == 0 && i + klen < n; i++) {
+    if (memcmp(buf + i, key, klen) != 0) continue;
+    size_t v = i + klen, e = v;
+    while (e < n && e - v < 32 && buf[e] != ')') e++;
+    for (int k = 0; k < 3; k++)
+      if (e < n && buf[e] == ')' && e - v == strlen(fixed[k]))
+        rc = fseek(f, start + (long)v, SEEK_SET) == 0 &&
+                     fwrite(fixed[k], 1, e - v, f) == e - v
+                 ? 0
+                 : -1;
+    break;
+  }
+  return fclose(f) == 0 ? rc : -1;
+}
+
 static int write_formats(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx,
                          int nformats, char *err, size_t err_sz) {
   static const char *const dev[3] = {"pngcairo", "svgcairo", "pdfcairo"},
@@ -73,7 +108,8 @@ static int write_formats(const char *dir, const char *name, int w, int h, FigDra
     char path[4096], tmp[4200];
     snprintf(path, sizeof path, "%s/%s.%s", dir, name, ext[k]);
     snprintf(tmp, sizeof tmp, "%s/.%s.%s.tmp.%ld", dir, name, ext[k], (long)getpid());
-    if (render(dev[k], tmp, w, h, draw, ctx) != 0 || rename(tmp, path) != 0) {
+    if (render(dev[k], tmp, w, h, draw, ctx) != 0 || (k == 2 && pdf_fixed_date(tmp) != 0) ||
+        rename(tmp, path) != 0) {
       snprintf(err, err_sz, "cannot write %s: %s", path, strerror(errno));
       remove(tmp);
       return -1;

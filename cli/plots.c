@@ -415,7 +415,8 @@ static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *
 /* The figures of dir: its own files' and, recursively two levels down, its
  * sub-folders' (if own), and one figure of the runs in its sub-folders when
  * there are two or more of one kind. */
-static int plot_walk(const char *dir, const char *metric, int quiet, int depth, int own) {
+static int plot_walk(const char *dir, const char *shown, const char *metric, int quiet, int depth,
+                     int own) {
   int count = 0, r;
   if (own && out_exists(dir, "cantilever_profile.csv")) {
     if ((r = plot_fig3a(dir, quiet)) < 0) return -1;
@@ -431,8 +432,12 @@ static int plot_walk(const char *dir, const char *metric, int quiet, int depth, 
   }
   if (own && out_exists(dir, "timeseries.csv") && out_exists(dir, "run.ini")) {
     char lab[1][128], p[1][4096];
-    const char *b = strrchr(dir, '/');
-    if (snprintf(lab[0], sizeof lab[0], "%s", b ? b + 1 : dir) < 0 ||
+    /* the folder's name (its last component, DIR/ as DIR), not that of a
+     * temporary folder it is drawn in */
+    size_t end = strlen(shown), start;
+    while (end > 1 && shown[end - 1] == '/') end--;
+    for (start = end; start > 0 && shown[start - 1] != '/'; start--) {}
+    if (snprintf(lab[0], sizeof lab[0], "%.*s", (int)(end - start), shown + start) < 0 ||
         snprintf(p[0], sizeof p[0], "%s", dir) >= (int)sizeof p[0])
       return -1;
     if ((r = plot_runs(dir, lab, p, 1, quiet)) < 0) return -1;
@@ -464,7 +469,7 @@ static int plot_walk(const char *dir, const char *metric, int quiet, int depth, 
         snprintf(lab[nr], 128, "%s", names[i]) >= 0 && snprintf(paths[nr], 4096, "%s", sub) >= 0)
       nr++;
     if (own) {
-      if ((r = plot_walk(sub, metric, quiet, depth + 1, 1)) < 0) {
+      if ((r = plot_walk(sub, sub, metric, quiet, depth + 1, 1)) < 0) {
         count = -1;
         goto out;
       }
@@ -500,12 +505,15 @@ out:
   return count;
 }
 
-int plot_dir(const char *dir, const char *metric, int quiet) { return plot_walk(dir, metric, quiet, 0, 1); }
+int plot_dir(const char *dir, const char *metric, int quiet) {
+  return plot_walk(dir, dir, metric, quiet, 0, 1);
+}
 
-int plot_runs_together(const char *dir, int quiet) { return plot_walk(dir, NULL, quiet, 0, 0); }
+int plot_runs_together(const char *dir, int quiet) { return plot_walk(dir, dir, NULL, quiet, 0, 0); }
 
-void figures_for(const char *dir, int is_run, int quiet) {
-  int n = plot_dir(dir, NULL, quiet);
+void figures_for(const char *dir, const char *shown, int is_run, int quiet) {
+  int n = plot_walk(dir, shown, NULL, quiet, 0, 1);
   if (is_run && n >= 0 && draw_frames(dir, NULL, -1, "fig4", quiet) != EXIT_OK) n = -1;
-  if (n < 0) cli_err("squama: the figures of %s could not all be drawn; the CSV files are complete\n", dir);
+  if (n < 0)
+    cli_err("squama: the figures of %s could not all be drawn; the CSV files are complete\n", shown);
 }

@@ -48,6 +48,14 @@ h4=$(od -An -tu1 -j20 -N4 "$T/act/fig4.png" | awk '{print $1*16777216+$2*65536+$
 [ "$h4" -ge 330 ] && [ "$h4" -le 700 ] && ok || bad "fig4 height $h4 outside 330-700"
 png "$T/act/fig4.png" 1570 "$h4"
 svg "$T/act/fig4.svg"; pdf "$T/act/fig4.pdf" 1570 "$h4"
+# a rerun into a folder of the same name gives the same figures, byte for byte: the curve is
+# labelled by the folder's name (not the temporary folder it was drawn in, .act.tmp.PID) and a
+# PDF's creation date is fixed (cairo stamps the time)
+mkdir -p "$T/again"
+"$SQ" run "$T/act/run.ini" --out "$T/again/act" --quiet 2>"$T/err" || bad "rerun: $(cat "$T/err")"
+for f in fig5.png fig5.svg fig5.pdf fig4.png fig4.svg fig4.pdf; do
+  cmp -s "$T/act/$f" "$T/again/act/$f" && ok || bad "a rerun's $f differs"
+done
 # --no-figures
 "$SQ" run "$EX/engagement_passive.ini" --out "$T/pas" --quiet --no-figures --set run.t_end_s=0.02 || bad "run --no-figures"
 [ ! -e "$T/pas/fig5.png" ] && ok || bad "--no-figures drew a figure"
