@@ -193,6 +193,15 @@ class Runs(unittest.TestCase):
         self.assertIn("scale.theta_free_deg", run.keys())
         names = [k for k, _, _ in squama.keys()]
         self.assertIn("path.length_unit_mm", names)
+        # update() is all or nothing: a refused key, or a refused check, leaves every key as it was
+        before = run.to_ini()
+        with self.assertRaises(squama.InputError):
+            run.update({"scale.k_base_Nmm_per_rad": 7.0, "scale.segments": 3})
+        with self.assertRaises(squama.InputError):
+            run.update({"scale.k_base_Nmm_per_rad": 7.0, "run.t_end_s": 1e-9})
+        self.assertEqual(run.to_ini(), before)
+        run.update({"scale.k_base_Nmm_per_rad": 7.0})
+        self.assertEqual(run["scale.k_base_Nmm_per_rad"], 7.0)
 
     def test_interrupt_from_a_callback(self):
         def progress(t, t_end):
@@ -363,6 +372,24 @@ bootstrap = 20
             v = z.indices["max_horizontal_disp_mm"]["start.F0_N"]
             self.assertEqual(sorted(v), sorted(["S1", "S1_lo", "S1_hi", "ST", "ST_lo", "ST_hi"]))
             self.assertEqual(squama.sensitivity(ini, threads=1).sobol_csv, z.sobol_csv)
+
+    def test_sensitivity_without_estimate(self):
+        # every run fails (an unstable step): the command exits 3, and so
+        # sensitivity() raises, with the study as .result (it returned NaNs)
+        with tempfile.TemporaryDirectory() as d:
+            ini = os.path.join(d, "s.ini")
+            with open(os.path.join(EX, "engagement_active.ini")) as f, open(ini, "w") as g:
+                g.write(f.read().replace("t_end_s = 0.3", "t_end_s = 0.02")
+                        .replace("dt_s = 5e-7", "dt_s = 4e-5") + self.INI)
+            with self.assertRaises(squama.NumericalError) as e:
+                squama.sensitivity(ini, threads=1)
+            self.assertIn("no estimate", str(e.exception))
+            self.assertTrue(e.exception.status.startswith("SQ_ERR_"), e.exception.status)
+            z = e.exception.result
+            self.assertEqual(z.stats["engaged"]["base_samples_used"], 0)
+            self.assertTrue(all(s != "ok" for s in z.columns["status"]))
+            z2 = squama.sensitivity(ini, threads=1, check=False)
+            self.assertEqual(z2.sobol_csv, z.sobol_csv)
 
     def test_bad_sensitivity_file(self):
         with tempfile.TemporaryDirectory() as d:

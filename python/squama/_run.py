@@ -35,10 +35,14 @@ class InputError(Error, ValueError):
 
 class NumericalError(Error):
     """A run failed numerically (the CLI's exit 3); .result holds what it
-    computed up to the failure, .message what to change."""
+    computed up to the failure, .message what to change.  A study with no
+    result (squama.sensitivity with no estimate) raises it too, with the
+    study's result and message."""
 
-    def __init__(self, result):
-        super().__init__("%s: %s" % (result.status, result.message), result.status)
+    def __init__(self, result, message=None, status=None):
+        status = status if status is not None else result.status
+        message = message if message is not None else result.message
+        super().__init__("%s: %s" % (status, message), status)
         self.result = result
 
 
@@ -210,10 +214,13 @@ class Run:
 
     def update(self, values):
         """Set several keys ({"scale.k_base_Nmm_per_rad": 5.12, ...}), then
-        check the keys against each other, as `squama run --set` does."""
+        check the keys against each other, as `squama run --set` does.  All
+        or nothing: if a key or the check is refused, the run is as it was."""
+        trial = self.copy()
         for k, v in values.items():
-            self[k] = v
-        self.validate()
+            trial[k] = v
+        trial.validate()
+        self._ptr = trial._ptr
 
     def validate(self):
         err = ffi.new("char[]", _ERR)

@@ -3,7 +3,7 @@ sensitivity FILE` computes them (docs/run-files.md#sensitivity)."""
 import numpy as np
 
 from ._lib import ffi, lib
-from ._run import _ERR, _load_with, _Points, _raise, _s, _workers, csv_number
+from ._run import _ERR, NumericalError, _load_with, _Points, _raise, _s, _workers, csv_number
 
 _INDEX = ("S1", "S1_lo", "S1_hi", "ST", "ST_lo", "ST_hi")
 
@@ -45,13 +45,16 @@ def _matrix(r):
     return "A" if r == 0 else "B" if r == 1 else "AB%d" % (r - 1)
 
 
-def sensitivity(path, threads=None, progress=None):
+def sensitivity(path, threads=None, progress=None, check=True):
     """Run a sensitivity file (a run file with a [sensitivity] section) as
     `squama sensitivity FILE` does, on `threads` threads (default: every
     core), and analyse it: a SensitivityResult whose sobol_csv,
     outputs_csv and samples_csv equal the command's files.  The same inputs
     give the same bits at any thread count.  progress(done, total) is
-    called as runs finish.  Bad input raises InputError before any run."""
+    called as runs finish.  Bad input raises InputError before any run.  A
+    study with no estimate (no base sample has a value of any output in
+    all its runs: the command's exit 3) raises NumericalError, whose
+    .result is the SensitivityResult, unless check=False."""
     base, sens = _load_with(lib.sq_sensitivity_load, path, "sqSensitivity",
                             lib.sq_sensitivity_free)
     err = ffi.new("char[]", _ERR)
@@ -114,4 +117,10 @@ def sensitivity(path, threads=None, progress=None):
     for m in pts.metrics:
         cols[m] = pts.column(m)
     r.columns = cols
+    if check and not any(r.stats[o]["base_samples_used"] > 0 for o in outputs):
+        failed = [s for s in cols["status"] if s != "ok"]
+        raise NumericalError(r, "no estimate: no base sample has a value of any output in all "
+                             "its runs (each had a failed run, or the outputs do not apply); "
+                             ".result.columns['status'] gives every run's status",
+                             failed[0] if failed else "SQ_OK")
     return r
