@@ -167,6 +167,10 @@ sqStatus sq_pillar_shape_def(sqBodyDef *def, sqSegmentDef *seg, int segments,
             h->length_mm, h->width_mm, h->thickness_mm);
     return SQ_ERR_INPUT;
   }
+  if (!isfinite(base_x_mm)) {
+    sq__err(err, err_sz, "pillar base x = %g mm: must be finite", base_x_mm);
+    return SQ_ERR_INPUT;
+  }
   *def = sq_default_body_def();
   def->name = "pillar";
   def->segment_count = segments;

@@ -50,10 +50,10 @@ sqStatus sq_file_sha256(const char *path, char hex[65], char *err, size_t err_sz
     }
     sha256_update(&c, got, buf);
   }
-  int bad = ferror(f);
+  int bad = ferror(f), e = errno;
   fclose(f);
   if (bad) {
-    sq__err(err, err_sz, "%s: read error", path);
+    sq__err(err, err_sz, "%s: read error: %s", path, strerror(e)); /* a folder: EISDIR */
     return SQ_ERR_IO;
   }
   unsigned char d[SHA256_DIGEST_SIZE];

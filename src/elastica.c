@@ -197,6 +197,7 @@ sqStatus sq_elastica(double L, double EI, double P, int n_points, double *x, dou
                      sqElasticaTip *tip) {
   sqStatus st = check(L, EI, P);
   if (st != SQ_OK) return st;
+  if (n_points < 0 || (n_points > 0 && (!x || !y))) return SQ_ERR_INPUT;
   Beam b = {L, EI, P};
   double k0;
   if ((st = solve_kappa0(&b, &k0)) != SQ_OK) return st;

@@ -136,6 +136,12 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
             def->abs_tol, def->rel_tol, def->min_dt_s);
     return SQ_ERR_INPUT;
   }
+  if ((def->contact_events != 0 && def->contact_events != 1) ||
+      (def->check_stability != 0 && def->check_stability != 1)) {
+    sq__err(err, err_sz, "integrator: contact_events = %d and check_stability = %d: each 0 or 1",
+            def->contact_events, def->check_stability);
+    return SQ_ERR_INPUT;
+  }
   if (def->kind == SQ_INTEGRATOR_AUTO && !(def->switch_ratio >= 1.0 && isfinite(def->switch_ratio))) {
     sq__err(err, err_sz, "integrator: switch_ratio = %g: must be a finite number >= 1",
             def->switch_ratio);

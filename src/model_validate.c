@@ -72,6 +72,15 @@ static sqStatus validate_contact(const sqWorldDef *w, char *err, size_t err_sz) 
               p->material_a, p->material_b, w->material_count - 1);
       return SQ_ERR_INPUT;
     }
+    for (int j = 0; j < i; j++) { /* which of two would win is nowhere said: refused */
+      const sqContactPairDef *q = &w->pairs[j];
+      if ((q->material_a == p->material_a && q->material_b == p->material_b) ||
+          (q->material_a == p->material_b && q->material_b == p->material_a)) {
+        sq__err(err, err_sz, "contact pairs %d and %d: both for materials %d and %d", j, i,
+                p->material_a, p->material_b);
+        return SQ_ERR_INPUT;
+      }
+    }
     st = validate_pair(p, what, c->band_mm, err, err_sz);
   }
   return st;

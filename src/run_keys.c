@@ -415,6 +415,7 @@ int sq__run_key_numeric(const sqRun *r, const char *key) {
 int sq_run_key(const char *kind, int i, char *name, size_t name_sz, const char **unit,
                const char **doc) {
   int want = kind ? sq__kind_index(kind) : -1;
+  if (kind && want < 0) return 0; /* a kind there is not has no keys (NULL: every key) */
   for (int j = 0, seen = 0; j < NKEYS; j++) {
     if (want >= 0 && !applies(&keys[j], want)) continue;
     if (seen++ != i) continue;

@@ -397,6 +397,23 @@ static void test_bad_definitions(void) {
   c.free_x = 1;
   CHECK(sq_model_build(&w, &m, err, sizeof err) == SQ_OK, "a good carrier: %s", err);
   CHECK(sq_model_body_carrier(m, 0) == 0 && sq_model_carrier_count(m) == 1, "accessors");
+  /* the same two materials twice, in either order: which mu holds is nowhere said */
+  sqMaterialDef mats[2] = {{"a"}, {"b"}};
+  sqContactPairDef pairs[2] = {sq_default_contact_pair(0, 1, 0.1), sq_default_contact_pair(1, 0, 0.2)};
+  sqWorldDef w2 = w;
+  w2.material_count = 2;
+  w2.materials = mats;
+  w2.pair_count = 2;
+  w2.pairs = pairs;
+  sqModel *m2 = NULL;
+  CHECK(sq_model_build(&w2, &m2, err, sizeof err) == SQ_ERR_INPUT && strstr(err, "pairs 0 and 1"),
+        "a pair given twice: %s", err);
+  sqIntegratorDef id = sq_default_integrator_def();
+  sqIntegrator *in = NULL;
+  id.contact_events = 2;
+  CHECK(sq_integrator_new(m, &id, &in, err, sizeof err) == SQ_ERR_INPUT && !in &&
+            strstr(err, "contact_events = 2"),
+        "contact_events = 2: %s", err);
   sq_model_free(m);
 }
 

@@ -30,7 +30,11 @@
  *   - every fallible call returns an sqStatus; loaders and builders fill a
  *     caller's error buffer with the file, line, field or key and the value
  *     at fault.  Memory the library allocates for the caller is released
- *     with sq_free() unless a *_free() function is named.
+ *     with sq_free() unless a *_free() function is named.  Pointer
+ *     arguments must not be NULL unless the comment says so (every
+ *     *_free() takes NULL; an error buffer may be NULL with err_sz 0;
+ *     callbacks and their tables may be NULL); a (buf, n) writer writes
+ *     nothing into n = 0.
  * The library keeps no global mutable state and never exits the process.
  * Note: sq_model_build() switches off GSL's default abort-on-error handler
  * (gsl_set_error_handler_off), because every GSL status is checked here.
@@ -435,7 +439,8 @@ typedef struct {
   const sqMaterialDef *materials; /**< default: the paper's four (scale, plastic, glass, wood) */
   int pair_count;
   const sqContactPairDef *pairs;  /**< default: the paper's pairs (scale-plastic 0.13,
-                                       scale-glass 0.29, scale-wood 0.13, scale-scale 0.13) */
+                                       scale-glass 0.29, scale-wood 0.13, scale-scale 0.13);
+                                       two for the same materials (either order) are refused */
   sqContactDef contact;
   int carrier_count;
   const sqCarrierDef *carriers;   /**< carrier_count carriers (default none); copied */
@@ -462,7 +467,7 @@ SQ_API const char *sq_model_carrier_name(const sqModel *m, int carrier);
 /** The carrier body `body` rides, or -1 (also for a body the model lacks). */
 SQ_API int sq_model_body_carrier(const sqModel *m, int body);
 SQ_API const char *sq_model_body_name(const sqModel *m, int body);
-/** Index of the body named `name`, or -1. */
+/** Index of the body named `name` (the first, if several have it), or -1. */
 SQ_API int sq_model_find_body(const sqModel *m, const char *name);
 /** Whether a body is kinematic (moved only by its path); 0 for a body the
  * model lacks. */
@@ -1066,7 +1071,8 @@ SQ_API sqStatus sq_run_validate(const sqRun *r, char *err, size_t err_sz);
  * back to the same double. */
 SQ_API char *sq_run_to_ini(const sqRun *r);
 /** Key i of the table ("section.key" into name) with unit and meaning;
- * returns 0 past the last key.  kind NULL: every kind's keys. */
+ * returns 0 past the last key.  kind NULL: every kind's keys; a kind there
+ * is not has none. */
 SQ_API int sq_run_key(const char *kind, int i, char *name, size_t name_sz, const char **unit,
                       const char **doc);
 /** The inclusive range of a numeric key ("section.key", in its unit) into
