@@ -97,10 +97,7 @@ static sqRunItem *find_item(sqRun *r, const char *section, int index, const void
 /* Check an item key's value; *v its number. */
 static sqStatus item_value(const ItemKey *ik, const char *section, int index, const char *value,
                            double *v, char *err, size_t err_sz) {
-  char *end;
-  *v = strtod(value, &end);
-  while (*end && isspace((unsigned char)*end)) end++;
-  if (end == value || *end || !isfinite(*v) || *v < ik->lo || *v > ik->hi) {
+  if (!sq_parse_number(value, v) || *v < ik->lo || *v > ik->hi) {
     sq__err(err, err_sz, "[%s.%d] %s = '%s': must be a number from %g to %g %s", section, index,
             ik->name, value, ik->lo, ik->hi, ik->unit);
     return SQ_ERR_INPUT;

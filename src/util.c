@@ -48,6 +48,10 @@ int sq_parse_number(const char *v, double *out) {
   if (!v) return 0;
   while (isspace((unsigned char)*v)) v++;
   if (!*v) return 0;
+  /* decimal only: strtod also reads hexadecimal (0x10 is 16, 0x1p3 is 8),
+   * which no run file, table or option means */
+  const char *d = v + (*v == '+' || *v == '-');
+  if (d[0] == '0' && (d[1] == 'x' || d[1] == 'X')) return 0;
   char *end;
   errno = 0;
   double x = strtod(v, &end);

@@ -102,8 +102,9 @@ SQ_API void sq_free(void *p);
 /** @defgroup toolkit Text: numbers and tables @{ */
 
 /**
- * The whole of `text` as one finite number (blanks around it allowed).
- * Returns 1 and sets *out, or 0 (empty, trailing junk, out of range, NaN).
+ * The whole of `text` as one finite decimal number (blanks around it
+ * allowed).  Returns 1 and sets *out, or 0 (empty, trailing junk, out of
+ * range, NaN, infinity, hexadecimal such as 0x10).
  */
 SQ_API int sq_parse_number(const char *text, double *out);
 /** A comma-separated list of at most `max` numbers; returns the count, or
