@@ -276,6 +276,9 @@ enum {
 /* The colours of series 0..FIG_NSERIES-1 in one panel, in order (fig.c). */
 enum { FIG_NSERIES = 8 };
 extern const int fig_series_color[FIG_NSERIES];
+/* Their line styles (PLplot's pllsty: 1 solid, then dashes), so that the
+ * series stay apart in a greyscale print too. */
+extern const int fig_series_style[FIG_NSERIES];
 /* legend positions, all outside the data: one row above the viewport, a
  * column to its right, or one row at the top of a viewport of its own */
 enum { FIG_ABOVE = 1, FIG_RIGHT = 2, FIG_STRIP = 3 };
@@ -302,6 +305,10 @@ void fig_line(const double *x, const double *y, int n, int color, int style, dou
 void fig_points(const double *x, const double *y, int n, int color, const char *glyph);
 /* symbol NULL: none; style 0: no line.  Returns the legend's height in
  * character heights (to place a title above a FIG_ABOVE legend). */
+/* The rows fig_legend(FIG_ABOVE) gives n entries over the current viewport
+ * at the current text size, and a row's height in px on a page page_w_px
+ * wide: to leave a head tall enough for them. */
+int fig_legend_rows(int n, const char *const *text, double page_w_px, double *row_px);
 double fig_legend(int n, const char *const *text, const int *color, const int *style,
                   const char *const *symbol, int position);
 void fig_text(double x, double y, const char *s, int color, double just);

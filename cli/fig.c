@@ -25,6 +25,7 @@ static int fig_exit_handler(PLCHAR_VECTOR msg) {
 
 const int fig_series_color[FIG_NSERIES] = {FIG_BLUE,   FIG_VERMILLION, FIG_GREEN, FIG_PURPLE,
                                            FIG_ORANGE, FIG_SKY,        FIG_BLACK, FIG_GREY};
+const int fig_series_style[FIG_NSERIES] = {1, 3, 2, 4, 5, 6, 7, 8};
 
 static void fig_palette(void) {
   static const PLINT r[FIG_NCOLORS] = {255, 0, 0, 213, 0, 204, 230, 86, 150, 225};
@@ -192,6 +193,30 @@ static double text_mm(const char *s, double ht_mm) {
   return 0.62 * ht_mm * n;
 }
 
+/* A legend in rows across a viewport vw mm wide, text ht mm high: as many
+ * columns as fit (the text, PLplot's glyphs being wider than the estimate,
+ * the line sample and the gaps around them, measured on PLplot's cairo
+ * output); its rows. */
+static int legend_grid(int n, const char *const *text, double ht, double vw, int *ncol) {
+  double wmax = 0;
+  for (int i = 0; i < n; i++) wmax = fmax(wmax, text_mm(text[i], ht));
+  double col_mm = 1.2 * wmax + 0.04 * vw + 5.5 * ht;
+  *ncol = n > 0 ? n : 1;
+  while (*ncol > 1 && *ncol * col_mm > vw) (*ncol)--;
+  return (n + *ncol - 1) / *ncol;
+}
+
+int fig_legend_rows(int n, const char *const *text, double page_w_px, double *row_px) {
+  PLFLT vx0, vx1, vy0, vy1, sx0, sx1, sy0, sy1, def, ht;
+  plgchr(&def, &ht);
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  plgspa(&sx0, &sx1, &sy0, &sy1);
+  int ncol;
+  int rows = legend_grid(n, text, ht, (vx1 - vx0) * (sx1 - sx0), &ncol);
+  *row_px = sx1 > sx0 ? 2.0 * ht * page_w_px / (sx1 - sx0) : 0.0; /* pllegend's text spacing 2 */
+  return rows;
+}
+
 double fig_legend(int n, const char *const *text, const int *color, const int *style,
                   const char *const *symbol, int position) {
   PLINT opt[16], tc[16], lc[16], ls[16], sc[16], sn[16];
@@ -229,14 +254,9 @@ double fig_legend(int n, const char *const *text, const int *color, const int *s
     pos = position == FIG_ABOVE ? PL_POSITION_OUTSIDE | PL_POSITION_TOP
                                 : PL_POSITION_INSIDE | PL_POSITION_TOP;
     lopt = PL_LEGEND_ROW_MAJOR;
-    double wmax = 0, vw = (vx1 - vx0) * (sx1 - sx0);
-    for (int i = 0; i < n; i++) wmax = fmax(wmax, text_mm(text[i], ht));
-    /* a column: the text (PLplot's glyphs are wider than the estimate), the
-     * line sample, the gaps around them (measured on PLplot's cairo output) */
-    double col_mm = 1.2 * wmax + 0.04 * vw + 5.5 * ht;
-    ncol = n;
-    while (ncol > 1 && ncol * col_mm > vw) ncol--;
-    nrow = (n + ncol - 1) / ncol;
+    int nc;
+    nrow = legend_grid(n, text, ht, (vx1 - vx0) * (sx1 - sx0), &nc);
+    ncol = nc;
     y = 0.01;
   }
   pllegend(&w, &h, lopt, pos, x, y, 0.04, FIG_WHITE, FIG_BLACK, 1, nrow, ncol, n, opt, 0.6,

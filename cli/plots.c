@@ -209,14 +209,15 @@ typedef struct {
   char label[128];
   int n;
   double *t, *disp, *angle, *tipdx, *overlap, *F, *ncont, *cs;
-  int lost; /* row where contact was lost after being made, or -1 */
+  double lost_t; /* when the engagement ended (summary.csv's lost_contact_t_s), or NaN */
 } Series;
 
 typedef struct {
   int kind; /* CLI_KIND_* */
   Series s[MAXSER];
   int ns;
-  int w, h; /* the page (px) */
+  int w, h;    /* the page (px) */
+  double head; /* the title's and the legend's rows above the first panel (px) */
 } RunFig;
 
 static void series_free(Series *s) {
@@ -262,23 +263,69 @@ static int series_read(const char *dir, const char *label, Series *s, int *kind,
   for (int r = 0; r < sq_table_rows(t); r++)
     for (int k = 0; k < 8; k++) cols[k][r] = sq_table_value(t, r, c[k]);
   sq_table_free(t);
-  s->lost = -1;
-  int touched = 0;
-  for (int r = 0; r < s->n; r++) {
-    if (s->ncont[r] > 0) touched = 1;
-    if (touched && !(s->ncont[r] > 0)) {
-      s->lost = r > 0 ? r - 1 : 0;
-      break;
-    }
+  /* the loss of contact the summary reports (the end of the engagement),
+   * not the last row with a contact: a released pillar ringing against the
+   * scale's underside still touches it */
+  s->lost_t = NAN;
+  snprintf(path, sizeof path, "%s/summary.csv", dir);
+  sqTable *sm = NULL;
+  if (cli_table_read(path, &sm, err, err_sz) == 0) {
+    int c = sq_table_column(sm, "lost_contact_t_s");
+    if (c >= 0 && sq_table_rows(sm) > 0) s->lost_t = sq_table_value(sm, 0, c);
+    sq_table_free(sm);
   }
+  err[0] = '\0';
   return 0;
 }
 
-/* The run figures' page: a 70 px head (title and legend), then n panels
+/* The last row of series s at or before time t (the last state sampled
+ * while engaged: a force that drops to 0 within one output interval is not
+ * drawn half-way down), its x (time or travel) and y; 0 if there is none. */
+static int series_at(const Series *s, const double *x, const double *y, double t, double *xt,
+                     double *yt) {
+  int r = -1;
+  for (int k = 0; k < s->n && s->t[k] <= t; k++) r = k;
+  if (r < 0) return 0;
+  *xt = x[r];
+  *yt = y[r];
+  return isfinite(*xt) && isfinite(*yt);
+}
+
+/* The run figures' page: a head of 70 px for the title and one row of
+ * legend (and a row's height more for each further row), then n panels
  * stacked, each with room for its axis labels. */
 #define RUN_HEAD 70
 #define RUN_LEFT 100
 #define RUN_RIGHT 30
+
+/* The legend's entries: each run, then the lost-contact mark if any run has
+ * one; their count. */
+static int run_legend(const RunFig *f, int mark_lost, const char **txt, int *col, int *sty,
+                      const char **sym) {
+  int nl = 0, any_lost = 0;
+  for (int i = 0; i < f->ns; i++) {
+    txt[nl] = f->s[i].label, col[nl] = fig_series_color[i], sty[nl] = fig_series_style[i];
+    sym[nl++] = NULL;
+    any_lost |= mark_lost && isfinite(f->s[i].lost_t);
+  }
+  if (any_lost) {
+    txt[nl] = f->kind == CLI_KIND_GLASS_ARM ? "slide-off (contact lost)" : "contact lost";
+    col[nl] = FIG_BLACK, sty[nl] = 0, sym[nl++] = FIG_CROSS;
+  }
+  return nl;
+}
+
+/* The head, at the text size set for the page: RUN_HEAD with room for every
+ * row of the legend (four runs took three rows and pushed the title off). */
+static void run_head(RunFig *f, int mark_lost) {
+  const char *txt[MAXSER + 1], *sym[MAXSER + 1];
+  int col[MAXSER + 1], sty[MAXSER + 1];
+  int nl = run_legend(f, mark_lost, txt, col, sty, sym);
+  viewport_px(f->w, f->h, RUN_LEFT, f->w - RUN_RIGHT, 0, f->h / 2.0); /* the panels' width */
+  double row_px;
+  int rows = fig_legend_rows(nl, txt, f->w, &row_px);
+  f->head = RUN_HEAD + (rows > 1 ? (rows - 1) * row_px : 0.0);
+}
 
 /* Panel i of n: y(series) against base travel (or time) for every series;
  * the first carries the title and, above its axes, the legend. */
@@ -297,36 +344,27 @@ static void run_panel(const RunFig *f, int i_panel, int n_panels, int use_time, 
   }
   fig_pad(&x0, &x1, 0.02);
   fig_pad(&y0, &y1, 0.08);
-  double slot = (f->h - RUN_HEAD) / (double)n_panels, top = RUN_HEAD + i_panel * slot;
+  double slot = (f->h - f->head) / (double)n_panels, top = f->head + i_panel * slot;
   viewport_px(f->w, f->h, RUN_LEFT, f->w - RUN_RIGHT, top + (i_panel ? 20 : 10), top + slot - 60);
   fig_window(x0, x1, y0, y1);
   fig_box(use_time ? "time t (s)"
           : f->kind == CLI_KIND_GLASS_ARM ? "arm travel since first contact (mm)"
                                         : "base travel since first contact (mm)",
           ylab, "");
-  const char *txt[MAXSER + 1];
-  int col[MAXSER + 1], sty[MAXSER + 1], nl = 0, any_lost = 0;
-  const char *sym[MAXSER + 1];
   for (int i = 0; i < f->ns; i++) {
     const Series *s = &f->s[i];
     const double *x = use_time ? s->t : s->disp;
     const double *ys[4] = {s->F, s->angle, s->overlap, s->tipdx};
-    fig_line(x, ys[which], s->n, fig_series_color[i], 1, 2.0);
-    if (mark_lost && s->lost >= 0) {
-      fig_points(x + s->lost, ys[which] + s->lost, 1, fig_series_color[i], FIG_CROSS);
-      any_lost = 1;
-    }
-    txt[nl] = s->label, col[nl] = fig_series_color[i], sty[nl] = 1, sym[nl] = NULL;
-    nl++;
+    fig_line(x, ys[which], s->n, fig_series_color[i], fig_series_style[i], 2.0);
+    double xl, yl;
+    if (mark_lost && isfinite(s->lost_t) && series_at(s, x, ys[which], s->lost_t, &xl, &yl))
+      fig_points(&xl, &yl, 1, fig_series_color[i], FIG_CROSS);
   }
   if (i_panel > 0) return;
   /* every panel shows the same runs: one legend, and every lost contact */
-  for (int i = 0; i < f->ns && mark_lost; i++) any_lost |= f->s[i].lost >= 0;
-  if (any_lost) {
-    txt[nl] = f->kind == CLI_KIND_GLASS_ARM ? "slide-off (contact lost)" : "contact lost";
-    col[nl] = FIG_BLACK, sty[nl] = 0, sym[nl] = FIG_CROSS;
-    nl++;
-  }
+  const char *txt[MAXSER + 1], *sym[MAXSER + 1];
+  int col[MAXSER + 1], sty[MAXSER + 1];
+  int nl = run_legend(f, mark_lost, txt, col, sty, sym);
   double lh = fig_legend(nl, txt, col, sty, sym, FIG_ABOVE);
   fig_title(title, lh + 1.0);
 }
@@ -334,6 +372,7 @@ static void run_panel(const RunFig *f, int i_panel, int n_panels, int use_time, 
 static void draw_fig3b(void *vp) {
   RunFig *f = vp;
   fig_next(0);
+  run_head(f, 1);
   run_panel(f, 0, 1, 0, 0, "horizontal force on the pillar F (N)",
             "Pillar pushed by a glass arm (Fig. 3b)", 1);
 }
@@ -342,6 +381,7 @@ static void draw_fig5(void *vp) {
   RunFig *f = vp;
   fig_next(0);
   fig_char_scale(0.75);
+  run_head(f, 1);
   run_panel(f, 0, 3, 0, 1, "base angle \u03B8 (deg)", "Scale-pillar engagement (Fig. 5)", 1);
   run_panel(f, 1, 3, 0, 2, "overlap (mm)", "", 1);
   run_panel(f, 2, 3, 0, 3, "pillar tip deflection \u03B4 (mm)", "", 1);
@@ -351,6 +391,7 @@ static void draw_load_cell(void *vp) {
   RunFig *f = vp;
   fig_next(0);
   fig_char_scale(0.85);
+  run_head(f, 0);
   run_panel(f, 0, 2, 1, 0, "horizontal force on the arm F (N)",
             "Scale on the load-cell arm (Table 3)", 0);
   run_panel(f, 1, 2, 1, 1, "base angle \u03B8 (deg)", "", 0);
