@@ -16,13 +16,52 @@ typedef struct {
   int no, np;
   char out[MAXO][64], par[MAXP][96];
   double v[MAXO][MAXP][6]; /* S1, S1_lo, S1_hi, ST, ST_lo, ST_hi */
+  int foot;                /* the parameters' labels below the last panel (px) */
 } SobolFig;
 
 #define PAGE_W 1000
 #define PANEL 230
 #define HEAD 120
 #define GAP 60
-#define FOOT 110
+#define LEFT 140
+/* the parameters' labels run down from the last panel's axis, a long one
+ * in two lines side by side: the foot holds the longest line (about 15.5
+ * px a character at this page's text size, measured) */
+#define FOOT_MIN 110
+#define FOOT_CHAR_PX 15.5
+#define LABEL_SPLIT 22
+
+static size_t chars(const char *s, size_t n) { /* characters, not bytes */
+  size_t k = 0;
+  for (size_t i = 0; i < n && s[i]; i++) k += ((unsigned char)s[i] & 0xC0) != 0x80;
+  return k;
+}
+
+/* A parameter's label, and where a long one is split into two lines (at
+ * the blank nearest its middle; 0: one line). */
+static size_t param_label(const char *par, char *pl, size_t sz) {
+  label_of(par, pl, sz);
+  size_t len = strlen(pl), best = 0;
+  if (chars(pl, len) <= LABEL_SPLIT) return 0;
+  for (size_t i = 1; i + 1 < len; i++)
+    if (pl[i] == ' ' && (best == 0 || (i > len / 2 ? i - len / 2 : len / 2 - i) <
+                                          (best > len / 2 ? best - len / 2 : len / 2 - best)))
+      best = i;
+  return best;
+}
+
+/* The foot for these parameters' labels. */
+static int foot_px(const SobolFig *f) {
+  size_t most = 0;
+  for (int p = 0; p < f->np; p++) {
+    char pl[160];
+    size_t cut = param_label(f->par[p], pl, sizeof pl), len = strlen(pl);
+    size_t n = cut ? fmax(chars(pl, cut), chars(pl + cut + 1, len - cut - 1)) : chars(pl, len);
+    if (n > most) most = n;
+  }
+  int px = (int)(40 + FOOT_CHAR_PX * (double)most);
+  return px > FOOT_MIN ? px : FOOT_MIN;
+}
 
 static void bar(double x0, double x1, double v, double lo, double hi, int color) {
   if (isfinite(v)) fig_fill_rect(x0, x1, 0, v, 0, color);
@@ -38,17 +77,24 @@ static void bar(double x0, double x1, double v, double lo, double hi, int color)
 
 static void draw_sobol(void *vp) {
   const SobolFig *f = vp;
-  double H = HEAD + f->no * PANEL + (f->no - 1) * GAP + FOOT;
+  double H = HEAD + f->no * PANEL + (f->no - 1) * GAP + f->foot;
   fig_next(0);
   double head = 0; /* the legend's height above the first panel */
   for (int o = 0; o < f->no; o++) {
     double top = HEAD + o * (PANEL + GAP);
-    fig_viewport(110.0 / PAGE_W, 1.0 - 30.0 / PAGE_W, 1.0 - (top + PANEL) / H, 1.0 - top / H);
-    double hi = 1.0;
+    fig_viewport((double)LEFT / PAGE_W, 1.0 - 30.0 / PAGE_W, 1.0 - (top + PANEL) / H, 1.0 - top / H);
+    /* every index and interval on the axis, whatever its sign: with few
+     * samples the estimators go below 0 and above 1, and a bar cut at the
+     * axis would show another value than sobol.csv's */
+    double lo = -0.1, hi = 1.0;
     for (int p = 0; p < f->np; p++)
       for (int c = 0; c < 6; c++)
-        if (isfinite(f->v[o][p][c])) hi = fmax(hi, f->v[o][p][c]);
-    fig_window(0, f->np, -0.1, hi * 1.05);
+        if (isfinite(f->v[o][p][c])) {
+          hi = fmax(hi, f->v[o][p][c]);
+          lo = fmin(lo, f->v[o][p][c]);
+        }
+    double pad = 0.05 * (hi - lo);
+    fig_window(0, f->np, lo < -0.1 ? lo - pad : lo, hi + pad);
     if (o == 0) {
       static const char *const text[2] = {"first order S1", "total ST"};
       static const int color[2] = {FIG_BLUE, FIG_ORANGE}, style[2] = {0, 0};
@@ -71,8 +117,15 @@ static void draw_sobol(void *vp) {
       bar(p + 0.52, p + 0.88, f->v[o][p][3], f->v[o][p][4], f->v[o][p][5], FIG_ORANGE);
       if (o == f->no - 1) {
         char pl[160];
-        label_of(f->par[p], pl, sizeof pl);
-        fig_mtex("b", 1.2 + 1.2 * (p % 2), (p + 0.5) / f->np, 0.5, pl);
+        size_t cut = param_label(f->par[p], pl, sizeof pl);
+        double at = (p + 0.5) / f->np, dx = 0.35 / (f->np * 2.0); /* down the page: no overlap */
+        if (cut) {
+          pl[cut] = '\0';
+          fig_mtex("bv", 0.8, at - dx, 1.0, pl);
+          fig_mtex("bv", 0.8, at + dx, 1.0, pl + cut + 1);
+        } else {
+          fig_mtex("bv", 0.8, at, 1.0, pl);
+        }
       }
     }
   }
@@ -115,7 +168,8 @@ int plot_sobol(const char *dir, int quiet) {
     rc = 0;
     goto out;
   }
-  int h = HEAD + f.no * PANEL + (f.no - 1) * GAP + FOOT;
+  f.foot = foot_px(&f);
+  int h = HEAD + f.no * PANEL + (f.no - 1) * GAP + f.foot;
   if (fig_write(dir, "sobol", PAGE_W, h, draw_sobol, &f, err, sizeof err) != 0) {
     cli_figure_error(err);
     goto out;
