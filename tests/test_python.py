@@ -382,11 +382,14 @@ bootstrap = 20
                 g.write(f.read().replace("t_end_s = 0.3", "t_end_s = 0.02")
                         .replace("dt_s = 5e-7", "dt_s = 4e-5") + self.INI)
             with self.assertRaises(squama.NumericalError) as e:
-                squama.sensitivity(ini, threads=1)
+                squama.sensitivity(ini, threads=np.int64(1))  # a numpy count is a count
             self.assertIn("no estimate", str(e.exception))
             self.assertTrue(e.exception.status.startswith("SQ_ERR_"), e.exception.status)
             z = e.exception.result
             self.assertEqual(z.stats["engaged"]["base_samples_used"], 0)
+            # why each run failed, as the command says it
+            self.assertEqual(sorted(z.failures), list(range(len(z.columns["status"]))))
+            self.assertIn("dt_s", next(iter(z.failures.values())))
             self.assertTrue(all(s != "ok" for s in z.columns["status"]))
             z2 = squama.sensitivity(ini, threads=1, check=False)
             self.assertEqual(z2.sobol_csv, z.sobol_csv)
@@ -656,6 +659,71 @@ class Worlds(unittest.TestCase):
             rk4.advance(s, float("inf"))
         with self.assertRaises(ValueError):
             s.set_vector(0.0, [float("nan")] * len(y))
+        # step to NaN names the time (it blamed the state's model); to inf: no limit
+        with self.assertRaisesRegex(ValueError, "t_max_s = nan"):
+            rk4.step(s, float("nan"))
+        t0 = s.time_s
+        rk4.step(s, float("inf"))
+        self.assertAlmostEqual(s.time_s - t0, 2.5e-7, delta=1e-15)
+
+    def test_definitions_checked_in_python(self):
+        # what cffi would take and the library then read past: refused by name
+        with self.assertRaisesRegex(ValueError, "3, 2 and 3 values"):
+            squama.World().add_pillar(path=dict(kind="table", t_s=[0, 1e-3, 2e-3],
+                                                dx_mm=[0, 1], dy_mm=[0, 0, 0]))
+        with self.assertRaisesRegex(ValueError, "dx_mm, dy_mm missing"):
+            squama.World().add_pillar(path=dict(kind="table", t_s=[0, 1e-3]))
+        for field in ({"segment_count": 100}, {"segment_count": 4}):
+            with self.assertRaisesRegex(TypeError, "segment_count"):
+                squama.World().add_pillar(**field)
+        with self.assertRaisesRegex(ValueError, "material = 'steel': one of scale, plastic"):
+            squama.World().add_pillar(material="steel")
+        with self.assertRaisesRegex(ValueError, "path kind = 'const'"):
+            squama.World().add_pillar(path=dict(kind="const"))
+        with self.assertRaisesRegex(ValueError, "segments = 1000000000000"):
+            squama.World().add_pillar(segments=10**12)
+        with self.assertRaisesRegex(ValueError, "two values"):
+            squama.World(gravity_mm_s2=(-9806.65,))
+        with self.assertRaises(IndexError):
+            squama.World().segment(3, 1)
+        with self.assertRaisesRegex(TypeError, "a dict"):
+            squama.run(os.path.join(EX, "engagement_active.ini"), set=[("a", 1)])
+        # a good table still builds and is followed
+        w = squama.World()
+        p = w.add_pillar(path=dict(kind="table", t_s=[0, 1e-3, 2e-3], dx_mm=[0, 1, 2],
+                                   dy_mm=[0, 0, 0]))
+        m = w.build()
+        s = m.state()
+        m.integrator("rk4", dt_s=1e-6).advance(s, 1e-3)
+        self.assertAlmostEqual(s.node(p, 0)[0], 1.0, places=9)
+
+    def test_one_integrator_two_threads(self):
+        # one Integrator stepping two states from two threads: they take
+        # turns, and each state ends as if stepped alone (its buffers were
+        # shared mid-step: wrong states, or spurious StepErrors)
+        import threading
+        m, p = loaded_pillar()
+        shared = m.integrator("rk4", dt_s=1e-6)
+        states = [m.state(), m.state()]
+        def go(s):
+            t = 0.0
+            while t < 5e-3 - 1e-12:
+                t += 1e-4
+                shared.advance(s, t)
+        th = [threading.Thread(target=go, args=(s,)) for s in states]
+        for t in th:
+            t.start()
+        for t in th:
+            t.join()
+        alone = m.state()
+        # the same chunks, one thread, its own integrator
+        own = m.integrator("rk4", dt_s=1e-6)
+        t = 0.0
+        while t < 5e-3 - 1e-12:
+            t += 1e-4
+            own.advance(alone, t)
+        for s in states:
+            self.assertEqual(list(s.vector()), list(alone.vector()))
 
 
 class Example(unittest.TestCase):

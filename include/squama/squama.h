@@ -668,7 +668,8 @@ typedef struct sqIntegrator sqIntegrator;
  * others; the implicit method (and auto) restarts ARKODE on every change
  * of state, from the state's own step, so states stepped in turn cost it
  * more and agree with a state stepped alone to its tolerance, not bit for
- * bit.
+ * bit.  An integrator's buffers serve one call at a time: two threads may
+ * share a model, but each needs its own integrator (or a lock around it).
  */
 SQ_API sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqIntegrator **out,
                                   char *err, size_t err_sz);

@@ -7,6 +7,7 @@ precision; the CSV files print 10 significant digits), and a sweep's csv
 is sweep.csv byte for byte.
 """
 import math
+import operator
 import os
 import threading
 import warnings
@@ -352,7 +353,7 @@ class _Collect:
         self.error = None
 
 
-def _execute(run, want_frames, progress, check):
+def _execute(run, want_frames, progress, check, stacklevel=3):
     c = _Collect(progress)
 
     stop = ffi.new("int *")
@@ -411,8 +412,8 @@ def _execute(run, want_frames, progress, check):
         cb.progress = cb_prog
     res = ffi.new("sqRunResult *")
     err = ffi.new("char[]", _ERR)
-    for note in run.notes():
-        warnings.warn("squama: " + note, stacklevel=3)
+    for note in run.notes():  # pointing at the user's call: run() is one frame deeper
+        warnings.warn("squama: " + note, stacklevel=stacklevel)
     st = lib.sq_run_execute(run._ptr, cb, res, err, _ERR)
     if c.error is not None:  # an exception in a callback (KeyboardInterrupt too)
         raise c.error
@@ -469,10 +470,12 @@ def run(path, set=None, frames=False, progress=None, check=True):
     """
     rr = path if isinstance(path, Run) else Run(path)
     if set:
+        if not hasattr(set, "items"):
+            raise TypeError("set = %r: a dict of keys and values, {\"section.key\": value}" % (set,))
         if isinstance(path, Run):
             rr = rr.copy()
         rr.update(set)
-    return rr.execute(frames=frames, progress=progress, check=check)
+    return _execute(rr, frames, progress, check, stacklevel=4)
 
 
 class SweepResult:
@@ -483,6 +486,9 @@ class SweepResult:
     columns  column name -> numpy array: index, the parameters, status,
              level, then the run kind's sweep values (float64 with NaN where
              empty; int64, bool or str where every point has one)
+    shape    the grid's counts of the parameters, in order
+    failures {index: message} of every point whose status is not ok: why
+             (what the command prints for the first of them)
     """
 
     def frame(self):
@@ -517,6 +523,7 @@ class _Points:
         self.header = _s(hdr)
         self.stop = ffi.new("int *")
         self.rows, self.crows, self.values, self.kinds = [], [], [], {}
+        self.messages = []  # a failed point's message (the library's), else None
         self.lock = threading.Lock()
         self.done = 0
         self.total = 0
@@ -543,6 +550,9 @@ class _Points:
             return
         row = ffi.new("char[]", 8192)
         lib.sq_sweep_row(self.sw, self.base, i, pst, res, row, 8192)
+        msg = None
+        if pst != lib.SQ_OK:  # why: bad input's message, or a failed run's advice
+            msg = _s(perr) if pst == lib.SQ_ERR_INPUT or not res.message[0] else _s(res.message)
         got = {}
         if pst != lib.SQ_ERR_INPUT:
             for m in self.metrics:
@@ -556,6 +566,7 @@ class _Points:
             self.crows[i] = row
             self.values[i] = (status_name(pst) if pst != lib.SQ_OK else "ok", got)
             self.at[i] = at
+            self.messages[i] = msg
             self.done += 1
             if self.progress is not None:
                 self.progress(self.done, self.total)
@@ -564,7 +575,7 @@ class _Points:
         """Points first..n-1, on `workers` threads."""
         self.total = n
         grow = n - len(self.rows)
-        for lst in (self.rows, self.crows, self.values, self.at):
+        for lst in (self.rows, self.crows, self.values, self.at, self.messages):
             lst.extend([None] * grow)
         ex = ThreadPoolExecutor(max_workers=workers)
         try:
@@ -605,11 +616,17 @@ def _load_with(loader, path, ctype, free):
 
 
 def _workers(threads):
-    if threads is None or (threads == 0 and not isinstance(threads, bool)):
+    if threads is None:
         return os.cpu_count() or 1
-    if isinstance(threads, bool) or not isinstance(threads, int) or not 1 <= threads <= 1024:
+    try:  # any whole number, numpy's too (np.int64(2)); not a bool, not 2.0
+        k = None if isinstance(threads, bool) else operator.index(threads)
+    except TypeError:
+        k = None
+    if k == 0:
+        return os.cpu_count() or 1
+    if k is None or not 1 <= k <= 1024:
         raise ValueError("threads = %r: a whole number from 1 to 1024 (None or 0: every core)" % (threads,))
-    return threads
+    return k
 
 
 def sweep(path, threads=None, progress=None):
@@ -665,4 +682,5 @@ def sweep(path, threads=None, progress=None):
     for m in pts.metrics:
         cols[m] = pts.column(m)
     r.columns = cols
+    r.failures = {i: m for i, m in enumerate(pts.messages[:npts]) if m is not None}
     return r

@@ -27,6 +27,7 @@ class SensitivityResult:
     columns      samples.csv's columns: index, sample, matrix (A, B, AB1..ABk),
                  the parameters, status, and the run kind's sweep values
                  (numpy arrays, as SweepResult.columns)
+    failures     {index: message} of every run whose status is not ok: why
     """
 
     def frame(self):
@@ -117,10 +118,12 @@ def sensitivity(path, threads=None, progress=None, check=True):
     for m in pts.metrics:
         cols[m] = pts.column(m)
     r.columns = cols
+    r.failures = {i: m for i, m in enumerate(pts.messages) if m is not None}
     if check and not any(r.stats[o]["base_samples_used"] > 0 for o in outputs):
         failed = [s for s in cols["status"] if s != "ok"]
+        first = ("; run %d: %s" % next(iter(r.failures.items()))) if r.failures else ""
         raise NumericalError(r, "no estimate: no base sample has a value of any output in all "
                              "its runs (each had a failed run, or the outputs do not apply); "
-                             ".result.columns['status'] gives every run's status",
+                             ".result.failures says why each failed%s" % first,
                              failed[0] if failed else "SQ_OK")
     return r

@@ -11,6 +11,7 @@ sq_integrator_*, sq_step, without run files.
     x, y = s.node(p, 8)
 """
 import operator
+import threading
 import numpy as np
 
 from ._lib import ffi, lib
@@ -22,12 +23,43 @@ _RULES = {"given": 0, "zero_slope": 1}
 MATERIALS = {"scale": 0, "plastic": 1, "glass": 2, "wood": 3}
 
 
+# the fields a World sets itself from its arguments: setting them by name
+# would let a count disagree with the array it counts (the library then
+# reads past the array)
+_OWN = {"segment_count", "segments", "table", "name"}
+
+
 def _set_fields(cdata, fields, what):
     for k, v in fields.items():
+        if k in _OWN:
+            raise TypeError("%s: %r is set from the arguments (segments=..., path=..., name=...), "
+                            "not as a field" % (what, k))
         try:
             setattr(cdata, k, v)
         except AttributeError:
             raise TypeError("%s has no field %r" % (what, k)) from None
+        except (TypeError, OverflowError) as e:
+            raise TypeError("%s.%s = %r: %s" % (what, k, v, e)) from None
+
+
+def _choice(value, choices, what):
+    """A choice given by its name (or its number, as the C enum)."""
+    if isinstance(value, str):
+        if value not in choices:
+            raise ValueError("%s = %r: one of %s" % (what, value, ", ".join(choices)))
+        return choices[value]
+    return value
+
+
+def _count(n, what, lo=1, hi=256):
+    """A whole number of things, checked before cffi allocates for it."""
+    try:
+        k = operator.index(n)
+    except TypeError:
+        raise TypeError("%s = %r: a whole number" % (what, n)) from None
+    if not lo <= k <= hi:
+        raise ValueError("%s = %d: must be from %d to %d" % (what, k, lo, hi))
+    return k
 
 
 class World:
@@ -35,8 +67,14 @@ class World:
     build().  Bodies are numbered in the order they are added."""
 
     def __init__(self, gravity_mm_s2=(0.0, 0.0), **contact):
+        """gravity_mm_s2: the gravity vector (x, y) in mm/s^2, e.g.
+        (0, -9806.65); contact: sqContactDef's fields (enabled, band_mm,
+        geometry, ...)."""
         self._def = ffi.new("sqWorldDef *", lib.sq_default_world_def())
-        self._def.gravity_mm_s2 = list(gravity_mm_s2)
+        g = [float(v) for v in gravity_mm_s2]
+        if len(g) != 2:
+            raise ValueError("gravity_mm_s2 = %r: two values (x, y) in mm/s^2" % (gravity_mm_s2,))
+        self._def.gravity_mm_s2 = g
         _set_fields(self._def.contact, contact, "sqContactDef")
         self._bodies = []  # (sqBodyDef, segments, keep-alive)
         self._loads = []
@@ -44,23 +82,32 @@ class World:
     def _add(self, body, segs, keep, fields, path):
         name = fields.pop("name", None)
         if name is not None:
+            if not isinstance(name, str) or "\0" in name:
+                raise TypeError("name = %r: a text without NUL" % (name,))
             keep.append(ffi.new("char[]", name.encode()))
             body.name = keep[-1]
-        if "base_rule" in fields and isinstance(fields["base_rule"], str):
-            fields["base_rule"] = _RULES[fields["base_rule"]]
-        if "material" in fields and isinstance(fields["material"], str):
-            fields["material"] = MATERIALS[fields["material"]]
+        if "base_rule" in fields:
+            fields["base_rule"] = _choice(fields["base_rule"], _RULES, "base_rule")
+        if "material" in fields:
+            fields["material"] = _choice(fields["material"], MATERIALS, "material")
         _set_fields(body, fields, "sqBodyDef")
         if path:
             path = dict(path)
-            kind = path.pop("kind", "fixed")
-            body.path.kind = _PATHS[kind] if isinstance(kind, str) else kind
+            body.path.kind = _choice(path.pop("kind", "fixed"), _PATHS, "path kind")
             table = {k: path.pop(k) for k in ("t_s", "dx_mm", "dy_mm") if k in path}
             if table:
+                missing = [k for k in ("t_s", "dx_mm", "dy_mm") if k not in table]
+                if missing:
+                    raise ValueError("path table: %s missing (t_s, dx_mm and dy_mm, one value "
+                                     "each per row)" % ", ".join(missing))
+                lens = {k: len(table[k]) for k in ("t_s", "dx_mm", "dy_mm")}
+                if len(set(lens.values())) != 1:
+                    raise ValueError("path table: t_s, dx_mm and dy_mm have %d, %d and %d values: "
+                                     "one each per row" % tuple(lens.values()))
                 arrs = [ffi.new("double[]", [float(v) for v in table[k]])
                         for k in ("t_s", "dx_mm", "dy_mm")]
                 keep.extend(arrs)
-                body.path.table.count = len(table["t_s"])
+                body.path.table.count = lens["t_s"]
                 body.path.table.t_s, body.path.table.dx_mm, body.path.table.dy_mm = arrs
             _set_fields(body.path, path, "sqPathDef")
         self._bodies.append((body, segs, keep))
@@ -68,6 +115,7 @@ class World:
 
     def add_pillar(self, segments=8, base_x_mm=0.0, **fields):
         """The paper's pillar (sq_pillar_def); fields override its sqBodyDef."""
+        segments = _count(segments, "segments", 2)
         body = ffi.new("sqBodyDef *")
         segs = ffi.new("sqSegmentDef[]", segments)
         err = ffi.new("char[]", _ERR)
@@ -79,6 +127,7 @@ class World:
     def add_scale(self, segments=8, theta0_deg=0.0, k_base_Nmm_per_rad=4.0, **fields):
         """The paper's scale (sq_scale_def) at base angle theta0_deg below
         the horizontal; fields override its sqBodyDef."""
+        segments = _count(segments, "segments", 2)
         body = ffi.new("sqBodyDef *")
         segs = ffi.new("sqSegmentDef[]", segments)
         err = ffi.new("char[]", _ERR)
@@ -93,19 +142,29 @@ class World:
         fields are sqBodyDef's (youngs_modulus_MPa, density_kg_m3, ...),
         path a dict of sqPathDef's fields (kind "fixed",
         "constant_velocity" or "table" with t_s, dx_mm, dy_mm lists)."""
+        segments = list(segments)
+        _count(len(segments), "the number of segments")
         body = ffi.new("sqBodyDef *", lib.sq_default_body_def())
         segs = ffi.new("sqSegmentDef[]", len(segments))
         for i, sd in enumerate(segments):
             sd = dict(sd)
-            if isinstance(sd.get("kind"), str):
-                sd["kind"] = _SECTIONS[sd["kind"]]
+            if "kind" in sd:
+                sd["kind"] = _choice(sd["kind"], _SECTIONS, "segment %d kind" % (i + 1))
             _set_fields(segs[i], sd, "sqSegmentDef")
         body.segment_count = len(segments)
         body.segments = segs
         return self._add(body, segs, [], fields, fields.pop("path", None))
 
     def segment(self, body, seg):
-        """Segment seg (1..n) of a body's definition, as a dict."""
+        """Segment seg (1..n) of a body's definition, as a dict (lengths in
+        mm; kind 0 a rectangle, 1 a U)."""
+        body = operator.index(body)
+        if not 0 <= body < len(self._bodies):
+            raise IndexError("body %d: the world has bodies 0 to %d" % (body, len(self._bodies) - 1))
+        n = len(self._bodies[body][1])
+        seg = operator.index(seg)
+        if not 1 <= seg <= n:
+            raise IndexError("segment %d of body %d: 1 to %d" % (seg, body, n))
         s = self._bodies[body][1][seg - 1]
         return {k: getattr(s, k) for k in ("length_mm", "thickness_mm", "width_mm",
                                           "wall_height_mm", "kind")}
@@ -313,12 +372,24 @@ class StepError(Error):
         self.t_s = t_s
 
 
+def _time(t, what):
+    """A time in s as a float (a TypeError naming it otherwise)."""
+    try:
+        return float(t)
+    except (TypeError, ValueError):
+        raise TypeError("%s = %r: a time in s (a number)" % (what, t)) from None
+
+
 class Integrator:
-    """A stepper and its buffers (sqIntegrator)."""
+    """A stepper and its buffers (sqIntegrator).  Its buffers serve one step
+    at a time: two threads that step states with one Integrator take turns
+    (each step or advance holds its lock); for steps in parallel give each
+    thread its own Integrator (model.integrator(...)), which costs little."""
 
     def __init__(self, model, ptr):
         self.model = model
         self._ptr = ptr
+        self._lock = threading.Lock()
 
     @staticmethod
     def _check(st, state):
@@ -330,15 +401,25 @@ class Integrator:
             raise StepError(status_name(st), state.time_s)
 
     def step(self, state, t_max_s):
-        """One step (RK4: dt; adaptive: one accepted step of at most t_max - t)."""
+        """One step (RK4: dt, or t_max_s - t if shorter; adaptive: one
+        accepted step of at most t_max_s - t); t_max_s in s, inf for no
+        limit; at or before the state's time it takes no step."""
+        t_max_s = _time(t_max_s, "step: t_max_s")
+        if np.isnan(t_max_s):
+            raise ValueError("step: t_max_s = nan s: a time, or inf for no limit")
         if not isinstance(state, State):
             raise TypeError("step: a State, not %s" % type(state).__name__)
-        self._check(lib.sq_step(self.model._ptr, state._ptr, self._ptr, t_max_s), state)
+        with self._lock:
+            st = lib.sq_step(self.model._ptr, state._ptr, self._ptr, t_max_s)
+        self._check(st, state)
 
     def advance(self, state, t_end_s):
-        """Step to t_end_s exactly (the last fixed step is shortened)."""
+        """Step to t_end_s (s) exactly (the last fixed step is shortened)."""
+        t_end_s = _time(t_end_s, "advance: t_end_s")
         if not np.isfinite(t_end_s):
             raise ValueError("advance: t_end_s = %r s: a finite time" % (t_end_s,))
         if not isinstance(state, State):
             raise TypeError("advance: a State, not %s" % type(state).__name__)
-        self._check(lib.sq_advance(self.model._ptr, state._ptr, self._ptr, t_end_s), state)
+        with self._lock:
+            st = lib.sq_advance(self.model._ptr, state._ptr, self._ptr, t_end_s)
+        self._check(st, state)
