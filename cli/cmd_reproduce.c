@@ -16,7 +16,7 @@
 
 static const CliOption repro_opts[] = {
     {"out", "DIR", "report folder (created)", 0},
-    {"quick", NULL, "coarser settings, for smoke tests (under 2 minutes)", 0},
+    {"quick", NULL, "coarser settings, for smoke tests (about 2 minutes on 2 cores)", 0},
     {"studies", "LIST", "only these studies, comma separated (names above)", 0},
 };
 

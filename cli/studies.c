@@ -33,7 +33,7 @@ int study_cantilever(const char *dir, int quick, FILE *md, const Paper *paper, i
           "(mm) along the load:\n\n",
           sq_zero_slope_factor(8));
   fprintf(md, "| load (N) | dynamic | discrete static | Euler-Bernoulli | elastica (exact) | "
-              "dynamic vs static | discrete vs elastica | EB vs elastica |\n");
+              "dynamic vs static (relative) | discrete vs elastica | EB vs elastica |\n");
   fprintf(md, "|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   double d[3][4];
   for (int k = 0; k < 3; k++) {
@@ -108,12 +108,13 @@ static double slope_from(const char *dir, const char *sub, double lo, double hi)
  * contact) with F above 2 % of the peak (first-touch ringing below that is
  * not the curve).  Returns the count, or -1; *worst gets the deepest
  * relative departure (< 0 below the mean), *at its travel (mm). */
-static int dips_of(const char *dir, const char *sub, double *worst, double *at) {
+static int dips_of(const char *dir, const char *sub, double *worst, double *at, double *fall,
+                   double *peak_at) {
   char path[4096], err[1024];
   snprintf(path, sizeof path, "%s/%s/timeseries.csv", dir, sub);
   sqTable *t;
   *worst = 0.0;
-  *at = NAN;
+  *at = *fall = *peak_at = NAN;
   if (cli_table_read(path, &t, err, sizeof err) != 0) return -1;
   int cx = sq_table_column(t, "base_disp_mm"), cf = sq_table_column(t, "F_N"), n = 0, dips = 0;
   double *x = malloc(sizeof(double) * (size_t)(sq_table_rows(t) + 1));
@@ -123,8 +124,11 @@ static int dips_of(const char *dir, const char *sub, double *worst, double *at) 
     if (!isfinite(d) || !(F > 0.0)) continue;
     x[n] = d;
     f[n++] = F;
-    if (F > peak) peak = F;
+    if (F > peak) peak = F, *peak_at = d;
   }
+  /* how far the force has fallen from its peak at the last sample in
+   * contact: 0 for a force that grows up to the slide-off */
+  if (n > 0 && peak > 0.0) *fall = 1.0 - f[n - 1] / peak;
   for (int i = 1; i + 1 < n; i++) {
     if (f[i] < 0.02 * peak) continue;
     double rel = f[i] / (0.5 * (f[i - 1] + f[i + 1])) - 1.0;
@@ -148,7 +152,9 @@ int study_glass_arm(const char *dir, int quick, FILE *md, const Paper *paper, in
               "grows with a decreasing rate as the contact slides toward the pillar tip, and contact "
               "is lost when the arm slides past the tip. (The paper's curves are not tabulated.)\n\n");
   fprintf(md, "| a (mm) | initial slope (N/mm) | 3EI/a^3 (N/mm) | difference | peak F (N) | arm travel "
-              "at slide-off (mm) | end | dips > 2 %% (deepest) |\n|---:|---:|---:|---:|---:|---:|---|---|\n");
+              "at slide-off (mm) | end | dips > 2 %% (deepest) | fall from the peak before "
+              "slide-off |\n|---:|---:|---:|---:|---:|---:|---|---|---:|\n");
+  double fall[2] = {NAN, NAN}, peak_at[2] = {NAN, NAN};
   for (int i = 0; i < 2; i++) {
     sqRunResult res;
     char sub[64];
@@ -156,11 +162,19 @@ int study_glass_arm(const char *dir, int quick, FILE *md, const Paper *paper, in
     int rc = run_example(names[i], dir, sub, argc, argv, &res);
     if (rc != EXIT_OK) return rc;
     double k = slope_from(dir, sub, 0.01, 0.1), kt = 3 * EI / (a[i] * a[i] * a[i]), worst, at;
-    int dips = dips_of(dir, sub, &worst, &at);
-    fprintf(md, "| %g | %.4f | %.4f | %+.1f %% | %.3f | %.3f | %s | %d (%+.2f %% at %.2f mm) |\n",
+    int dips = dips_of(dir, sub, &worst, &at, &fall[i], &peak_at[i]);
+    fprintf(md, "| %g | %.4f | %.4f | %+.1f %% | %.3f | %.3f | %s | %d (%+.2f %% at %.2f mm) | "
+                "%.1f %% |\n",
             a[i], k, kt, 100 * (k - kt) / kt, sq_result_number(&res, "peak_F_N"),
-            sq_result_number(&res, "max_horizontal_disp_mm"), res.end_reason, dips, 100 * worst, at);
+            sq_result_number(&res, "max_horizontal_disp_mm"), res.end_reason, dips, 100 * worst, at,
+            100 * fall[i]);
   }
+  for (int i = 0; i < 2; i++)
+    if (fall[i] > 0.02) /* the paper's curves grow (at a decreasing rate) up to the slide-off */
+      fprintf(md, "\nDifference: at a = %g mm the force peaks at %.2f mm of arm travel and has "
+                  "fallen %.0f %% from that peak when contact is lost; the paper describes a force "
+                  "that grows, at a decreasing rate, up to the slide-off.\n",
+              a[i], peak_at[i], 100 * fall[i]);
   fprintf(md, "\nThe slope is fitted over the first 0.1 mm of the 20 mm/s push; the quasi-static "
               "test (test_engagement) gives +1.9 %% at 8 segments and +0.6 %% at 16. A dip is a "
               "sample of the force curve more than 2 %% below the mean of its two neighbours "
@@ -193,7 +207,8 @@ int study_engagement(const char *dir, int quick, FILE *md, const Paper *paper, i
           paper_claim(paper, "engagement", "active_duration_s"),
           sq_result_number(&act, "max_horizontal_disp_mm"), sq_result_number(&act, "lost_contact_t_s"));
   fprintf(md, "| active: horizontal force | %g, %g, %g N (first, middle, last frame) | %g N "
-              "at the start, peak %.2f N |\n",
+              "at the start (set, not computed: `start.F0_N` is the paper's first-frame force), "
+              "peak %.2f N |\n",
           paper_claim(paper, "engagement", "F_first_frame_N"),
           paper_claim(paper, "engagement", "F_middle_frame_N"),
           paper_claim(paper, "engagement", "F_last_frame_N"),
@@ -211,9 +226,17 @@ int study_engagement(const char *dir, int quick, FILE *md, const Paper *paper, i
               "peak %.2f N |\n", das, 100 * (das - da) / da, sq_result_number(&act_s, "peak_F_N"));
   fprintf(md, "| passive, bodies with thickness | < %g mm | %.3f mm (%+.1f %%) |\n\n",
           paper_claim(paper, "engagement", "passive_travel_max_mm"), dps, 100 * (dps - dp) / dp);
+  double peak = sq_result_number(&act, "peak_F_N"),
+         last = paper_claim(paper, "engagement", "F_last_frame_N");
   fprintf(md, "Difference: both contrasts hold; the distances differ and depend on the first-frame "
               "parameters the paper does not print (F0, initial angle, overlap, damping, speed): see "
-              "docs/model.md, *Results against the paper*.\n\n"
+              "docs/model.md, *Results against the paper*. The force does not agree either: the "
+              "first frame's is imposed, and the simulated active force peaks at %.2f N just before "
+              "release, %.1f times the paper's largest (%g N, the last frame); section 4's count of "
+              "scales divides the weight by the paper's forces, and a force this large would give "
+              "fewer (`squama scales-needed --force-N %.2f`).\n\n",
+          peak, peak / last, last, peak);
+  fprintf(md, ""
               "Thickness: the paper's contact rule acts between nodes and centre lines (the default, "
               "`contact.geometry = centerline`); with `surface` every segment is a capsule of half "
               "its thickness (the scale 0.32 mm at its base to 0.045 mm at its tip, the pillar 0.06 "
@@ -237,8 +260,9 @@ typedef struct {
   int nk[64], nth;
   double kstep;         /* the grid's k spacing */
   double dlo, dhi, flo, fhi;
-  char at_paper_k[256]; /* the free angles anchored at the paper's k */
+  char at_paper_k[256]; /* the free angles anchored at the grid's k nearest the paper's */
   int paper_anchored;   /* the paper's point itself anchored */
+  double knear, tnear;  /* the grid's k and free angle nearest the paper's best point */
 } Fig7Sum;
 
 static int fig7_summary(const char *csv, const Paper *paper, Fig7Sum *o) {
@@ -260,6 +284,14 @@ static int fig7_summary(const char *csv, const Paper *paper, Fig7Sum *o) {
   o->dhi = o->fhi = -INFINITY;
   o->n = sq_table_rows(t);
   o->kstep = INFINITY;
+  /* the paper's k and free angle need not be grid values (the quick grid
+   * has neither): the nearest are */
+  o->knear = o->tnear = NAN;
+  for (long r = 0; r < o->n; r++) {
+    double th = sq_table_value(t, (int)r, c_th), kb = sq_table_value(t, (int)r, c_k);
+    if (!(fabs(kb - bk0) >= fabs(o->knear - bk0))) o->knear = kb;
+    if (!(fabs(th - bt0) >= fabs(o->tnear - bt0))) o->tnear = th;
+  }
   for (long r = 0; r < o->n; r++) {
     double th = sq_table_value(t, (int)r, c_th), kb = sq_table_value(t, (int)r, c_k);
     if (r > 0) { /* k varies fastest: neighbouring rows are a grid step apart */
@@ -290,7 +322,7 @@ static int fig7_summary(const char *csv, const Paper *paper, Fig7Sum *o) {
       if (disp > o->dhi) o->dhi = disp;
       if (F < o->flo) o->flo = F;
       if (F > o->fhi) o->fhi = F;
-      if (kb == bk0) {
+      if (kb == o->knear) {
         size_t u = strlen(o->at_paper_k);
         snprintf(o->at_paper_k + u, sizeof o->at_paper_k - u, "%s%g", u ? ", " : "", th);
       }
@@ -432,25 +464,29 @@ int study_fig7(const char *dir, int quick, FILE *md, const Paper *paper, int arg
     int soft = 0, at = -1;
     for (int j = 0; j < g[i]->nth; j++) {
       if (g[i]->klo[j] < g[i]->klo[soft]) soft = j;
-      if (g[i]->th[j] == bt0) at = j;
+      if (g[i]->th[j] == g[i]->tnear) at = j;
     }
-    char from[64] = "does not anchor";
+    char from[64] = "does not anchor", near[96] = "";
     if (at >= 0) snprintf(from, sizeof from, "anchors from k = %g N mm/rad", g[i]->klo[at]);
+    if (g[i]->tnear != bt0) /* not on the grid: say which row speaks for it */
+      snprintf(near, sizeof near, " (the grid's nearest, %g deg)", g[i]->tnear);
     fprintf(md, "The softest spring that anchors (%s): k = %g N mm/rad, at a free angle of %g deg; "
-                "at the paper's best free angle, %g deg, the scale %s.\n\n",
-            gname[i], g[i]->klo[soft], g[i]->th[soft], bt0, from);
+                "at the paper's best free angle, %g deg%s, the scale %s.\n\n",
+            gname[i], g[i]->klo[soft], g[i]->th[soft], bt0, near, from);
   }
+  char knote[96] = "";
+  if (c.knear != bk0) snprintf(knote, sizeof knote, " (the grid's nearest, %g N mm/rad)", c.knear);
   if (c.nanch || su.nanch)
     fprintf(md, "An anchored scale has slid down to the pillar's root and wedged there while its "
                 "base keeps coming and the holding force keeps rising (docs/model.md, "
                 "*Anchoring*): the strongest catch the model makes. It does not disengage at all, "
                 "so by the paper's measure (base travel before disengagement) it beats every "
                 "finite travel of the map: the best free angles are those of the anchored band, "
-                "not the largest finite travel. At the paper's k = %g N mm/rad the scale anchors "
+                "not the largest finite travel. At the paper's k = %g N mm/rad%s the scale anchors "
                 "%s%s%s (centre lines) and %s%s%s (surfaces); at the paper's best point (%g deg, "
-                "%g N mm/rad) it %s (centre lines). Black cells with a circle in the maps "
-                "below.\n\n",
-            bk0, c.at_paper_k[0] ? "at free angles of " : "at no free angle", c.at_paper_k,
+                "%g N mm/rad; the nearest grid point) it %s (centre lines). Black cells with a "
+                "circle in the maps below.\n\n",
+            bk0, knote, c.at_paper_k[0] ? "at free angles of " : "at no free angle", c.at_paper_k,
             c.at_paper_k[0] ? " deg" : "", su.at_paper_k[0] ? "at free angles of " : "at no free angle",
             su.at_paper_k, su.at_paper_k[0] ? " deg" : "", bt0, bk0,
             c.paper_anchored ? "anchors" : "ends normally");

@@ -47,6 +47,15 @@ static sqTable *sweep_table(const char out[4200], const char *const *names, int 
   return t;
 }
 
+/* A value to two decimals, or - if it has none. */
+static const char *num2(char *buf, size_t n, double v) {
+  if (isfinite(v))
+    snprintf(buf, n, "%.2f", v);
+  else
+    snprintf(buf, n, "-");
+  return buf;
+}
+
 int study_belly_wall(const char *dir, int quick, FILE *md, const Paper *paper, int argc,
                      char **argv) {
   (void)argc;
@@ -76,9 +85,11 @@ int study_belly_wall(const char *dir, int quick, FILE *md, const Paper *paper, i
     int n = (int)sq_table_value(t, r, c[0]);
     const char *status = sq_table_text(t, r, c[1]), *held = sq_table_text(t, r, c[2]);
     int ok = strcmp(status, "ok") == 0, h = ok && strcmp(held, "true") == 0;
+    char pk[32], sl[32]; /* rounded as the report's other tables; the CSV has every digit */
+    num2(pk, sizeof pk, sq_table_value(t, r, c[5]));
+    num2(sl, sizeof sl, sq_table_value(t, r, c[6]));
     fprintf(md, "| %d | %s | %s | %s | %s | %s |\n", n, ok ? held : "-",
-            ok ? sq_table_text(t, r, c[3]) : status, sq_table_text(t, r, c[4]),
-            sq_table_text(t, r, c[5]), sq_table_text(t, r, c[6]));
+            ok ? sq_table_text(t, r, c[3]) : status, sq_table_text(t, r, c[4]), pk, sl);
     if (h && nmin < 0) {
       nmin = n;
       peak_at_min = sq_table_value(t, r, c[5]);
@@ -208,15 +219,6 @@ static void draw_aniso(void *vp) {
   fig_colorbar(f->lo, f->hi, "log2 of mu_eff backward / forward");
 }
 
-/* %.2f, or "-" for a value that does not exist */
-static const char *num2(char *buf, size_t n, double v) {
-  if (isfinite(v))
-    snprintf(buf, n, "%.2f", v);
-  else
-    snprintf(buf, n, "-");
-  return buf;
-}
-
 int study_anisotropy(const char *dir, int quick, FILE *md, const Paper *paper, int argc,
                      char **argv) {
   (void)argc;
@@ -320,10 +322,43 @@ int study_anisotropy(const char *dir, int quick, FILE *md, const Paper *paper, i
   fprintf(md, "| backward: active over passive at the paper's pillars | %g (conscious over "
               "unconscious, Marvi et al.) | %s | |\n\n",
           act, num2(q[0], 32, isfinite(b_act) && b_pas > 0 ? b_act / b_pas : NAN));
-  if (nfail)
-    fprintf(md, "%d of %d points have no ratio: a run ended %s (a jam past what the penalty "
-                "contact can carry; grey in the map).\n\n",
-            nfail, a.n, fail_status);
+  /* every point without a ratio, by why: a failed run, or a mu_eff that is
+   * not positive (the surface pushing the belly along: no resistance to
+   * divide by) */
+  int nonpos = 0, below = 0, above = 0;
+  for (int i = 0; i < a.n; i++) {
+    double r = ratio(&a, i);
+    if (isfinite(r)) {
+      below += r < 1.0;
+      above += r > 1.0;
+    } else if (isfinite(a.back[i]) && isfinite(a.fwd[i])) {
+      nonpos++;
+    }
+  }
+  if (nfail || nonpos) {
+    fprintf(md, "%d of %d points have no ratio:", nfail + nonpos, a.n);
+    if (nfail)
+      fprintf(md, " at %d a run ended %s (a jam past what the penalty contact can carry)%s", nfail,
+              fail_status, nonpos ? ";" : "");
+    if (nonpos)
+      fprintf(md, " at %d a mu_eff is not positive (the surface's mean force along the drag "
+                  "helps it: no resistance to divide by)",
+              nonpos);
+    fprintf(md, "; grey in the map.\n\n");
+  }
+  if (below && !above)
+    fprintf(md, "Every ratio is below 1: here the belly resists sliding backward *less* "
+                "than forward, the reverse of the literature's %g.\n\n",
+            lit);
+  else if (below)
+    fprintf(md, "%d of the ratios are below 1 (backward resists less than forward, the reverse "
+                "of the literature's %g) and %d above.\n\n",
+            below, lit, above);
+  if (quick)
+    fprintf(md, "With --quick these numbers are a smoke test, not the study: 0.06 s leaves 0.8 mm "
+                "of drag after the lowering and the speed's ramp, less than one pitch, so each "
+                "mean is a fraction of one catch (the full study, 8 mm of travel: "
+                "docs/model.md#the-belly).\n\n");
   fprintf(md, "Every point is in `anisotropy/anisotropy.csv`; the map is `anisotropy/anisotropy.png` "
               "(the circle marks the paper's pillars).\n");
   return EXIT_OK;

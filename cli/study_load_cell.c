@@ -214,7 +214,8 @@ int study_table3(const char *dir, int quick, FILE *md, const Paper *paper, int a
   plot_runs_together(fdir, 1);
   fprintf(md,
           "\nDifference: the reproducing reading %s every row (0.5 mm, 1 deg, 5 %% of F) with k = "
-          "%.2f-%.2f N mm/rad against the paper's 7-9.5. There the tip force is normal to the "
+          "%.2f-%.2f N mm/rad against the paper's 7-9.5 (its table; the caption says 6.6-8.8, "
+          "which the fit falls near). There the tip force is normal to the "
           "arm (W = -F tan phi, a few hundredths of a newton), so the fit is eq. 8 with W near 0 "
           "on the measurement that Table 2 uses: the middle of each scale's stick range, whose "
           "ends are Table 2's k_down and k_up. The two methods the paper calls independent are "

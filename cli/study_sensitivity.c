@@ -106,8 +106,8 @@ int study_fig7_refined(const char *dir, int quick, FILE *md, const Paper *paper,
           "`%s`: the grid of the Fig. 7 sweep (%ld points), refined %d levels along the free "
           "angle where the engagement changes by more than %s mm, ends differently, or has its "
           "row's crest: %ld points in all. Every k's crest is located to %.4g deg; a uniform grid "
-          "at that step would take %ld points: the refined map took %.0f %% of them (the issue "
-          "asks for at most a fifth%s).\n\n",
+          "at that step would take %ld points: the refined map took %.0f %% of them (the aim "
+          "is at most a fifth%s).\n\n",
           quick ? "fig7_sweep_quick.ini refined 2 levels (--quick)" : "fig7_sweep_adaptive.ini",
           grid, maxlev, "0.1", n, step, uniform, 100.0 * (double)n / (double)uniform,
           quick ? "; a grid this coarse cannot save much" : "");
