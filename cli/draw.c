@@ -148,23 +148,29 @@ static void draw_panel(const Frames *f, int k, int i, int n) {
   }
 }
 
+/* the text's height: a 1570 x 330 page's default, on every page (a taller
+ * or wider one would put the height axis's label past the left edge) */
+#define TEXT_PX 19.0
+
 static void draw_fig4(void *vp) {
   const Frames *f = vp;
   fig_next(0);
+  fig_char_px(TEXT_PX, page_w(f->nsel));
   for (int i = 0; i < f->nsel; i++) draw_panel(f, f->sel[i], i, f->nsel);
   char note[160];
   snprintf(note, sizeof note, "to scale; arrow: the contact force on the %s, 1 mm = %.3g N",
            strcmp(f->target, "pillar") == 0 ? "pillar" : "arm", 1.0 / f->arrow_mm_per_N);
   fig_viewport(0, 1, 0, 1);
   fig_window(0, 1, 0, 1);
-  fig_char_scale(0.8);
+  fig_char_px(0.8 * TEXT_PX, page_w(f->nsel));
   fig_text(0.5, 12.0 / page_h(f), note, FIG_BLACK, 0.5);
-  fig_char_scale(1.0);
+  fig_char_px(TEXT_PX, page_w(f->nsel));
 }
 
 static void draw_one(void *vp) {
   const Frames *f = vp;
   fig_next(0);
+  fig_char_px(TEXT_PX, page_w(1));
   draw_panel(f, f->sel[0], 0, 1);
 }
 

@@ -101,7 +101,7 @@ static int series_read(const char *dir, const char *label, BellySeries *s, char 
 
 /* The page: a head for title and legend, then two panels. */
 #define HEAD 130
-#define LEFT 100
+#define LEFT 130
 #define RIGHT 30
 #define PANEL 330
 #define GAP 70
