@@ -1,7 +1,8 @@
 /*
  * plot_sweep.c: Fig. 7 from a sweep.csv: a heat map of a two-parameter
  * sweep (cells at their own size, those of a refined sweep too; colour bar,
- * anchored points black with a circle, failed points grey and crossed, the
+ * anchored points vermillion (a colour viridis lacks: black read as its
+ * lowest value) with a circle, failed points grey and crossed, the
  * largest value marked, the crests of crest.csv as a white line), or a
  * line for one parameter.
  */
@@ -183,7 +184,7 @@ static void fill_point(Fig7 *f, int r, const Rect *q, double span, long *best_r,
   double v = sq_table_value(f->t, r, f->c_metric);
   int oc = outcome(f, r);
   if (oc == 1) { /* anchored: the scale holds, off the colour scale */
-    fig_fill_rect(q->x0, q->x1, q->y0, q->y1, 0, FIG_BLACK);
+    fig_fill_rect(q->x0, q->x1, q->y0, q->y1, 0, FIG_VERMILLION);
   } else if (oc == 0 && isfinite(v)) {
     fig_fill_rect(q->x0, q->x1, q->y0, q->y1, (v - f->lo) / span, -1);
     if (v > *best) *best = v, *best_r = r;
@@ -326,7 +327,9 @@ static void draw_fig7(void *vp) {
     fig_points(&bx, &by, 1, FIG_WHITE, FIG_PLUS);
   }
   char note[384], anote[96] = "", cnote[64] = "", gnote[160] = "";
-  if (f->nanch) snprintf(anote, sizeof anote, "black, o: %ld anchored points;  ", f->nanch);
+  if (f->nanch)
+    snprintf(anote, sizeof anote, "vermillion, o: %ld anchored point%s;  ", f->nanch,
+             f->nanch == 1 ? "" : "s");
   if (f->ncrest) snprintf(cnote, sizeof cnote, "white line: the crest of each row;  ");
   if (f->nfail && f->nempty)
     snprintf(gnote, sizeof gnote, "grey, x: %ld failed points (%s), %ld with no value;  ", f->nfail,

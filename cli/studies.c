@@ -484,7 +484,7 @@ int study_fig7(const char *dir, int quick, FILE *md, const Paper *paper, int arg
                 "finite travel of the map: the best free angles are those of the anchored band, "
                 "not the largest finite travel. At the paper's k = %g N mm/rad%s the scale anchors "
                 "%s%s%s (centre lines) and %s%s%s (surfaces); at the paper's best point (%g deg, "
-                "%g N mm/rad; the nearest grid point) it %s (centre lines). Black cells with a "
+                "%g N mm/rad; the nearest grid point) it %s (centre lines). Vermillion cells with a "
                 "circle in the maps below.\n\n",
             bk0, knote, c.at_paper_k[0] ? "at free angles of " : "at no free angle", c.at_paper_k,
             c.at_paper_k[0] ? " deg" : "", su.at_paper_k[0] ? "at free angles of " : "at no free angle",

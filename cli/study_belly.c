@@ -187,7 +187,7 @@ static void draw_aniso(void *vp) {
   fig_next(0);
   for (int k = 0; k < nf && k < 2; k++) {
     double x0 = 0.09 + 0.40 * k, x1 = x0 + 0.31;
-    fig_viewport(x0, x1, 0.16, 0.82);
+    fig_viewport(x0, x1, 0.24, 0.80);
     double p0, p1, h0, h1, dummy;
     edges(P, np, 0, &p0, &dummy);
     edges(P, np, np - 1, &dummy, &p1);
@@ -217,6 +217,17 @@ static void draw_aniso(void *vp) {
   }
   /* the colour bar beside the last panel (whose viewport is current) */
   fig_colorbar(f->lo, f->hi, "log2 of mu_eff backward / forward");
+  /* what the page is, and what grey and the circle mean */
+  fig_viewport(0, 1, 0, 1);
+  fig_window(0, 1, 0, 1);
+  fig_text(0.5, 0.955, "Friction anisotropy of a belly: mu_eff backward over forward", FIG_BLACK,
+           0.5);
+  fig_char_scale(0.75);
+  fig_text(0.5, 0.065, "grey: no ratio (a run failed, or a mu_eff is not positive);  o: the "
+           "paper's pillars (4 mm; pitch 10 mm, not printed)", FIG_BLACK, 0.5);
+  fig_text(0.5, 0.025, "log2 below 0: the belly resists sliding backward less than forward",
+           FIG_BLACK, 0.5);
+  fig_char_scale(1.0);
 }
 
 int study_anisotropy(const char *dir, int quick, FILE *md, const Paper *paper, int argc,

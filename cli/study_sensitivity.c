@@ -119,8 +119,9 @@ int study_fig7_refined(const char *dir, int quick, FILE *md, const Paper *paper,
     if (k == bk) at_bk = sq_table_value(cr, r, c[1]);
     char band[64] = "-";
     if (sq_table_value(cr, r, c[4]) > 0)
-      snprintf(band, sizeof band, "%s-%s (%s points)", sq_table_text(cr, r, c[5]),
-               sq_table_text(cr, r, c[6]), sq_table_text(cr, r, c[4]));
+      snprintf(band, sizeof band, "%s-%s (%s point%s)", sq_table_text(cr, r, c[5]),
+               sq_table_text(cr, r, c[6]), sq_table_text(cr, r, c[4]),
+               sq_table_value(cr, r, c[4]) == 1 ? "" : "s");
     fprintf(md, "| %g | %s | %s | %s | %s |\n", k, sq_table_text(cr, r, c[1]),
             sq_table_text(cr, r, c[2]), sq_table_text(cr, r, c[3]), band);
   }
