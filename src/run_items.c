@@ -63,6 +63,14 @@ static const ItemKey *find_item_key(const char *section, const char *name) {
   return NULL;
 }
 
+int sq__run_item_key_range(const char *section, const char *name, double *lo, double *hi) {
+  const ItemKey *ik = find_item_key(section, name);
+  if (!ik) return 0;
+  if (lo) *lo = ik->lo;
+  if (hi) *hi = ik->hi;
+  return 1;
+}
+
 /* The key `name` of item sections of `section`: a run key (*k) or an item key. */
 static sqStatus resolve(const sqRun *r, const char *section, int index, const char *name,
                         const void **k, const ItemKey **ik, char *err, size_t err_sz) {

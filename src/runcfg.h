@@ -176,6 +176,9 @@ int sq__run_key_numeric(const sqRun *r, const char *key);
 /* Per-scale and per-pillar values (run_items.c).  "scale.N" / "pillar.N":
  * 1 with its section ("scale") and N, else 0. */
 int sq__run_item_section(const char *name, char *section, size_t n, int *index);
+/* An item section's own key (scale: position_mm; pillar: x_mm, height_mm):
+ * 1 and its range, or 0 if `name` is not one. */
+int sq__run_item_key_range(const char *section, const char *name, double *lo, double *hi);
 /* Set key `name` of item (section, index) in r; replace = 0: an error if it
  * is given already (a file), 1: the new value replaces it (--set). */
 sqStatus sq__run_item_set(sqRun *r, const char *section, int index, const char *name,

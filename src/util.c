@@ -56,7 +56,10 @@ int sq_parse_number(const char *v, double *out) {
   errno = 0;
   double x = strtod(v, &end);
   while (isspace((unsigned char)*end)) end++;
-  if (end == v || *end || errno == ERANGE || !isfinite(x)) return 0;
+  /* ERANGE: an overflow (infinite: refused) or an underflow, a finite value
+   * below DBL_MIN that the caller's range judges (5e-324 s is a time, too
+   * short) */
+  if (end == v || *end || !isfinite(x)) return 0;
   *out = x;
   return 1;
 }

@@ -185,6 +185,14 @@ class Runs(unittest.TestCase):
         belly["scale.3.segments"] = 4  # a numbered scale's key
         self.assertEqual(belly["scale.3.segments"], 4)
         self.assertEqual(squama.key_range("glass_arm.contact_height_mm"), (0.05, 1000.0))
+        # a numbered scale's or pillar's key has its section's range, or its own
+        self.assertEqual(squama.key_range("scale.3.theta_free_deg"),
+                         squama.key_range("scale.theta_free_deg"))
+        self.assertEqual(squama.key_range("pillar.2.height_mm"), (0.5, 100.0))
+        self.assertEqual(squama._run.value_text(np.float32(12.1)), "12.1")
+        # a subnormal time is finite, and out of the key's range (it was "not a finite number")
+        with self.assertRaisesRegex(squama.InputError, "out of range"):
+            run["run.t_end_s"] = 5e-324
         self.assertIsNone(squama.key_range("path.kind"))
         with self.assertRaises(KeyError):
             run["scale.no_such_key"]

@@ -1077,9 +1077,10 @@ SQ_API char *sq_run_to_ini(const sqRun *r);
  * is not has none. */
 SQ_API int sq_run_key(const char *kind, int i, char *name, size_t name_sz, const char **unit,
                       const char **doc);
-/** The inclusive range of a numeric key ("section.key", in its unit) into
- * lo and hi; returns 1, or 0 for a switch, a choice, a text or no such
- * key.  Keys may also be bounded by each other (e.g. an arm below the
+/** The inclusive range of a numeric key ("section.key", or a numbered
+ * scale's or pillar's "scale.3.theta_free_deg", "pillar.2.height_mm", in
+ * its unit) into lo and hi; returns 1, or 0 for a switch, a choice, a text
+ * or no such key.  Keys may also be bounded by each other (e.g. an arm below the
  * pillar's top): sq_run_validate checks those. */
 SQ_API int sq_run_key_range(const char *key, double *lo, double *hi);
 

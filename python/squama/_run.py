@@ -52,6 +52,7 @@ def _s(cdata):
 
 
 def status_name(st):
+    """The name of a library status code ("SQ_OK", "SQ_ERR_PENETRATION", ...)."""
     return _s(lib.sq_status_name(st))
 
 
@@ -90,6 +91,8 @@ def value_text(v):
         return "true" if v else "false"
     if isinstance(v, (int, np.integer)):
         return str(int(v))
+    if isinstance(v, (np.float16, np.float32)):  # what was meant: 12.1, not 12.100000381469727
+        return repr(float(np.format_float_positional(v, unique=True, trim="-")))
     if isinstance(v, (float, np.floating)):
         return float.__repr__(float(v))
     return str(v)
@@ -162,13 +165,16 @@ class Run:
         return self
 
     def copy(self):
+        """An independent copy of the run (its keys)."""
         return Run._wrap(lib.sq_run_copy(self._ptr))
 
     @property
     def kind(self):
+        """The run's kind: engagement, glass_arm, load_cell or belly."""
         return _s(lib.sq_run_kind(self._ptr))
 
     def __setitem__(self, key, value):
+        """Set a key (\"section.key\") to a number, bool or text, as --set does."""
         err = ffi.new("char[]", _ERR)
         st = lib.sq_run_set(self._ptr, _c_text(key, "key"), _c_text(value_text(value), "value of " + key),
                             err, _ERR)
@@ -224,6 +230,7 @@ class Run:
         self._ptr = trial._ptr
 
     def validate(self):
+        """Check the keys against each other (InputError naming the first fault)."""
         err = ffi.new("char[]", _ERR)
         st = lib.sq_run_validate(self._ptr, err, _ERR)
         if st != lib.SQ_OK:
@@ -300,6 +307,9 @@ class Result:
     """What a run gave.
 
     status, ok, end_reason, message (what went wrong and what to change)
+    fail_t_s    where a failed run stopped (s; NaN if it did not fail)
+    wall_s      the integration's wall time (s; the only value that differs
+                between identical runs)
     summary     the values of summary.csv, in its order: bool, int, float
                 (NaN where the CSV is empty) or str
     values      every named result value (summary's and more)
@@ -492,6 +502,7 @@ class SweepResult:
     """
 
     def frame(self):
+        """The columns as a pandas DataFrame."""
         import pandas as pd
         return pd.DataFrame(self.columns)
 

@@ -203,10 +203,13 @@ class Model:
 
     @property
     def body_count(self):
+        """The number of bodies."""
         return lib.sq_model_body_count(self._ptr)
 
     @property
     def dof(self):
+        """Degrees of freedom: every flexible segment's angle, then the carriers' free
+        coordinates (the state vector holds these, then their rates)."""
         return lib.sq_model_dof(self._ptr)
 
     def _body(self, body):
@@ -219,12 +222,15 @@ class Model:
         return body
 
     def body_name(self, body):
+        """Body `body`'s name (IndexError for a body the model lacks)."""
         return _s(lib.sq_model_body_name(self._ptr, self._body(body)))
 
     def find_body(self, name):
+        """The index of the first body called `name`, or -1."""
         return lib.sq_model_find_body(self._ptr, name.encode())
 
     def segment_count(self, body):
+        """The number of segments of body `body`."""
         return lib.sq_model_segment_count(self._ptr, self._body(body))
 
     def segment(self, body, seg):
@@ -236,6 +242,8 @@ class Model:
         return {k: getattr(p, k) for k in dir(p)}
 
     def max_frequency_rad_s(self):
+        """The highest natural frequency of the model at rest (rad/s): RK4's
+        stable step is about 2.785 over it."""
         w = ffi.new("double *")
         st = lib.sq_model_max_frequency(self._ptr, w)
         if st != lib.SQ_OK:
@@ -287,6 +295,7 @@ class State:
 
     @property
     def time_s(self):
+        """The state's time (s)."""
         return lib.sq_state_time_s(self._ptr)
 
     def _index(self, body, k, lo, what):
@@ -325,6 +334,9 @@ class State:
         return np.array(ffi.unpack(y, n))
 
     def set_vector(self, t_s, y):
+        """Set the time (s) and the state vector: angles (rad) and carrier
+        coordinates (mm), then their rates (rad/s, mm/s); the contact
+        history is rebuilt before the next step."""
         n = lib.sq_model_state_size(self.model._ptr)
         y = [float(v) for v in y]
         if len(y) != n:
@@ -337,9 +349,11 @@ class State:
             raise Error(status_name(st), status_name(st))
 
     def reset(self):
+        """Back to the model's initial state at t = 0."""
         lib.sq_state_reset(self.model._ptr, self._ptr)
 
     def copy(self):
+        """An independent copy (time, vector, contact history, counters)."""
         s = self.model.state()
         lib.sq_state_copy(self.model._ptr, s._ptr, self._ptr)
         return s
@@ -361,6 +375,7 @@ class State:
 
     @property
     def steps(self):
+        """Accepted steps taken on this state."""
         return int(lib.sq_state_stats(self._ptr).steps)
 
 
