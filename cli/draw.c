@@ -140,8 +140,8 @@ static void draw_panel(const Frames *f, int k, int i, int n) {
     if (!isfinite(W)) W = 0;
     if (isfinite(F) && isfinite(s) && target_point(f, k, s, &px, &py) == 0) {
       fig_arrow(px, py, F * f->arrow_mm_per_N, W * f->arrow_mm_per_N, FIG_VERMILLION);
-      char lab[64];
-      snprintf(lab, sizeof lab, "%.3f N", hypot(F, W));
+      char lab[64]; /* the horizontal force, as the paper's Fig. 4 gives it (and Fig. 5's F) */
+      snprintf(lab, sizeof lab, "F = %.3f N", F);
       fig_text(px + F * f->arrow_mm_per_N, py + W * f->arrow_mm_per_N + 0.06 * (y1 - y0), lab,
                FIG_VERMILLION, F >= 0 ? 0.0 : 1.0);
     }

@@ -394,7 +394,9 @@ static void draw_load_cell(void *vp) {
   run_head(f, 0);
   run_panel(f, 0, 2, 1, 0, "horizontal force on the arm F (N)",
             "Scale on the load-cell arm (Table 3)", 0);
-  run_panel(f, 1, 2, 1, 1, "base angle \u03B8 (deg)", "", 0);
+  /* to the horizontal: Table 3's opening \u03B8_o adds the belly's angle
+   * (summary.csv's final_opening_deg) */
+  run_panel(f, 1, 2, 1, 1, "base angle \u03B8 to the horizontal (deg)", "", 0);
 }
 
 static int plot_runs(const char *dir, char labels[][128], char paths[][4096], int n, int quiet) {
