@@ -227,6 +227,8 @@ class Model:
 
     def find_body(self, name):
         """The index of the first body called `name`, or -1."""
+        if not isinstance(name, str):
+            raise TypeError("find_body: a body's name (str), not %s" % type(name).__name__)
         return lib.sq_model_find_body(self._ptr, name.encode())
 
     def segment_count(self, body):
@@ -269,8 +271,13 @@ class Model:
         state, and a state changed with set_vector (or reset) starts as with
         a new one (sq_integrator_new in squama.h says what is bit-identical)."""
         d = ffi.new("sqIntegratorDef *", lib.sq_default_integrator_def())
-        k = lib.sq_integrator_kind_from_name(kind.encode()) if isinstance(kind, str) else kind
-        if k < 0:
+        if isinstance(kind, str):
+            k = lib.sq_integrator_kind_from_name(kind.encode())
+        elif isinstance(kind, (int, np.integer)) and not isinstance(kind, bool):
+            k = int(kind)
+        else:
+            k = -1
+        if not 0 <= k <= lib.SQ_INTEGRATOR_AUTO:
             raise ValueError("integrator %r: rk4, rkf45, rk8pd, implicit or auto" % (kind,))
         d.kind = k
         d.dt_s = dt_s
