@@ -309,8 +309,8 @@ void fig_points(const double *x, const double *y, int n, int color, const char *
  * at the current text size, and a row's height in px on a page page_w_px
  * wide: to leave a head tall enough for them. */
 int fig_legend_rows(int n, const char *const *text, double page_w_px, double *row_px);
-/* Text px pixels high on a page page_w_px wide, whatever the page's size
- * (PLplot's default grows with it); after fig_next. */
+/* Text at most px pixels high on a page page_w_px wide (PLplot's default
+ * grows with the page; a smaller default is kept); after fig_next. */
 void fig_char_px(double px, double page_w_px);
 double fig_legend(int n, const char *const *text, const int *color, const int *style,
                   const char *const *symbol, int position);

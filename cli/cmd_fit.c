@@ -69,7 +69,7 @@ static const char *key_unit(const char *key) {
 /* What a fit folder may hold (an earlier fit, replaced as a whole). */
 static const char *const fit_names[] = {"evals.csv", "fit.csv", "targets.csv",  "fit.ini",
                                         "best",      "*.png",   "*.svg",        "path_table.*",
-                                        NULL};
+                                        "path_table", NULL}; /* a table without extension */
 
 int cmd_fit(int argc, char **argv) {
   CliArgs a;

@@ -73,7 +73,7 @@ static const Study studies[] = {
       "0.29)"}},
     {"fig7", "Free angle x base stiffness sweep (Fig. 7)", study_fig7,
      {"fig7/fig7|Fig. 7: base travel while engaged over the free angle and the base stiffness "
-      "(centre lines, the paper's rule); black cells with o anchored, grey cells with x failed, + "
+      "(centre lines, the paper's rule); vermillion cells with o anchored, grey cells with x failed, + "
       "marks the largest",
       "fig7/surface/fig7|Fig. 7 with bodies of thickness (contact.geometry = surface)"}},
     {"scales", "Scales needed to hold the snake (section 4)", study_scales, {NULL}},

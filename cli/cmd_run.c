@@ -267,6 +267,7 @@ static void write_summary(FILE *f, const sqRun *run, const sqRunResult *res) {
  * there (an earlier run, replaced as a whole). */
 static const char *const run_names[] = {"timeseries.csv", "frames.csv",  "summary.csv",
                                         "timing.csv",     "run.ini",     "path_table.*",
+                                        "path_table", /* a table without extension */
                                         "scales.csv",     "*.png",       "*.svg",
                                         "*.pdf",          "*.mp4",       "*.gif",
                                         "animation_frames", NULL};

@@ -220,12 +220,13 @@ static void draw_fig7(void *vp) {
     fig_line(x, y, nrows, FIG_BLUE, 1, 2.0);
     fig_points(x, y, nrows, FIG_BLUE, FIG_CIRCLE);
     for (int k = 0; k < nrows; k++)
-      if (outcome(f, p[k].r) != 0) { /* anchored: a black dot; failed: a cross, at the foot */
+      if (outcome(f, p[k].r) != 0) { /* at the foot: anchored a vermillion circle, as on the
+                                         map; failed a grey cross */
         double yy = y0 + 0.05 * (y1 - y0);
         if (outcome(f, p[k].r) == 1)
-          fig_points(x + k, &yy, 1, FIG_BLACK, FIG_DOT);
+          fig_points(x + k, &yy, 1, FIG_VERMILLION, FIG_CIRCLE);
         else
-          fig_points(x + k, &yy, 1, FIG_VERMILLION, FIG_CROSS);
+          fig_points(x + k, &yy, 1, FIG_GREY, FIG_CROSS);
       }
     free(x), free(y), free(p);
     return;

@@ -337,8 +337,9 @@ sqStatus sq_table_check_numbers(const sqTable *t, const int *cols, int n, char *
       const char *v = sq_table_text(t, r, cols[i]);
       char *end;
       if (!*v) continue; /* empty: no value (NaN) */
-      strtod(v, &end);   /* any number, also one past double's range, or inf and nan */
-      if (end != v && *end == '\0') continue;
+      strtod(v, &end);   /* any number, also one past double's range, or inf and nan, */
+      const char *d = v + (*v == '+' || *v == '-'); /* but decimal, as every input */
+      if (end != v && *end == '\0' && !(d[0] == '0' && (d[1] == 'x' || d[1] == 'X'))) continue;
       sq__err(err, err_sz, "%s:%d: %s: '%.40s' is not a number", t->path, t->line[r],
               sq_table_name(t, cols[i]), v);
       return SQ_ERR_INPUT;

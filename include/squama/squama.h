@@ -103,8 +103,10 @@ SQ_API void sq_free(void *p);
 
 /**
  * The whole of `text` as one finite decimal number (blanks around it
- * allowed).  Returns 1 and sets *out, or 0 (empty, trailing junk, out of
- * range, NaN, infinity, hexadecimal such as 0x10).
+ * allowed).  Returns 1 and sets *out, or 0 (empty, trailing junk, past
+ * double's range, NaN, infinity, hexadecimal such as 0x10).  A value below
+ * double's smallest reads as the subnormal or 0 strtod gives (the caller's
+ * range then judges it).
  */
 SQ_API int sq_parse_number(const char *text, double *out);
 /** A comma-separated list of at most `max` numbers; returns the count, or
