@@ -89,7 +89,12 @@ int cmd_estimate_k(int argc, char **argv) {
     printf("no single k fits every row: max k_down %.2f > min k_up %.2f N*mm/rad\n", lo, hi);
   fprintf(fr.f, "# squama estimate-k\n");
   out_provenance(fr.f, argc, argv);
-  fprintf(fr.f, "\n[estimate_k]\ntable = %s\nmu = %.10g\nrows = %d\n", file, mu, n);
+  /* the table by its bytes too, so the folder says which table made it */
+  char sha[65], herr[256];
+  fprintf(fr.f, "\n[estimate_k]\ntable = %s\n", file);
+  if (sq_file_sha256(file, sha, herr, sizeof herr) == SQ_OK) fprintf(fr.f, "table_sha256 = %s\n", sha);
+  out_numbers(fr.f, "mu", &mu, 1);
+  fprintf(fr.f, "rows = %d\n", n);
   if (out_commit(&fe) != 0) {
     out_abort(&fi);
     out_abort(&fr);
