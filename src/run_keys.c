@@ -430,19 +430,14 @@ int sq_run_key(const char *kind, int i, char *name, size_t name_sz, const char *
 int sq_run_key_range(const char *key, double *lo, double *hi) {
   char section[64];
   const char *name;
-  if (!key || !split_key(key, section, sizeof section, &name)) return 0;
+  int index;
+  if (!key) return 0;
   /* a numbered scale's or pillar's key ("scale.3.theta_free_deg"): its own
    * (position_mm, x_mm, height_mm) or the section's key, with its range */
-  const char *dot = strchr(name, '.');
-  char item[96], base[16];
-  int index;
-  if (dot && (size_t)(dot - key) < sizeof item) {
-    snprintf(item, sizeof item, "%.*s", (int)(dot - key), key);
-    if (sq__run_item_section(item, base, sizeof base, &index)) {
-      if (sq__run_item_key_range(base, dot + 1, lo, hi)) return 1;
-      snprintf(section, sizeof section, "%s", base);
-      name = dot + 1;
-    }
+  if (item_key(key, section, sizeof section, &index, &name)) {
+    if (sq__run_item_key_range(section, name, lo, hi)) return 1;
+  } else if (!split_key(key, section, sizeof section, &name)) {
+    return 0;
   }
   const Key *k = find_key(section, name);
   if (!k || !(sq__run_key_real(k) || sq__run_key_whole(k))) return 0;
