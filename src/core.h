@@ -33,6 +33,9 @@ void sq__err(char *err, size_t err_sz, const char *fmt, ...)
  * carriage return are text, a newline too if allow_newline), or -1: text
  * with one is refused, never echoed to a terminal in a message. */
 long sq__control_char(const char *s, size_t n, int allow_newline);
+/* 1 if the number text s (blanks before it skipped) is hexadecimal, which
+ * strtod reads (0x10 is 16) and no squama input means. */
+int sq__hex_number(const char *s);
 
 /* s without its leading and trailing white space (trailing cut in place). */
 char *sq__trim(char *s);

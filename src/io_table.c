@@ -338,8 +338,7 @@ sqStatus sq_table_check_numbers(const sqTable *t, const int *cols, int n, char *
       char *end;
       if (!*v) continue; /* empty: no value (NaN) */
       strtod(v, &end);   /* any number, also one past double's range, or inf and nan, */
-      const char *d = v + (*v == '+' || *v == '-'); /* but decimal, as every input */
-      if (end != v && *end == '\0' && !(d[0] == '0' && (d[1] == 'x' || d[1] == 'X'))) continue;
+      if (end != v && *end == '\0' && !sq__hex_number(v)) continue; /* but decimal */
       sq__err(err, err_sz, "%s:%d: %s: '%.40s' is not a number", t->path, t->line[r],
               sq_table_name(t, cols[i]), v);
       return SQ_ERR_INPUT;

@@ -44,14 +44,17 @@ char *sq__trim(char *s) {
   return s;
 }
 
+int sq__hex_number(const char *s) {
+  while (isspace((unsigned char)*s)) s++;
+  const char *d = s + (*s == '+' || *s == '-');
+  return d[0] == '0' && (d[1] == 'x' || d[1] == 'X');
+}
+
 int sq_parse_number(const char *v, double *out) {
   if (!v) return 0;
   while (isspace((unsigned char)*v)) v++;
-  if (!*v) return 0;
-  /* decimal only: strtod also reads hexadecimal (0x10 is 16, 0x1p3 is 8),
-   * which no run file, table or option means */
-  const char *d = v + (*v == '+' || *v == '-');
-  if (d[0] == '0' && (d[1] == 'x' || d[1] == 'X')) return 0;
+  /* decimal only: strtod also reads hexadecimal (0x10 is 16, 0x1p3 is 8) */
+  if (!*v || sq__hex_number(v)) return 0;
   char *end;
   errno = 0;
   double x = strtod(v, &end);
