@@ -218,11 +218,10 @@ int pin_path_table(sqRun *run, const char *cmd, int say);
  * reruns there alone: the table's file and the copy's name (path_table.EXT);
  * 1, or 0 if the run reads no table. */
 int path_table_copy(const sqRun *run, char *file, size_t fn, char *name, size_t nn);
-/* A copy of run that reads its path table from the folder's copy: path.file
- * = name, path.sha256 that of the file at `copied` (the copy's path now);
- * NULL with err. */
-sqRun *run_reading_copy(const sqRun *run, const char *name, const char *copied, char *err,
-                        size_t err_sz);
+/* run's text as the folder od records it (run.ini, fit.ini): a path table
+ * copied into od (path_table.EXT) and named there with its SHA-256, so the
+ * text reruns in the folder alone; NULL after a message (squama CMD: ...). */
+char *run_ini_recorded(const sqRun *run, OutDir *od, const char *cmd);
 /* 1 if the run's kind shows the value `name` in summary.csv
  * (SQ_SHOW_SUMMARY) or sweep.csv (SQ_SHOW_SWEEP). */
 int run_shows(const sqRun *run, unsigned which, const char *name);

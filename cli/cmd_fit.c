@@ -121,18 +121,7 @@ int cmd_fit(int argc, char **argv) {
   rc = EXIT_RUNTIME;
   OutFile ev, spec;
   /* fit.ini reads the folder's copy of a path table, so that it reruns there */
-  char tfile[4200], tname[64], copied[8400];
-  sqRun *recorded = NULL;
-  if (path_table_copy(base, tfile, sizeof tfile, tname, sizeof tname)) {
-    snprintf(copied, sizeof copied, "%s/%s", od.tmp, tname);
-    if (out_copy(tfile, &od, tname, err, sizeof err) != 0 ||
-        !(recorded = run_reading_copy(base, tname, copied, err, sizeof err))) {
-      cli_err("squama fit: %s\n", err);
-      goto fail;
-    }
-  }
-  char *run_text = sq_run_to_ini(recorded ? recorded : base), *fit_text = sq_fit_to_ini(&f);
-  sq_run_free(recorded);
+  char *run_text = run_ini_recorded(base, &od, "fit"), *fit_text = sq_fit_to_ini(&f);
   int ok = run_text && fit_text && out_dir_file(&od, &spec, "fit.ini") == 0;
   if (ok) {
     fprintf(spec.f, "# squama fit: the resolved fit of this folder (squama fit fit.ini reruns it)\n");

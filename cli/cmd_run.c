@@ -218,21 +218,24 @@ int path_table_copy(const sqRun *run, char *file, size_t fn, char *name, size_t 
   return 1;
 }
 
-sqRun *run_reading_copy(const sqRun *run, const char *name, const char *copied, char *err,
-                        size_t err_sz) {
-  sqRun *copy = sq_run_copy(run);
-  char sha[65];
-  if (!copy) {
-    snprintf(err, err_sz, "out of memory");
-    return NULL;
+char *run_ini_recorded(const sqRun *run, OutDir *od, const char *cmd) {
+  char file[4200], name[64], copied[8400], sha[65], err[1024] = "out of memory";
+  if (!path_table_copy(run, file, sizeof file, name, sizeof name)) {
+    char *text = sq_run_to_ini(run);
+    if (!text) cli_err("squama %s: %s\n", cmd, err);
+    return text;
   }
-  if (sq_file_sha256(copied, sha, err, err_sz) != SQ_OK ||
-      sq_run_set(copy, "path.file", name, err, err_sz) != SQ_OK ||
-      sq_run_set(copy, "path.sha256", sha, err, err_sz) != SQ_OK) {
-    sq_run_free(copy);
-    return NULL;
-  }
-  return copy;
+  snprintf(copied, sizeof copied, "%s/%s", od->tmp, name);
+  sqRun *copy = NULL;
+  char *text = NULL;
+  if (out_copy(file, od, name, err, sizeof err) == 0 && (copy = sq_run_copy(run)) &&
+      sq_file_sha256(copied, sha, err, sizeof err) == SQ_OK &&
+      sq_run_set(copy, "path.file", name, err, sizeof err) == SQ_OK &&
+      sq_run_set(copy, "path.sha256", sha, err, sizeof err) == SQ_OK)
+    text = sq_run_to_ini(copy);
+  sq_run_free(copy);
+  if (!text) cli_err("squama %s: %s\n", cmd, err);
+  return text;
 }
 
 int load_run_with_sets(const char *file, const char **sets, int nsets, sqRun **run,
@@ -275,22 +278,8 @@ static const char *const run_names[] = {"timeseries.csv", "frames.csv",  "summar
 /* run.ini: provenance, then the run; a path table is copied beside it as
  * path_table.EXT and named by its sha256, so OUT/run.ini reruns alone. */
 static int write_run_ini(const sqRun *run, OutDir *od, int argc, char **argv) {
-  sqRun *copy = NULL;
-  char file[4200], name[64], err[1024];
-  if (path_table_copy(run, file, sizeof file, name, sizeof name)) {
-    char copied[8400];
-    snprintf(copied, sizeof copied, "%s/%s", od->tmp, name);
-    if (out_copy(file, od, name, err, sizeof err) != 0 ||
-        !(copy = run_reading_copy(run, name, copied, err, sizeof err))) {
-      cli_err("squama run: %s\n", err);
-      return -1;
-    }
-  } else if (!(copy = sq_run_copy(run))) {
-    return -1;
-  }
   OutFile ini;
-  char *text = sq_run_to_ini(copy);
-  sq_run_free(copy);
+  char *text = run_ini_recorded(run, od, "run");
   if (!text || out_dir_file(od, &ini, "run.ini") != 0) {
     sq_free(text);
     return -1;
