@@ -315,15 +315,13 @@ static void test_drive_messages(void) {
   sqModel *m = pairs_world(1, 0.0, 0);
   sqState *s = NULL;
   if (!m || sq_state_new(m, &s) != SQ_OK) return;
-  sqObserverDef obs[2];
-  memset(obs, 0, sizeof obs);
+  sqObserverDef obs[2] = {sq_default_observer_def(), sq_default_observer_def()};
   obs[0].name = "t_s";
   obs[0].kind = SQ_OBSERVE_TIME;
   obs[1].name = "pair_state";
   obs[1].kind = SQ_OBSERVE_PAIR_STATE;
   obs[1].body = 0;
   obs[1].other = 1;
-  for (int i = 0; i < 2; i++) obs[i].minus = obs[i].since_engagement = -1, obs[i].scale = 1.0;
   for (int c = 0; c < 5; c++) {
     sqDriveDef d = sq_default_drive_def();
     d.t_end_s = 1e-4;
