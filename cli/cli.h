@@ -301,6 +301,7 @@ void fig_line(const double *x, const double *y, int n, int color, int style, dou
 #define FIG_PLUS "+"
 #define FIG_CROSS "\u00D7"
 #define FIG_DOT "\u2022"
+#define FIG_STAR "\u2605"
 void fig_points(const double *x, const double *y, int n, int color, const char *glyph);
 /* symbol NULL: none; style 0: no line.  Returns the legend's height in
  * character heights (to place a title above a FIG_ABOVE legend). */
@@ -310,7 +311,7 @@ void fig_points(const double *x, const double *y, int n, int color, const char *
 int fig_legend_rows(int n, const char *const *text, double page_w_px, double *row_px);
 /* Text at most px pixels high on a page page_w_px wide (PLplot's default
  * grows with the page; a smaller default is kept); after fig_next. */
-void fig_char_px(double px, double page_w_px);
+double fig_char_px(double px, double page_w_px); /* returns the scale it set */
 double fig_legend(int n, const char *const *text, const int *color, const int *style,
                   const char *const *symbol, int position);
 void fig_text(double x, double y, const char *s, int color, double just);
@@ -343,8 +344,9 @@ int plot_runs_together(const char *dir, int quiet);
  * (plots.c): "scale.theta_free_deg" -> "θ_free (deg)" (subscript),
  * "max_horizontal_disp_mm" -> "engaged travel (mm)". */
 void label_of(const char *name, char *out, size_t sz);
-/* Fig. 7 of DIR/sweep.csv (plot_sweep.c): 1 drawn, 0 nothing to draw, -1 error. */
-int plot_sweep(const char *dir, const char *metric, int quiet);
+/* Fig. 7 of DIR/sweep.csv (plot_sweep.c), its title naming the folder
+ * `label`: 1 drawn, 0 nothing to draw, -1 error. */
+int plot_sweep(const char *dir, const char *label, const char *metric, int quiet);
 /* The Sobol indices' bars of DIR/sobol.csv (plot_sobol.c): 1 drawn, 0 nothing, -1 error. */
 int plot_sobol(const char *dir, int quiet);
 /* Fig. 4: the bodies at times t (n of them; n = 0: first contact, deepest

@@ -74,7 +74,7 @@ static const Study studies[] = {
     {"fig7", "Free angle x base stiffness sweep (Fig. 7)", study_fig7,
      {"fig7/fig7|Fig. 7: base travel while engaged over the free angle and the base stiffness "
       "(centre lines, the paper's rule); vermillion cells with o anchored, grey cells with x failed, + "
-      "marks the largest",
+      "marks the largest, the star the paper's best point",
       "fig7/surface/fig7|Fig. 7 with bodies of thickness (contact.geometry = surface)"}},
     {"scales", "Scales needed to hold the snake (section 4)", study_scales, {NULL}},
     {"belly_wall", "Section 4 by simulation: a whole belly on a vertical wall", study_belly_wall,

@@ -384,7 +384,7 @@ void fig_arrow(double x, double y, double dx, double dy, int color) {
 
 void fig_char_scale(double s) { plschr(0, s); }
 
-void fig_char_px(double px, double page_w_px) {
+double fig_char_px(double px, double page_w_px) {
   /* PLplot's cairo drivers size the default text by the page (19 px on a
    * 1570 x 330 page, 24 on 2080 x 330, less on a small one): held to px at
    * most, a wider or taller page keeps its labels inside its margins, and a
@@ -392,8 +392,9 @@ void fig_char_px(double px, double page_w_px) {
   PLFLT def, ht, sx0, sx1, sy0, sy1;
   plgchr(&def, &ht);
   plgspa(&sx0, &sx1, &sy0, &sy1);
-  double now = sx1 > sx0 ? def * page_w_px / (sx1 - sx0) : 0.0;
-  plschr(0, now > px ? px / now : 1.0);
+  double now = sx1 > sx0 ? def * page_w_px / (sx1 - sx0) : 0.0, s = now > px ? px / now : 1.0;
+  plschr(0, s);
+  return s;
 }
 void fig_mtex(const char *side, double disp, double pos, double just, const char *s) {
   plcol0(FIG_BLACK);

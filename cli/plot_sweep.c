@@ -27,7 +27,19 @@ typedef struct {
   int c_level, refined[2];   /* refined[k]: param k+1 has points off the grid */
   double *crest_x, *crest_y; /* crest.csv's crests, if the folder has one */
   int ncrest;
+  const char *label;         /* the folder's name, in the title */
+  double paper_x, paper_y;   /* the paper's best point on Fig. 7's axes, or NAN */
+  char paper_note[128];      /* and what it is */
+  double extra_px;           /* the page's height beyond FIG7_H for the notes' lines */
 } Fig7;
+
+/* Fig. 7's page (px) and the map's viewport on it (fractions) */
+#define FIG7_W 1000
+#define FIG7_H 720
+#define FIG7_VX0 0.1
+#define FIG7_VX1 0.84
+#define FIG7_VY0 0.17
+#define FIG7_VY1 0.9
 
 /* What became of point r: 0 it ended normally (its value is on the colour
  * scale), 1 it anchored (end_reason "anchored": the scale holds, its own
@@ -193,6 +205,37 @@ static void fill_point(Fig7 *f, int r, const Rect *q, double span, long *best_r,
   }
 }
 
+/* The notes under the map, a line each (the points' marks, failures, the
+ * lines and the star, the refinement); their count. */
+#define FIG7_NOTES 4
+#define FIG7_NOTE_STEP 1.35 /* line spacing, character heights: 19 px at 0.85 */
+#define FIG7_NOTE_PX 19.0
+static int fig7_notes(const Fig7 *f, char lines[FIG7_NOTES][384]) {
+  int n = 0;
+  char anote[96] = "";
+  if (f->nanch)
+    snprintf(anote, sizeof anote, "vermillion, o: %ld anchored point%s;  ", f->nanch,
+             f->nanch == 1 ? "" : "s");
+  snprintf(lines[n++], sizeof lines[0], "%s+: the largest value", anote);
+  if (f->nfail && f->nempty)
+    snprintf(lines[n++], sizeof lines[0], "grey, x: %ld failed points (%s), %ld with no value",
+             f->nfail, f->fail_status, f->nempty);
+  else if (f->nfail)
+    snprintf(lines[n++], sizeof lines[0], "grey, x: %ld failed points (%s)", f->nfail, f->fail_status);
+  else if (f->nempty)
+    snprintf(lines[n++], sizeof lines[0], "grey, x: %ld points with no value (it does not apply)",
+             f->nempty);
+  const char *crest = f->ncrest ? "white line: the crest of each row" : "";
+  const char *star = isfinite(f->paper_x) ? f->paper_note : "";
+  if (crest[0] || star[0])
+    snprintf(lines[n++], sizeof lines[0], "%s%s%s", crest, crest[0] && star[0] ? ";  " : "", star);
+  if (f->nrefined)
+    snprintf(lines[n++], sizeof lines[0],
+             "refined: %ld of the %d points were added where the map changes; cells at their own size",
+             f->nrefined, sq_table_rows(f->t));
+  return n;
+}
+
 static void draw_fig7(void *vp) {
   Fig7 *f = vp;
   fig_next(0);
@@ -233,8 +276,18 @@ static void draw_fig7(void *vp) {
   }
   double x0 = edge(f->ux, f->nx, 0), x1 = edge(f->ux, f->nx, f->nx);
   double y0 = edge(f->uy, f->ny, 0), y1 = edge(f->uy, f->ny, f->ny);
-  fig_viewport(0.1, 0.84, 0.17, 0.9);
+  /* the map the same size in px however many notes are under it */
+  double ph = FIG7_H + f->extra_px, vy0 = (FIG7_VY0 * FIG7_H + f->extra_px) / ph;
+  double vy1 = 1.0 - (1.0 - FIG7_VY1) * FIG7_H / ph;
+  fig_viewport(FIG7_VX0, FIG7_VX1, vy0, vy1);
   fig_window(x0, x1, y0, y1);
+  /* the marks of anchored and failed points: no larger than the grid's
+   * cells (41 x 41 of them overlapped into one band), smaller on a refined
+   * map, whose cells can be narrow */
+  double cell_px = fmin((FIG7_VX1 - FIG7_VX0) * FIG7_W / f->nx, (FIG7_VY1 - FIG7_VY0) * FIG7_H / f->ny);
+  double mark = fig_char_px(0.8 * cell_px, FIG7_W);
+  if (f->nrefined) mark = fmin(mark, 0.55);
+  fig_char_scale(1.0);
   double span = f->hi > f->lo ? f->hi - f->lo : 1.0;
   long best_r = -1;
   double best = -INFINITY;
@@ -304,7 +357,7 @@ static void draw_fig7(void *vp) {
       double px = sq_table_value(f->t, r, f->c_p[0]), py = sq_table_value(f->t, r, f->c_p[1]);
       if (!c.ref[0]) px = 0.5 * (box.x0 + box.x1);
       if (!c.ref[1]) py = 0.5 * (box.y0 + box.y1);
-      if (f->nrefined) fig_char_scale(0.55); /* cells of a refined map can be narrow */
+      fig_char_scale(mark);
       fig_points(&px, &py, 1, oc == 1 ? FIG_WHITE : FIG_BLACK, oc == 1 ? FIG_CIRCLE : FIG_CROSS);
       fig_char_scale(1.0);
     }
@@ -313,40 +366,31 @@ static void draw_fig7(void *vp) {
   free(c.q);
   free(c.qi);
   free(c.pts);
-  char title[192];
+  char title[320];
   if (f->fig7)
-    snprintf(title, sizeof title, "Engagement over the sweep (Fig. 7)");
+    snprintf(title, sizeof title, "%s: engagement over the sweep (Fig. 7)", f->label);
   else
-    snprintf(title, sizeof title, "%s over the sweep", f->mlab);
+    snprintf(title, sizeof title, "%s: %s over the sweep", f->label, f->mlab);
   fig_box(f->plab[0], f->plab[1], title);
   if (f->ncrest > 0) { /* crest.csv: the largest engagement along param1, per row */
     fig_line(f->crest_x, f->crest_y, f->ncrest, FIG_WHITE, 1, 1.5);
     fig_points(f->crest_x, f->crest_y, f->ncrest, FIG_WHITE, FIG_DOT);
   }
-  if (best_r >= 0) {
+  if (best_r >= 0) { /* black: the largest value is the top of the scale, yellow */
     double bx = sq_table_value(f->t, (int)best_r, f->c_p[0]), by = sq_table_value(f->t, (int)best_r, f->c_p[1]);
-    fig_points(&bx, &by, 1, FIG_WHITE, FIG_PLUS);
+    fig_points(&bx, &by, 1, FIG_BLACK, FIG_PLUS);
   }
-  char note[384], anote[96] = "", cnote[64] = "", gnote[160] = "";
-  if (f->nanch)
-    snprintf(anote, sizeof anote, "vermillion, o: %ld anchored point%s;  ", f->nanch,
-             f->nanch == 1 ? "" : "s");
-  if (f->ncrest) snprintf(cnote, sizeof cnote, "white line: the crest of each row;  ");
-  if (f->nfail && f->nempty)
-    snprintf(gnote, sizeof gnote, "grey, x: %ld failed points (%s), %ld with no value;  ", f->nfail,
-             f->fail_status, f->nempty);
-  else if (f->nfail)
-    snprintf(gnote, sizeof gnote, "grey, x: %ld failed points (%s);  ", f->nfail, f->fail_status);
-  else if (f->nempty)
-    snprintf(gnote, sizeof gnote, "grey, x: %ld points with no value (it does not apply);  ", f->nempty);
-  snprintf(note, sizeof note, "%s%s%s+: the largest value", anote, gnote, cnote);
+  if (isfinite(f->paper_x)) { /* a white star edged in black, seen on every colour */
+    fig_char_scale(1.5);
+    fig_points(&f->paper_x, &f->paper_y, 1, FIG_BLACK, FIG_STAR);
+    fig_char_scale(0.95);
+    fig_points(&f->paper_x, &f->paper_y, 1, FIG_WHITE, FIG_STAR);
+    fig_char_scale(1.0);
+  }
+  char lines[FIG7_NOTES][384];
+  int nl = fig7_notes(f, lines);
   fig_char_scale(0.85);
-  fig_mtex("b", 5.6, 0.0, 0.0, note);
-  if (f->nrefined) {
-    snprintf(note, sizeof note, "refined: %ld of the %d points were added where the map changes; "
-             "cells at their own size", f->nrefined, nrows);
-    fig_mtex("b", 7.0, 0.0, 0.0, note);
-  }
+  for (int i = 0; i < nl; i++) fig_mtex("b", 5.6 + FIG7_NOTE_STEP * i, 0.0, 0.0, lines[i]);
   fig_char_scale(1.0);
   fig_colorbar(f->lo, f->hi, f->mlab);
 }
@@ -364,11 +408,13 @@ static const char *default_metric(const sqTable *t) {
   return fig7;
 }
 
-int plot_sweep(const char *dir, const char *metric, int quiet) {
+int plot_sweep(const char *dir, const char *label, const char *metric, int quiet) {
   char path[4096], err[8192];
   snprintf(path, sizeof path, "%s/sweep.csv", dir);
   Fig7 f;
   memset(&f, 0, sizeof f);
+  f.label = label;
+  f.paper_x = f.paper_y = NAN;
   int rc = -1;
   if (cli_table_read(path, &f.t, err, sizeof err) != 0) goto fail;
   f.c_status = sq_table_column(f.t, "status");
@@ -403,6 +449,22 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
   if (sq_table_check_numbers(f.t, f.c_p, f.np, err, sizeof err) != SQ_OK) goto fail;
   label_of(m, f.mlab, sizeof f.mlab);
   f.fig7 = !strcmp(m, "max_horizontal_disp_mm");
+  if (f.fig7 && f.np == 2) { /* Fig. 7's axes: the paper's best point (examples/paper/claims.csv) */
+    const char *th = "scale.theta_free_deg", *kb = "scale.k_base_Nmm_per_rad";
+    const char *n1 = sq_table_name(f.t, f.c_p[0]), *n2 = sq_table_name(f.t, f.c_p[1]);
+    int sw = !strcmp(n1, kb) && !strcmp(n2, th);
+    Paper pp;
+    char perr[256];
+    if ((sw || (!strcmp(n1, th) && !strcmp(n2, kb))) && paper_load(&pp, perr, sizeof perr) == 0) {
+      double bt = paper_claim(&pp, "fig7", "best_theta_free_deg");
+      double bk = paper_claim(&pp, "fig7", "best_k_base_Nmm_per_rad");
+      f.paper_x = sw ? bk : bt;
+      f.paper_y = sw ? bt : bk;
+      snprintf(f.paper_note, sizeof f.paper_note,
+               FIG_STAR ": the paper's best (%g\u00B0, %g N\u00B7mm/rad)", bt, bk);
+      paper_free(&pp);
+    }
+  }
   size_t n = (size_t)(sq_table_rows(f.t) > 0 ? sq_table_rows(f.t) : 1);
   f.ux = malloc(sizeof(double) * n);
   f.uy = malloc(sizeof(double) * n);
@@ -471,7 +533,13 @@ int plot_sweep(const char *dir, const char *metric, int quiet) {
     }
   }
   if (!isfinite(f.lo)) f.lo = 0, f.hi = 1;
-  if (fig_write(dir, "fig7", 1000, 720, draw_fig7, &f, err, sizeof err) != 0) goto fail;
+  if (isfinite(f.paper_x) && f.np == 2 && /* on the map, or not shown */
+      !(f.paper_x >= edge(f.ux, f.nx, 0) && f.paper_x <= edge(f.ux, f.nx, f.nx) &&
+        f.paper_y >= edge(f.uy, f.ny, 0) && f.paper_y <= edge(f.uy, f.ny, f.ny)))
+    f.paper_x = f.paper_y = NAN;
+  char lines[FIG7_NOTES][384];
+  f.extra_px = f.np == 2 ? FIG7_NOTE_PX * (fig7_notes(&f, lines) - 1) : 0.0;
+  if (fig_write(dir, "fig7", FIG7_W, FIG7_H + (int)f.extra_px, draw_fig7, &f, err, sizeof err) != 0) goto fail;
   if (!quiet) cli_err("figure: %s/fig7.png, .svg, .pdf\n", dir);
   rc = 1;
   goto out;

@@ -465,8 +465,15 @@ static int plot_walk(const char *dir, const char *shown, const char *metric, int
     if ((r = plot_fig3a(dir, quiet)) < 0) return -1;
     count += r;
   }
+  /* the folder's name (its last component, DIR/ as DIR), not that of a
+   * temporary folder it is drawn in */
+  char name[1][128];
+  size_t end = strlen(shown), start;
+  while (end > 1 && shown[end - 1] == '/') end--;
+  for (start = end; start > 0 && shown[start - 1] != '/'; start--) {}
+  if (snprintf(name[0], sizeof name[0], "%.*s", (int)(end - start), shown + start) < 0) return -1;
   if (own && out_exists(dir, "sweep.csv")) {
-    if ((r = plot_sweep(dir, metric, quiet)) < 0) return -1;
+    if ((r = plot_sweep(dir, name[0], metric, quiet)) < 0) return -1;
     count += r;
   }
   if (own && out_exists(dir, "sobol.csv")) {
@@ -474,16 +481,9 @@ static int plot_walk(const char *dir, const char *shown, const char *metric, int
     count += r;
   }
   if (own && out_exists(dir, "timeseries.csv") && out_exists(dir, "run.ini")) {
-    char lab[1][128], p[1][4096];
-    /* the folder's name (its last component, DIR/ as DIR), not that of a
-     * temporary folder it is drawn in */
-    size_t end = strlen(shown), start;
-    while (end > 1 && shown[end - 1] == '/') end--;
-    for (start = end; start > 0 && shown[start - 1] != '/'; start--) {}
-    if (snprintf(lab[0], sizeof lab[0], "%.*s", (int)(end - start), shown + start) < 0 ||
-        snprintf(p[0], sizeof p[0], "%s", dir) >= (int)sizeof p[0])
-      return -1;
-    if ((r = plot_runs(dir, lab, p, 1, quiet)) < 0) return -1;
+    char p[1][4096];
+    if (snprintf(p[0], sizeof p[0], "%s", dir) >= (int)sizeof p[0]) return -1;
+    if ((r = plot_runs(dir, name, p, 1, quiet)) < 0) return -1;
     count += r;
   }
   if (depth >= 2) return count;

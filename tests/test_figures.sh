@@ -75,13 +75,19 @@ ticks "$T/c/fig3a.svg" 100 460 450; ticks "$T/c/fig3a.svg" 520 880 450
 # a 3 x 2 sweep: Fig. 7
 sed -e 's/^t_end_s = 0.2/t_end_s = 0.02/' -e 's/^count1 = 7/count1 = 3/' -e 's/^count2 = 6/count2 = 2/' \
   "$EX/fig7_sweep_quick.ini" > "$T/sw.ini"
+# (1000 x 720 px with one line of notes under the map, 19 px more for each
+# further line: here the largest value; the crests and the paper's best
+# point (14 deg, 4 N*mm/rad), which lies on these axes)
 "$SQ" sweep "$T/sw.ini" --out "$T/sw" --quiet 2>"$T/err" || bad "sweep: $(cat "$T/err")"
-png "$T/sw/fig7.png" 1000 720; svg "$T/sw/fig7.svg"; pdf "$T/sw/fig7.pdf" 1000 720
+png "$T/sw/fig7.png" 1000 739; svg "$T/sw/fig7.svg"; pdf "$T/sw/fig7.pdf" 1000 739
 ticks "$T/sw/fig7.svg" 100 840 598
 # a failed point is drawn as failed: make one fail and redraw
 awk -F, 'BEGIN {OFS=","} NR == 3 {$4 = "SQ_ERR_PENETRATION"} {print}' "$T/sw/sweep.csv" > "$T/sw2.csv"
 mkdir -p "$T/swf" && mv "$T/sw2.csv" "$T/swf/sweep.csv"
-"$SQ" plot "$T/swf" --quiet && png "$T/swf/fig7.png" 1000 720 || bad "plot of a sweep with a failed point"
+# (three lines: the largest value, the failed point, the paper's point; no crest.csv here)
+"$SQ" plot "$T/swf" --quiet && png "$T/swf/fig7.png" 1000 758 || bad "plot of a sweep with a failed point"
+# another metric is not Fig. 7's: no paper's point, two lines
+"$SQ" plot "$T/swf" --metric peak_F_N --quiet && png "$T/swf/fig7.png" 1000 739 || bad "plot --metric: the paper's point"
 "$SQ" plot "$T/swf" --metric peak_F_N --quiet && ok || bad "plot --metric"
 "$SQ" plot "$T/swf" --metric no_such_column 2>"$T/err"; [ $? = 2 ] && grep -q "no column 'no_such_column'" "$T/err" && ok || bad "unknown metric: $(cat "$T/err")"
 
@@ -114,7 +120,7 @@ for case in flat anchored; do
     "$T/sw/sweep.csv" > "$T/sw_$case/sweep.csv"
   "$SQ" plot "$T/sw_$case" --quiet 2>"$T/err" && ! grep -qi "warning" "$T/err" && ok ||
     bad "plot of a $case map: $(cat "$T/err")"
-  png "$T/sw_$case/fig7.png" 1000 720
+  png "$T/sw_$case/fig7.png" 1000 739
 done
 
 # draw at chosen times: two panels
