@@ -316,6 +316,10 @@ double fig_legend(int n, const char *const *text, const int *color, const int *s
                   const char *const *symbol, int position);
 void fig_text(double x, double y, const char *s, int color, double just);
 void fig_colorbar(double lo, double hi, const char *label);
+/* The colour map of fig_fill_rect and fig_colorbar from here on: a
+ * diverging one, white at 0.5, for a value with a neutral middle (else
+ * viridis). */
+void fig_cmap1_diverging(void);
 void fig_subpage(int nx, int ny);
 void fig_next(int page);
 void fig_viewport(double x0, double x1, double y0, double y1);

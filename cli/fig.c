@@ -42,6 +42,16 @@ static void fig_palette(void) {
   plscmap1l(1, 5, pos, cr, cg, cb, NULL);
 }
 
+void fig_cmap1_diverging(void) {
+  /* ColorBrewer's RdBu, reversed: blue below the middle, white at it, red
+   * above (readable in the common colour-vision deficiencies) */
+  static const PLFLT pos[5] = {0, 0.25, 0.5, 0.75, 1};
+  static const PLFLT cr[5] = {5 / 255., 146 / 255., 247 / 255., 244 / 255., 202 / 255.};
+  static const PLFLT cg[5] = {113 / 255., 197 / 255., 247 / 255., 165 / 255., 0 / 255.};
+  static const PLFLT cb[5] = {176 / 255., 222 / 255., 247 / 255., 130 / 255., 32 / 255.};
+  plscmap1l(1, 5, pos, cr, cg, cb, NULL);
+}
+
 static int render(const char *dev, const char *tmp, int w, int h, FigDrawFn draw, void *ctx) {
   /* PLplot opens (and closes) the file itself; make sure it can */
   FILE *f = fopen(tmp, "wb");

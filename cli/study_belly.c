@@ -185,6 +185,7 @@ static void draw_aniso(void *vp) {
   int np = distinct(a->pitch, a->n, P), nh = distinct(a->height, a->n, H);
   int nf = distinct(a->free, a->n, Fr);
   fig_next(0);
+  fig_cmap1_diverging(); /* white: isotropic (log2 0, the middle of the symmetric scale) */
   for (int k = 0; k < nf && k < 2; k++) {
     double x0 = 0.09 + 0.40 * k, x1 = x0 + 0.31;
     fig_viewport(x0, x1, 0.24, 0.80);
@@ -202,10 +203,13 @@ static void draw_aniso(void *vp) {
       double e0, e1, g0, g1, r = ratio(a, i);
       edges(P, np, ip, &e0, &e1);
       edges(H, nh, ih, &g0, &g1);
-      if (isfinite(r))
+      if (isfinite(r)) {
         fig_fill_rect(e0, e1, g0, g1, (log2(r) - f->lo) / (f->hi - f->lo), -1);
-      else
-        fig_fill_rect(e0, e1, g0, g1, 0, FIG_LIGHTGREY);
+      } else { /* grey with a cross, as on Fig. 7: not the white of a ratio of 1 */
+        fig_fill_rect(e0, e1, g0, g1, 0, FIG_GREY);
+        double cx = 0.5 * (e0 + e1), cy = 0.5 * (g0 + g1);
+        fig_points(&cx, &cy, 1, FIG_BLACK, FIG_CROSS);
+      }
     }
     /* the paper's pillars: 4 mm tall (their pitch is not printed: 10 mm here) */
     double mx = 10.0, my = 4.0;
@@ -223,10 +227,10 @@ static void draw_aniso(void *vp) {
   fig_text(0.5, 0.955, "Friction anisotropy of a belly: mu_eff backward over forward", FIG_BLACK,
            0.5);
   fig_char_scale(0.75);
-  fig_text(0.5, 0.065, "grey: no ratio (a run failed, or a mu_eff is not positive);  o: the "
+  fig_text(0.5, 0.065, "grey, x: no ratio (a run failed, or a mu_eff is not positive);  o: the "
            "paper's pillars (4 mm; pitch 10 mm, not printed)", FIG_BLACK, 0.5);
-  fig_text(0.5, 0.025, "log2 below 0: the belly resists sliding backward less than forward",
-           FIG_BLACK, 0.5);
+  fig_text(0.5, 0.025, "white: isotropic (log2 0);  blue, below 0: the belly resists sliding "
+           "backward less than forward;  red: more", FIG_BLACK, 0.5);
   fig_char_scale(1.0);
 }
 
@@ -295,8 +299,10 @@ int study_anisotropy(const char *dir, int quick, FILE *md, const Paper *paper, i
     }
   }
   if (out_commit(&o) != 0) return EXIT_RUNTIME;
-  if (!(hi > lo)) lo = -1, hi = 1;
-  AniFig fig = {&a, lo, hi};
+  /* a scale symmetric about log2 = 0, so that its middle (white) is a ratio of 1 */
+  double half = fmax(fabs(lo), fabs(hi));
+  if (!(half > 0) || !isfinite(half)) half = 1;
+  AniFig fig = {&a, -half, half};
   if (fig_write(adir, "anisotropy", 1100, 520, draw_aniso, &fig, err, sizeof err) != 0)
     cli_err("squama reproduce: %s\n", err);
   /* the report */
