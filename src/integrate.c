@@ -605,13 +605,20 @@ int sq__integrator_mid_step(const sqIntegrator *in, const sqState *s) {
   return in && in->y_eps && s->t == s->mem.cut_t && s->mem.grid_t > s->t;
 }
 
-sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end) {
+sqStatus sq_advance_steps(const sqModel *m, sqState *s, sqIntegrator *in, double t_end,
+                          long max_steps, int *done) {
+  if (done) *done = 0;
   if (!isfinite(t_end)) return SQ_ERR_INPUT; /* infinity would never end */
-  while (s->t < t_end) {
+  for (long k = 0; s->t < t_end && (max_steps <= 0 || k < max_steps); k++) {
     sqStatus st = sq_step(m, s, in, t_end);
     if (st != SQ_OK) return st;
   }
+  if (done) *done = !(s->t < t_end);
   return SQ_OK;
+}
+
+sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end) {
+  return sq_advance_steps(m, s, in, t_end, 0, NULL);
 }
 
 double sq_integrator_stable_dt_s(const sqIntegrator *in) { return in->stable_dt; }

@@ -705,6 +705,37 @@ class Worlds(unittest.TestCase):
         m.integrator("rk4", dt_s=1e-6).advance(s, 1e-3)
         self.assertAlmostEqual(s.node(p, 0)[0], 1.0, places=9)
 
+    def test_ctrl_c_stops_a_long_advance(self):
+        # Ctrl-C (here interrupt_main, which Python handles as SIGINT)
+        # stops an advance of minutes within a part of _ADVANCE_STEPS
+        # steps, the state at a step; advancing on reaches the bits of an
+        # advance never stopped
+        import _thread
+        import threading
+        import time
+        m, p = loaded_pillar()
+        rk4 = m.integrator("rk4", dt_s=1e-7)
+        s = m.state()
+        timer = threading.Timer(0.3, _thread.interrupt_main)
+        t0 = time.monotonic()
+        timer.start()
+        try:
+            with self.assertRaises(KeyboardInterrupt):
+                rk4.advance(s, 100.0)  # 1e9 steps: an hour
+        finally:
+            timer.cancel()
+        self.assertLess(time.monotonic() - t0, 10.0)
+        self.assertGreater(s.time_s, 0.0)
+        self.assertLess(s.time_s, 1.0)
+        self.assertGreater(s.steps, 0)
+        t_stop = s.time_s
+        rk4.advance(s, 0.03)
+        alone = m.state()
+        m.integrator("rk4", dt_s=1e-7).advance(alone, 0.03)
+        self.assertLess(t_stop, 0.03)
+        self.assertEqual(list(s.vector()), list(alone.vector()))
+        self.assertEqual(s.steps, alone.steps)
+
     def test_one_integrator_two_threads(self):
         # one Integrator stepping two states from two threads: they take
         # turns, and each state ends as if stepped alone (its buffers were

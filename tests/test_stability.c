@@ -346,7 +346,63 @@ static void test_drive_messages(void) {
   sq_model_free(m);
 }
 
+/* sq_advance_steps in parts of a few steps reaches the state of one
+ * sq_advance, bit for bit, for the fixed, implicit and automatic methods
+ * (a caller that returns to its own loop between parts loses nothing);
+ * each part takes at most its steps and says whether it arrived. */
+static void test_advance_in_parts(void) {
+  sqModel *m = pairs_world(1, 0.0, 0);
+  if (!m) return;
+  static const sqIntegratorKind methods[3] = {SQ_INTEGRATOR_RK4, SQ_INTEGRATOR_IMPLICIT, SQ_INTEGRATOR_AUTO};
+  char err[256];
+  for (int k = 0; k < 3; k++) {
+    sqIntegratorDef d = sq_default_integrator_def();
+    d.kind = methods[k];
+    d.dt_s = 1e-6;
+    if (k > 0) d.abs_tol = d.rel_tol = 1e-6;
+    sqIntegrator *a = NULL, *b = NULL;
+    sqState *sa = NULL, *sb = NULL;
+    CHECK(sq_integrator_new(m, &d, &a, err, sizeof err) == SQ_OK &&
+              sq_integrator_new(m, &d, &b, err, sizeof err) == SQ_OK,
+          "method %d: %s", methods[k], err);
+    CHECK(sq_state_new(m, &sa) == SQ_OK && sq_state_new(m, &sb) == SQ_OK, "states");
+    if (!a || !b || !sa || !sb) return;
+    const double t_end = 2e-3;
+    CHECK(sq_advance(m, sa, a, t_end) == SQ_OK, "method %d: one advance", methods[k]);
+    int done = -1, parts = 0, over = 0;
+    long last = 0;
+    while (done != 1 && parts < 100000) {
+      if (sq_advance_steps(m, sb, b, t_end, 7, &done) != SQ_OK) break;
+      long steps = (long)sb->stats.steps;
+      over |= steps - last > 7 || (done == 0 && steps - last != 7);
+      last = steps;
+      parts++;
+    }
+    CHECK(done == 1 && sq_state_time_s(sb) == t_end && !over,
+          "method %d: %d parts of at most 7 steps reach t_end (done %d, t %.17g s)", methods[k],
+          parts, done, sq_state_time_s(sb));
+    CHECK(parts > 2 && (long)sa->stats.steps == last, "method %d: %d parts, %ld and %ld steps",
+          methods[k], parts, (long)sa->stats.steps, last);
+    double ya[64], yb[64];
+    sq_state_get(m, sa, ya);
+    sq_state_get(m, sb, yb);
+    CHECK(memcmp(ya, yb, sizeof(double) * (size_t)(2 * m->dof)) == 0,
+          "method %d: the parts give one advance's bits", methods[k]);
+    CHECK(sq_advance_steps(m, sb, b, t_end, 7, &done) == SQ_OK && done == 1 &&
+              (long)sb->stats.steps == last,
+          "at t_end: no step, done");
+    CHECK(sq_advance_steps(m, sb, b, NAN, 7, &done) == SQ_ERR_INPUT && done == 0,
+          "a NaN end is refused, done 0");
+    sq_state_free(sa);
+    sq_state_free(sb);
+    sq_integrator_free(a);
+    sq_integrator_free(b);
+  }
+  sq_model_free(m);
+}
+
 int main(void) {
+  test_advance_in_parts();
   test_step_limits();
   test_drive_messages();
   test_state_of_another_model();

@@ -694,6 +694,16 @@ SQ_API sqStatus sq_step(const sqModel *m, sqState *s, sqIntegrator *in, double t
  * and one at or before the state's time returns SQ_OK without moving. */
 SQ_API sqStatus sq_advance(const sqModel *m, sqState *s, sqIntegrator *in, double t_end_s);
 
+/** sq_advance in parts: the same steps toward t_end_s, but at most
+ * max_steps of them (max_steps <= 0: no limit), so that a caller can
+ * return to its own loop between calls (a Python interpreter its signals,
+ * Ctrl-C; a GUI its events).  Each step is sq_step(.., t_end_s), as in
+ * sq_advance, so calls that reach t_end_s leave the state bit for bit as
+ * one sq_advance does.  *done (if not NULL) is 1 when the state is at
+ * t_end_s, else 0; the input checks are sq_advance's. */
+SQ_API sqStatus sq_advance_steps(const sqModel *m, sqState *s, sqIntegrator *in, double t_end_s,
+                                 long max_steps, int *done);
+
 /** The largest stable RK4 step at the integrator's last check (s); Inf
  * before any.  Unlike the rest of a run's memory these two belong to the
  * integrator, not to a state: an integrator that steps several states

@@ -27,6 +27,9 @@ MATERIALS = {"scale": 0, "plastic": 1, "glass": 2, "wood": 3}
 # would let a count disagree with the array it counts (the library then
 # reads past the array)
 _OWN = {"segment_count", "segments", "table", "name"}
+# Integrator.advance's part: steps between two returns to Python (about
+# 50 ms of RK4 on an engagement), where Ctrl-C can stop it
+_ADVANCE_STEPS = 20000
 
 
 def _set_fields(cdata, fields, what):
@@ -442,6 +445,14 @@ class Integrator:
             raise ValueError("advance: t_end_s = %r s: a finite time" % (t_end_s,))
         if not isinstance(state, State):
             raise TypeError("advance: a State, not %s" % type(state).__name__)
+        done = ffi.new("int *")
         with self._lock:
-            st = lib.sq_advance(self.model._ptr, state._ptr, self._ptr, t_end_s)
+            # in parts of _ADVANCE_STEPS steps (tens of ms), so that Ctrl-C
+            # (KeyboardInterrupt) stops a long advance between two of them,
+            # the state at a step; the parts give one sq_advance's bits
+            while True:
+                st = lib.sq_advance_steps(self.model._ptr, state._ptr, self._ptr, t_end_s,
+                                          _ADVANCE_STEPS, done)
+                if st != lib.SQ_OK or done[0]:
+                    break
         self._check(st, state)
