@@ -3,6 +3,7 @@
 #define SQUAMA_CLI_H
 
 #include <squama/squama.h>
+#include <math.h>
 #include <stdio.h>
 
 /* SIGINT/SIGTERM: set by the handler that cli_signals_catch installs; long
@@ -348,6 +349,15 @@ int plot_runs_together(const char *dir, int quiet);
  * (plots.c): "scale.theta_free_deg" -> "θ_free (deg)" (subscript),
  * "max_horizontal_disp_mm" -> "engaged travel (mm)". */
 void label_of(const char *name, char *out, size_t sz);
+/* 1 if time a is strictly nearer t than time b: by distance, and where the
+ * distances round to the same (a t far beyond both, 1e300) by side, so
+ * that the latest time is the nearest to a t after them all. */
+static inline int cli_nearer(double a, double b, double t) {
+  double da = fabs(a - t), db = fabs(b - t);
+  if (da != db) return da < db;
+  return (t > a && t > b && a > b) || (t < a && t < b && a < b);
+}
+
 /* Fig. 7 of DIR/sweep.csv (plot_sweep.c), its title naming the folder
  * `label`: 1 drawn, 0 nothing to draw, -1 error. */
 int plot_sweep(const char *dir, const char *label, const char *metric, int quiet);

@@ -49,10 +49,9 @@ static int body_color(const char *b) {
 /* timeseries row nearest to t */
 static int ts_row(const Frames *f, double t) {
   int best = -1;
-  double bd = INFINITY;
   for (int r = 0; r < sq_table_rows(f->ts); r++) {
-    double d = fabs(sq_table_value(f->ts, r, f->s_t) - t);
-    if (d < bd) bd = d, best = r;
+    double tr = sq_table_value(f->ts, r, f->s_t);
+    if (isfinite(tr) && (best < 0 || cli_nearer(tr, sq_table_value(f->ts, best, f->s_t), t))) best = r;
   }
   return best;
 }
@@ -228,7 +227,7 @@ static int frames_load(const char *dir, Frames *f, char *err, size_t err_sz) {
 static int nearest_frame(const Frames *f, double t) {
   int best = 0;
   for (int k = 1; k < f->nframes; k++)
-    if (fabs(f->times[k] - t) < fabs(f->times[best] - t)) best = k;
+    if (cli_nearer(f->times[k], f->times[best], t)) best = k;
   return best;
 }
 

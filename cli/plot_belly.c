@@ -285,7 +285,7 @@ static int frames_index(const char *dir, BellyFrames *f, double **ft, int **fs, 
 static double travel_at(const BellySeries *s, double t) {
   double v = 0.0;
   for (int r = 0; r < s->n; r++)
-    if (r == 0 || fabs(s->t[r] - t) <= fabs(s->t[r - 1] - t)) v = s->travel[r];
+    if (r == 0 || !cli_nearer(s->t[r - 1], s->t[r], t)) v = s->travel[r];
   return v;
 }
 
@@ -320,7 +320,7 @@ static int belly_frames_load(const char *dir, BellyFrames *f, const double *t, i
   for (int i = 0; i < n && f->nsel < 16; i++) {
     int best = 0;
     for (int k = 1; k < nft; k++)
-      if (fabs(ft[k] - t[i]) < fabs(ft[best] - t[i])) best = k;
+      if (cli_nearer(ft[k], ft[best], t[i])) best = k;
     int dup = 0;
     for (int j = 0; j < f->nsel; j++) dup |= f->lo[j] == fs[best];
     if (dup) continue;

@@ -127,6 +127,11 @@ done
 "$SQ" draw "$T/act" --at 0.001,0.02 --name two --quiet || bad "draw --at"
 png "$T/act/two.png" 1060 "$h4"
 "$SQ" draw "$T/act" --at abc 2>"$T/err"; [ $? = 2 ] && ok || bad "draw --at abc accepted"
+# a time far after the run is its last frame, one far before its first
+# (1e300 s was drawn at t = 0: every distance rounded to 1e300)
+last=$(tail -1 "$T/act/frames.csv" | cut -d, -f1)
+"$SQ" draw "$T/act" --at 1e300,-1e300 --name far 2>"$T/err" &&
+  grep -q "at t = $(printf '%.6g' "$last") 0 s" "$T/err" && ok || bad "draw --at 1e300,-1e300: $(cat "$T/err"), last frame $last"
 "$SQ" draw "$T/nowhere" 2>"$T/err"; [ $? = 2 ] && grep -q "no such folder" "$T/err" && ok || bad "draw of a missing folder"
 "$SQ" draw "$T/c" 2>"$T/err"; [ $? = 2 ] && grep -q "frames.csv" "$T/err" && ok || bad "draw without frames.csv: $(cat "$T/err")"
 "$SQ" plot "$T/nowhere" 2>"$T/err"; [ $? = 2 ] && ok || bad "plot of a missing folder"
