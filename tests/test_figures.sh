@@ -81,6 +81,15 @@ sed -e 's/^t_end_s = 0.2/t_end_s = 0.02/' -e 's/^count1 = 7/count1 = 3/' -e 's/^
 "$SQ" sweep "$T/sw.ini" --out "$T/sw" --quiet 2>"$T/err" || bad "sweep: $(cat "$T/err")"
 png "$T/sw/fig7.png" 1000 739; svg "$T/sw/fig7.svg"; pdf "$T/sw/fig7.pdf" 1000 739
 ticks "$T/sw/fig7.svg" 100 840 598
+# a PDF has the same bytes in every time zone (cairo wrote the stamp's zone
+# as Z in UTC and +HH'MM elsewhere, a length that moved every byte after it)
+for tz in UTC0 IST-5:30 EST5EDT; do # (folders of one name: the title names it)
+  mkdir -p "$T/tz_$tz/sw" && cp "$T/sw/sweep.csv" "$T/sw/crest.csv" "$T/tz_$tz/sw/"
+  TZ=$tz "$SQ" plot "$T/tz_$tz/sw" --quiet || bad "plot in TZ=$tz"
+done
+cmp -s "$T/tz_UTC0/sw/fig7.pdf" "$T/tz_IST-5:30/sw/fig7.pdf" &&
+  cmp -s "$T/tz_UTC0/sw/fig7.pdf" "$T/tz_EST5EDT/sw/fig7.pdf" &&
+  ok || bad "fig7.pdf differs between time zones"
 # a failed point is drawn as failed: make one fail and redraw
 awk -F, 'BEGIN {OFS=","} NR == 3 {$4 = "SQ_ERR_PENETRATION"} {print}' "$T/sw/sweep.csv" > "$T/sw2.csv"
 mkdir -p "$T/swf" && mv "$T/sw2.csv" "$T/swf/sweep.csv"
