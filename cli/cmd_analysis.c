@@ -58,7 +58,8 @@ int cmd_estimate_k(int argc, char **argv) {
     return cli_exit_for(st);
   }
   OutFile fe, fi, fr;
-  static const char *const names[] = {"k_estimates.csv", "k_interval.csv", "run.ini", NULL};
+  static const char *const names[] = {"k_estimates.csv", "k_interval.csv", "run.ini",
+                                      "load_cell_table.csv", NULL};
   OutDir od;
   if ((rc = out_dir_begin(&od, out, "estimate-k", names)) != EXIT_OK) goto end;
   rc = EXIT_RUNTIME;
@@ -67,9 +68,18 @@ int cmd_estimate_k(int argc, char **argv) {
     out_abort(&fe);
     goto abort;
   }
+  /* the table itself, so that the folder reruns without the original:
+   * squama estimate-k DIR/load_cell_table.csv --out DIR2 --mu MU */
   if (out_dir_file(&od, &fr, "run.ini") != 0) {
     out_abort(&fe);
     out_abort(&fi);
+    goto abort;
+  }
+  if (out_copy(file, &od, "load_cell_table.csv", err, sizeof err) != 0) {
+    cli_err("squama estimate-k: %s\n", err);
+    out_abort(&fe);
+    out_abort(&fi);
+    out_abort(&fr);
     goto abort;
   }
   fprintf(fe.f, "scale,k_up_Nmm_per_rad,k_down_Nmm_per_rad\n");
@@ -93,6 +103,7 @@ int cmd_estimate_k(int argc, char **argv) {
   char sha[65], herr[256];
   fprintf(fr.f, "\n[estimate_k]\ntable = %s\n", file);
   if (sq_file_sha256(file, sha, herr, sizeof herr) == SQ_OK) fprintf(fr.f, "table_sha256 = %s\n", sha);
+  fprintf(fr.f, "table_copy = load_cell_table.csv\n");
   out_numbers(fr.f, "mu", &mu, 1);
   fprintf(fr.f, "rows = %d\n", n);
   if (out_commit(&fe) != 0) {

@@ -156,6 +156,12 @@ head -1 "$T/k/k_estimates.csv" | grep -qx 'scale,k_up_Nmm_per_rad,k_down_Nmm_per
 head -1 "$T/k/k_interval.csv" | grep -qx 'k_min_Nmm_per_rad,k_max_Nmm_per_rad,consistent' && ok || bad "k_interval header"
 grep -q ',true$' "$T/k/k_interval.csv" && ok || bad "Table 2 is consistent"
 grep -q "consistent with every row: 7.22 to 8.35" "$T/out" && ok || bad "readable table printed"
+# the folder keeps the table it read, and reruns from it alone
+cmp -s "$T/k/load_cell_table.csv" "$EX/table2.csv" && grep -qx 'table_copy = load_cell_table.csv' "$T/k/run.ini" &&
+  ok || bad "estimate-k keeps its table"
+expect 0 "$SQ" estimate-k "$T/k/load_cell_table.csv" --out "$T/k2"
+cmp -s "$T/k/k_estimates.csv" "$T/k2/k_estimates.csv" && cmp -s "$T/k/k_interval.csv" "$T/k2/k_interval.csv" &&
+  ok || bad "estimate-k reruns from its folder's table"
 printf 'scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm\n1,2.5,45.5,1.13,6.41\n' > "$T/badk.csv"
 expect 2 "$SQ" estimate-k "$T/badk.csv" --out "$T/kb"
 grep -q "badk.csv:2: 5 fields" "$T/err" && ok || bad "table error names the line: $(cat "$T/err")"
