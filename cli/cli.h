@@ -232,10 +232,11 @@ int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd);
 int load_run_with_sets(const char *file, const char **sets, int nsets, sqRun **run,
                        const char *cmd);
 /* Run into dir: timeseries.csv, frames.csv, summary.csv, timing.csv,
- * run.ini, and the run's figures; flags is a set of RUN_ flags. */
+ * run.ini, and the run's figures; flags is a set of RUN_ flags; messages
+ * begin "squama CMD:" (run, fit, reproduce). */
 enum { RUN_QUIET = 1, RUN_NO_FIGURES = 2 };
 int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **argv,
-               sqRunResult *res_out);
+               sqRunResult *res_out, const char *cmd);
 /* A result value as a CSV cell (empty where it does not apply). */
 void csv_value(FILE *f, const sqValue *v);
 

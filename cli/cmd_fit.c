@@ -184,7 +184,7 @@ int cmd_fit(int argc, char **argv) {
   }
   char sub[sizeof od.tmp + 8];
   snprintf(sub, sizeof sub, "%s/best", od.tmp);
-  int brc = run_to_dir(best, sub, run_flags, argc, argv, NULL);
+  int brc = run_to_dir(best, sub, run_flags, argc, argv, NULL, "fit");
   sq_run_free(best);
   if (brc == EXIT_RUNTIME || brc == EXIT_INPUT) goto fail;
   if (out_dir_commit(&od) != 0) {

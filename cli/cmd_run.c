@@ -277,9 +277,9 @@ static const char *const run_names[] = {"timeseries.csv", "frames.csv",  "summar
 
 /* run.ini: provenance, then the run; a path table is copied beside it as
  * path_table.EXT and named by its sha256, so OUT/run.ini reruns alone. */
-static int write_run_ini(const sqRun *run, OutDir *od, int argc, char **argv) {
+static int write_run_ini(const sqRun *run, OutDir *od, int argc, char **argv, const char *cmd) {
   OutFile ini;
-  char *text = run_ini_recorded(run, od, "run");
+  char *text = run_ini_recorded(run, od, cmd);
   if (!text || out_dir_file(od, &ini, "run.ini") != 0) {
     sq_free(text);
     return -1;
@@ -292,19 +292,19 @@ static int write_run_ini(const sqRun *run, OutDir *od, int argc, char **argv) {
 }
 
 int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **argv,
-               sqRunResult *res_out) {
+               sqRunResult *res_out, const char *cmd) {
   char cerr[1024] = "";
   sqStatus cst = sq_run_check(run, cerr, sizeof cerr);
   if (cst != SQ_OK) { /* refused before anything is written */
-    cli_err("squama run: %s\n", cerr);
+    cli_err("squama %s: %s\n", cmd, cerr);
     return cli_exit_for(cst);
   }
   char notes[4096]; /* header units applied, frames skipped or dropped: said, not refused */
   if (sq_run_notes(run, notes, sizeof notes) > 0)
     for (char *l = strtok(notes, "\n"); l; l = strtok(NULL, "\n"))
-      cli_err("squama run: note: %s\n", l);
+      cli_err("squama %s: note: %s\n", cmd, l);
   OutDir od;
-  int rc = out_dir_begin(&od, dir, "run", run_names);
+  int rc = out_dir_begin(&od, dir, cmd, run_names);
   if (rc != EXIT_OK) return rc;
   OutFile ts, fr, sm, tm;
   if (out_dir_file(&od, &ts, "timeseries.csv") != 0) goto fail;
@@ -333,7 +333,7 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
     out_abort(&fr);
     for (int k = 0; k < o.ntables; k++) out_abort(&o.tables[k]);
     out_dir_abort(&od);
-    cli_err("squama run: %s\n", err);
+    cli_err("squama %s: %s\n", cmd, err);
     return cli_exit_for(st);
   }
   /* a failed write stopped the run (the callbacks said so): nothing of it is kept */
@@ -348,19 +348,19 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
   if (out_commit(&sm) != 0) goto fail;
   if (out_dir_file(&od, &tm, "timing.csv") != 0) goto fail;
   fprintf(tm.f, "wall_s\n%.3f\n", res.wall_s);
-  if (out_commit(&tm) != 0 || write_run_ini(run, &od, argc, argv) != 0) goto fail;
+  if (out_commit(&tm) != 0 || write_run_ini(run, &od, argc, argv, cmd) != 0) goto fail;
   int figs = st != SQ_ERR_INTERRUPTED && !(flags & RUN_NO_FIGURES);
   if (figs) figures_for(od.tmp, od.dir, 1, 1); /* into the new folder, which appears with them */
   if (out_dir_commit(&od) != 0) return EXIT_RUNTIME;
   if (figs && !(flags & RUN_QUIET)) cli_err("figures: %s/*.png, *.svg, *.pdf\n", dir);
   if (res_out) *res_out = res;
   if (st != SQ_OK) {
-    cli_err("squama run: %s: %s\n", sq_status_name(st), res.message);
+    cli_err("squama %s: %s: %s\n", cmd, sq_status_name(st), res.message);
     return st == SQ_ERR_INTERRUPTED ? EXIT_RUNTIME : EXIT_NUMERICAL;
   }
   return EXIT_OK;
 fail:
-  cli_err("squama run: %s is as it was before this run\n", dir);
+  cli_err("squama %s: %s is as it was before this run\n", cmd, dir);
   out_dir_abort(&od);
   return EXIT_RUNTIME;
 }
@@ -465,7 +465,7 @@ int cmd_run(int argc, char **argv) {
   rc = load_run_with_sets(a.pos[0], sets, nsets, &run, "run");
   if (rc == EXIT_OK) {
     sqRunResult res;
-    rc = run_to_dir(run, out, flags, argc, argv, &res);
+    rc = run_to_dir(run, out, flags, argc, argv, &res, "run");
     if (rc == EXIT_OK && !(flags & RUN_QUIET)) closing_line(run, &res);
     sq_run_free(run);
   }

@@ -67,7 +67,7 @@ static int run_example_set(const char *name, const char *set, const char *dir, c
   sqRun *def;
   int rc = load_run_with_sets(file, &set, set ? 1 : 0, &def, "reproduce");
   if (rc != EXIT_OK) return rc;
-  rc = run_to_dir(def, out, RUN_QUIET, argc, argv, res);
+  rc = run_to_dir(def, out, RUN_QUIET, argc, argv, res, "reproduce");
   sq_run_free(def);
   return rc;
 }

@@ -58,7 +58,7 @@ int study_load_cell(const char *dir, int quick, FILE *md, const Paper *paper, in
       sqRun *r = sq_run_copy(base);
       if (m == 1) set_faithful(r, mu);
       snprintf(sub, sizeof sub, "%s/load_cell%s/scale%d", dir, m ? "_faithful" : "", i + 1);
-      rc = run_to_dir(r, sub, RUN_QUIET, argc, argv, &res[m]);
+      rc = run_to_dir(r, sub, RUN_QUIET, argc, argv, &res[m], "reproduce");
       sq_run_free(r);
       if (rc != EXIT_OK) {
         sq_run_free(base);
@@ -141,7 +141,7 @@ static int table3_fit(const char *name, int budget, int local_evals, const char 
   sq_fit_apply(f, r->x, best, err, sizeof err);
   char out[4200];
   snprintf(out, sizeof out, "%s/%s", dir, sub);
-  rc = run_to_dir(best, out, RUN_QUIET, argc, argv, NULL);
+  rc = run_to_dir(best, out, RUN_QUIET, argc, argv, NULL, "reproduce");
   sq_run_free(best);
   sq_run_free(base);
   return rc;
