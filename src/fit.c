@@ -345,6 +345,7 @@ typedef struct {
   volatile int *interrupt;
   sqSearchResult *res;
   nlopt_opt opt; /* the optimiser running (to stop it) */
+  int cap;       /* res->evals at which the running search has spent its budget */
 } SearchCtx;
 
 static void to_real(const sqFitDef *f, const double *u, double *x) {
@@ -358,6 +359,11 @@ static double search_objective(unsigned n, const double *u, double *grad, void *
   sqSearchResult *r = c->res;
   if (r->stopped || (c->interrupt && *c->interrupt)) {
     r->stopped = 1;
+    nlopt_force_stop(c->opt);
+    return HUGE_VAL;
+  }
+  if (r->evals >= c->cap) { /* NLopt can ask for one more than its maxeval (DIRECT at 1,
+                               CRS2 at 300): the budget is the user's, so it is not run */
     nlopt_force_stop(c->opt);
     return HUGE_VAL;
   }
@@ -402,7 +408,9 @@ static sqStatus search_once(SearchCtx *c, int a, double *u, int budget, double s
     nlopt_set_local_optimizer(opt, loc);
   }
   c->opt = opt;
+  c->cap = c->res->evals + budget;
   nlopt_result r = nlopt_optimize(opt, u, &val);
+  if (r == NLOPT_FORCED_STOP && !c->res->stopped) r = NLOPT_MAXEVAL_REACHED; /* the cap */
   c->res->nlopt_result = (int)r;
   c->res->starts_done++;
   c->opt = NULL;
@@ -496,7 +504,7 @@ sqStatus sq__search(const sqFitDef *f, sqSearchFn fn, void *user, volatile int *
   sqStatus chk = search_check(f, err, err_sz);
   if (chk != SQ_OK) return chk;
   int n = f->nparam;
-  SearchCtx c = {f, fn, user, interrupt, res, NULL};
+  SearchCtx c = {f, fn, user, interrupt, res, NULL, 0};
   double u[SQ_FIT_MAX];
   for (int i = 0; i < n; i++)
     u[i] = f->have_start ? (f->start[i] - f->lower[i]) / (f->upper[i] - f->lower[i]) : 0.5;

@@ -162,7 +162,29 @@ static void test_starts(void) {
         first_points[1][0], first_points[1][1]);
 }
 
+/* max_evals is the user's budget: no method runs more evaluations than it
+ * (NLopt's DIRECT asked for 2 at a budget of 1, CRS2 for 301 at 300; an
+ * evaluation is a whole simulation), and a budget spent is NLopt's
+ * "maxeval reached", not a forced stop. */
+static void test_budget_is_kept(void) {
+  char err[256];
+  static const int budgets[] = {1, 2, 37, 300};
+  for (int a = 0; a < 9; a++)
+    for (int b = 0; b < 4; b++) {
+      sqFitDef f = box(3, -5.12, 5.12, a, budgets[b], 0);
+      f.xtol_rel = 1e-12; /* no early convergence: the budget ends it */
+      sqSearchResult r;
+      calls = 0;
+      CHECK(sq__search(&f, rastrigin, NULL, NULL, &r, err, sizeof err) == SQ_OK, "%s", err);
+      CHECK(r.evals <= budgets[b] && calls == r.evals, "%s at max_evals %d: %d evaluations (%d calls)",
+            names[a], budgets[b], r.evals, calls);
+      CHECK(r.nlopt_result != -5, "%s at %d: NLopt result %d, not a forced stop", names[a],
+            budgets[b], r.nlopt_result);
+    }
+}
+
 int main(void) {
+  test_budget_is_kept();
   test_starts();
   test_rastrigin();
   test_branin();
