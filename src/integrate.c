@@ -136,6 +136,15 @@ sqStatus sq_integrator_new(const sqModel *m, const sqIntegratorDef *def, sqInteg
             def->abs_tol, def->rel_tol, def->min_dt_s);
     return SQ_ERR_INPUT;
   }
+  if ((def->kind == SQ_INTEGRATOR_RKF45 || def->kind == SQ_INTEGRATOR_RK8PD ||
+       def->kind == SQ_INTEGRATOR_IMPLICIT) &&
+      def->min_dt_s > def->dt_s) { /* auto's RK4 takes such a step over instead */
+    sq__err(err, err_sz,
+            "integrator: min_dt = %g s is above the first step dt = %g s: that step would be a "
+            "collapse at once (SQ_ERR_STEP_COLLAPSE at t = 0); a min_dt at most dt",
+            def->min_dt_s, def->dt_s);
+    return SQ_ERR_INPUT;
+  }
   if ((def->contact_events != 0 && def->contact_events != 1) ||
       (def->check_stability != 0 && def->check_stability != 1)) {
     sq__err(err, err_sz, "integrator: contact_events = %d and check_stability = %d: each 0 or 1",

@@ -474,9 +474,11 @@ class Worlds(unittest.TestCase):
         # under a dead tip load settles where RK4 puts it, and Clapeyron holds
         m, p = loaded_pillar()
         tol = dict(abs_tol=1e-6, rel_tol=1e-6, min_dt_s=1e-4)
-        with self.assertRaises(squama.StepError) as e:
-            m.integrator("implicit", dt_s=1e-6, **tol).advance(m.state(), 20e-3)
-        self.assertIn("SQ_ERR_STEP_COLLAPSE", str(e.exception))
+        # (the implicit method alone would collapse at its first step, and
+        # is refused such a minimum step; auto keeps it)
+        with self.assertRaises(ValueError) as e:
+            m.integrator("implicit", dt_s=1e-6, **tol)
+        self.assertIn("min_dt = 0.0001 s is above the first step dt = 1e-06 s", str(e.exception))
         s, r = m.state(), m.state()
         m.integrator("auto", dt_s=1e-6, **tol).advance(s, 20e-3)
         m.integrator("rk4", dt_s=1e-6).advance(r, 20e-3)

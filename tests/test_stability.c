@@ -401,7 +401,40 @@ static void test_advance_in_parts(void) {
   sq_model_free(m);
 }
 
+/* A minimum step above the first step is refused where it would collapse
+ * at t = 0, and kept by auto, whose RK4 takes the step over. */
+static void test_min_step_above_first(void) {
+  sqModel *m = pairs_world(1, 0.0, 0);
+  if (!m) return;
+  static const sqIntegratorKind kinds[4] = {SQ_INTEGRATOR_RKF45, SQ_INTEGRATOR_RK8PD,
+                                            SQ_INTEGRATOR_IMPLICIT, SQ_INTEGRATOR_AUTO};
+  char err[256];
+  for (int k = 0; k < 4; k++) {
+    sqIntegratorDef d = sq_default_integrator_def();
+    d.kind = kinds[k];
+    d.dt_s = 1e-6;
+    d.min_dt_s = 1e-4;
+    d.abs_tol = d.rel_tol = 1e-6;
+    sqIntegrator *in = NULL;
+    err[0] = 0;
+    sqStatus st = sq_integrator_new(m, &d, &in, err, sizeof err);
+    if (kinds[k] == SQ_INTEGRATOR_AUTO)
+      CHECK(st == SQ_OK, "auto keeps min_dt above dt: %s", err);
+    else
+      CHECK(st == SQ_ERR_INPUT && strstr(err, "min_dt = 0.0001 s is above the first step dt = 1e-06 s"),
+            "kind %d: min_dt above dt refused: %s", kinds[k], err);
+    d.min_dt_s = 1e-6; /* equal: allowed */
+    sq_integrator_free(in);
+    in = NULL;
+    CHECK(sq_integrator_new(m, &d, &in, err, sizeof err) == SQ_OK, "kind %d: min_dt = dt: %s",
+          kinds[k], err);
+    sq_integrator_free(in);
+  }
+  sq_model_free(m);
+}
+
 int main(void) {
+  test_min_step_above_first();
   test_advance_in_parts();
   test_step_limits();
   test_drive_messages();

@@ -615,7 +615,9 @@ typedef struct {
                               1e3 abs_tol on their rates (per s); default 1e-10 (run files:
                               1e-9, and 1e-6 for implicit and auto, what an engagement needs) */
   double rel_tol;        /**< adaptive, implicit, auto: relative tolerance (default as abs_tol) */
-  double min_dt_s;       /**< adaptive: step below this is a collapse (s) */
+  double min_dt_s;       /**< adaptive, implicit: step below this is a collapse (s); above
+                              dt_s (the first step) it is refused (SQ_ERR_INPUT) but for
+                              auto, whose RK4 takes such a step over */
   int check_every;       /**< RK4: every this many steps (default 500; 0 = never) check that
                               dt is within RK4's stability limit 2.785 / w for a bound w on
                               the highest frequency, springs and active contacts included
