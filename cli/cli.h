@@ -66,6 +66,12 @@ int cli_int(const CliCommand *c, const char *opt, const char *v, int lo, int hi,
  * (U+0080-U+009F) or a byte that is not valid UTF-8 (from a path, a file
  * name or a value the user gave) is written as \xNN: a message never puts
  * an escape sequence on the terminal (docs/robustness.md). */
+/* The command being run ("sweep"), set once by main, for the messages of
+ * shared code: "squama%s%s: ..." with cli_command_sep(), cli_command()
+ * reads "squama sweep: ..." (or "squama: ..." before any command). */
+void cli_set_command(const char *name);
+const char *cli_command(void);
+const char *cli_command_sep(void);
 void cli_err(const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 1, 2)))

@@ -20,7 +20,7 @@
 /* PLplot reports a fatal error through its exit handler; returning 0 tells
  * it not to exit.  The figure is then discarded. */
 static int fig_exit_handler(PLCHAR_VECTOR msg) {
-  cli_err("squama: PLplot: %s\n", msg);
+  cli_err("squama%s%s: PLplot: %s\n", cli_command_sep(), cli_command(), msg);
   return 0;
 }
 
@@ -150,7 +150,9 @@ static int write_formats(const char *dir, const char *name, int w, int h, FigDra
   return 0;
 }
 
-void cli_figure_error(const char *err) { cli_err("squama: figures: %s\n", err); }
+void cli_figure_error(const char *err) {
+  cli_err("squama%s%s: figures: %s\n", cli_command_sep(), cli_command(), err);
+}
 
 int fig_write(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx, char *err,
               size_t err_sz) {

@@ -94,10 +94,15 @@ int main(int argc, char **argv) {
     fputs(usage, stdout);
     return EXIT_OK;
   }
-  if (strcmp(c, "version") == 0 && argc > 2 &&
-      (strcmp(argv[2], "--help") == 0 || strcmp(argv[2], "-h") == 0)) {
+  if ((strcmp(c, "version") == 0 && argc > 2 &&
+       (strcmp(argv[2], "--help") == 0 || strcmp(argv[2], "-h") == 0)) ||
+      (strcmp(c, "help") == 0 && argc > 2 && strcmp(argv[2], "version") == 0)) {
     printf("usage: squama version\nPrints the version, the git revision and the features built "
            "in (openmp, mpi).\n");
+    return EXIT_OK;
+  }
+  if (strcmp(c, "help") == 0 && argc > 2 && strcmp(argv[2], "help") == 0) {
+    fputs(usage, stdout);
     return EXIT_OK;
   }
   if (strcmp(c, "version") == 0 || strcmp(c, "--version") == 0) return version();
@@ -117,6 +122,7 @@ int main(int argc, char **argv) {
       for (int k = 2; k < argc; k++) /* --help reads no threads */
         if (!strcmp(argv[k], "--help") || !strcmp(argv[k], "-h")) threaded = 0;
       if (threaded && bad_thread_env(c)) return EXIT_INPUT;
+      cli_set_command(commands[i].name);
       return commands[i].fn(argc, argv);
     }
   cli_err("squama: unknown command '%s' (squama --help lists them)\n", c);

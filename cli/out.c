@@ -441,7 +441,7 @@ int out_open(OutFile *o, const char *dir, const char *name) {
   if (snprintf(o->path, sizeof o->path, "%s/%s", dir, name) >= (int)sizeof o->path ||
       snprintf(o->tmp, sizeof o->tmp, "%s/.%s.tmp.%ld", dir, name, (long)getpid()) >=
           (int)sizeof o->tmp) {
-    cli_err("squama: cannot write %s/%s: the name is too long\n", dir, name);
+    cli_err("squama%s%s: cannot write %s/%s: the name is too long\n", cli_command_sep(), cli_command(), dir, name);
     return -1;
   }
   snprintf(o->shown, sizeof o->shown, "%s", o->path);
@@ -449,7 +449,7 @@ int out_open(OutFile *o, const char *dir, const char *name) {
   int fd = -1;
   if (!s || out_fault() != 0 ||
       (fd = open(o->tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666)) < 0) {
-    cli_err("squama: cannot write %s: %s\n", o->shown, strerror(s ? errno : ENOMEM));
+    cli_err("squama%s%s: cannot write %s: %s\n", cli_command_sep(), cli_command(), o->shown, strerror(s ? errno : ENOMEM));
     free(s);
     return -1;
   }
@@ -461,7 +461,7 @@ int out_open(OutFile *o, const char *dir, const char *name) {
     close(fd);
     free(s);
     remove(o->tmp);
-    cli_err("squama: cannot write %s: %s\n", o->shown, strerror(ENOMEM));
+    cli_err("squama%s%s: cannot write %s: %s\n", cli_command_sep(), cli_command(), o->shown, strerror(ENOMEM));
     return -1;
   }
   o->sink = s;
@@ -487,7 +487,7 @@ int out_commit(OutFile *o) {
     e = errno;
   }
   if (bad) {
-    cli_err("squama: cannot write %s: %s\n", o->shown, strerror(e ? e : EIO));
+    cli_err("squama%s%s: cannot write %s: %s\n", cli_command_sep(), cli_command(), o->shown, strerror(e ? e : EIO));
     unlink(o->tmp);
     return -1;
   }

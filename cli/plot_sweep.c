@@ -425,7 +425,10 @@ int plot_sweep(const char *dir, const char *label, const char *metric, int quiet
   f.np = f.c_status - 1;
   f.c_end = sq_table_column(f.t, "end_reason");
   if (f.np > 2) {
-    if (!quiet) cli_err("plot: %s: a %d-parameter sweep has no map; plot two at a time\n", path, f.np);
+    if (!quiet)
+      cli_err("squama%s%s: figures: %s: no map of a %d-parameter sweep (a map takes 1 or 2; "
+              "the file has every point's values)\n",
+              cli_command_sep(), cli_command(), path, f.np);
     sq_table_free(f.t);
     return 0;
   }

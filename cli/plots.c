@@ -558,5 +558,6 @@ void figures_for(const char *dir, const char *shown, int is_run, int quiet) {
   int n = plot_walk(dir, shown, NULL, quiet, 0, 1);
   if (is_run && n >= 0 && draw_frames(dir, NULL, -1, "fig4", quiet) != EXIT_OK) n = -1;
   if (n < 0)
-    cli_err("squama: the figures of %s could not all be drawn; the CSV files are complete\n", shown);
+    cli_err("squama%s%s: the figures of %s could not all be drawn; the CSV files are complete\n",
+            cli_command_sep(), cli_command(), shown);
 }

@@ -150,6 +150,12 @@ grep -q "contact.penetration_limit_mm" "$T/err" && grep -q ',SQ_ERR_PENETRATION,
 expect 2 "$SQ" run "$EX/engagement_passive.ini" --out "$T/n0" --quiet --set contact.penetration_limit_mm=1e-5
 grep -q "already overlap by .* mm at t = 0" "$T/err" && [ ! -e "$T/n0" ] && ok || bad "initial overlap: $(cat "$T/err")"
 
+# help for every command the usage lists, version and help among them
+expect 0 "$SQ" help version
+grep -q "^usage: squama version" "$T/out" && ok || bad "squama help version: $(cat "$T/out" "$T/err")"
+expect 0 "$SQ" help help
+grep -q "^usage: squama <command>" "$T/out" && ok || bad "squama help help: $(cat "$T/out" "$T/err")"
+
 # estimate-k: Table 2
 expect 0 "$SQ" estimate-k "$EX/table2.csv" --out "$T/k"
 head -1 "$T/k/k_estimates.csv" | grep -qx 'scale,k_up_Nmm_per_rad,k_down_Nmm_per_rad' && ok || bad "k_estimates header"

@@ -98,7 +98,7 @@ mkdir -p "$T/swf" && mv "$T/sw2.csv" "$T/swf/sweep.csv"
 # another metric is not Fig. 7's: no paper's point, two lines
 "$SQ" plot "$T/swf" --metric peak_F_N --quiet && png "$T/swf/fig7.png" 1000 739 || bad "plot --metric: the paper's point"
 "$SQ" plot "$T/swf" --metric peak_F_N --quiet && ok || bad "plot --metric"
-"$SQ" plot "$T/swf" --metric no_such_column 2>"$T/err"; [ $? = 2 ] && grep -q "no column 'no_such_column'" "$T/err" && ok || bad "unknown metric: $(cat "$T/err")"
+"$SQ" plot "$T/swf" --metric no_such_column 2>"$T/err"; [ $? = 2 ] && grep -q "^squama plot: figures: .*no column 'no_such_column'" "$T/err" && ok || bad "unknown metric: $(cat "$T/err")"
 
 # a belly: its closing line gives its own values (not the engagement's NaNs),
 # animate draws it, and a sweep of it maps mu_eff, without crest.csv
