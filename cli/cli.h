@@ -137,6 +137,10 @@ int out_dir_commit(OutDir *d);
 void out_dir_abort(OutDir *d);
 /* Copy a file into the folder being written as NAME; 0 or -1 with err. */
 int out_copy(const char *from, OutDir *d, const char *name, char *err, size_t err_sz);
+/* rename(2) and fsync(2) of a path, as the output files' own (each one
+ * output operation, SQUAMA_FAIL_IO's to fail): for the figures. */
+int out_rename(const char *from, const char *to);
+int out_fsync_path(const char *path);
 /* The same into folder dir (named `shown` in messages), written whole or
  * not at all. */
 int out_copy_into(const char *from, const char *dir, const char *shown, const char *name,

@@ -139,9 +139,13 @@ static int write_formats(const char *dir, const char *name, int w, int h, FigDra
     char path[4096], tmp[4200];
     snprintf(path, sizeof path, "%s/%s.%s", dir, name, ext[k]);
     snprintf(tmp, sizeof tmp, "%s/.%s.%s.tmp.%ld", dir, name, ext[k], (long)getpid());
+    /* a figure (three formats) is flushed to disk before it takes its
+     * name, as every output file is; an animation's frames (one format,
+     * removed once encoded) are not */
+    int durable = nformats == 3;
     if ((k == 2 ? render_pdf(tmp, w, h, draw, ctx) : render(dev[k], tmp, w, h, draw, ctx)) != 0 ||
-        (k == 2 && pdf_fixed_date(tmp) != 0) ||
-        rename(tmp, path) != 0) {
+        (k == 2 && pdf_fixed_date(tmp) != 0) || (durable && out_fsync_path(tmp) != 0) ||
+        (durable ? out_rename(tmp, path) : rename(tmp, path)) != 0) {
       snprintf(err, err_sz, "cannot write %s: %s", path, strerror(errno));
       remove(tmp);
       return -1;

@@ -89,6 +89,7 @@ int out_write_all(int fd, const void *buf, size_t n) {
 static int f_rename(const char *from, const char *to) {
   return out_fault() != 0 ? -1 : rename(from, to);
 }
+int out_rename(const char *from, const char *to) { return f_rename(from, to); }
 
 static int f_fsync_path(const char *path) {
   int fd = open(path, O_RDONLY | O_CLOEXEC);
@@ -99,6 +100,7 @@ static int f_fsync_path(const char *path) {
   errno = e;
   return r;
 }
+int out_fsync_path(const char *path) { return f_fsync_path(path); }
 
 /* ---- folders ---------------------------------------------------------- */
 

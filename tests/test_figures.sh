@@ -90,6 +90,18 @@ done
 cmp -s "$T/tz_UTC0/sw/fig7.pdf" "$T/tz_IST-5:30/sw/fig7.pdf" &&
   cmp -s "$T/tz_UTC0/sw/fig7.pdf" "$T/tz_EST5EDT/sw/fig7.pdf" &&
   ok || bad "fig7.pdf differs between time zones"
+# a figure is an output file as the CSV files are: flushed, then renamed into
+# place; a write, flush or rename that fails leaves the earlier figure and no
+# temporary file (SQUAMA_FAIL_IO: the N-th output operation fails)
+mkdir -p "$T/io/sw" && cp "$T/sw/sweep.csv" "$T/sw/crest.csv" "$T/io/sw/" && "$SQ" plot "$T/io/sw" --quiet
+md5sum "$T/io/sw"/fig7.* > "$T/io.md5"
+n=$(SQUAMA_IO_TRACE=1 "$SQ" plot "$T/io/sw" --quiet 2>&1 | sed -n 's/^squama-io: \([0-9]*\) operations$/\1/p')
+[ "${n:-0}" = 6 ] && ok || bad "plot of one map: $n output operations, not 6 (3 flushes, 3 renames)"
+for N in 1 2 3 4 5 6; do
+  SQUAMA_FAIL_IO=$N "$SQ" plot "$T/io/sw" --quiet 2>"$T/err"; rc=$?
+  [ $rc = 2 ] && grep -q "^squama plot: figures: cannot write" "$T/err" && md5sum -c --quiet "$T/io.md5" &&
+    [ -z "$(find "$T/io/sw" -name '.*.tmp.*')" ] && ok || bad "plot, output operation $N failing: exit $rc, $(cat "$T/err")"
+done
 # a failed point is drawn as failed: make one fail and redraw
 awk -F, 'BEGIN {OFS=","} NR == 3 {$4 = "SQ_ERR_PENETRATION"} {print}' "$T/sw/sweep.csv" > "$T/sw2.csv"
 mkdir -p "$T/swf" && mv "$T/sw2.csv" "$T/swf/sweep.csv"
