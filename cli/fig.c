@@ -14,7 +14,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 /* PLplot reports a fatal error through its exit handler; returning 0 tells
@@ -112,25 +111,6 @@ static int pdf_fixed_date(const char *path) {
   return fclose(f) == 0 ? rc : -1;
 }
 
-/* A PDF drawn in UTC: cairo writes the stamp's zone as Z in UTC and as
- * an offset elsewhere, of another length, which moves every byte after it
- * (pdf_fixed_date keeps the length); in UTC every machine's PDF has the
- * same bytes.  The CLI's only use of the time zone; figures are drawn by
- * one thread. */
-static int render_pdf(const char *tmp, int w, int h, FigDrawFn draw, void *ctx) {
-  const char *tz = getenv("TZ");
-  char *was = tz ? strdup(tz) : NULL;
-  if (tz && !was) return -1;
-  setenv("TZ", "UTC0", 1);
-  tzset();
-  int rc = render("pdfcairo", tmp, w, h, draw, ctx);
-  if (was) setenv("TZ", was, 1);
-  else unsetenv("TZ");
-  tzset();
-  free(was);
-  return rc;
-}
-
 static int write_formats(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx,
                          int nformats, char *err, size_t err_sz) {
   static const char *const dev[3] = {"pngcairo", "svgcairo", "pdfcairo"},
@@ -143,7 +123,7 @@ static int write_formats(const char *dir, const char *name, int w, int h, FigDra
      * name, as every output file is; an animation's frames (one format,
      * removed once encoded) are not */
     int durable = nformats == 3;
-    if ((k == 2 ? render_pdf(tmp, w, h, draw, ctx) : render(dev[k], tmp, w, h, draw, ctx)) != 0 ||
+    if (render(dev[k], tmp, w, h, draw, ctx) != 0 ||
         (k == 2 && pdf_fixed_date(tmp) != 0) || (durable && out_fsync_path(tmp) != 0) ||
         (durable ? out_rename(tmp, path) : rename(tmp, path)) != 0) {
       snprintf(err, err_sz, "cannot write %s: %s", path, strerror(errno));

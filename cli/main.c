@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 static const char usage[] =
     "squama: a snake's ventral scale catching on a flexible pillar\n"
@@ -85,6 +86,12 @@ static int bad_thread_env(const char *cmd) {
 }
 
 int main(int argc, char **argv) {
+  /* The CLI's clock reads UTC: cairo stamps a PDF with the time in the
+   * local zone's form (Z in UTC, +HH'MM elsewhere, another length), so only
+   * in one zone does a figure have the same bytes on every machine; set
+   * here, before any thread (OpenMP, MPI) exists, and read by nothing else. */
+  setenv("TZ", "UTC0", 1);
+  tzset();
   if (argc < 2) {
     fputs(usage, stderr);
     return EXIT_INPUT;

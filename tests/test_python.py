@@ -709,7 +709,7 @@ class Worlds(unittest.TestCase):
 
     def test_ctrl_c_stops_a_long_advance(self):
         # Ctrl-C (here interrupt_main, which Python handles as SIGINT)
-        # stops an advance of minutes within a part of _ADVANCE_STEPS
+        # stops an advance of an hour within a part of _ADVANCE_STEPS
         # steps, the state at a step; advancing on reaches the bits of an
         # advance never stopped
         import _thread
@@ -730,11 +730,10 @@ class Worlds(unittest.TestCase):
         self.assertGreater(s.time_s, 0.0)
         self.assertLess(s.time_s, 1.0)
         self.assertGreater(s.steps, 0)
-        t_stop = s.time_s
-        rk4.advance(s, 0.03)
+        t_on = s.time_s + 5e-3  # on from where it stopped, however far that was
+        rk4.advance(s, t_on)
         alone = m.state()
-        m.integrator("rk4", dt_s=1e-7).advance(alone, 0.03)
-        self.assertLess(t_stop, 0.03)
+        m.integrator("rk4", dt_s=1e-7).advance(alone, t_on)
         self.assertEqual(list(s.vector()), list(alone.vector()))
         self.assertEqual(s.steps, alone.steps)
 

@@ -27,9 +27,10 @@ MATERIALS = {"scale": 0, "plastic": 1, "glass": 2, "wood": 3}
 # would let a count disagree with the array it counts (the library then
 # reads past the array)
 _OWN = {"segment_count", "segments", "table", "name"}
-# Integrator.advance's part: steps between two returns to Python (about
-# 50 ms of RK4 on an engagement), where Ctrl-C can stop it
-_ADVANCE_STEPS = 20000
+# Integrator.advance's part: steps between two returns to Python, where
+# Ctrl-C can stop it (about 6 ms of RK4 on an engagement, 0.1 s of the
+# implicit method; a part costs Python microseconds)
+_ADVANCE_STEPS = 2000
 
 
 def _set_fields(cdata, fields, what):
@@ -447,7 +448,7 @@ class Integrator:
             raise TypeError("advance: a State, not %s" % type(state).__name__)
         done = ffi.new("int *")
         with self._lock:
-            # in parts of _ADVANCE_STEPS steps (tens of ms), so that Ctrl-C
+            # in parts of _ADVANCE_STEPS steps (milliseconds), so that Ctrl-C
             # (KeyboardInterrupt) stops a long advance between two of them,
             # the state at a step; the parts give one sq_advance's bits
             while True:
