@@ -5,9 +5,10 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static const CliOption k_opts[] = {
-    {"out", "DIR", "writes DIR/k_estimates.csv, DIR/k_interval.csv, DIR/run.ini", 0},
+    {"out", "DIR", "writes DIR/k_estimates.csv, DIR/k_interval.csv, DIR/run.ini and DIR/load_cell_table.csv (the table read)", 0},
     {"mu", "MU", "scale-glass kinetic friction, default 0.29 (paper)", 0},
 };
 
@@ -18,6 +19,22 @@ static const CliCommand k_cmd = {
     "interval consistent with every row (max of the downs to min of the ups).\n"
     "FILE.csv: scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm (examples/table2.csv).\n",
     k_opts, (int)(sizeof k_opts / sizeof k_opts[0]), 1};
+
+/* 1 if the table at `copy` reads as the n rows read from `file`. */
+static int same_table(const char *copy, const sqLoadCellRow *rows, int n, const char *file,
+                      char *err, size_t err_sz) {
+  sqLoadCellRow *again = NULL;
+  int m = 0, same = sq_read_load_cell_table(copy, &again, &m, err, err_sz) == SQ_OK && m == n;
+  for (int i = 0; same && i < n; i++)
+    same = !strcmp(again[i].scale, rows[i].scale) && again[i].theta_b_deg == rows[i].theta_b_deg &&
+           again[i].theta_o_deg == rows[i].theta_o_deg && again[i].F_N == rows[i].F_N &&
+           again[i].d2_mm == rows[i].d2_mm && again[i].d1_mm == rows[i].d1_mm;
+  sq_free(again);
+  if (!same)
+    snprintf(err, err_sz, "%s: read twice, it gave other rows (it changed while it was read, or "
+             "is a pipe): give a file that stays as it is", file);
+  return same;
+}
 
 int cmd_estimate_k(int argc, char **argv) {
   CliArgs a;
@@ -75,8 +92,14 @@ int cmd_estimate_k(int argc, char **argv) {
     out_abort(&fi);
     goto abort;
   }
-  if (out_copy(file, &od, "load_cell_table.csv", err, sizeof err) != 0) {
+  /* the copy is what the estimates were made from, read back and hashed
+   * (a file that changed, or a pipe read once already, is refused) */
+  char copied[8400];
+  snprintf(copied, sizeof copied, "%s/load_cell_table.csv", od.tmp);
+  if (out_copy(file, &od, "load_cell_table.csv", err, sizeof err) != 0 ||
+      !same_table(copied, rows, n, file, err, sizeof err)) {
     cli_err("squama estimate-k: %s\n", err);
+    if (access(copied, F_OK) == 0) rc = EXIT_INPUT; /* copied, but not the same rows */
     out_abort(&fe);
     out_abort(&fi);
     out_abort(&fr);
@@ -102,7 +125,7 @@ int cmd_estimate_k(int argc, char **argv) {
   /* the table by its bytes too, so the folder says which table made it */
   char sha[65], herr[256];
   fprintf(fr.f, "\n[estimate_k]\ntable = %s\n", file);
-  if (sq_file_sha256(file, sha, herr, sizeof herr) == SQ_OK) fprintf(fr.f, "table_sha256 = %s\n", sha);
+  if (sq_file_sha256(copied, sha, herr, sizeof herr) == SQ_OK) fprintf(fr.f, "table_sha256 = %s\n", sha);
   fprintf(fr.f, "table_copy = load_cell_table.csv\n");
   out_numbers(fr.f, "mu", &mu, 1);
   fprintf(fr.f, "rows = %d\n", n);

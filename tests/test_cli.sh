@@ -168,6 +168,9 @@ cmp -s "$T/k/load_cell_table.csv" "$EX/table2.csv" && grep -qx 'table_copy = loa
 expect 0 "$SQ" estimate-k "$T/k/load_cell_table.csv" --out "$T/k2"
 cmp -s "$T/k/k_estimates.csv" "$T/k2/k_estimates.csv" && cmp -s "$T/k/k_interval.csv" "$T/k2/k_interval.csv" &&
   ok || bad "estimate-k reruns from its folder's table"
+# a table read twice (estimates, copy) must read the same: a pipe does not
+expect 2 "$SQ" estimate-k <(cat "$EX/table2.csv") --out "$T/kpipe"
+grep -q "read twice, it gave other rows" "$T/err" && [ ! -e "$T/kpipe" ] && ok || bad "estimate-k of a pipe: $(cat "$T/err")"
 printf 'scale,theta_b_deg,theta_o_deg,F_N,d2_mm,d1_mm\n1,2.5,45.5,1.13,6.41\n' > "$T/badk.csv"
 expect 2 "$SQ" estimate-k "$T/badk.csv" --out "$T/kb"
 grep -q "badk.csv:2: 5 fields" "$T/err" && ok || bad "table error names the line: $(cat "$T/err")"
