@@ -131,7 +131,7 @@ static int run_captured(const Study *st, const char *out, int quick, FILE *md, c
  * study's folder; the cantilever's [cantilever] integrator and dt_s_at_*),
  * grouped by setting. */
 typedef struct {
-  char desc[160];
+  char desc[256];
   char where[400];
   int count;
 } MethodNote;
@@ -159,7 +159,7 @@ static void method_of_file(const char *path, const char *rel, MethodNote *notes,
   }
   fclose(f);
   if (!method[0]) return;
-  char desc[160];
+  char desc[256];
   if (strcmp(method, "rk4") == 0)
     snprintf(desc, sizeof desc, "RK4 at dt = %s s", dt);
   else if (strcmp(method, "implicit") == 0)

@@ -359,8 +359,8 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
     return st == SQ_ERR_INTERRUPTED ? EXIT_RUNTIME : EXIT_NUMERICAL;
   }
   return EXIT_OK;
-fail:
-  cli_err("squama %s: %s is as it was before this run\n", cmd, dir);
+fail: /* (a fit's or a study's run folder is inside a temporary one of its own) */
+  if (!strcmp(cmd, "run")) cli_err("squama %s: %s is as it was before this run\n", cmd, dir);
   out_dir_abort(&od);
   return EXIT_RUNTIME;
 }

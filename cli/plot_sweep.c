@@ -218,13 +218,14 @@ static int fig7_notes(const Fig7 *f, char lines[FIG7_NOTES][384]) {
              f->nanch == 1 ? "" : "s");
   snprintf(lines[n++], sizeof lines[0], "%s+: the largest value", anote);
   if (f->nfail && f->nempty)
-    snprintf(lines[n++], sizeof lines[0], "grey, x: %ld failed points (%s), %ld with no value",
-             f->nfail, f->fail_status, f->nempty);
+    snprintf(lines[n++], sizeof lines[0], "grey, x: %ld failed point%s (%s), %ld with no value",
+             f->nfail, f->nfail == 1 ? "" : "s", f->fail_status, f->nempty);
   else if (f->nfail)
-    snprintf(lines[n++], sizeof lines[0], "grey, x: %ld failed points (%s)", f->nfail, f->fail_status);
+    snprintf(lines[n++], sizeof lines[0], "grey, x: %ld failed point%s (%s)", f->nfail,
+             f->nfail == 1 ? "" : "s", f->fail_status);
   else if (f->nempty)
-    snprintf(lines[n++], sizeof lines[0], "grey, x: %ld points with no value (it does not apply)",
-             f->nempty);
+    snprintf(lines[n++], sizeof lines[0], "grey, x: %ld point%s with no value (it does not apply)",
+             f->nempty, f->nempty == 1 ? "" : "s");
   const char *crest = f->ncrest ? "white line: the crest of each row" : "";
   const char *star = isfinite(f->paper_x) ? f->paper_note : "";
   if (crest[0] || star[0])
@@ -246,7 +247,9 @@ static void draw_fig7(void *vp) {
     fig_pad(&y0, &y1, 0.08);
     fig_viewport(0.12, 0.95, 0.12, 0.9);
     fig_window(x0, x1, y0, y1);
-    fig_box(f->plab[0], f->mlab, "Parameter sweep");
+    char t1[256];
+    snprintf(t1, sizeof t1, "%s: %s over the sweep", f->label, f->mlab);
+    fig_box(f->plab[0], f->mlab, t1);
     Pt *p = malloc(sizeof *p * (size_t)(nrows + 1));
     double *x = malloc(sizeof(double) * (size_t)(nrows + 1)), *y = malloc(sizeof(double) * (size_t)(nrows + 1));
     if (!x || !y || !p) {
@@ -284,7 +287,11 @@ static void draw_fig7(void *vp) {
   /* the marks of anchored and failed points: no larger than the grid's
    * cells (41 x 41 of them overlapped into one band), smaller on a refined
    * map, whose cells can be narrow */
-  double cell_px = fmin((FIG7_VX1 - FIG7_VX0) * FIG7_W / f->nx, (FIG7_VY1 - FIG7_VY0) * FIG7_H / f->ny);
+  double cw = INFINITY, ch = INFINITY; /* the narrowest cell (a grid of values need not be even) */
+  for (int i = 0; i < f->nx; i++) cw = fmin(cw, edge(f->ux, f->nx, i + 1) - edge(f->ux, f->nx, i));
+  for (int j = 0; j < f->ny; j++) ch = fmin(ch, edge(f->uy, f->ny, j + 1) - edge(f->uy, f->ny, j));
+  double cell_px = fmin(cw / (x1 - x0) * (FIG7_VX1 - FIG7_VX0) * FIG7_W,
+                        ch / (y1 - y0) * (vy1 - vy0) * ph);
   double mark = fig_char_px(0.8 * cell_px, FIG7_W);
   if (f->nrefined) mark = fmin(mark, 0.55);
   fig_char_scale(1.0);
@@ -376,16 +383,17 @@ static void draw_fig7(void *vp) {
     fig_line(f->crest_x, f->crest_y, f->ncrest, FIG_WHITE, 1, 1.5);
     fig_points(f->crest_x, f->crest_y, f->ncrest, FIG_WHITE, FIG_DOT);
   }
-  if (best_r >= 0) { /* black: the largest value is the top of the scale, yellow */
-    double bx = sq_table_value(f->t, (int)best_r, f->c_p[0]), by = sq_table_value(f->t, (int)best_r, f->c_p[1]);
-    fig_points(&bx, &by, 1, FIG_BLACK, FIG_PLUS);
-  }
   if (isfinite(f->paper_x)) { /* a white star edged in black, seen on every colour */
     fig_char_scale(1.5);
     fig_points(&f->paper_x, &f->paper_y, 1, FIG_BLACK, FIG_STAR);
     fig_char_scale(0.95);
     fig_points(&f->paper_x, &f->paper_y, 1, FIG_WHITE, FIG_STAR);
     fig_char_scale(1.0);
+  }
+  if (best_r >= 0) { /* black: the largest value is the top of the scale, yellow;
+                       over the star where they coincide */
+    double bx = sq_table_value(f->t, (int)best_r, f->c_p[0]), by = sq_table_value(f->t, (int)best_r, f->c_p[1]);
+    fig_points(&bx, &by, 1, FIG_BLACK, FIG_PLUS);
   }
   char lines[FIG7_NOTES][384];
   int nl = fig7_notes(f, lines);

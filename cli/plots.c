@@ -15,6 +15,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <sys/stat.h>
 
 #define MAXSER FIG_NSERIES
@@ -472,6 +473,11 @@ static int plot_walk(const char *dir, const char *shown, const char *metric, int
   while (end > 1 && shown[end - 1] == '/') end--;
   for (start = end; start > 0 && shown[start - 1] != '/'; start--) {}
   if (snprintf(name[0], sizeof name[0], "%.*s", (int)(end - start), shown + start) < 0) return -1;
+  char cwd[4096];
+  if (start == 0 && end == 1 && shown[0] == '.' && getcwd(cwd, sizeof cwd)) {
+    const char *b = strrchr(cwd, '/'); /* "squama plot .": the folder's own name */
+    if (b && b[1]) snprintf(name[0], sizeof name[0], "%s", b + 1);
+  }
   if (own && out_exists(dir, "sweep.csv")) {
     if ((r = plot_sweep(dir, name[0], metric, quiet)) < 0) return -1;
     count += r;

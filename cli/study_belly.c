@@ -148,6 +148,10 @@ typedef struct {
   double lo, hi; /* of log2 ratio */
 } AniFig;
 
+/* the paper's pillars: 4 mm tall; their pitch is not printed (10 mm here) */
+#define PAPER_PITCH_MM 10.0
+#define PAPER_HEIGHT_MM 4.0
+
 static double ratio(const Aniso *a, int i) {
   return isfinite(a->back[i]) && isfinite(a->fwd[i]) && a->fwd[i] > 0 && a->back[i] > 0
              ? a->back[i] / a->fwd[i]
@@ -205,14 +209,15 @@ static void draw_aniso(void *vp) {
       edges(H, nh, ih, &g0, &g1);
       if (isfinite(r)) {
         fig_fill_rect(e0, e1, g0, g1, (log2(r) - f->lo) / (f->hi - f->lo), -1);
-      } else { /* grey with a cross, as on Fig. 7: not the white of a ratio of 1 */
+      } else { /* grey with a cross (a darker grey than Fig. 7's failed cells, apart from
+                  the white of a ratio of 1); the paper's cell keeps its circle alone */
         fig_fill_rect(e0, e1, g0, g1, 0, FIG_GREY);
         double cx = 0.5 * (e0 + e1), cy = 0.5 * (g0 + g1);
-        fig_points(&cx, &cy, 1, FIG_BLACK, FIG_CROSS);
+        if (!(a->pitch[i] == PAPER_PITCH_MM && a->height[i] == PAPER_HEIGHT_MM))
+          fig_points(&cx, &cy, 1, FIG_BLACK, FIG_CROSS);
       }
     }
-    /* the paper's pillars: 4 mm tall (their pitch is not printed: 10 mm here) */
-    double mx = 10.0, my = 4.0;
+    double mx = PAPER_PITCH_MM, my = PAPER_HEIGHT_MM;
     fig_points(&mx, &my, 1, FIG_BLACK, FIG_CIRCLE);
     char title[96];
     snprintf(title, sizeof title, "%s scales (free angle %g deg)", Fr[k] > 10 ? "active" : "passive",
@@ -306,7 +311,8 @@ int study_anisotropy(const char *dir, int quick, FILE *md, const Paper *paper, i
   if (fig_write(adir, "anisotropy", 1100, 520, draw_aniso, &fig, err, sizeof err) != 0)
     cli_err("squama reproduce: %s\n", err);
   /* the report */
-  double h4 = 4.0, p10 = 10.0, lit = paper_claim(paper, "belly", "rearward_over_forward_friction");
+  double h4 = PAPER_HEIGHT_MM, p10 = PAPER_PITCH_MM;
+  double lit = paper_claim(paper, "belly", "rearward_over_forward_friction");
   double act = paper_claim(paper, "belly", "conscious_over_unconscious_friction");
   double r_act = NAN, r_pas = NAN, b_act = NAN, b_pas = NAN, rmin[2] = {INFINITY, INFINITY},
          rmax[2] = {-INFINITY, -INFINITY};
