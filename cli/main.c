@@ -28,7 +28,8 @@ static const char usage[] =
     "  version     print the version and git revision (also --version)\n"
     "  help CMD    the options of a command (also squama CMD --help)\n"
     "\n"
-    "exit status: 0 success, 1 runtime error (I/O), 2 bad input, 3 numerical failure\n"
+    "exit status: 0 success, 1 runtime (a file not written, the folder held by another sweep,\n"
+    "interrupted), 2 bad input, 3 numerical failure\n"
     "docs: docs/cli.md, docs/model.md, docs/formats.md\n";
 
 typedef struct {

@@ -32,8 +32,8 @@ void cli_help(const CliCommand *c, FILE *f) {
     fprintf(f, "  %-26s %s%s\n", left, c->opts[i].help, c->opts[i].repeat ? " (repeatable)" : "");
   }
   fprintf(f, "  %-26s %s\n", "--help, -h", "this text");
-  fprintf(f, "\nexit status: 0 success, 1 runtime error (I/O, interrupted), 2 bad input (nothing\n"
-             "written), 3 numerical failure of a run\n");
+  fprintf(f, "\nexit status: 0 success, 1 runtime (a file not written, the folder held by another\n"
+             "sweep, interrupted), 2 bad input (nothing written), 3 numerical failure of a run\n");
 }
 
 static int find_opt(const CliCommand *c, const char *name) {

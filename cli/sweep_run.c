@@ -467,6 +467,8 @@ int sweep_run(const SweepJob *j) {
   int write_failed = 0, write_errno = 0, interrupted = 0, complete = 0;
   long n_refused = 0, first_refused = -1; /* points whose run is bad input (grids past 100 000) */
   char refused_why[1024] = "";
+  long n_failed = 0, first_failed = -1; /* points whose run failed numerically */
+  char failed_why[1200] = "";
   for (int level = 0;; level++) {
     long npoints = sq_sweep_points(sw), ntodo = 0, before = 0;
     long *t = realloc(todo, sizeof(long) * (size_t)(npoints + 1));
@@ -515,6 +517,15 @@ int sweep_run(const SweepJob *j) {
           if (n_refused++ == 0 || i < first_refused) {
             first_refused = i;
             snprintf(refused_why, sizeof refused_why, "%s", perr);
+          }
+        }
+      } else if (pst != SQ_OK) {
+#pragma omp critical(sweep_refused)
+        {
+          if (n_failed++ == 0 || i < first_failed) {
+            first_failed = i;
+            snprintf(failed_why, sizeof failed_why, "%s: %s", sq_status_name(pst),
+                     sum.message[0] ? sum.message : perr);
           }
         }
       }
@@ -572,6 +583,9 @@ int sweep_run(const SweepJob *j) {
   if (n_refused > 0) /* the status column says SQ_ERR_INPUT; here is why (each rank its own) */
     cli_err("squama %s: %ld point%s refused as bad input; point %ld: %s\n", j->cmd,
             n_refused, n_refused == 1 ? "" : "s", first_refused, refused_why);
+  if (n_failed > 0) /* the status column has each; here is why for the first (each rank its own) */
+    cli_err("squama %s: %ld point%s failed (the status column has each); point %ld: %s\n", j->cmd,
+            n_failed, n_failed == 1 ? "" : "s", first_failed, failed_why);
   if (write_failed) {
     if (rank == 0)
       cli_err(

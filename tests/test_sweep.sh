@@ -85,8 +85,12 @@ sed 's/^values1 = 1, 2/from1 = 1/; s/k_bse/k_base/' "$T/b1.ini" > "$T/b3.ini"
 # a failing point is recorded and the sweep goes on
 sed -e 's/^param1 = .*/param1 = integrator.dt_s/' -e 's/^from1 = 0/from1 = 5e-7/' -e 's/^to1 = 30/to1 = 2e-5/' \
   "$T/small.ini" > "$T/fails.ini"
-"$SQ" sweep "$T/fails.ini" --out "$T/f" --quiet || bad "a sweep with failing points completes"
+"$SQ" sweep "$T/fails.ini" --out "$T/f" --quiet 2>"$T/err" || bad "a sweep with failing points completes"
 grep -q ',SQ_ERR_' "$T/f/sweep.csv" && grep -q ',ok,' "$T/f/sweep.csv" && ok || bad "failed points recorded beside good ones"
+# and it says why the first of them failed (the status alone does not)
+first=$(awk -F, 'NR>1 && $4 != "ok" {print $1; exit}' "$T/f/sweep.csv")
+grep -q "^squama sweep: [0-9]* points\{0,1\} failed (the status column has each); point $first: SQ_ERR_[A-Z]*: at t = " "$T/err" &&
+  ok || bad "the first failure's reason: $(cat "$T/err")"
 
 # --- resume logs that cannot lie --------------------------------------------
 # a grid of short runs (40 points)
