@@ -554,7 +554,51 @@ out:
   return count;
 }
 
+/* 0 if every sweep.csv plot_walk would map (dir's, and two levels down)
+ * has a column `metric` in its header; else -1, its path in bad. */
+static int metric_check(const char *dir, const char *metric, int depth, char *bad, size_t bad_sz) {
+  char path[4200];
+  snprintf(path, sizeof path, "%s/sweep.csv", dir);
+  FILE *f = out_exists(dir, "sweep.csv") ? fopen(path, "r") : NULL;
+  if (f) {
+    char *head = malloc(65536);
+    int found = 0;
+    if (head && fgets(head, 65536, f)) {
+      head[strcspn(head, "\r\n")] = '\0';
+      for (char *c = strtok(head, ","); c && !found; c = strtok(NULL, ",")) found = !strcmp(c, metric);
+    }
+    fclose(f);
+    free(head);
+    if (!found) {
+      snprintf(bad, bad_sz, "%s", path);
+      return -1;
+    }
+  }
+  if (depth >= 2) return 0;
+  DIR *d = opendir(dir);
+  if (!d) return 0;
+  int rc = 0;
+  struct dirent *e;
+  while (rc == 0 && (e = readdir(d))) {
+    char sub[4096];
+    struct stat sb;
+    if (e->d_name[0] == '.' || snprintf(sub, sizeof sub, "%s/%s", dir, e->d_name) >= (int)sizeof sub)
+      continue;
+    if (stat(sub, &sb) == 0 && S_ISDIR(sb.st_mode)) rc = metric_check(sub, metric, depth + 1, bad, bad_sz);
+  }
+  closedir(d);
+  return rc;
+}
+
 int plot_dir(const char *dir, const char *metric, int quiet) {
+  char bad[4200];
+  if (metric && metric_check(dir, metric, 0, bad, sizeof bad) != 0) { /* before any figure */
+    char err[4600];
+    snprintf(err, sizeof err, "%s: no column '%s' to map (--metric names one of the result columns)",
+             bad, metric);
+    cli_figure_error(err);
+    return -1;
+  }
   return plot_walk(dir, dir, metric, quiet, 0, 1);
 }
 
