@@ -227,6 +227,11 @@ int cmd_scales_needed(int argc, char **argv) {
   forces[2] = 0.5;
   const char *out = cli_opt(&s_cmd, &a, "out"), *v;
   rc = EXIT_INPUT;
+  if (cli_opt(&s_cmd, &a, "force-N") && cli_opt(&s_cmd, &a, "from")) {
+    cli_err("squama scales-needed: --force-N and --from both give the forces: give one\n");
+    rc = EXIT_INPUT;
+    goto end;
+  }
   if ((v = cli_opt(&s_cmd, &a, "force-N")) && (nf = sq_parse_number_list(v, forces, 1000)) <= 0) {
     cli_err("squama scales-needed: --force-N: '%s' is not a list of numbers\n", v);
     goto end;

@@ -51,7 +51,10 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
     sqStatus st = sq_cantilever_run(&def, &res[k], err, sizeof err);
     if (st != SQ_OK) {
       cli_signals_release();
-      cli_err("squama cantilever: load %g N: %s [%s]\n", loads[k], err, sq_status_name(st));
+      if (st == SQ_ERR_INPUT) /* the message names the load already */
+        cli_err("squama %s\n", err);
+      else
+        cli_err("squama cantilever: load %g N: %s [%s]\n", loads[k], err, sq_status_name(st));
       rc = st == SQ_ERR_INTERRUPTED ? EXIT_RUNTIME : cli_exit_for(st);
       goto fail0;
     }

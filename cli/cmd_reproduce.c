@@ -245,10 +245,14 @@ int cmd_reproduce(int argc, char **argv) {
   for (int k = 0; k < NSTUDIES; k++) want[k] = only == NULL;
   if (only) {
     const char *p = only;
+    int named = 0;
     while (*p) {
+      while (*p == ' ' || *p == '\t') p++; /* "table2, scales" as "table2,scales" */
       const char *c = strchr(p, ',');
       size_t n = c ? (size_t)(c - p) : strlen(p);
+      while (n > 0 && (p[n - 1] == ' ' || p[n - 1] == '\t')) n--;
       int found = 0;
+      named++;
       for (int k = 0; k < NSTUDIES; k++)
         if (strlen(studies[k].name) == n && strncmp(studies[k].name, p, n) == 0) want[k] = found = 1;
       if (!found) {
@@ -260,6 +264,13 @@ int cmd_reproduce(int argc, char **argv) {
       }
       if (!c) break;
       p = c + 1;
+    }
+    if (named == 0) {
+      cli_err("squama reproduce: --studies '': no study named; give one or more of");
+      for (int k = 0; k < NSTUDIES; k++) cli_err(" %s", studies[k].name);
+      cli_err("\n");
+      paper_free(&paper);
+      return EXIT_INPUT;
     }
   }
   /* an earlier report may be there (its studies' folders are replaced

@@ -238,10 +238,32 @@ char *run_ini_recorded(const sqRun *run, OutDir *od, const char *cmd) {
   return text;
 }
 
+/* 1 if file is the run.ini record of a command that writes no run file
+ * (cantilever, estimate-k, scales-needed: "# squama CMD: ..."), its name
+ * in name. */
+static int record_of(const char *file, char *name, size_t n) {
+  FILE *f = fopen(file, "r");
+  char line[256] = "", word[32] = "";
+  if (!f) return 0;
+  int got = fgets(line, sizeof line, f) != NULL;
+  fclose(f);
+  if (!got || sscanf(line, "# squama %31[a-z-]", word) != 1) return 0;
+  if (strcmp(word, "cantilever") && strcmp(word, "estimate-k") && strcmp(word, "scales-needed"))
+    return 0;
+  snprintf(name, n, "%s", word);
+  return 1;
+}
+
 int load_run_with_sets(const char *file, const char **sets, int nsets, sqRun **run,
                        const char *cmd) {
-  char err[1024] = "";
+  char err[1024] = "", rec[32];
   sqStatus st = sq_run_load(file, run, err, sizeof err);
+  if (st != SQ_OK && record_of(file, rec, sizeof rec)) {
+    cli_err("squama %s: %s is the record of a squama %s folder (its options), not a run file: "
+            "rerun it with its command line (command = ...)\n",
+            cmd, file, rec);
+    return EXIT_INPUT;
+  }
   if (st != SQ_OK) {
     cli_err("squama %s: %s\n", cmd, err);
     return st == SQ_ERR_IO ? EXIT_INPUT : cli_exit_for(st); /* an unreadable input is bad input */

@@ -168,6 +168,10 @@ cmp -s "$T/k/load_cell_table.csv" "$EX/table2.csv" && grep -qx 'table_copy = loa
 expect 0 "$SQ" estimate-k "$T/k/load_cell_table.csv" --out "$T/k2"
 cmp -s "$T/k/k_estimates.csv" "$T/k2/k_estimates.csv" && cmp -s "$T/k/k_interval.csv" "$T/k2/k_interval.csv" &&
   ok || bad "estimate-k reruns from its folder's table"
+# its run.ini is a record, not a run file, and squama run says so
+expect 2 "$SQ" run "$T/k/run.ini" --out "$T/krun"
+grep -q "is the record of a squama estimate-k folder (its options), not a run file" "$T/err" && [ ! -e "$T/krun" ] &&
+  ok || bad "squama run of a record: $(cat "$T/err")"
 # a table read twice (estimates, copy) must read the same: a pipe does not
 expect 2 "$SQ" estimate-k <(cat "$EX/table2.csv") --out "$T/kpipe"
 grep -q "read twice, it gave other rows" "$T/err" && [ ! -e "$T/kpipe" ] && ok || bad "estimate-k of a pipe: $(cat "$T/err")"
@@ -181,6 +185,14 @@ head -1 "$T/s/scales_needed.csv" | grep -qx 'force_N,mass_kg,incline_deg,mu_body
 grep -q '^0.5,0.73,90,0,.*,15$' "$T/s/scales_needed.csv" && ok || bad "0.5 N, 0.73 kg: 15 scales"
 expect 0 "$SQ" scales-needed --from "$T/r/summary.csv" --mass-kg 0.73
 expect 2 "$SQ" scales-needed --incline-deg 120
+expect 2 "$SQ" scales-needed --from "$T/r/summary.csv" --force-N 1
+grep -q "both give the forces" "$T/err" && ok || bad "--from with --force-N: $(cat "$T/err")"
+# an empty study list is no list; blanks around names are allowed
+expect 2 "$SQ" reproduce --studies "" --out "$T/rnone"
+[ ! -e "$T/rnone" ] && grep -q "no study named" "$T/err" && ok || bad "--studies '': $(cat "$T/err")"
+# a load out of range is named once, not with a second prefix and the status
+expect 2 "$SQ" cantilever --load-N 5e-10 --out "$T/cz"
+grep -qx "squama cantilever: load = 5e-10 N: must be 0 or 1e-9 <= |P| <= 100 N" "$T/err" && ok || bad "cantilever's message: $(cat "$T/err")"
 # the paper's 16 scales are quoted for its vertical surface only
 expect 0 "$SQ" scales-needed --incline-deg 0
 grep -q "no scale is needed" "$T/out" && ! grep -q "16 engaged scales hold" "$T/out" && ok || bad "scales-needed at incline 0: $(tail -1 "$T/out")"
