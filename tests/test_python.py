@@ -310,6 +310,18 @@ class Sweeps(unittest.TestCase):
             self.assertEqual(s.columns["engaged"].dtype, bool)
             # one thread gives the same file
             self.assertEqual(squama.sweep(ini, threads=1).csv, s.csv)
+            # set= is the command's --set: the same file, a swept key refused
+            rc, err = cli("sweep", ini, "--out", os.path.join(d, "sw_set"), "--quiet",
+                          "--set", "scale.theta0_deg=6")
+            self.assertEqual(rc, 0, err)
+            s6 = squama.sweep(ini, threads=2, set={"scale.theta0_deg": 6})
+            self.assertEqual(s6.csv, read(os.path.join(d, "sw_set", "sweep.csv")))
+            self.assertNotEqual(s6.csv, s.csv)
+            with self.assertRaises(squama.InputError) as e:
+                squama.sweep(ini, set={"scale.k_base_Nmm_per_rad": 5})
+            self.assertIn("scale.k_base_Nmm_per_rad is swept (param2)", str(e.exception))
+            with self.assertRaises(squama.InputError):
+                squama.sweep(ini, set={"scale.theta0_deg": 1e9})
 
     def test_sweep_stops_when_progress_raises(self):
         # an exception from the progress callback (or Ctrl-C) stops the
@@ -380,6 +392,16 @@ bootstrap = 20
             v = z.indices["max_horizontal_disp_mm"]["start.F0_N"]
             self.assertEqual(sorted(v), sorted(["S1", "S1_lo", "S1_hi", "ST", "ST_lo", "ST_hi"]))
             self.assertEqual(squama.sensitivity(ini, threads=1).sobol_csv, z.sobol_csv)
+            # set= is the command's --set; a parameter of the design is refused
+            rc, err = cli("sensitivity", ini, "--out", os.path.join(d, "s6"), "--quiet",
+                          "--no-figures", "--set", "scale.theta0_deg=6")
+            self.assertEqual(rc, 0, err)
+            z6 = squama.sensitivity(ini, threads=2, set={"scale.theta0_deg": 6})
+            self.assertEqual(z6.samples_csv, read(os.path.join(d, "s6", "samples.csv")))
+            self.assertNotEqual(z6.samples_csv, z.samples_csv)
+            with self.assertRaises(squama.InputError) as e:
+                squama.sensitivity(ini, set={"start.F0_N": 0.1})
+            self.assertIn("start.F0_N is a parameter of the design", str(e.exception))
 
     def test_sensitivity_without_estimate(self):
         # every run fails (an unstable step): the command exits 3, and so

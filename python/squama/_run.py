@@ -626,6 +626,28 @@ def _load_with(loader, path, ctype, free):
     return ffi.gc(pbase[0], lib.sq_run_free), ffi.gc(pobj[0], free)
 
 
+def _with_set(base, values, swept, check, obj, path, why="is swept (param%d); change its values in %s"):
+    """base with `values` set ({"section.key": value}), as the command's
+    --set: a swept key is refused, the keys all or nothing, then every
+    point checked again (check: sq_sweep_check or sq_sensitivity_check)."""
+    if not values:
+        return base
+    if not hasattr(values, "items"):
+        raise TypeError("set = %r: a dict of keys and values, {\"section.key\": value}" % (values,))
+    for key in values:
+        if key in swept:
+            _raise(lib.SQ_ERR_INPUT, ffi.new("char[]", (
+                ("set: %s " + why) % ((key, swept.index(key) + 1, path) if "%d" in why
+                                      else (key, path))).encode()))
+    r = Run._wrap(lib.sq_run_copy(base))
+    r.update(values)
+    err = ffi.new("char[]", _ERR)
+    st = check(obj, r._ptr, _c_path(path), err, _ERR)
+    if st != lib.SQ_OK:
+        _raise(st, err)
+    return r._ptr
+
+
 def _workers(threads):
     if threads is None:
         return os.cpu_count() or 1
@@ -640,17 +662,19 @@ def _workers(threads):
     return k
 
 
-def sweep(path, threads=None, progress=None):
+def sweep(path, threads=None, progress=None, set=None):
     """Run every point of a sweep file (a run file with a [sweep] section),
-    as `squama sweep FILE` does, on `threads` threads (default: every
-    core): a SweepResult whose .csv equals the command's sweep.csv.  A
-    refined sweep (refine_levels) runs level by level, as the command does.
-    progress(done, total) is called as points finish (total grows with the
-    levels)."""
+    as `squama sweep FILE [--set K=V ...]` does, on `threads` threads
+    (default: every core): a SweepResult whose .csv equals the command's
+    sweep.csv.  set ({"section.key": value}) changes the run of every point
+    (not a swept key).  A refined sweep (refine_levels) runs level by
+    level, as the command does.  progress(done, total) is called as points
+    finish (total grows with the levels)."""
     base, sw = _load_with(lib.sq_sweep_load, path, "sqSweep", lib.sq_sweep_free)
     err = ffi.new("char[]", _ERR)
     dims = lib.sq_sweep_dims(sw)
     params = [_s(lib.sq_sweep_param(sw, d)) for d in range(dims)]
+    base = _with_set(base, set, params, lib.sq_sweep_check, sw, path)
     shape = tuple(lib.sq_sweep_count(sw, d) for d in range(dims))
     pts = _Points(sw, base, progress)
     first = 0

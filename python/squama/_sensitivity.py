@@ -3,7 +3,8 @@ sensitivity FILE` computes them (docs/run-files.md#sensitivity)."""
 import numpy as np
 
 from ._lib import ffi, lib
-from ._run import _ERR, NumericalError, _load_with, _Points, _raise, _s, _workers, csv_number
+from ._run import (_ERR, NumericalError, _load_with, _Points, _raise, _s, _with_set, _workers,
+                   csv_number)
 
 _INDEX = ("S1", "S1_lo", "S1_hi", "ST", "ST_lo", "ST_hi")
 
@@ -46,9 +47,10 @@ def _matrix(r):
     return "A" if r == 0 else "B" if r == 1 else "AB%d" % (r - 1)
 
 
-def sensitivity(path, threads=None, progress=None, check=True):
+def sensitivity(path, threads=None, progress=None, check=True, set=None):
     """Run a sensitivity file (a run file with a [sensitivity] section) as
-    `squama sensitivity FILE` does, on `threads` threads (default: every
+    `squama sensitivity FILE [--set K=V ...]` does (set: {"section.key":
+    value}, not a varied key), on `threads` threads (default: every
     core), and analyse it: a SensitivityResult whose sobol_csv,
     outputs_csv and samples_csv equal the command's files.  The same inputs
     give the same bits at any thread count.  progress(done, total) is
@@ -58,6 +60,10 @@ def sensitivity(path, threads=None, progress=None, check=True):
     .result is the SensitivityResult, unless check=False."""
     base, sens = _load_with(lib.sq_sensitivity_load, path, "sqSensitivity",
                             lib.sq_sensitivity_free)
+    base = _with_set(base, set, [_s(lib.sq_sensitivity_param(sens, i))
+                                 for i in range(lib.sq_sensitivity_params(sens))],
+                     lib.sq_sensitivity_check, sens, path,
+                     why="is a parameter of the design; change its range in %s")
     err = ffi.new("char[]", _ERR)
     names = ffi.new("const char *[4]")
     no = lib.sq_sensitivity_outputs(base, names, 4)
