@@ -31,7 +31,7 @@ int cmd_describe(int argc, char **argv) {
   double kbase = 4.0;
   rc = EXIT_INPUT;
   if ((v = cli_opt(&describe_cmd, &a, "segments")) &&
-      !cli_int(&describe_cmd, "segments", v, 1, SQ_MAX_SEGMENTS, &segments))
+      !cli_int(&describe_cmd, "segments", v, 2, SQ_MAX_SEGMENTS, &segments))
     goto end;
   if (kb && !cli_number(&describe_cmd, "k-base-Nmm-per-rad", kb, &kbase)) goto end;
   double klo, khi; /* the run key's range, as a run file would check it */

@@ -9,7 +9,9 @@
 #include <sys/stat.h>
 
 static const CliOption plot_opts[] = {
-    {"metric", "COLUMN", "the sweep.csv column to map (default max_horizontal_disp_mm)", 0},
+    {"metric", "COLUMN", "the sweep.csv column to map (default max_horizontal_disp_mm, or for a "
+                         "kind without it the first numeric result column: mu_eff, "
+                         "final_opening_deg)", 0},
     {"quiet", NULL, "do not list the figures written", 0},
 };
 

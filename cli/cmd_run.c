@@ -18,7 +18,8 @@ static const CliOption run_opts[] = {
 };
 
 static const CliCommand run_cmd = {
-    "run", "FILE.ini --out DIR [--set section.key=value ...] [--quiet] [--no-figures]",
+    "run", "FILE.ini --out DIR [--set section.key=value ...] [--quiet] [--no-figures]\n"
+           "       squama run --keys | --defaults KIND",
     "Runs a run file (docs/run-files.md): an engagement of a scale with a pillar,\n"
     "a glass arm pushing a pillar, a scale on the load-cell arm, or a belly of\n"
     "scales on a surface of pillars.  Writes\n"
