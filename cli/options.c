@@ -52,6 +52,33 @@ void cli_args_free(CliArgs *a) {
   memset(a, 0, sizeof *a);
 }
 
+/* Why getopt refused arg: a flag given a value (--quiet=1), a prefix of
+ * several options (--m: --mass-kg, --mu-body), or no such option. */
+static void unknown_option(const CliCommand *c, const char *arg) {
+  const char *name = arg[0] == '-' && arg[1] == '-' ? arg + 2 : NULL;
+  size_t len = name ? strcspn(name, "=") : 0;
+  int nmatch = 0;
+  for (int i = 0; name && i < c->nopts; i++) {
+    if (strlen(c->opts[i].name) == len && !strncmp(c->opts[i].name, name, len) && name[len] == '=' &&
+        !c->opts[i].arg) {
+      cli_err("squama %s: --%s takes no value ('%s')\n", c->cmd, c->opts[i].name, arg);
+      return;
+    }
+    nmatch += len > 0 && !strncmp(c->opts[i].name, name, len);
+  }
+  if (nmatch > 1) {
+    cli_err("squama %s: '%s' is ambiguous: it could be", c->cmd, arg);
+    for (int i = 0, k = 0; i < c->nopts; i++)
+      if (!strncmp(c->opts[i].name, name, len)) {
+        k++;
+        cli_err("%s --%s", k == 1 ? "" : k == nmatch ? " or" : ",", c->opts[i].name);
+      }
+    cli_err("\n");
+    return;
+  }
+  cli_err("squama %s: unknown option '%s' (squama %s --help lists them)\n", c->cmd, arg, c->cmd);
+}
+
 int cli_parse(const CliCommand *c, int argc, char **argv, CliArgs *a) {
   memset(a, 0, sizeof *a);
   int n = c->nopts;
@@ -90,8 +117,7 @@ int cli_parse(const CliCommand *c, int argc, char **argv, CliArgs *a) {
       cli_err("squama %s: %s needs a value\n", c->cmd, sub[optind - 1]);
       rc = EXIT_INPUT;
     } else if (ch == '?') {
-      cli_err("squama %s: unknown option '%s' (squama %s --help lists them)\n", c->cmd,
-              sub[optind - 1], c->cmd);
+      unknown_option(c, sub[optind - 1]);
       rc = EXIT_INPUT;
     } else {
       int i = ch - 256;

@@ -185,6 +185,11 @@ head -1 "$T/s/scales_needed.csv" | grep -qx 'force_N,mass_kg,incline_deg,mu_body
 grep -q '^0.5,0.73,90,0,.*,15$' "$T/s/scales_needed.csv" && ok || bad "0.5 N, 0.73 kg: 15 scales"
 expect 0 "$SQ" scales-needed --from "$T/r/summary.csv" --mass-kg 0.73
 expect 2 "$SQ" scales-needed --incline-deg 120
+# option mistakes said for what they are
+expect 2 "$SQ" scales-needed --m 1
+grep -qx "squama scales-needed: '--m' is ambiguous: it could be --mass-kg or --mu-body" "$T/err" && ok || bad "ambiguous prefix: $(cat "$T/err")"
+expect 2 "$SQ" run "$EX/engagement_active.ini" --out "$T/q1" --quiet=1
+grep -q "^squama run: --quiet takes no value ('--quiet=1')" "$T/err" && [ ! -e "$T/q1" ] && ok || bad "flag with a value: $(cat "$T/err")"
 expect 2 "$SQ" scales-needed --from "$T/r/summary.csv" --force-N 1
 grep -q "both give the forces" "$T/err" && ok || bad "--from with --force-N: $(cat "$T/err")"
 # an empty study list is no list; blanks around names are allowed
