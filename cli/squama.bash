@@ -57,6 +57,7 @@ _squama() {
         return ;;
       --integrator:*) mapfile -t COMPREPLY < <(compgen -W "rk4 rkf45 rk8pd implicit auto" -- "$cur"); return ;;
       --body:*) mapfile -t COMPREPLY < <(compgen -W "scale pillar" -- "$cur"); return ;;
+      --defaults:*) mapfile -t COMPREPLY < <(compgen -W "engagement glass_arm load_cell belly" -- "$cur"); return ;;
       *:DIR) mapfile -t COMPREPLY < <(compgen -d -- "$cur"); return ;;
       *:FILE*) mapfile -t COMPREPLY < <(compgen -f -- "$cur"); return ;;
       *:?*) return ;; # a number or a list: nothing to offer
