@@ -156,6 +156,9 @@ int out_refuse_file(const char *dir, const char *cmd);
 /* 1 if DIR/NAME is a regular file */
 int out_exists(const char *dir, const char *name);
 int out_open(OutFile *o, const char *dir, const char *name);
+/* The same, its messages naming the file as in shown_dir (the output
+ * folder the user named, not the temporary one it is written in). */
+int out_open_as(OutFile *o, const char *dir, const char *name, const char *shown_dir);
 /* Flush to disk, close and rename; returns 0 on success (else -1 after a
  * message naming the file and the reason). */
 int out_commit(OutFile *o);

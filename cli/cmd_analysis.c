@@ -98,7 +98,8 @@ int cmd_estimate_k(int argc, char **argv) {
   snprintf(copied, sizeof copied, "%s/load_cell_table.csv", od.tmp);
   if (out_copy(file, &od, "load_cell_table.csv", err, sizeof err) != 0 ||
       !same_table(copied, rows, n, file, err, sizeof err)) {
-    cli_err("squama estimate-k: %s\n", err);
+    if (err[0]) cli_err("squama estimate-k: %s\n", err); /* (a write failure was said) */
+    cli_err("squama estimate-k: %s is as it was\n", out);
     if (access(copied, F_OK) == 0) rc = EXIT_INPUT; /* copied, but not the same rows */
     out_abort(&fe);
     out_abort(&fi);

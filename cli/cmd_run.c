@@ -235,7 +235,7 @@ char *run_ini_recorded(const sqRun *run, OutDir *od, const char *cmd) {
       sq_run_set(copy, "path.sha256", sha, err, sizeof err) == SQ_OK)
     text = sq_run_to_ini(copy);
   sq_run_free(copy);
-  if (!text) cli_err("squama %s: %s\n", cmd, err);
+  if (!text && err[0]) cli_err("squama %s: %s\n", cmd, err); /* (a write failure was said) */
   return text;
 }
 

@@ -358,9 +358,7 @@ int out_dir_begin(OutDir *d, const char *dir, const char *cmd, const char *const
 }
 
 int out_dir_file(const OutDir *d, OutFile *o, const char *name) {
-  if (out_open(o, d->tmp, name) != 0) return -1;
-  snprintf(o->shown, sizeof o->shown, "%s/%s", d->dir, name);
-  return 0;
+  return out_open_as(o, d->tmp, name, d->dir);
 }
 
 /* Put d->tmp in place of d->real; afterwards d->tmp holds what was there
@@ -438,15 +436,18 @@ static int sink_close(void *c) {
   return r;
 }
 
-int out_open(OutFile *o, const char *dir, const char *name) {
+int out_open(OutFile *o, const char *dir, const char *name) { return out_open_as(o, dir, name, dir); }
+
+int out_open_as(OutFile *o, const char *dir, const char *name, const char *shown_dir) {
   memset(o, 0, sizeof *o);
   if (snprintf(o->path, sizeof o->path, "%s/%s", dir, name) >= (int)sizeof o->path ||
       snprintf(o->tmp, sizeof o->tmp, "%s/.%s.tmp.%ld", dir, name, (long)getpid()) >=
           (int)sizeof o->tmp) {
-    cli_err("squama%s%s: cannot write %s/%s: the name is too long\n", cli_command_sep(), cli_command(), dir, name);
+    cli_err("squama%s%s: cannot write %s/%s: the name is too long\n", cli_command_sep(),
+            cli_command(), shown_dir, name);
     return -1;
   }
-  snprintf(o->shown, sizeof o->shown, "%s", o->path);
+  snprintf(o->shown, sizeof o->shown, "%s/%s", shown_dir, name);
   Sink *s = malloc(sizeof *s);
   int fd = -1;
   if (!s || out_fault() != 0 ||
@@ -515,12 +516,11 @@ int out_copy_into(const char *from, const char *dir, const char *shown, const ch
     return -1;
   }
   OutFile o;
-  if (out_open(&o, dir, name) != 0) {
+  if (out_open_as(&o, dir, name, shown) != 0) { /* it said why */
     fclose(in);
-    snprintf(err, err_sz, "cannot write %s/%s", shown, name);
+    if (err_sz) err[0] = '\0';
     return -1;
   }
-  snprintf(o.shown, sizeof o.shown, "%s/%s", shown, name);
   char buf[65536];
   size_t n;
   while ((n = fread(buf, 1, sizeof buf, in)) > 0) fwrite(buf, 1, n, o.f);
@@ -531,8 +531,8 @@ int out_copy_into(const char *from, const char *dir, const char *shown, const ch
     snprintf(err, err_sz, "%s: read error", from);
     return -1;
   }
-  if (out_commit(&o) != 0) {
-    snprintf(err, err_sz, "cannot write %s/%s", shown, name);
+  if (out_commit(&o) != 0) { /* it said why */
+    if (err_sz) err[0] = '\0';
     return -1;
   }
   return 0;

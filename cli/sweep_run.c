@@ -357,7 +357,7 @@ static int copy_table(const SweepJob *j) {
       sq_file_sha256(dest, sha, err, sizeof err) == SQ_OK && strcmp(sha, want) == 0)
     return 0;
   if (out_copy_into(file, j->out, j->out, name, err, sizeof err) != 0) {
-    cli_err("squama %s: path.file: %s\n", j->cmd, err);
+    if (err[0]) cli_err("squama %s: path.file: %s\n", j->cmd, err); /* (a write failure was said) */
     return -1;
   }
   return 0;
