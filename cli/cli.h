@@ -301,6 +301,10 @@ typedef void (*FigDrawFn)(void *ctx);
  * stderr.  The figure functions serve run, sweep, cantilever, reproduce
  * and plot alike, so the line names what failed rather than a command. */
 void cli_figure_error(const char *err);
+/* How many times a figure's file could not be written (made, flushed,
+ * renamed) in this process, as against a figure that could not be drawn:
+ * a caller compares the count before and after its figures. */
+long fig_io_failures(void);
 /* DIR/NAME.png, .svg and .pdf, w x h pixels (points for the vector
  * formats); 0 or -1 with err. */
 int fig_write(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx, char *err,

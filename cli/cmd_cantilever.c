@@ -109,8 +109,9 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
     goto fail0;
   }
   if (out_commit(&ini) != 0) goto fail0;
+  long io0 = fig_io_failures();
   if (figures) figures_for(od.tmp, od.dir, 0, 1); /* they appear with the folder */
-  if (out_dir_commit(&od) != 0) {
+  if (fig_io_failures() != io0 || out_dir_commit(&od) != 0) { /* a figure not written: as any file */
     rc = EXIT_RUNTIME;
     goto fail0;
   }

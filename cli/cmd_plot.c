@@ -95,7 +95,7 @@ int cmd_plot(int argc, char **argv) {
   const char *dir = a.pos[0];
   int n = plot_dir(dir, cli_opt(&plot_cmd, &a, "metric"), cli_opt(&plot_cmd, &a, "quiet") != NULL);
   rc = EXIT_OK;
-  if (n < 0) rc = EXIT_INPUT;
+  if (n < 0) rc = fig_io_failures() > 0 ? EXIT_RUNTIME : EXIT_INPUT; /* a file not written: 1 */
   if (n == 0) {
     cli_err("squama plot: nothing drawn from %s: squama draws cantilever_profile.csv, a "
             "sweep.csv of 1 or 2 parameters, a sobol.csv with rows, and run folders with "

@@ -373,7 +373,9 @@ int run_to_dir(const sqRun *run, const char *dir, int flags, int argc, char **ar
   fprintf(tm.f, "wall_s\n%.3f\n", res.wall_s);
   if (out_commit(&tm) != 0 || write_run_ini(run, &od, argc, argv, cmd) != 0) goto fail;
   int figs = st != SQ_ERR_INTERRUPTED && !(flags & RUN_NO_FIGURES);
+  long io0 = fig_io_failures();
   if (figs) figures_for(od.tmp, od.dir, 1, 1); /* into the new folder, which appears with them */
+  if (fig_io_failures() != io0) goto fail; /* a figure not written, as any file: as it was */
   if (out_dir_commit(&od) != 0) return EXIT_RUNTIME;
   if (figs && !(flags & RUN_QUIET)) cli_err("figures: %s/*.png, *.svg, *.pdf\n", dir);
   if (res_out) *res_out = res;

@@ -115,8 +115,9 @@ static int sweep_finish(void *user, const char *header, char **rows, long n) {
     if (crests) cli_err("; %s/crest.csv", s->out);
     fputc('\n', stderr);
   }
+  long io0 = fig_io_failures();
   if (s->figures) figures_for(s->out, s->out, 0, s->quiet);
-  return EXIT_OK;
+  return fig_io_failures() != io0 ? EXIT_RUNTIME : EXIT_OK; /* sweep.csv whole, a figure not */
 }
 
 int cmd_sweep(int argc, char **argv) {

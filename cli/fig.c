@@ -111,26 +111,42 @@ static int pdf_fixed_date(const char *path) {
   return fclose(f) == 0 ? rc : -1;
 }
 
+/* Whether a figure's file could not be written (its temporary file made,
+ * flushed or renamed), as against a figure PLplot could not draw: a
+ * command's output then fails as for any file not written (exit 1). */
+static long io_failures;
+long fig_io_failures(void) { return io_failures; }
+
 static int write_formats(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx,
                          int nformats, char *err, size_t err_sz) {
   static const char *const dev[3] = {"pngcairo", "svgcairo", "pdfcairo"},
                           *const ext[3] = {"png", "svg", "pdf"};
-  for (int k = 0; k < nformats; k++) {
-    char path[4096], tmp[4200];
-    snprintf(path, sizeof path, "%s/%s.%s", dir, name, ext[k]);
-    snprintf(tmp, sizeof tmp, "%s/.%s.%s.tmp.%ld", dir, name, ext[k], (long)getpid());
-    /* a figure (three formats) is flushed to disk before it takes its
-     * name, as every output file is; an animation's frames (one format,
-     * removed once encoded) are not */
-    int durable = nformats == 3;
-    if (render(dev[k], tmp, w, h, draw, ctx) != 0 ||
-        (k == 2 && pdf_fixed_date(tmp) != 0) || (durable && out_fsync_path(tmp) != 0) ||
-        (durable ? out_rename(tmp, path) : rename(tmp, path)) != 0) {
-      snprintf(err, err_sz, "cannot write %s: %s", path, strerror(errno));
-      remove(tmp);
+  char path[3][4096], tmp[3][4200];
+  /* a figure (three formats) is flushed to disk before it takes its name,
+   * as every output file is, and its three files are all drawn before any
+   * is renamed, so that a failure leaves the earlier figure whole; an
+   * animation's frames (one format, removed once encoded) are not flushed */
+  int durable = nformats == 3, k;
+  for (k = 0; k < nformats; k++) {
+    snprintf(path[k], sizeof path[k], "%s/%s.%s", dir, name, ext[k]);
+    snprintf(tmp[k], sizeof tmp[k], "%s/.%s.%s.tmp.%ld", dir, name, ext[k], (long)getpid());
+    int drawn = render(dev[k], tmp[k], w, h, draw, ctx) == 0 && (k != 2 || pdf_fixed_date(tmp[k]) == 0);
+    if (!drawn || (durable && out_fsync_path(tmp[k]) != 0)) {
+      int e = errno;
+      struct stat sb;
+      if (drawn || stat(tmp[k], &sb) != 0) io_failures++; /* not flushed, or no file made */
+      snprintf(err, err_sz, "cannot write %s: %s", path[k], strerror(e));
+      for (int i = 0; i <= k; i++) remove(tmp[i]);
       return -1;
     }
   }
+  for (k = 0; k < nformats; k++)
+    if ((durable ? out_rename(tmp[k], path[k]) : rename(tmp[k], path[k])) != 0) {
+      io_failures++;
+      snprintf(err, err_sz, "cannot write %s: %s", path[k], strerror(errno));
+      for (int i = k; i < nformats; i++) remove(tmp[i]);
+      return -1;
+    }
   return 0;
 }
 

@@ -91,16 +91,33 @@ cmp -s "$T/tz_UTC0/sw/fig7.pdf" "$T/tz_IST-5:30/sw/fig7.pdf" &&
   cmp -s "$T/tz_UTC0/sw/fig7.pdf" "$T/tz_EST5EDT/sw/fig7.pdf" &&
   ok || bad "fig7.pdf differs between time zones"
 # a figure is an output file as the CSV files are: flushed, then renamed into
-# place; a write, flush or rename that fails leaves the earlier figure and no
-# temporary file (SQUAMA_FAIL_IO: the N-th output operation fails)
+# place, its three files drawn before any is renamed; a write, flush or rename
+# that fails leaves the earlier figure whole and no temporary file, and
+# exits 1 (a file not written). The data change first, so that the new
+# figure differs from the old (SQUAMA_FAIL_IO: the N-th output operation fails)
 mkdir -p "$T/io/sw" && cp "$T/sw/sweep.csv" "$T/sw/crest.csv" "$T/io/sw/" && "$SQ" plot "$T/io/sw" --quiet
 md5sum "$T/io/sw"/fig7.* > "$T/io.md5"
-n=$(SQUAMA_IO_TRACE=1 "$SQ" plot "$T/io/sw" --quiet 2>&1 | sed -n 's/^squama-io: \([0-9]*\) operations$/\1/p')
+awk -F, 'BEGIN {OFS=","} NR == 2 {$7 = 0.1} {print}' "$T/sw/sweep.csv" > "$T/io/sw/sweep.csv"
+n=$(SQUAMA_IO_TRACE=1 "$SQ" plot "$T/io/sw" --quiet --metric max_horizontal_disp_mm 2>&1 >/dev/null |
+    sed -n 's/^squama-io: \([0-9]*\) operations$/\1/p')
 [ "${n:-0}" = 6 ] && ok || bad "plot of one map: $n output operations, not 6 (3 flushes, 3 renames)"
-for N in 1 2 3 4 5 6; do
+md5sum -c --quiet "$T/io.md5" >/dev/null 2>&1 && bad "the changed data drew the same figure" || ok
+cp "$T/sw/sweep.csv" "$T/io/sw/" && "$SQ" plot "$T/io/sw" --quiet && md5sum -c --quiet "$T/io.md5" && ok || bad "the old figure again"
+awk -F, 'BEGIN {OFS=","} NR == 2 {$7 = 0.1} {print}' "$T/sw/sweep.csv" > "$T/io/sw/sweep.csv"
+for N in 1 2 3 4; do # the three flushes, the first rename: the earlier figure, all three files
   SQUAMA_FAIL_IO=$N "$SQ" plot "$T/io/sw" --quiet 2>"$T/err"; rc=$?
-  [ $rc = 2 ] && grep -q "^squama plot: figures: cannot write" "$T/err" && md5sum -c --quiet "$T/io.md5" &&
+  [ $rc = 1 ] && grep -q "^squama plot: figures: cannot write" "$T/err" && md5sum -c --quiet "$T/io.md5" &&
     [ -z "$(find "$T/io/sw" -name '.*.tmp.*')" ] && ok || bad "plot, output operation $N failing: exit $rc, $(cat "$T/err")"
+done
+# in a run, a figure not written is a file not written: exit 1, the earlier folder as it was
+"$SQ" run "$EX/engagement_active.ini" --out "$T/iorun" --quiet --set run.t_end_s=0.01 || bad "the earlier run"
+(cd "$T/iorun" && find . -type f ! -name timing.csv | LC_ALL=C sort | xargs md5sum) > "$T/iorun.md5"
+K=$(SQUAMA_IO_TRACE=1 "$SQ" run "$EX/engagement_active.ini" --out "$T/iorun_n" --quiet --set run.t_end_s=0.011 2>&1 |
+    sed -n 's/^squama-io: \([0-9]*\) operations$/\1/p')
+for N in $((K - 14)) $((K - 8)) $((K - 3)); do # a flush and renames of fig4 and fig5
+  SQUAMA_FAIL_IO=$N "$SQ" run "$EX/engagement_active.ini" --out "$T/iorun" --quiet --set run.t_end_s=0.011 2>"$T/err"; rc=$?
+  [ $rc = 1 ] && grep -q "^squama run: .*cannot write" "$T/err" && (cd "$T/iorun" && md5sum -c --quiet "$T/iorun.md5") &&
+    ok || bad "run, output operation $N of $K failing: exit $rc, $(cat "$T/err")"
 done
 # a failed point is drawn as failed: make one fail and redraw
 awk -F, 'BEGIN {OFS=","} NR == 3 {$4 = "SQ_ERR_PENETRATION"} {print}' "$T/sw/sweep.csv" > "$T/sw2.csv"
