@@ -302,6 +302,39 @@ static int any_rank(const SweepJob *j, int flag) {
 #endif
 }
 
+/* the sum, or the smallest, of every rank's v */
+static long rank_sum(const SweepJob *j, long v) {
+#ifdef SQUAMA_HAVE_MPI
+  long all = v;
+  if (j->mpi) MPI_Allreduce(&v, &all, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+  return all;
+#else
+  (void)j;
+  return v;
+#endif
+}
+static long rank_min(const SweepJob *j, long v) {
+#ifdef SQUAMA_HAVE_MPI
+  long all = v;
+  if (j->mpi) MPI_Allreduce(&v, &all, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
+  return all;
+#else
+  (void)j;
+  return v;
+#endif
+}
+
+/* Of the points this command ran (every rank's), how many were refused or
+ * failed (`what`) and why the lowest-indexed did: said once, by the rank
+ * that ran it.  `resumed`: points were done before, and are not counted. */
+static void say_first(const SweepJob *j, long n, long first, const char *why, const char *what,
+                      int resumed) {
+  long all = rank_sum(j, n), lowest = rank_min(j, n > 0 ? first : LONG_MAX);
+  if (all > 0 && n > 0 && first == lowest)
+    cli_err("squama %s: %ld point%s %s%s (the status column has each); the first, point %ld: %s\n",
+            j->cmd, all, all == 1 ? "" : "s", resumed ? "run now " : "", what, lowest, why);
+}
+
 static void barrier(const SweepJob *j) {
 #ifdef SQUAMA_HAVE_MPI
   if (j->mpi) MPI_Barrier(MPI_COMM_WORLD);
@@ -468,6 +501,7 @@ int sweep_run(const SweepJob *j) {
   long n_refused = 0, first_refused = -1; /* points whose run is bad input (grids past 100 000) */
   char refused_why[1024] = "";
   long n_failed = 0, first_failed = -1; /* points whose run failed numerically */
+  int resumed = 0;                      /* points were done by an earlier command */
   char failed_why[1200] = "";
   for (int level = 0;; level++) {
     long npoints = sq_sweep_points(sw), ntodo = 0, before = 0;
@@ -479,6 +513,7 @@ int sweep_run(const SweepJob *j) {
     }
     todo = t;
     for (long i = 0; i < npoints; i++) before += res.rows[i] != NULL;
+    if (level == 0) resumed = before > 0;
     for (long i = rank; i < npoints; i += size)
       if (!res.rows[i]) todo[ntodo++] = i;
     long mine_done = 0;
@@ -499,7 +534,7 @@ int sweep_run(const SweepJob *j) {
       if (cli_interrupted || stop) continue;
       long i = todo[k];
       sqRun *def = NULL;
-      char perr[1024], row[8192], rec[8192 + CHECK_HEX + 2];
+      char perr[1024] = "", row[8192], rec[8192 + CHECK_HEX + 2];
       sqRunResult sum;
       memset(&sum, 0, sizeof sum);
       sqStatus pst = sq_sweep_point(sw, j->base, i, &def, perr, sizeof perr);
@@ -580,12 +615,9 @@ int sweep_run(const SweepJob *j) {
   close(fd);
   cli_signals_release();
   cli_progress_done();
-  if (n_refused > 0) /* the status column says SQ_ERR_INPUT; here is why (each rank its own) */
-    cli_err("squama %s: %ld point%s refused as bad input; point %ld: %s\n", j->cmd,
-            n_refused, n_refused == 1 ? "" : "s", first_refused, refused_why);
-  if (n_failed > 0) /* the status column has each; here is why for the first (each rank its own) */
-    cli_err("squama %s: %ld point%s failed (the status column has each); point %ld: %s\n", j->cmd,
-            n_failed, n_failed == 1 ? "" : "s", first_failed, failed_why);
+  /* the status column has each; here is why for the first (after every rank's points) */
+  say_first(j, n_refused, first_refused, refused_why, "refused as bad input", resumed);
+  say_first(j, n_failed, first_failed, failed_why, "failed", resumed);
   if (write_failed) {
     if (rank == 0)
       cli_err(

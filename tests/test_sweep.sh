@@ -89,8 +89,14 @@ sed -e 's/^param1 = .*/param1 = integrator.dt_s/' -e 's/^from1 = 0/from1 = 5e-7/
 grep -q ',SQ_ERR_' "$T/f/sweep.csv" && grep -q ',ok,' "$T/f/sweep.csv" && ok || bad "failed points recorded beside good ones"
 # and it says why the first of them failed (the status alone does not)
 first=$(awk -F, 'NR>1 && $4 != "ok" {print $1; exit}' "$T/f/sweep.csv")
-grep -q "^squama sweep: [0-9]* points\{0,1\} failed (the status column has each); point $first: SQ_ERR_[A-Z]*: at t = " "$T/err" &&
+nf=$(awk -F, 'NR>1 && $4 != "ok"' "$T/f/sweep.csv" | wc -l)
+grep -q "^squama sweep: $nf points\{0,1\} failed (the status column has each); the first, point $first: SQ_ERR_[A-Z]*: at t = " "$T/err" &&
   ok || bad "the first failure's reason: $(cat "$T/err")"
+if "$SQ" version | grep -q ' mpi'; then # said once, for every process's points
+  mpirun -n 2 "$SQ" sweep "$T/fails.ini" --out "$T/fm" --threads 1 --quiet 2>"$T/err" >/dev/null || bad "mpirun sweep with failures"
+  [ "$(grep -c "failed (the status column has each); the first, point $first:" "$T/err")" = 1 ] &&
+    grep -q "^squama sweep: $nf points" "$T/err" && ok || bad "MPI: the failures said once: $(cat "$T/err")"
+fi
 
 # --- resume logs that cannot lie --------------------------------------------
 # a grid of short runs (40 points)
