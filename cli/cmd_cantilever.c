@@ -51,7 +51,7 @@ int cantilever_study(const double *loads, int nloads, int segments, sqIntegrator
     sqStatus st = sq_cantilever_run(&def, &res[k], err, sizeof err);
     if (st != SQ_OK) {
       cli_signals_release();
-      if (st == SQ_ERR_INPUT) /* the message names the load already */
+      if (st == SQ_ERR_INPUT && !strncmp(err, "cantilever: load =", 18)) /* it names the load */
         cli_err("squama %s\n", err);
       else
         cli_err("squama cantilever: load %g N: %s [%s]\n", loads[k], err, sq_status_name(st));

@@ -264,6 +264,11 @@ int cmd_reproduce(int argc, char **argv) {
       }
       if (!c) break;
       p = c + 1;
+      if (!*p) { /* a trailing comma names an empty study, as a leading one does */
+        cli_err("squama reproduce: --studies '%s': an empty name after the last comma\n", only);
+        paper_free(&paper);
+        return EXIT_INPUT;
+      }
     }
     if (named == 0) {
       cli_err("squama reproduce: --studies '': no study named; give one or more of");

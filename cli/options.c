@@ -54,17 +54,26 @@ void cli_args_free(CliArgs *a) {
 
 /* Why getopt refused arg: a flag given a value (--quiet=1), a prefix of
  * several options (--m: --mass-kg, --mu-body), or no such option. */
-static void unknown_option(const CliCommand *c, const char *arg) {
+static void unknown_option(const CliCommand *c, const char *arg, int short_opt) {
+  if (short_opt) { /* one letter of a cluster (-qx): getopt gives the letter, not the word */
+    cli_err("squama %s: unknown option '-%c' (squama %s --help lists them)\n", c->cmd, short_opt,
+            c->cmd);
+    return;
+  }
   const char *name = arg[0] == '-' && arg[1] == '-' ? arg + 2 : NULL;
   size_t len = name ? strcspn(name, "=") : 0;
-  int nmatch = 0;
-  for (int i = 0; name && i < c->nopts; i++) {
-    if (strlen(c->opts[i].name) == len && !strncmp(c->opts[i].name, name, len) && name[len] == '=' &&
-        !c->opts[i].arg) {
-      cli_err("squama %s: --%s takes no value ('%s')\n", c->cmd, c->opts[i].name, arg);
-      return;
+  int nmatch = 0, flag = -1, exact = 0;
+  for (int i = 0; name && i < c->nopts; i++)
+    if (len > 0 && !strncmp(c->opts[i].name, name, len)) {
+      nmatch++;
+      exact |= strlen(c->opts[i].name) == len;
+      if (!c->opts[i].arg && (flag < 0 || strlen(c->opts[i].name) == len)) flag = i;
     }
-    nmatch += len > 0 && !strncmp(c->opts[i].name, name, len);
+  int help = len > 0 && !strncmp("help", name, len);
+  if (name && name[len] == '=' && (help || (flag >= 0 && (nmatch == 1 || exact)))) {
+    cli_err("squama %s: --%s takes no value ('%s')\n", c->cmd, help ? "help" : c->opts[flag].name,
+            arg);
+    return;
   }
   if (nmatch > 1) {
     cli_err("squama %s: '%s' is ambiguous: it could be", c->cmd, arg);
@@ -117,7 +126,9 @@ int cli_parse(const CliCommand *c, int argc, char **argv, CliArgs *a) {
       cli_err("squama %s: %s needs a value\n", c->cmd, sub[optind - 1]);
       rc = EXIT_INPUT;
     } else if (ch == '?') {
-      unknown_option(c, sub[optind - 1]);
+      const char *w = sub[optind - 1];
+      int longopt = w[0] == '-' && w[1] == '-'; /* (--help=1 sets optopt to 'h' too) */
+      unknown_option(c, w, !longopt && optopt > 0 && optopt < 256 ? optopt : 0);
       rc = EXIT_INPUT;
     } else {
       int i = ch - 256;

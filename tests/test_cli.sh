@@ -190,6 +190,12 @@ expect 2 "$SQ" scales-needed --m 1
 grep -qx "squama scales-needed: '--m' is ambiguous: it could be --mass-kg or --mu-body" "$T/err" && ok || bad "ambiguous prefix: $(cat "$T/err")"
 expect 2 "$SQ" run "$EX/engagement_active.ini" --out "$T/q1" --quiet=1
 grep -q "^squama run: --quiet takes no value ('--quiet=1')" "$T/err" && [ ! -e "$T/q1" ] && ok || bad "flag with a value: $(cat "$T/err")"
+expect 2 "$SQ" run -qx "$EX/engagement_active.ini" --out "$T/q2"
+grep -q "^squama run: unknown option '-q'" "$T/err" && ok || bad "a short option in a cluster: $(cat "$T/err")"
+expect 2 "$SQ" run "$EX/engagement_active.ini" --out "$T/q3" --help=1
+grep -q "^squama run: --help takes no value" "$T/err" && ok || bad "--help=1: $(cat "$T/err")"
+expect 2 "$SQ" reproduce --studies "table2," --out "$T/rcomma"
+[ ! -e "$T/rcomma" ] && ok || bad "--studies with a trailing comma ran"
 expect 2 "$SQ" scales-needed --from "$T/r/summary.csv" --force-N 1
 grep -q "both give the forces" "$T/err" && ok || bad "--from with --force-N: $(cat "$T/err")"
 # an empty study list is no list; blanks around names are allowed
