@@ -565,7 +565,11 @@ static int metric_check(const char *dir, const char *metric, int depth, char *ba
     int found = 0;
     if (head && fgets(head, 65536, f)) {
       head[strcspn(head, "\r\n")] = '\0';
-      for (char *c = strtok(head, ","); c && !found; c = strtok(NULL, ",")) found = !strcmp(c, metric);
+      int after_status = 0; /* a result column: after index, the parameters and status */
+      for (char *c = strtok(head, ","); c && !found; c = strtok(NULL, ",")) {
+        found = after_status && !strcmp(c, metric);
+        after_status |= !strcmp(c, "status");
+      }
     }
     fclose(f);
     free(head);
@@ -594,7 +598,8 @@ int plot_dir(const char *dir, const char *metric, int quiet) {
   char bad[4200];
   if (metric && metric_check(dir, metric, 0, bad, sizeof bad) != 0) { /* before any figure */
     char err[4600];
-    snprintf(err, sizeof err, "%s: no column '%s' to map (--metric names one of the result columns)",
+    snprintf(err, sizeof err,
+             "%s: no result column '%s' to map (--metric names one of the columns after status)",
              bad, metric);
     cli_figure_error(err);
     return -1;

@@ -127,11 +127,11 @@ mkdir -p "$T/swf" && mv "$T/sw2.csv" "$T/swf/sweep.csv"
 # another metric is not Fig. 7's: no paper's point, two lines
 "$SQ" plot "$T/swf" --metric peak_F_N --quiet && png "$T/swf/fig7.png" 1000 739 || bad "plot --metric: the paper's point"
 "$SQ" plot "$T/swf" --metric peak_F_N --quiet && ok || bad "plot --metric"
-"$SQ" plot "$T/swf" --metric no_such_column 2>"$T/err"; [ $? = 2 ] && grep -q "^squama plot: figures: .*no column 'no_such_column'" "$T/err" && ok || bad "unknown metric: $(cat "$T/err")"
+"$SQ" plot "$T/swf" --metric no_such_column 2>"$T/err"; [ $? = 2 ] && grep -q "^squama plot: figures: .*no result column 'no_such_column'" "$T/err" && ok || bad "unknown metric: $(cat "$T/err")"
 # bad input before any output: beside a run, an unknown metric draws nothing
 mkdir -p "$T/pm" && cp -r "$T/swf" "$T/pm/sw" && cp -r "$T/act" "$T/pm/run" && rm -f "$T/pm/run"/fig*.*
 "$SQ" plot "$T/pm" --metric no_such_column 2>"$T/err"; rc=$?
-[ $rc = 2 ] && [ -z "$(ls "$T/pm/run" | grep '^fig')" ] && grep -q "no column 'no_such_column'" "$T/err" &&
+[ $rc = 2 ] && [ -z "$(ls "$T/pm/run" | grep '^fig')" ] && grep -q "no result column 'no_such_column'" "$T/err" &&
   ok || bad "unknown metric beside a run: exit $rc, drew $(ls "$T/pm/run"): $(cat "$T/err")"
 
 # a belly: its closing line gives its own values (not the engagement's NaNs),
