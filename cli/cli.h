@@ -241,6 +241,9 @@ char *run_ini_recorded(const sqRun *run, OutDir *od, const char *cmd);
 int run_shows(const sqRun *run, unsigned which, const char *name);
 /* Apply --set overrides (section.key=value) to a run; prints the error. */
 int apply_sets(sqRun *r, const char **sets, int nsets, const char *cmd);
+/* A run file that did not load: its error, or, for the run.ini record of
+ * cantilever, estimate-k or scales-needed, that it is one. */
+void cli_load_error(const char *cmd, const char *file, const char *err);
 /* Load a run file and apply --set overrides; prints the error itself. */
 int load_run_with_sets(const char *file, const char **sets, int nsets, sqRun **run,
                        const char *cmd);
@@ -305,6 +308,9 @@ void cli_figure_error(const char *err);
  * renamed) in this process, as against a figure that could not be drawn:
  * a caller compares the count before and after its figures. */
 long fig_io_failures(void);
+/* Messages name figures drawn under dir as under shown (NULL, NULL: as
+ * they are): a command's temporary folder as the folder it becomes. */
+void fig_shown_as(const char *dir, const char *shown);
 /* DIR/NAME.png, .svg and .pdf, w x h pixels (points for the vector
  * formats); 0 or -1 with err. */
 int fig_write(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx, char *err,

@@ -92,7 +92,7 @@ int cmd_fit(int argc, char **argv) {
   char err[1024] = "";
   sqStatus st = sq_fit_load(file, &base, &f, err, sizeof err);
   if (st != SQ_OK) {
-    cli_err("squama fit: %s\n", err);
+    cli_load_error("fit", file, err);
     cli_args_free(&a);
     return st == SQ_ERR_NOMEM ? EXIT_RUNTIME : EXIT_INPUT;
   }

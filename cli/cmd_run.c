@@ -255,18 +255,22 @@ static int record_of(const char *file, char *name, size_t n) {
   return 1;
 }
 
-int load_run_with_sets(const char *file, const char **sets, int nsets, sqRun **run,
-                       const char *cmd) {
-  char err[1024] = "", rec[32];
-  sqStatus st = sq_run_load(file, run, err, sizeof err);
-  if (st != SQ_OK && record_of(file, rec, sizeof rec)) {
+void cli_load_error(const char *cmd, const char *file, const char *err) {
+  char rec[32];
+  if (record_of(file, rec, sizeof rec))
     cli_err("squama %s: %s is the record of a squama %s folder (its options), not a run file: "
             "rerun it with its command line (command = ...)\n",
             cmd, file, rec);
-    return EXIT_INPUT;
-  }
-  if (st != SQ_OK) {
+  else
     cli_err("squama %s: %s\n", cmd, err);
+}
+
+int load_run_with_sets(const char *file, const char **sets, int nsets, sqRun **run,
+                       const char *cmd) {
+  char err[1024] = "";
+  sqStatus st = sq_run_load(file, run, err, sizeof err);
+  if (st != SQ_OK) {
+    cli_load_error(cmd, file, err);
     return st == SQ_ERR_IO ? EXIT_INPUT : cli_exit_for(st); /* an unreadable input is bad input */
   }
   int rc = apply_sets(*run, sets, nsets, cmd);

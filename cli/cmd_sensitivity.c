@@ -165,7 +165,7 @@ int cmd_sensitivity(int argc, char **argv) {
   char err[1024] = "";
   sqStatus st = sq_sensitivity_load(file, &base, &s, err, sizeof err);
   if (st != SQ_OK) {
-    if (rank == 0) cli_err("squama sensitivity: %s\n", err);
+    if (rank == 0) cli_load_error("sensitivity", file, err);
     rc = st == SQ_ERR_NOMEM ? EXIT_RUNTIME : EXIT_INPUT;
     goto done;
   }

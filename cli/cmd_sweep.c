@@ -146,7 +146,7 @@ int cmd_sweep(int argc, char **argv) {
   char err[1024] = "";
   sqStatus st = sq_sweep_load(file, &base, &sw, err, sizeof err);
   if (st != SQ_OK) {
-    if (rank == 0) cli_err("squama sweep: %s\n", err);
+    if (rank == 0) cli_load_error("sweep", file, err);
     rc = st == SQ_ERR_NOMEM ? EXIT_RUNTIME : EXIT_INPUT;
     goto done;
   }

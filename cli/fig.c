@@ -117,6 +117,21 @@ static int pdf_fixed_date(const char *path) {
 static long io_failures;
 long fig_io_failures(void) { return io_failures; }
 
+/* The name messages give a figure drawn into a temporary folder: the
+ * folder it will be (set by figures_for around its drawing). */
+static const char *alias_dir, *alias_shown;
+void fig_shown_as(const char *dir, const char *shown) {
+  alias_dir = dir;
+  alias_shown = shown;
+}
+static void shown_path(char *out, size_t n, const char *path) {
+  size_t k = alias_dir ? strlen(alias_dir) : 0;
+  if (k && !strncmp(path, alias_dir, k) && (path[k] == '/' || !path[k]))
+    snprintf(out, n, "%s%s", alias_shown, path + k);
+  else
+    snprintf(out, n, "%s", path);
+}
+
 static int write_formats(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx,
                          int nformats, char *err, size_t err_sz) {
   static const char *const dev[3] = {"pngcairo", "svgcairo", "pdfcairo"},
@@ -135,15 +150,20 @@ static int write_formats(const char *dir, const char *name, int w, int h, FigDra
       int e = errno;
       struct stat sb;
       if (drawn || stat(tmp[k], &sb) != 0) io_failures++; /* not flushed, or no file made */
-      snprintf(err, err_sz, "cannot write %s: %s", path[k], strerror(e));
+      char sp[4200];
+      shown_path(sp, sizeof sp, path[k]);
+      snprintf(err, err_sz, "cannot write %s: %s", sp, strerror(e));
       for (int i = 0; i <= k; i++) remove(tmp[i]);
       return -1;
     }
   }
   for (k = 0; k < nformats; k++)
     if ((durable ? out_rename(tmp[k], path[k]) : rename(tmp[k], path[k])) != 0) {
+      int e = errno;
+      char sp[4200];
       io_failures++;
-      snprintf(err, err_sz, "cannot write %s: %s", path[k], strerror(errno));
+      shown_path(sp, sizeof sp, path[k]);
+      snprintf(err, err_sz, "cannot write %s: %s", sp, strerror(e));
       for (int i = k; i < nformats; i++) remove(tmp[i]);
       return -1;
     }

@@ -610,9 +610,12 @@ int plot_dir(const char *dir, const char *metric, int quiet) {
 int plot_runs_together(const char *dir, int quiet) { return plot_walk(dir, dir, NULL, quiet, 0, 0); }
 
 void figures_for(const char *dir, const char *shown, int is_run, int quiet) {
+  fig_shown_as(dir, shown);
+  long io0 = fig_io_failures();
   int n = plot_walk(dir, shown, NULL, quiet, 0, 1);
   if (is_run && n >= 0 && draw_frames(dir, NULL, -1, "fig4", quiet) != EXIT_OK) n = -1;
-  if (n < 0)
+  fig_shown_as(NULL, NULL);
+  if (n < 0 && fig_io_failures() == io0) /* (a file not written: the caller says what became of it) */
     cli_err("squama%s%s: the figures of %s could not all be drawn; the CSV files are complete\n",
             cli_command_sep(), cli_command(), shown);
 }

@@ -172,6 +172,10 @@ cmp -s "$T/k/k_estimates.csv" "$T/k2/k_estimates.csv" && cmp -s "$T/k/k_interval
 expect 2 "$SQ" run "$T/k/run.ini" --out "$T/krun"
 grep -q "is the record of a squama estimate-k folder (its options), not a run file" "$T/err" && [ ! -e "$T/krun" ] &&
   ok || bad "squama run of a record: $(cat "$T/err")"
+for c in sweep fit sensitivity; do
+  expect 2 "$SQ" $c "$T/k/run.ini" --out "$T/k$c"
+  grep -q "^squama $c: .*is the record of a squama estimate-k folder" "$T/err" && ok || bad "squama $c of a record: $(cat "$T/err")"
+done
 # a table read twice (estimates, copy) must read the same: a pipe does not
 expect 2 "$SQ" estimate-k <(cat "$EX/table2.csv") --out "$T/kpipe"
 grep -q "read twice, it gave other rows" "$T/err" && [ ! -e "$T/kpipe" ] && ok || bad "estimate-k of a pipe: $(cat "$T/err")"

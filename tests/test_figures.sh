@@ -116,7 +116,8 @@ K=$(SQUAMA_IO_TRACE=1 "$SQ" run "$EX/engagement_active.ini" --out "$T/iorun_n" -
     sed -n 's/^squama-io: \([0-9]*\) operations$/\1/p')
 for N in $((K - 14)) $((K - 8)) $((K - 3)); do # a flush and renames of fig4 and fig5
   SQUAMA_FAIL_IO=$N "$SQ" run "$EX/engagement_active.ini" --out "$T/iorun" --quiet --set run.t_end_s=0.011 2>"$T/err"; rc=$?
-  [ $rc = 1 ] && grep -q "^squama run: .*cannot write" "$T/err" && (cd "$T/iorun" && md5sum -c --quiet "$T/iorun.md5") &&
+  [ $rc = 1 ] && grep -q "^squama run: \(figures: \)\{0,1\}cannot write $T/iorun/fig" "$T/err" && grep -q "iorun is as it was" "$T/err" &&
+    (cd "$T/iorun" && md5sum -c --quiet "$T/iorun.md5") &&
     ok || bad "run, output operation $N of $K failing: exit $rc, $(cat "$T/err")"
 done
 # a failed point is drawn as failed: make one fail and redraw
