@@ -61,17 +61,16 @@ void cli_help(const CliCommand *c, FILE *f);
 int cli_number(const CliCommand *c, const char *opt, const char *v, double *out);
 int cli_int(const CliCommand *c, const char *opt, const char *v, int lo, int hi, int *out);
 
+/* The command being run ("sweep"), set once by main, for the messages of
+ * shared code: cli_err("%s: ...", cli_prefix()) reads "squama sweep: ..."
+ * ("squama: ..." before any command). */
+void cli_set_command(const char *name);
+const char *cli_prefix(void);
 /* A message on stderr, as fprintf(stderr, ...) would write it, except
  * that a control byte other than a newline or a tab, a C1 control
  * (U+0080-U+009F) or a byte that is not valid UTF-8 (from a path, a file
  * name or a value the user gave) is written as \xNN: a message never puts
  * an escape sequence on the terminal (docs/robustness.md). */
-/* The command being run ("sweep"), set once by main, for the messages of
- * shared code: "squama%s%s: ..." with cli_command_sep(), cli_command()
- * reads "squama sweep: ..." (or "squama: ..." before any command). */
-void cli_set_command(const char *name);
-const char *cli_command(void);
-const char *cli_command_sep(void);
 void cli_err(const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 1, 2)))

@@ -5,7 +5,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 static const CliOption k_opts[] = {
     {"out", "DIR", "writes DIR/k_estimates.csv, DIR/k_interval.csv, DIR/run.ini and DIR/load_cell_table.csv (the table read)", 0},
@@ -85,22 +84,22 @@ int cmd_estimate_k(int argc, char **argv) {
     out_abort(&fe);
     goto abort;
   }
-  /* the table itself, so that the folder reruns without the original:
-   * squama estimate-k DIR/load_cell_table.csv --out DIR2 --mu MU */
   if (out_dir_file(&od, &fr, "run.ini") != 0) {
     out_abort(&fe);
     out_abort(&fi);
     goto abort;
   }
-  /* the copy is what the estimates were made from, read back and hashed
-   * (a file that changed, or a pipe read once already, is refused) */
+  /* the table itself, so that the folder reruns without the original
+   * (squama estimate-k DIR/load_cell_table.csv --out DIR2 --mu MU); the
+   * copy is what the estimates were made from, read back and hashed (a file
+   * that changed, or a pipe read once already, is bad input) */
   char copied[8400];
   snprintf(copied, sizeof copied, "%s/load_cell_table.csv", od.tmp);
-  if (out_copy(file, &od, "load_cell_table.csv", err, sizeof err) != 0 ||
-      !same_table(copied, rows, n, file, err, sizeof err)) {
+  int copy_failed = out_copy(file, &od, "load_cell_table.csv", err, sizeof err) != 0;
+  if (copy_failed || !same_table(copied, rows, n, file, err, sizeof err)) {
     if (err[0]) cli_err("squama estimate-k: %s\n", err); /* (a write failure was said) */
     cli_err("squama estimate-k: %s is as it was\n", out);
-    if (access(copied, F_OK) == 0) rc = EXIT_INPUT; /* copied, but not the same rows */
+    if (!copy_failed) rc = EXIT_INPUT; /* copied, but not the same rows */
     out_abort(&fe);
     out_abort(&fi);
     out_abort(&fr);

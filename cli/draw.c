@@ -239,7 +239,7 @@ int draw_frames(const char *dir, const double *t, int n, const char *name, int q
   int sel[16];
   int rc = EXIT_INPUT;
   if (frames_load(dir, &f, err, sizeof err) != 0) {
-    cli_err("squama%s%s: %s\n", cli_command_sep(), cli_command(), err);
+    cli_err("%s: %s\n", cli_prefix(), err);
     goto out;
   }
   int ns = 0;
@@ -261,8 +261,7 @@ int draw_frames(const char *dir, const double *t, int n, const char *name, int q
         rc = EXIT_OK;
         goto out;
       }
-      cli_err("squama%s%s: %s: the bodies never touch; give the times with --at\n", cli_command_sep(),
-              cli_command(), dir);
+      cli_err("%s: %s: the bodies never touch; give the times with --at\n", cli_prefix(), dir);
       goto out;
     }
     if (!isfinite(td)) td = 0.5 * (tf + tl);
@@ -277,7 +276,7 @@ int draw_frames(const char *dir, const double *t, int n, const char *name, int q
   f.sel = sel;
   f.nsel = ns;
   if (fig_write(dir, name, page_w(ns), page_h(&f), draw_fig4, &f, err, sizeof err) != 0) {
-    cli_err("squama%s%s: %s\n", cli_command_sep(), cli_command(), err);
+    cli_err("%s: %s\n", cli_prefix(), err);
     rc = EXIT_RUNTIME;
     goto out;
   }

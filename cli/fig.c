@@ -19,7 +19,7 @@
 /* PLplot reports a fatal error through its exit handler; returning 0 tells
  * it not to exit.  The figure is then discarded. */
 static int fig_exit_handler(PLCHAR_VECTOR msg) {
-  cli_err("squama%s%s: PLplot: %s\n", cli_command_sep(), cli_command(), msg);
+  cli_err("%s: PLplot: %s\n", cli_prefix(), msg);
   return 0;
 }
 
@@ -124,12 +124,13 @@ void fig_shown_as(const char *dir, const char *shown) {
   alias_dir = dir;
   alias_shown = shown;
 }
-static void shown_path(char *out, size_t n, const char *path) {
+/* "cannot write PATH: reason" into err, PATH as the user will know it */
+static void cannot_write(char *err, size_t err_sz, const char *path, int e) {
   size_t k = alias_dir ? strlen(alias_dir) : 0;
   if (k && !strncmp(path, alias_dir, k) && (path[k] == '/' || !path[k]))
-    snprintf(out, n, "%s%s", alias_shown, path + k);
+    snprintf(err, err_sz, "cannot write %s%s: %s", alias_shown, path + k, strerror(e));
   else
-    snprintf(out, n, "%s", path);
+    snprintf(err, err_sz, "cannot write %s: %s", path, strerror(e));
 }
 
 static int write_formats(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx,
@@ -150,20 +151,15 @@ static int write_formats(const char *dir, const char *name, int w, int h, FigDra
       int e = errno;
       struct stat sb;
       if (drawn || stat(tmp[k], &sb) != 0) io_failures++; /* not flushed, or no file made */
-      char sp[4200];
-      shown_path(sp, sizeof sp, path[k]);
-      snprintf(err, err_sz, "cannot write %s: %s", sp, strerror(e));
+      cannot_write(err, err_sz, path[k], e);
       for (int i = 0; i <= k; i++) remove(tmp[i]);
       return -1;
     }
   }
   for (k = 0; k < nformats; k++)
     if ((durable ? out_rename(tmp[k], path[k]) : rename(tmp[k], path[k])) != 0) {
-      int e = errno;
-      char sp[4200];
       io_failures++;
-      shown_path(sp, sizeof sp, path[k]);
-      snprintf(err, err_sz, "cannot write %s: %s", sp, strerror(e));
+      cannot_write(err, err_sz, path[k], errno);
       for (int i = k; i < nformats; i++) remove(tmp[i]);
       return -1;
     }
@@ -171,7 +167,7 @@ static int write_formats(const char *dir, const char *name, int w, int h, FigDra
 }
 
 void cli_figure_error(const char *err) {
-  cli_err("squama%s%s: figures: %s\n", cli_command_sep(), cli_command(), err);
+  cli_err("%s: figures: %s\n", cli_prefix(), err);
 }
 
 int fig_write(const char *dir, const char *name, int w, int h, FigDrawFn draw, void *ctx, char *err,

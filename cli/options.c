@@ -206,12 +206,12 @@ static int escaped(const unsigned char *p, size_t *len) {
   return c == 0xc2 && p[1] < 0xa0 ? 2 : 0;
 }
 
-/* The command being run, for messages of code that several commands share
- * (figures, output files): set once by main before the command starts. */
-static const char *command_name = NULL;
-void cli_set_command(const char *name) { command_name = name; }
-const char *cli_command(void) { return command_name ? command_name : ""; }
-const char *cli_command_sep(void) { return command_name ? " " : ""; }
+/* "squama CMD", the command being run, for messages of code that several
+ * commands share (figures, output files): set once by main before the
+ * command starts. */
+static char prefix[64] = "squama";
+void cli_set_command(const char *name) { snprintf(prefix, sizeof prefix, "squama %s", name); }
+const char *cli_prefix(void) { return prefix; }
 
 void cli_err(const char *fmt, ...) {
   char buf[2048], *p = buf;

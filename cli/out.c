@@ -443,8 +443,7 @@ int out_open_as(OutFile *o, const char *dir, const char *name, const char *shown
   if (snprintf(o->path, sizeof o->path, "%s/%s", dir, name) >= (int)sizeof o->path ||
       snprintf(o->tmp, sizeof o->tmp, "%s/.%s.tmp.%ld", dir, name, (long)getpid()) >=
           (int)sizeof o->tmp) {
-    cli_err("squama%s%s: cannot write %s/%s: the name is too long\n", cli_command_sep(),
-            cli_command(), shown_dir, name);
+    cli_err("%s: cannot write %s/%s: the name is too long\n", cli_prefix(), shown_dir, name);
     return -1;
   }
   snprintf(o->shown, sizeof o->shown, "%s/%s", shown_dir, name);
@@ -452,7 +451,7 @@ int out_open_as(OutFile *o, const char *dir, const char *name, const char *shown
   int fd = -1;
   if (!s || out_fault() != 0 ||
       (fd = open(o->tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666)) < 0) {
-    cli_err("squama%s%s: cannot write %s: %s\n", cli_command_sep(), cli_command(), o->shown, strerror(s ? errno : ENOMEM));
+    cli_err("%s: cannot write %s: %s\n", cli_prefix(), o->shown, strerror(s ? errno : ENOMEM));
     free(s);
     return -1;
   }
@@ -464,7 +463,7 @@ int out_open_as(OutFile *o, const char *dir, const char *name, const char *shown
     close(fd);
     free(s);
     remove(o->tmp);
-    cli_err("squama%s%s: cannot write %s: %s\n", cli_command_sep(), cli_command(), o->shown, strerror(ENOMEM));
+    cli_err("%s: cannot write %s: %s\n", cli_prefix(), o->shown, strerror(ENOMEM));
     return -1;
   }
   o->sink = s;
@@ -490,7 +489,7 @@ int out_commit(OutFile *o) {
     e = errno;
   }
   if (bad) {
-    cli_err("squama%s%s: cannot write %s: %s\n", cli_command_sep(), cli_command(), o->shown, strerror(e ? e : EIO));
+    cli_err("%s: cannot write %s: %s\n", cli_prefix(), o->shown, strerror(e ? e : EIO));
     unlink(o->tmp);
     return -1;
   }

@@ -391,7 +391,7 @@ int draw_belly(const char *dir, const double *t, int n, const char *name, int qu
   memset(&f, 0, sizeof f);
   int rc = EXIT_INPUT;
   if (series_read(dir, "", &s, err, sizeof err) != 0) {
-    cli_err("squama%s%s: %s\n", cli_command_sep(), cli_command(), err);
+    cli_err("%s: %s\n", cli_prefix(), err);
     return EXIT_INPUT;
   }
   double at[16];
@@ -419,16 +419,16 @@ int draw_belly(const char *dir, const double *t, int n, const char *name, int qu
   if (na == 0) {
     rc = n < 0 ? EXIT_OK : EXIT_INPUT;
     if (n >= 0)
-      cli_err("squama%s%s: %s: the drive never started; give --at\n", cli_command_sep(), cli_command(),
+      cli_err("%s: %s: the drive never started; give --at\n", cli_prefix(),
               dir);
     goto out;
   }
   if (belly_frames_load(dir, &f, at, na, &s, err, sizeof err) != 0) {
-    cli_err("squama%s%s: %s\n", cli_command_sep(), cli_command(), err);
+    cli_err("%s: %s\n", cli_prefix(), err);
     goto out;
   }
   if (fig_write(dir, name, FR_W, frames_page_h(f.nsel), draw_frames_belly, &f, err, sizeof err) != 0) {
-    cli_err("squama%s%s: %s\n", cli_command_sep(), cli_command(), err);
+    cli_err("%s: %s\n", cli_prefix(), err);
     rc = EXIT_RUNTIME;
     goto out;
   }

@@ -155,8 +155,8 @@ int plot_sobol(const char *dir, int quiet) {
     while (o < f.no && strcmp(f.out[o], on)) o++;
     while (p < f.np && strcmp(f.par[p], pn)) p++;
     if ((o == f.no && f.no == MAXO) || (p == f.np && f.np == MAXP)) {
-      cli_err("squama%s%s: figures: %s:%d: more than %d outputs or %d parameters\n",
-              cli_command_sep(), cli_command(), path, sq_table_line(t, r), MAXO, MAXP);
+      cli_err("%s: figures: %s:%d: more than %d outputs or %d parameters\n",
+              cli_prefix(), path, sq_table_line(t, r), MAXO, MAXP);
       goto out;
     }
     if (o == f.no) snprintf(f.out[f.no++], sizeof f.out[0], "%s", on);
@@ -164,7 +164,7 @@ int plot_sobol(const char *dir, int quiet) {
     for (int c = 0; c < 6; c++) f.v[o][p][c] = sq_table_value(t, r, col[2 + c]);
   }
   if (f.no == 0) {
-    if (!quiet) cli_err("squama%s%s: figures: %s: no rows\n", cli_command_sep(), cli_command(), path);
+    if (!quiet) cli_err("%s: figures: %s: no rows\n", cli_prefix(), path);
     rc = 0;
     goto out;
   }

@@ -434,9 +434,9 @@ int plot_sweep(const char *dir, const char *label, const char *metric, int quiet
   f.c_end = sq_table_column(f.t, "end_reason");
   if (f.np > 2) {
     if (!quiet)
-      cli_err("squama%s%s: figures: %s: no map of a %d-parameter sweep (a map takes 1 or 2; "
+      cli_err("%s: figures: %s: no map of a %d-parameter sweep (a map takes 1 or 2; "
               "the file has every point's values)\n",
-              cli_command_sep(), cli_command(), path, f.np);
+              cli_prefix(), path, f.np);
     sq_table_free(f.t);
     return 0;
   }

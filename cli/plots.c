@@ -616,6 +616,6 @@ void figures_for(const char *dir, const char *shown, int is_run, int quiet) {
   if (is_run && n >= 0 && draw_frames(dir, NULL, -1, "fig4", quiet) != EXIT_OK) n = -1;
   fig_shown_as(NULL, NULL);
   if (n < 0 && fig_io_failures() == io0) /* (a file not written: the caller says what became of it) */
-    cli_err("squama%s%s: the figures of %s could not all be drawn; the CSV files are complete\n",
-            cli_command_sep(), cli_command(), shown);
+    cli_err("%s: the figures of %s could not all be drawn; the CSV files are complete\n",
+            cli_prefix(), shown);
 }

@@ -290,49 +290,44 @@ static int share_rc(const SweepJob *j, int rc) {
   return rc;
 }
 
-/* the largest of every rank's flag */
-static int any_rank(const SweepJob *j, int flag) {
+/* every rank's v combined: their largest, sum or smallest */
+typedef enum { RANKS_MAX, RANKS_SUM, RANKS_MIN } RankOp;
+static long ranks(const SweepJob *j, long v, RankOp op) {
 #ifdef SQUAMA_HAVE_MPI
-  int all = flag;
-  if (j->mpi) MPI_Allreduce(&flag, &all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  long all = v;
+  if (j->mpi)
+    MPI_Allreduce(&v, &all, 1, MPI_LONG, op == RANKS_MAX ? MPI_MAX : op == RANKS_SUM ? MPI_SUM : MPI_MIN,
+                  MPI_COMM_WORLD);
   return all;
 #else
   (void)j;
-  return flag;
+  (void)op;
+  return v;
 #endif
 }
 
-/* the sum, or the smallest, of every rank's v */
-static long rank_sum(const SweepJob *j, long v) {
-#ifdef SQUAMA_HAVE_MPI
-  long all = v;
-  if (j->mpi) MPI_Allreduce(&v, &all, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
-  return all;
-#else
-  (void)j;
-  return v;
-#endif
-}
-static long rank_min(const SweepJob *j, long v) {
-#ifdef SQUAMA_HAVE_MPI
-  long all = v;
-  if (j->mpi) MPI_Allreduce(&v, &all, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
-  return all;
-#else
-  (void)j;
-  return v;
-#endif
+/* The points of one kind (refused, failed) this rank ran: how many, and
+ * why the lowest-indexed of them went so. */
+typedef struct {
+  long n, first;
+  char why[1200];
+} FirstOf;
+
+static void first_of(FirstOf *f, long i, const char *why) { /* inside a critical section */
+  if (f->n++ == 0 || i < f->first) {
+    f->first = i;
+    snprintf(f->why, sizeof f->why, "%s", why);
+  }
 }
 
 /* Of the points this command ran (every rank's), how many were refused or
  * failed (`what`) and why the lowest-indexed did: said once, by the rank
  * that ran it.  `resumed`: points were done before, and are not counted. */
-static void say_first(const SweepJob *j, long n, long first, const char *why, const char *what,
-                      int resumed) {
-  long all = rank_sum(j, n), lowest = rank_min(j, n > 0 ? first : LONG_MAX);
-  if (all > 0 && n > 0 && first == lowest)
+static void say_first(const SweepJob *j, const FirstOf *f, const char *what, int resumed) {
+  long all = ranks(j, f->n, RANKS_SUM), lowest = ranks(j, f->n > 0 ? f->first : LONG_MAX, RANKS_MIN);
+  if (all > 0 && f->n > 0 && f->first == lowest)
     cli_err("squama %s: %ld point%s %s%s (the status column has each); the first, point %ld: %s\n",
-            j->cmd, all, all == 1 ? "" : "s", resumed ? "run now " : "", what, lowest, why);
+            j->cmd, all, all == 1 ? "" : "s", resumed ? "run now " : "", what, lowest, f->why);
 }
 
 static void barrier(const SweepJob *j) {
@@ -498,11 +493,9 @@ int sweep_run(const SweepJob *j) {
 #endif
   int tty = isatty(2) && !j->quiet, show = rank == 0 && !j->quiet, levels = sq_sweep_refine_levels(sw);
   int write_failed = 0, write_errno = 0, interrupted = 0, complete = 0;
-  long n_refused = 0, first_refused = -1; /* points whose run is bad input (grids past 100 000) */
-  char refused_why[1024] = "";
-  long n_failed = 0, first_failed = -1; /* points whose run failed numerically */
-  int resumed = 0;                      /* points were done by an earlier command */
-  char failed_why[1200] = "";
+  FirstOf refused = {0, -1, ""}; /* points whose run is bad input (grids past 100 000) */
+  FirstOf failed = {0, -1, ""};  /* points whose run failed numerically */
+  int resumed = 0;               /* points were done by an earlier command */
   for (int level = 0;; level++) {
     long npoints = sq_sweep_points(sw), ntodo = 0, before = 0;
     long *t = realloc(todo, sizeof(long) * (size_t)(npoints + 1));
@@ -546,23 +539,14 @@ int sweep_run(const SweepJob *j) {
       }
       sq_run_free(def);
       if (pst == SQ_ERR_INTERRUPTED) continue; /* not a result: run again on resume */
-      if (pst == SQ_ERR_INPUT) {
+      if (pst != SQ_OK) { /* bad input says why in perr; a failed run in its message */
+        char why[1200];
+        if (pst == SQ_ERR_INPUT)
+          snprintf(why, sizeof why, "%s", perr);
+        else
+          snprintf(why, sizeof why, "%s: %s", sq_status_name(pst), sum.message[0] ? sum.message : perr);
 #pragma omp critical(sweep_refused)
-        {
-          if (n_refused++ == 0 || i < first_refused) {
-            first_refused = i;
-            snprintf(refused_why, sizeof refused_why, "%s", perr);
-          }
-        }
-      } else if (pst != SQ_OK) {
-#pragma omp critical(sweep_refused)
-        {
-          if (n_failed++ == 0 || i < first_failed) {
-            first_failed = i;
-            snprintf(failed_why, sizeof failed_why, "%s: %s", sq_status_name(pst),
-                     sum.message[0] ? sum.message : perr);
-          }
-        }
+        first_of(pst == SQ_ERR_INPUT ? &refused : &failed, i, why);
       }
       sq_sweep_row(sw, j->base, i, pst, &sum, row, sizeof row);
       size_t n = strcspn(row, "\n");
@@ -588,8 +572,8 @@ int sweep_run(const SweepJob *j) {
       }
     }
     cli_progress_done();
-    interrupted = any_rank(j, cli_interrupted);
-    write_failed = any_rank(j, write_failed);
+    interrupted = (int)ranks(j, cli_interrupted, RANKS_MAX);
+    write_failed = (int)ranks(j, write_failed, RANKS_MAX);
     barrier(j);
     if (interrupted || write_failed) break;
     read_logs(out, &res, fields, -1, NULL); /* every rank's rows of this level */
@@ -616,8 +600,8 @@ int sweep_run(const SweepJob *j) {
   cli_signals_release();
   cli_progress_done();
   /* the status column has each; here is why for the first (after every rank's points) */
-  say_first(j, n_refused, first_refused, refused_why, "refused as bad input", resumed);
-  say_first(j, n_failed, first_failed, failed_why, "failed", resumed);
+  say_first(j, &refused, "refused as bad input", resumed);
+  say_first(j, &failed, "failed", resumed);
   if (write_failed) {
     if (rank == 0)
       cli_err(

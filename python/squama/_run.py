@@ -626,7 +626,8 @@ def _load_with(loader, path, ctype, free):
     return ffi.gc(pbase[0], lib.sq_run_free), ffi.gc(pobj[0], free)
 
 
-def _with_set(base, values, swept, check, obj, path, why="is swept (param%d); change its values in %s"):
+def _with_set(base, values, swept, check, obj, path,
+              why="is swept (param{n}); change its values in {path}"):
     """base with `values` set ({"section.key": value}), as the command's
     --set: a swept key is refused, the keys all or nothing, then every
     point checked again (check: sq_sweep_check or sq_sensitivity_check)."""
@@ -636,9 +637,8 @@ def _with_set(base, values, swept, check, obj, path, why="is swept (param%d); ch
         raise TypeError("set = %r: a dict of keys and values, {\"section.key\": value}" % (values,))
     for key in values:
         if key in swept:
-            _raise(lib.SQ_ERR_INPUT, ffi.new("char[]", (
-                ("set: %s " + why) % ((key, swept.index(key) + 1, path) if "%d" in why
-                                      else (key, path))).encode()))
+            msg = "set: %s %s" % (key, why.format(n=swept.index(key) + 1, path=path))
+            _raise(lib.SQ_ERR_INPUT, ffi.new("char[]", msg.encode()))
     r = Run._wrap(lib.sq_run_copy(base))
     r.update(values)
     err = ffi.new("char[]", _ERR)

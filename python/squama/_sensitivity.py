@@ -63,7 +63,7 @@ def sensitivity(path, threads=None, progress=None, check=True, set=None):
     base = _with_set(base, set, [_s(lib.sq_sensitivity_param(sens, i))
                                  for i in range(lib.sq_sensitivity_params(sens))],
                      lib.sq_sensitivity_check, sens, path,
-                     why="is a parameter of the design; change its range in %s")
+                     why="is a parameter of the design; change its range in {path}")
     err = ffi.new("char[]", _ERR)
     names = ffi.new("const char *[4]")
     no = lib.sq_sensitivity_outputs(base, names, 4)
